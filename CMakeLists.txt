@@ -1,0 +1,29 @@
+cmake_minimum_required(VERSION 3.13)
+
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+find_package(deal.II 9.4 REQUIRED HINTS ${DEAL_II_DIR} $ENV{DEAL_II_DIR} /usr/share/cmake/deal.II)
+deal_ii_initialize_cached_variables()
+project(softgrains CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+# The library: everything but main(). deal.II headers are used only where they are needed
+# (parameter handling), so most translation units compile in seconds.
+file(GLOB_RECURSE SOFTGRAINS_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cc)
+add_library(softgrains_lib ${SOFTGRAINS_SOURCES})
+target_include_directories(softgrains_lib PUBLIC ${CMAKE_SOURCE_DIR}/include)
+target_link_libraries(softgrains_lib Eigen3::Eigen)
+target_compile_definitions(softgrains_lib PUBLIC SOFTGRAINS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+deal_ii_setup_target(softgrains_lib)
+
+add_executable(softgrains app/main.cc)
+target_link_libraries(softgrains softgrains_lib)
+deal_ii_setup_target(softgrains)
+
+enable_testing()
+add_subdirectory(tests)

@@ -1,0 +1,31 @@
+#pragma once
+// Small fixed-size types shared by every layer (Eigen, value semantics, no heap).
+#include <Eigen/Core>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+
+namespace softgrains
+{
+using Vec2 = Eigen::Vector2d;
+using Vec3 = Eigen::Vector3d;
+using Mat3 = Eigen::Matrix3d;
+
+/// z-component of the 2D cross product a x b.
+inline double cross(const Vec2 &a, const Vec2 &b) { return a.x() * b.y() - a.y() * b.x(); }
+
+/// Error in the user's input: the message names the file, the parameter and what is valid.
+/// main() prints it and exits non-zero.
+class InputError : public std::runtime_error
+{
+public:
+  using std::runtime_error::runtime_error;
+};
+
+/// A run stopped on a numerical failure (NaN, solver breakdown) rather than writing garbage.
+class NumericalError : public std::runtime_error
+{
+public:
+  using std::runtime_error::runtime_error;
+};
+} // namespace softgrains

@@ -1,0 +1,80 @@
+#pragma once
+// One Moreau–Jean theta-method time step with contacts solved by NLGS.
+#include <softgrains/contact/contact_detection.h>
+#include <softgrains/grains/body_group.h>
+#include <softgrains/nscd/nlgs_solver.h>
+#include <softgrains/scene/scene.h>
+
+#include <vector>
+
+namespace softgrains
+{
+struct TimeSettings
+{
+  double h     = 1e-5; ///< time step, s
+  double theta = 0.5;  ///< theta of the Moreau–Jean scheme, in [0.5, 1]
+  double alert = 0.;   ///< alert distance of the detection, m
+};
+
+struct StepTimings
+{
+  double detection = 0., nlgs = 0., total = 0.; ///< seconds, accumulated over steps
+};
+
+/// The rigid bodies of a Scene (disks and walls) as a BodyGroup.
+class RigidBodyGroup final : public BodyGroup
+{
+public:
+  explicit RigidBodyGroup(Scene &scene) : scene_(scene) {}
+  void free_velocity(double h, double theta) override;
+  void relation(Contact &c, bool side_a) const override;
+  void update_positions(double h, double theta) override;
+  /// v_n, kept for the theta position update and the gap prediction.
+  const std::vector<Vec3> &previous_velocity() const { return v_prev_; }
+
+private:
+  Scene            &scene_;
+  std::vector<Vec3> v_prev_;
+};
+
+/// Time step (Moreau–Jean, theta-method):
+///   M (v+ - v-) = h F_ext + H^T r,   q_{n+1} = q_n + h [(1-theta) v_n + theta v_{n+1}]
+/// with, on every contact, Signorini at velocity level with the gap term
+///   u_n + g~/(h theta) >= 0  _|_  r_n >= 0,   g~ = g_n + h (1-theta) u_n(v_n),
+/// which is the discrete statement g_{n+1} >= 0 for a contact still open at the start of the
+/// step; a contact predicted closed (g~ <= 0) takes u_n >= 0 (inelastic impact, no
+/// restitution). Coulomb's law on (u_t, r_t).
+/// Stages: free velocity, detection, relations (H, G, W), warm start, NLGS, position update.
+class MoreauJean
+{
+public:
+  MoreauJean(Scene &scene, const TimeSettings &time, const NlgsSettings &nlgs);
+
+  NlgsReport                  step();
+  const std::vector<Contact> &contacts() const { return contacts_; }
+  double                      time() const { return t_; }
+  unsigned long               steps() const { return n_steps_; }
+  const TimeSettings         &settings() const { return time_; }
+  const StepTimings          &timings() const { return timings_; }
+  bool                        friction() const { return effects_.friction; }
+  /// Steps whose NLGS hit the sweep cap so far (reported by the drivers).
+  unsigned long               capped_steps() const { return capped_; }
+  unsigned long               total_sweeps() const { return total_sweeps_; }
+  unsigned long               total_contact_updates() const { return total_updates_; }
+
+private:
+  void build_relations();
+  void warm_start();
+
+  Scene               &scene_;
+  TimeSettings         time_;
+  NlgsSolver           nlgs_;
+  Effects              effects_;
+  RigidBodyGroup       rigid_;
+  ContactDetector      detector_;
+  std::vector<Contact> contacts_, previous_;
+  double               t_ = 0.;
+  unsigned long        n_steps_ = 0, capped_ = 0, total_sweeps_ = 0, total_updates_ = 0;
+  StepTimings          timings_;
+};
+} // namespace softgrains

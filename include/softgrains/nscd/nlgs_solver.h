@@ -1,0 +1,45 @@
+#pragma once
+// Nonlinear Gauss–Seidel over the contacts (the LMGC90 reference solver).
+#include <softgrains/contact/contact.h>
+
+#include <vector>
+
+namespace softgrains
+{
+/// Convergence criterion, evaluated after every sweep on the impulse changes dr of the sweep:
+///   quadratic norm  e_quad = ||dr||_2 / ||r||_2
+///   maximum norm    e_max  = max_c |dr_c| / (||r||_1 / N_active)
+/// The sweep loop stops when e_quad <= tolerance and e_max <= max_tolerance. The maximum norm
+/// measures each contact against the mean impulse rather than its own, so a contact that has
+/// just closed (r went from 0 to a finite value) keeps the loop going until it has settled.
+struct NlgsSettings
+{
+  double   tolerance     = 1e-5;
+  double   max_tolerance = 1e-4;
+  unsigned max_sweeps    = 2000;
+};
+
+struct NlgsReport
+{
+  unsigned sweeps    = 0;
+  double   quad_norm = 0.;
+  double   max_norm  = 0.;
+  bool     converged = true;
+};
+
+/// Solves the contact problem u = u_free + W r with the exact local law on every contact.
+/// Works on body velocities: v holds v_free + sum_c G_c r_c on entry (warm start) and on exit,
+/// so each contact update costs O(1) whatever the number of contacts.
+/// The frictionless kernel has no tangential arithmetic at all (effects the scene did not ask for
+/// are not computed).
+class NlgsSolver
+{
+public:
+  explicit NlgsSolver(const NlgsSettings &s) : settings_(s) {}
+  NlgsReport solve(std::vector<Contact> &contacts, std::vector<Vec3> &v, bool friction) const;
+  const NlgsSettings &settings() const { return settings_; }
+
+private:
+  NlgsSettings settings_;
+};
+} // namespace softgrains

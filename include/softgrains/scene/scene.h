@@ -1,0 +1,82 @@
+#pragma once
+// The scene: grains, walls, materials and the effects they switch on.
+#include <softgrains/core/types.h>
+#include <softgrains/grains/material.h>
+
+#include <string>
+#include <vector>
+
+namespace softgrains
+{
+/// A rigid disk grain. The global id survives any reordering or MPI partitioning.
+struct Grain
+{
+  std::uint64_t id       = 0;
+  double        radius   = 0.;
+  unsigned      material = 0;
+};
+
+enum class WallMode
+{
+  fixed,    ///< never moves
+  velocity, ///< moves along its normal at a prescribed speed
+  force     ///< has a mass and moves along its normal under an applied force
+};
+
+/// A rigid line. It can only translate along its own normal (which points into the domain).
+struct Wall
+{
+  std::string name;
+  Vec2        normal = Vec2(0., 1.);
+  WallMode    mode   = WallMode::fixed;
+  double      mass   = 0.; ///< kg per metre of thickness, force mode only
+  double      speed  = 0.; ///< m/s along +normal, velocity mode only
+  double      force  = 0.; ///< N per metre along +normal (pushing into the domain), force mode only
+};
+
+/// Which effects a scene calls for; the step loop runs only these (DESIGN.md "Scenes call for
+/// effects").
+struct Effects
+{
+  bool friction = false; ///< some pair or the walls have mu > 0: tangential work is done
+  bool gravity  = false; ///< a non-zero gravity vector
+};
+
+/// Bodies are numbered grains first, then walls: body(N + w) is wall w.
+/// Every body has the generalised coordinates q = (x, y, theta) and velocity v; for a wall, (x, y)
+/// is a point of the line. The inverse mass matrix encodes what a body may do: a wall's only
+/// non-zero entry is the translation along its normal, a fixed wall's is zero.
+class Scene
+{
+public:
+  std::vector<Grain> grains;
+  std::vector<Wall>  walls;
+  MaterialTable      materials;
+  Vec2               gravity = Vec2::Zero(); ///< m/s^2
+
+  std::vector<Vec3> q, v;     ///< state of every body
+  std::vector<Mat3> inv_mass; ///< M^-1 of every body (3x3)
+  std::vector<double> mass;   ///< grain mass (walls: their mass, 0 if not force-driven)
+
+  unsigned add_grain(std::uint64_t id, const Vec2 &x, double radius, unsigned material);
+  unsigned add_wall(const Wall &wall, const Vec2 &point);
+  /// Computes masses and inverse masses; call after the last add_*.
+  void finalize();
+
+  unsigned n_grains() const { return grains.size(); }
+  unsigned n_bodies() const { return q.size(); }
+  unsigned wall_body(unsigned w) const { return grains.size() + w; }
+  bool     is_wall(unsigned body) const { return body >= grains.size(); }
+  Vec2     position(unsigned body) const { return q[body].head<2>(); }
+  /// Signed distance of a point from wall w (positive inside the domain).
+  double   wall_distance(unsigned w, const Vec2 &x) const
+  {
+    return walls[w].normal.dot(x - position(wall_body(w)));
+  }
+
+  Effects effects() const;
+  double  grain_area(unsigned i) const;
+  double  total_grain_mass() const;
+  double  kinetic_energy() const;
+};
+} // namespace softgrains

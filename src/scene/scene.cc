@@ -1,0 +1,82 @@
+#include <softgrains/scene/scene.h>
+
+#include <cmath>
+
+namespace softgrains
+{
+unsigned Scene::add_grain(std::uint64_t id, const Vec2 &x, double radius, unsigned material)
+{
+  if (!walls.empty())
+    throw std::logic_error("Scene: add every grain before the first wall");
+  grains.push_back({id, radius, material});
+  q.emplace_back(x.x(), x.y(), 0.);
+  v.emplace_back(Vec3::Zero());
+  return grains.size() - 1;
+}
+
+unsigned Scene::add_wall(const Wall &wall, const Vec2 &point)
+{
+  Wall w   = wall;
+  w.normal = w.normal.normalized();
+  walls.push_back(w);
+  q.emplace_back(point.x(), point.y(), 0.);
+  Vec3 vel = Vec3::Zero();
+  if (w.mode == WallMode::velocity)
+    vel.head<2>() = w.speed * w.normal;
+  v.push_back(vel);
+  return q.size() - 1;
+}
+
+void Scene::finalize()
+{
+  inv_mass.assign(n_bodies(), Mat3::Zero());
+  mass.assign(n_bodies(), 0.);
+  for (unsigned i = 0; i < grains.size(); ++i)
+    {
+      const double r = grains[i].radius;
+      const double m = materials[grains[i].material].density * M_PI * r * r;
+      mass[i]        = m;
+      // Disk: M = diag(m, m, m R^2 / 2).
+      inv_mass[i].diagonal() = Vec3(1. / m, 1. / m, 2. / (m * r * r));
+    }
+  for (unsigned w = 0; w < walls.size(); ++w)
+    {
+      const unsigned b = wall_body(w);
+      if (walls[w].mode == WallMode::force)
+        {
+          mass[b]                          = walls[w].mass;
+          const Vec2 &n                    = walls[w].normal;
+          inv_mass[b].topLeftCorner<2, 2>() = (n * n.transpose()) / walls[w].mass;
+        }
+    }
+}
+
+Effects Scene::effects() const
+{
+  Effects e;
+  e.friction = materials.any_friction();
+  e.gravity  = gravity.squaredNorm() > 0.;
+  return e;
+}
+
+double Scene::grain_area(unsigned i) const { return M_PI * grains[i].radius * grains[i].radius; }
+
+double Scene::total_grain_mass() const
+{
+  double m = 0.;
+  for (unsigned i = 0; i < grains.size(); ++i)
+    m += mass[i];
+  return m;
+}
+
+double Scene::kinetic_energy() const
+{
+  double e = 0.;
+  for (unsigned i = 0; i < grains.size(); ++i)
+    {
+      const double r = grains[i].radius;
+      e += 0.5 * mass[i] * (v[i].head<2>().squaredNorm() + 0.5 * r * r * v[i].z() * v[i].z());
+    }
+  return e;
+}
+} // namespace softgrains
