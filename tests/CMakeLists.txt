@@ -6,6 +6,8 @@ set(SOFTGRAINS_TESTS
   rigid_incline
   rigid_column
   local_solver
+  sample_generation
+  geometry
 )
 foreach(t ${SOFTGRAINS_TESTS})
   add_executable(test_${t} test_${t}.cc)
