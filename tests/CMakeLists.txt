@@ -8,6 +8,7 @@ set(SOFTGRAINS_TESTS
   local_solver
   sample_generation
   geometry
+  rigid_compaction
 )
 foreach(t ${SOFTGRAINS_TESTS})
   add_executable(test_${t} test_${t}.cc)

@@ -91,10 +91,13 @@ void MoreauJean::build_relations()
       c.w_nt = c.hn_a.dot(c.gt_a) + c.hn_b.dot(c.gt_b);
       c.w_tt = c.ht_a.dot(c.gt_a) + c.ht_b.dot(c.gt_b);
       const double un_prev = c.hn_a.dot(vn[c.a]) + c.hn_b.dot(vn[c.b]);
-      // A contact predicted closed (g~ <= 0) gets the plain velocity Signorini condition
-      // u_n >= 0 (perfectly inelastic impact, Moreau 1988); keeping a negative g~ would push
-      // the grains apart faster than they came in (a spurious restitution).
-      c.gap_term = std::max(0., c.gap + h * (1. - theta) * un_prev) / (h * theta);
+      // With theta < 1 a contact predicted closed (g~ <= 0) gets the plain velocity Signorini
+      // condition u_n >= 0 (perfectly inelastic impact, Moreau 1988): a negative g~ there comes
+      // from the approach velocity, and removing it would push the grains apart with
+      // e = (1 - theta)/theta (a spurious restitution). With theta = 1, g~ = g_n and a
+      // negative value is a penetration left by the solver tolerance: it is removed.
+      const double g_pred = c.gap + h * (1. - theta) * un_prev;
+      c.gap_term = (g_pred > 0. || theta == 1. ? g_pred : 0.) / (h * theta);
     }
 }
 

@@ -12,7 +12,7 @@ namespace softgrains
 struct TimeSettings
 {
   double h     = 1e-5; ///< time step, s
-  double theta = 0.5;  ///< theta of the Moreau–Jean scheme, in [0.5, 1]
+  double theta = 1.;   ///< theta of the Moreau–Jean scheme, in [0.5, 1]
   double alert = 0.;   ///< alert distance of the detection, m
 };
 
@@ -41,9 +41,10 @@ private:
 ///   M (v+ - v-) = h F_ext + H^T r,   q_{n+1} = q_n + h [(1-theta) v_n + theta v_{n+1}]
 /// with, on every contact, Signorini at velocity level with the gap term
 ///   u_n + g~/(h theta) >= 0  _|_  r_n >= 0,   g~ = g_n + h (1-theta) u_n(v_n),
-/// which is the discrete statement g_{n+1} >= 0 for a contact still open at the start of the
-/// step; a contact predicted closed (g~ <= 0) takes u_n >= 0 (inelastic impact, no
-/// restitution). Coulomb's law on (u_t, r_t).
+/// which is the discrete statement g_{n+1} >= 0. With theta < 1 a contact predicted closed
+/// (g~ <= 0) takes u_n >= 0 instead (inelastic impact, no restitution), which leaves a
+/// penetration of at most h (1 - theta) times the impact speed; theta = 1 has none (docs/design.md).
+/// Coulomb's law on (u_t, r_t).
 /// Stages: free velocity, detection, relations (H, G, W), warm start, NLGS, position update.
 class MoreauJean
 {

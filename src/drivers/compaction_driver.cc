@@ -1,0 +1,145 @@
+#include <softgrains/drivers/compaction_driver.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+namespace softgrains
+{
+namespace
+{
+enum WallIndex
+{
+  bottom = 0,
+  right  = 1,
+  top    = 2,
+  left   = 3
+};
+} // namespace
+
+void add_box_walls(Scene &scene, double width, double height, WallMode mode, double wall_mass)
+{
+  const char *names[4]   = {"bottom", "right", "top", "left"};
+  const Vec2  normals[4] = {Vec2(0., 1.), Vec2(-1., 0.), Vec2(0., -1.), Vec2(1., 0.)};
+  const Vec2  points[4]  = {Vec2(0.5 * width, 0.), Vec2(width, 0.5 * height), Vec2(0.5 * width, height),
+                            Vec2(0., 0.5 * height)};
+  for (int w = 0; w < 4; ++w)
+    {
+      Wall wall;
+      wall.name   = names[w];
+      wall.normal = normals[w];
+      wall.mode   = mode;
+      wall.mass   = wall_mass;
+      scene.add_wall(wall, points[w]);
+    }
+}
+
+CompactionDriver::CompactionDriver(Scene &scene, MoreauJean &stepper, const CompactionSettings &settings,
+                                   const ObservableSettings &obs, std::ostream &log)
+  : scene_(scene), stepper_(stepper), settings_(settings), obs_(obs), log_(log)
+{
+  if (scene.walls.size() != 4)
+    throw std::logic_error("CompactionDriver: the scene needs the four walls of add_box_walls()");
+}
+
+void CompactionDriver::box(Vec2 &lo, Vec2 &hi) const
+{
+  lo = Vec2(scene_.position(scene_.wall_body(left)).x(), scene_.position(scene_.wall_body(bottom)).y());
+  hi = Vec2(scene_.position(scene_.wall_body(right)).x(), scene_.position(scene_.wall_body(top)).y());
+}
+
+void CompactionDriver::apply_pressure(double P)
+{
+  Vec2 lo, hi;
+  box(lo, hi);
+  const Vec2 L = hi - lo;
+  scene_.walls[bottom].force = scene_.walls[top].force = P * L.x();
+  scene_.walls[left].force = scene_.walls[right].force = P * L.y();
+}
+
+std::vector<StableState> CompactionDriver::run(const std::function<void(const StableState &)> &on_state)
+{
+  using Clock   = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  std::vector<StableState> states;
+  double grain_area = 0.;
+  for (unsigned i = 0; i < scene_.n_grains(); ++i)
+    grain_area += scene_.grain_area(i);
+  auto phi_now = [&]() {
+    Vec2 lo, hi;
+    box(lo, hi);
+    return grain_area / (hi - lo).prod();
+  };
+
+  double P_prev = 0.01 * settings_.levels.front() * settings_.young_modulus;
+  for (unsigned k = 0; k < settings_.levels.size(); ++k)
+    {
+      const double  P_target = settings_.levels[k] * settings_.young_modulus;
+      unsigned long n = 0, sweeps = 0;
+      double        phi_ref = phi_now();
+      bool          stable  = false;
+      NlgsReport    rep;
+      while (n < settings_.max_level_steps)
+        {
+          // Geometric ramp from the previous level to this one.
+          const double s = std::min(1., double(n + 1) / std::max(1u, settings_.ramp_steps));
+          const double P = P_prev * std::pow(P_target / P_prev, s);
+          apply_pressure(P);
+          rep = stepper_.step();
+          sweeps += rep.sweeps;
+          ++n;
+          if (settings_.progress_every && stepper_.steps() % settings_.progress_every == 0)
+            {
+              char line[256];
+              std::snprintf(line, sizeof line,
+                            "level %u/%zu  P/E %.3e  step %lu  t %.4e s  phi %.5f  contacts %zu  sweeps %u%s\n",
+                            k + 1, settings_.levels.size(), P / settings_.young_modulus, stepper_.steps(),
+                            stepper_.time(), phi_now(), stepper_.contacts().size(), rep.sweeps,
+                            rep.converged ? "" : " (sweep cap)");
+              log_ << line << std::flush;
+            }
+          if (n >= settings_.ramp_steps && (n - settings_.ramp_steps) % settings_.hold_window == 0 &&
+              n > settings_.ramp_steps)
+            {
+              const double phi = phi_now();
+              if (!std::isfinite(phi))
+                throw NumericalError("compaction: phi is not finite at step " + std::to_string(stepper_.steps()));
+              if (std::abs(phi - phi_ref) / phi < settings_.stability_tol)
+                {
+                  stable = true;
+                  break;
+                }
+              phi_ref = phi;
+            }
+          else if (n == settings_.ramp_steps)
+            phi_ref = phi_now();
+        }
+      StableState st;
+      st.level       = k;
+      st.P_over_E    = settings_.levels[k];
+      st.P           = P_target;
+      st.step        = stepper_.steps();
+      st.level_steps = n;
+      st.time        = stepper_.time();
+      st.stable      = stable;
+      st.nlgs        = rep;
+      st.mean_sweeps = double(sweeps) / std::max(1ul, n);
+      Vec2 lo, hi;
+      box(lo, hi);
+      st.obs       = measure_state(scene_, stepper_.contacts(), stepper_.settings().h, lo, hi, P_target, obs_);
+      st.wall_time = std::chrono::duration<double>(Clock::now() - t0).count();
+      char line[320];
+      std::snprintf(line, sizeof line,
+                    "%s level %u/%zu  P/E %.3e  phi %.5f (bulk %.5f)  Z* %.3f  P_sigma/P %.5f  steps %lu  "
+                    "sweeps/step %.1f\n",
+                    stable ? "stable" : "NOT STABLE (step cap)", k + 1, settings_.levels.size(), st.P_over_E,
+                    st.obs.phi, st.obs.phi_bulk, st.obs.Z_star, st.obs.P_sigma / P_target, n, st.mean_sweeps);
+      log_ << line << std::flush;
+      states.push_back(st);
+      if (on_state)
+        on_state(st);
+      P_prev = P_target;
+    }
+  return states;
+}
+} // namespace softgrains

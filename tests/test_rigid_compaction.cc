@@ -1,0 +1,86 @@
+// Rigid-disk isotropic compaction, checked against independent references:
+//  * statics of the box: at a stable state the Love–Weber stress equals the applied pressure,
+//    P_sigma = P within 1 % (the wall forces are P x side length; inertia is negligible once
+//    phi has stopped changing);
+//  * the contact law: no penetration beyond 1e-4 d (theta = 1, see below), and
+//    |f_t| <= mu f_n on every contact;
+//  * 2D jamming of frictionless bidisperse disks (50:50, ratio 1.4): phi_J ~ 0.84 (Schreck,
+//    O'Hern & Silbert, arXiv 1007.2162; 0.82-0.86 accepted) and isostatic Z* = 4 (Henkes et
+//    al. arXiv 0907.3451; +-0.3 accepted) in the bulk; with mu = 0.8, lower phi and Z* towards
+//    d + 1 = 3 (generalised isostaticity).
+#include <softgrains/drivers/compaction_driver.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <iostream>
+
+using namespace softgrains;
+
+namespace
+{
+std::vector<StableState> compact(double mu, unsigned n, std::vector<double> levels)
+{
+  SampleSpec spec;
+  spec.n_grains       = n;
+  spec.distribution   = SizeDistribution::bidisperse;
+  spec.diameter_ratio = 1.4;
+  spec.deposition_gap = 0.02;
+  spec.seed           = 11;
+  const DiskSample sample = deposit(spec);
+  Scene s;
+  s.materials = MaterialTable({Material{1000., mu}}, FrictionRule::geometric, 0.);
+  for (unsigned i = 0; i < n; ++i)
+    s.add_grain(i, sample.centres[i], sample.radii[i], 0);
+  double m = 0.;
+  for (double r : sample.radii)
+    m += 1000. * M_PI * r * r;
+  add_box_walls(s, sample.width, sample.height, WallMode::force, m / std::sqrt(double(n)));
+  s.finalize();
+  auto env = [](const char *n, double d) { const char *v = std::getenv(n); return v ? std::atof(v) : d; };
+  MoreauJean mj(s, TimeSettings{env("H", 2e-5), env("THETA", 1.), 0.05 * spec.mean_diameter}, NlgsSettings{env("TOL", 1e-4), env("TOLMAX", 1e-3), 3000});
+  CompactionSettings cs;
+  cs.levels         = levels;
+  cs.young_modulus  = 1e7;
+  cs.ramp_steps     = 500;
+  cs.hold_window    = 500;
+  cs.progress_every = 2000;
+  ObservableSettings os;
+  os.mean_diameter = spec.mean_diameter;
+  CompactionDriver drv(s, mj, cs, os, std::cout);
+  auto states = drv.run();
+  const auto &t = mj.timings();
+  std::printf("mu %.1f: %lu steps, %.2f s (detection %.2f, nlgs %.2f), capped steps %lu\n", mu, mj.steps(), t.total,
+              t.detection, t.nlgs, mj.capped_steps());
+  return states;
+}
+} // namespace
+
+TEST(RigidCompaction, FrictionlessAndFrictionalBidisperse)
+{
+  const auto f0 = compact(0., 500, {1e-4, 1e-3});
+  const auto f8 = compact(0.8, 500, {1e-4});
+  for (const auto *run : {&f0, &f8})
+    for (const StableState &st : *run)
+      {
+        const StateObservables &o = st.obs;
+        std::printf("P/E %.1e: phi %.4f bulk %.4f Z %.3f Z* %.3f Z*bulk %.3f rattlers %.3f P_sigma/P %.5f "
+                    "eq1 %.3f sliding %.3f pen/d %.2e cone %.1e\n",
+                    st.P_over_E, o.phi, o.phi_bulk, o.Z, o.Z_star, o.Z_star_bulk, o.rattler_fraction,
+                    o.P_sigma / st.P, o.eq1_ratio, o.sliding_fraction, o.max_penetration / 1e-3, o.max_cone_excess);
+        EXPECT_TRUE(st.stable);
+        EXPECT_NEAR(o.P_sigma / st.P, 1., 0.01);
+        EXPECT_LT(o.max_cone_excess, 1e-9);
+        // theta = 1: the gap term removes any penetration the solver tolerance leaves within a
+        // step, so what remains is the last step's residual: 1e-4 d is 100x the NLGS tolerance
+        // on the scale of the per-step closing h * v ~ 1e-6 d .. 1e-4 d seen in these runs.
+        EXPECT_LT(o.max_penetration, 1e-4 * 1e-3);
+      }
+  const StateObservables &a = f0.front().obs, &b = f8.front().obs;
+  EXPECT_GT(a.phi_bulk, 0.82);
+  EXPECT_LT(a.phi_bulk, 0.86);
+  EXPECT_NEAR(a.Z_star_bulk, 4., 0.3);
+  EXPECT_LT(b.phi_bulk, a.phi_bulk);
+  EXPECT_LT(std::abs(b.Z_star_bulk - 3.), std::abs(a.Z_star_bulk - 3.));
+}
