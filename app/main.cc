@@ -1,1 +1,42 @@
-int main() { return 0; }
+// softgrains: runs the study a .prm file describes.
+//   softgrains case.prm            run it
+//   softgrains --print-parameters  every parameter with default, allowed values, documentation
+#include <softgrains/drivers/case_runner.h>
+#include <softgrains/io/parameters.h>
+
+#include <cstring>
+#include <iostream>
+
+int main(int argc, char **argv)
+{
+  using namespace softgrains;
+  if (argc == 2 && std::strcmp(argv[1], "--print-parameters") == 0)
+    {
+      print_parameters(std::cout);
+      return 0;
+    }
+  if (argc != 2 || argv[1][0] == '-')
+    {
+      std::cerr << "usage: softgrains <case.prm>\n       softgrains --print-parameters\n";
+      return 2;
+    }
+  try
+    {
+      return run_case(read_parameters(argv[1]));
+    }
+  catch (const InputError &e)
+    {
+      std::cerr << "softgrains: input error: " << e.what() << "\n";
+      return 1;
+    }
+  catch (const NumericalError &e)
+    {
+      std::cerr << "softgrains: stopped: " << e.what() << "\n";
+      return 3;
+    }
+  catch (const std::exception &e)
+    {
+      std::cerr << "softgrains: error: " << e.what() << "\n";
+      return 4;
+    }
+}

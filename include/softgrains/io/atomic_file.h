@@ -1,0 +1,16 @@
+#pragma once
+// Atomic writes: a file is written under a temporary name and renamed into place, so an
+// interrupted run leaves the previous complete version, never a truncated one.
+#include <string>
+
+namespace softgrains
+{
+/// Writes `content` to `path` atomically (path.tmp, then rename).
+void write_file_atomically(const std::string &path, const std::string &content);
+/// The temporary name write_file_atomically uses; for writers that produce the file
+/// themselves (HDF5): write to temporary_name(path), then commit_file(path).
+std::string temporary_name(const std::string &path);
+void        commit_file(const std::string &path);
+/// "hostname, CPU model, N cores" of this machine, for the records of timed runs.
+std::string machine_description();
+} // namespace softgrains

@@ -1,0 +1,51 @@
+#pragma once
+// Everything a run reads from its .prm file (deal.II ParameterHandler syntax). Declaration,
+// parsing and validation live in src/io/parameters.cc, the only place that includes
+// deal.II's ParameterHandler.
+#include <softgrains/drivers/compaction_driver.h>
+#include <softgrains/grains/material.h>
+#include <softgrains/nscd/moreau_jean.h>
+#include <softgrains/observables/state_observables.h>
+#include <softgrains/scene/sample_generation.h>
+
+#include <ostream>
+#include <string>
+#include <vector>
+
+namespace softgrains
+{
+struct RunParameters
+{
+  std::string file;   ///< the .prm it came from
+  std::string driver; ///< "compaction"
+
+  SampleSpec  sample;
+  std::string positions_file;
+  double      box_width = 0., box_height = 0.;
+
+  double                young_modulus = 1e7;
+  std::vector<Material> materials;
+  std::vector<double>   material_fractions;
+  FrictionRule          friction_rule = FrictionRule::geometric;
+  std::vector<std::tuple<unsigned, unsigned, double>> friction_table;
+  double                wall_friction = 0.;
+  Vec2                  gravity       = Vec2::Zero();
+
+  TimeSettings       time;
+  double             alert_diameters = 0.05;
+  NlgsSettings       nlgs;
+  CompactionSettings compaction;
+  ObservableSettings observables;
+
+  std::string output_directory;
+  bool        snapshots = true;
+  bool        plots     = true;
+};
+
+/// Prints every parameter with its default, allowed values and documentation (units included).
+void print_parameters(std::ostream &out);
+
+/// Reads and validates a .prm file. Throws InputError with a message naming the file, the line
+/// or parameter, and what would be valid.
+RunParameters read_parameters(const std::string &file);
+} // namespace softgrains

@@ -1,0 +1,42 @@
+#pragma once
+// The run folder: log, one CSV row per stable state, JSON summary, snapshots, plots.
+#include <softgrains/drivers/compaction_driver.h>
+#include <softgrains/io/parameters.h>
+#include <softgrains/io/snapshot_writer.h>
+
+#include <fstream>
+#include <memory>
+#include <ostream>
+#include <string>
+#include <vector>
+
+namespace softgrains
+{
+/// Owns the run folder. The CSV and the JSON summary are rewritten atomically after every
+/// stable state (an interrupted run keeps every state recorded so far); the log is appended
+/// and flushed line by line.
+class RunOutput
+{
+public:
+  explicit RunOutput(const RunParameters &p);
+  ~RunOutput();
+  /// Everything written here goes to the terminal and to <dir>/log.
+  std::ostream &log() { return *log_; }
+  void          record(const StableState &state, const Scene &scene, const MoreauJean &stepper);
+  /// Final JSON (timings, totals) and plots.
+  void          finish(const Scene &scene, const MoreauJean &stepper, double wall_time);
+  const std::string &directory() const { return dir_; }
+
+private:
+  std::string csv() const;
+  std::string json(const Scene &scene, const MoreauJean &stepper, double wall_time, bool final) const;
+
+  const RunParameters            &p_;
+  std::string                     dir_;
+  std::ofstream                   log_file_;
+  std::unique_ptr<std::streambuf> tee_;
+  std::unique_ptr<std::ostream>   log_;
+  std::unique_ptr<SnapshotWriter> snapshots_;
+  std::vector<StableState>        states_;
+};
+} // namespace softgrains

@@ -1,0 +1,66 @@
+#include <softgrains/drivers/case_runner.h>
+#include <softgrains/drivers/compaction_driver.h>
+#include <softgrains/io/run_output.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <random>
+
+namespace softgrains
+{
+Scene build_scene(const RunParameters &p)
+{
+  const DiskSample sample = p.positions_file.empty() ? deposit(p.sample) : read_sample(p.positions_file, p.box_width, p.box_height);
+  Scene            s;
+  s.materials = MaterialTable(p.materials, p.friction_rule, p.wall_friction);
+  for (const auto &[a, b, mu] : p.friction_table)
+    s.materials.set_pair(a, b, mu);
+  s.gravity = p.gravity;
+
+  // Material k for round(fraction_k N) grains, in a shuffled order.
+  const unsigned        N = sample.radii.size();
+  std::vector<unsigned> material(N, 0);
+  {
+    unsigned next = 0;
+    double   acc  = 0.;
+    for (unsigned k = 0; k < p.materials.size(); ++k)
+      {
+        acc += p.material_fractions[k];
+        const unsigned end = k + 1 == p.materials.size() ? N : std::min(N, unsigned(std::lround(acc * N)));
+        for (; next < end; ++next)
+          material[next] = k;
+      }
+    std::mt19937_64 rng(p.sample.seed * 7919 + 17);
+    std::shuffle(material.begin(), material.end(), rng);
+  }
+  for (unsigned i = 0; i < N; ++i)
+    s.add_grain(i, sample.centres[i], sample.radii[i], material[i]);
+
+  double mass = 0.;
+  for (unsigned i = 0; i < N; ++i)
+    mass += p.materials[material[i]].density * M_PI * sample.radii[i] * sample.radii[i];
+  const double wall_mass = p.compaction.wall_mass > 0. ? p.compaction.wall_mass : mass / std::sqrt(double(N));
+  add_box_walls(s, sample.width, sample.height, WallMode::force, wall_mass);
+  s.finalize();
+  return s;
+}
+
+int run_case(const RunParameters &p)
+{
+  const auto t0 = std::chrono::steady_clock::now();
+  RunOutput  out(p);
+  Scene      scene = build_scene(p);
+  const Effects e  = scene.effects();
+  out.log() << "softgrains: " << p.file << "\n  " << scene.n_grains() << " rigid grains, effects: "
+            << (e.friction ? "friction" : "frictionless") << (e.gravity ? ", gravity" : "")
+            << (p.snapshots ? ", snapshots" : "") << (p.plots ? ", plots" : "") << "\n  output: " << out.directory()
+            << "\n";
+  MoreauJean       stepper(scene, p.time, p.nlgs);
+  CompactionDriver driver(scene, stepper, p.compaction, p.observables, out.log());
+  driver.run([&](const StableState &st) { out.record(st, scene, stepper); });
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  out.finish(scene, stepper, wall);
+  return 0;
+}
+} // namespace softgrains

@@ -1,0 +1,336 @@
+#include <softgrains/io/parameters.h>
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <boost/property_tree/json_parser.hpp>
+#include <boost/property_tree/ptree.hpp>
+
+#include <cctype>
+#include <filesystem>
+#include <functional>
+#include <sstream>
+
+namespace softgrains
+{
+using dealii::ParameterHandler;
+namespace Patterns = dealii::Patterns;
+
+namespace
+{
+void declare(ParameterHandler &prm)
+{
+  prm.declare_entry("Driver", "compaction", Patterns::Selection("compaction"),
+                    "What the run does. compaction: isotropic compaction in a pressure-controlled box of four "
+                    "force-driven walls, one output row per stable state.");
+  prm.declare_entry("Grain model", "rigid", Patterns::Selection("rigid"),
+                    "rigid: rigid disks (the limiting case of deformable grains).");
+
+  prm.enter_subsection("Sample");
+  prm.declare_entry("Number of grains", "200", Patterns::Integer(1), "Number of disks N_p.");
+  prm.declare_entry("Mean diameter", "1e-3", Patterns::Double(0.), "Mean grain diameter d [m], > 0.");
+  prm.declare_entry("Size distribution", "uniform", Patterns::Selection("uniform|bidisperse"),
+                    "uniform: diameters uniform in [d(1-s), d(1+s)]; bidisperse: 50:50 by number of two "
+                    "diameters with ratio 'Diameter ratio' and mean d.");
+  prm.declare_entry("Size dispersion", "0.1", Patterns::Double(0., 0.99),
+                    "s of the uniform distribution [-], in [0, 0.99].");
+  prm.declare_entry("Diameter ratio", "1.4", Patterns::Double(1.), "d_large/d_small of the bidisperse distribution [-], >= 1.");
+  prm.declare_entry("Seed", "1", Patterns::Integer(0), "Random seed of sizes, deposition and material assignment.");
+  prm.declare_entry("Deposition gap", "0.02", Patterns::Double(0., 0.5),
+                    "Radii are inflated by (1 + gap) during the geometric deposition, so that no two grains "
+                    "touch at the start [-], in [0, 0.5].");
+  prm.declare_entry("Aspect ratio", "1", Patterns::Double(0.05, 20.), "Expected box height/width after deposition [-].");
+  prm.declare_entry("Positions file", "", Patterns::Anything(),
+                    "If not empty: read the grains from this file instead of depositing them, one 'x y radius' "
+                    "per line [m] ('#' starts a comment); relative paths are relative to the .prm file.");
+  prm.declare_entry("Box width", "0", Patterns::Double(0.), "Box width [m] for a positions file (the box is [0, width] x [0, height]).");
+  prm.declare_entry("Box height", "0", Patterns::Double(0.), "Box height [m] for a positions file.");
+  prm.leave_subsection();
+
+  prm.enter_subsection("Materials");
+  prm.declare_entry("Density", "1000", Patterns::Double(0.), "Grain density rho [kg/m^3] (2D: per metre of thickness), > 0.");
+  prm.declare_entry("Young modulus", "1e7", Patterns::Double(0.),
+                    "Young modulus E [Pa]; pressure levels are given as P/E. Rigid grains use it only as that unit.");
+  prm.declare_entry("Grain friction", "0", Patterns::Double(0.),
+                    "Grain-grain friction coefficient mu [-] when all grains share one material.");
+  prm.declare_entry("Wall friction", "0", Patterns::Double(0.), "Grain-wall friction coefficient [-].");
+  prm.declare_entry("Number of materials", "1", Patterns::Integer(1, 64), "Number of grain materials.");
+  prm.declare_entry("Material fractions", "", Patterns::List(Patterns::Double(0., 1.)),
+                    "Number fraction of each material (comma separated, summing to 1); empty: equal fractions.");
+  prm.declare_entry("Material friction", "", Patterns::List(Patterns::Double(0.)),
+                    "Friction coefficient of each material, used by the mixing rule; empty: 'Grain friction' for all.");
+  prm.declare_entry("Friction mixing rule", "geometric", Patterns::Selection("geometric|arithmetic|table"),
+                    "mu of a pair of materials A, B: geometric sqrt(mu_A mu_B), arithmetic (mu_A + mu_B)/2, or "
+                    "table: from 'Friction table' (unlisted pairs: geometric).");
+  prm.declare_entry("Friction table", "", Patterns::Anything(),
+                    "Pairs 'a b mu' separated by ';' (materials numbered from 0), e.g. '0 1 0.3; 1 1 0.5'.");
+  prm.leave_subsection();
+
+  prm.enter_subsection("Gravity");
+  prm.declare_entry("Gravity", "0, 0", Patterns::List(Patterns::Double(), 2, 2),
+                    "Gravity vector g_x, g_y [m/s^2]; 0, 0 switches gravity off.");
+  prm.leave_subsection();
+
+  prm.enter_subsection("Time stepping");
+  prm.declare_entry("Time step", "2e-5", Patterns::Double(0.),
+                    "Time step h [s], > 0. Keep h well below d sqrt(rho/P) at the lowest pressure level.");
+  prm.declare_entry("Theta", "1", Patterns::Double(0.5, 1.),
+                    "theta of the Moreau-Jean scheme, in [0.5, 1]. 1 removes any penetration at the next step; "
+                    "below 1 an impact leaves up to h(1-theta) times its speed of penetration (docs/design.md).");
+  prm.declare_entry("Alert distance", "0.05", Patterns::Double(0.),
+                    "Gap below which a pair enters the contact problem, in mean diameters [-].");
+  prm.leave_subsection();
+
+  prm.enter_subsection("Contact solver");
+  prm.declare_entry("Tolerance", "1e-4", Patterns::Double(0.),
+                    "NLGS stops when ||dr||_2/||r||_2 (quadratic norm over a sweep) is below this [-] ...");
+  prm.declare_entry("Maximum norm tolerance", "1e-3", Patterns::Double(0.),
+                    "... and max_c |dr_c| / mean |r| (maximum norm, catches newly closed contacts) below this [-].");
+  prm.declare_entry("Maximum sweeps", "3000", Patterns::Integer(1),
+                    "NLGS sweep cap per step; steps that hit it are counted and reported.");
+  prm.leave_subsection();
+
+  prm.enter_subsection("Compaction");
+  prm.declare_entry("Pressure levels", "1e-4", Patterns::List(Patterns::Double(0.), 1),
+                    "Increasing pressure levels P/E [-], comma separated; each is held until stable.");
+  prm.declare_entry("Ramp steps", "500", Patterns::Integer(0), "Steps of the geometric ramp from one level to the next.");
+  prm.declare_entry("Hold window", "500", Patterns::Integer(1),
+                    "Steps between two stability checks: a level is stable when phi changed by less than "
+                    "'Stability tolerance' (relative) over one window.");
+  prm.declare_entry("Stability tolerance", "5e-4", Patterns::Double(0.), "Relative change of phi over a hold window [-].");
+  prm.declare_entry("Maximum steps per level", "200000", Patterns::Integer(1),
+                    "A level that is not stable after this many steps is recorded as not stable.");
+  prm.declare_entry("Wall mass", "0", Patterns::Double(0.),
+                    "Mass of each force-driven wall [kg/m]; 0: total grain mass / sqrt(N_p).");
+  prm.leave_subsection();
+
+  prm.enter_subsection("Observables");
+  prm.declare_entry("Bulk margin", "3", Patterns::Double(0.),
+                    "The bulk window (bulk phi, bulk Z*) is the box inset by this many mean diameters [-].");
+  prm.declare_entry("Force threshold", "1e-6", Patterns::Double(0.),
+                    "A contact carries force if f_n > threshold x <f_n> [-] (Z, rattlers).");
+  prm.leave_subsection();
+
+  prm.enter_subsection("Output");
+  prm.declare_entry("Directory", "results/run", Patterns::Anything(),
+                    "Run folder (created); relative paths are relative to the working directory.");
+  prm.declare_entry("Snapshots", "true", Patterns::Bool(),
+                    "Write an HDF5 snapshot of grains and contacts per stable state, with snapshots.xdmf for ParaView.");
+  prm.declare_entry("Plots", "true", Patterns::Bool(), "Write PNG plots phi(P) and Z(phi) at the end (python3-matplotlib).");
+  prm.declare_entry("Progress interval", "2000", Patterns::Integer(0), "Steps between progress lines (0: none).");
+  prm.leave_subsection();
+}
+
+std::vector<double> doubles(const std::string &s)
+{
+  std::vector<double> out;
+  for (const std::string &x : dealii::Utilities::split_string_list(s))
+    out.push_back(dealii::Utilities::string_to_double(x));
+  return out;
+}
+
+// deal.II stores names mangled: every character but [a-zA-Z0-9] becomes '_' + two hex digits.
+std::string demangle(const std::string &s)
+{
+  std::string out;
+  for (std::size_t i = 0; i < s.size(); ++i)
+    if (s[i] == '_' && i + 2 < s.size() + 0 && std::isxdigit(s[i + 1]) && std::isxdigit(s[i + 2]))
+      {
+        out += char(std::stoi(s.substr(i + 1, 2), nullptr, 16));
+        i += 2;
+      }
+    else
+      out += s[i];
+  return out;
+}
+
+[[noreturn]] void invalid(const std::string &file, const std::string &where, const std::string &what)
+{
+  throw InputError(file + ": " + where + ": " + what);
+}
+} // namespace
+
+void print_parameters(std::ostream &out)
+{
+  ParameterHandler prm;
+  declare(prm);
+  // deal.II's styles show either the defaults (Text) or the patterns (Description); read its
+  // JSON listing and print default, allowed values and documentation together.
+  std::stringstream json;
+  prm.print_parameters(json, ParameterHandler::OutputStyle(ParameterHandler::JSON | ParameterHandler::KeepDeclarationOrder));
+  boost::property_tree::ptree tree;
+  boost::property_tree::read_json(json, tree);
+  out << "# softgrains parameters: 'set Name = default' as in a .prm file; allowed values and\n"
+      << "# documentation (units in brackets) below each.\n";
+  std::function<void(const boost::property_tree::ptree &, const std::string &)> walk =
+    [&](const boost::property_tree::ptree &node, const std::string &indent) {
+      for (const auto &[key, child] : node)
+        {
+          const std::string name = demangle(key);
+          if (child.count("default_value"))
+            out << indent << "set " << name << " = " << child.get<std::string>("default_value") << "\n"
+                << indent << "    # allowed: " << child.get<std::string>("pattern_description") << "\n"
+                << indent << "    # " << child.get<std::string>("documentation") << "\n";
+          else
+            {
+              out << "\n" << indent << "subsection " << name << "\n";
+              walk(child, indent + "  ");
+              out << indent << "end\n";
+            }
+        }
+    };
+  walk(tree, "");
+}
+
+RunParameters read_parameters(const std::string &file)
+{
+  if (!std::filesystem::exists(file))
+    throw InputError("parameter file '" + file + "' does not exist");
+  ParameterHandler prm;
+  declare(prm);
+  try
+    {
+      prm.parse_input(file, "", false, true);
+    }
+  catch (const dealii::ExceptionBase &e)
+    {
+      std::ostringstream msg;
+      e.print_info(msg);
+      std::string m = msg.str();
+      while (!m.empty() && (m.back() == '\n' || m.back() == ' '))
+        m.pop_back();
+      throw InputError(file + ": " + m + " (softgrains --print-parameters lists every parameter)");
+    }
+
+  RunParameters p;
+  p.file   = file;
+  p.driver = prm.get("Driver");
+  const std::filesystem::path dir = std::filesystem::path(file).parent_path();
+
+  prm.enter_subsection("Sample");
+  p.sample.n_grains       = prm.get_integer("Number of grains");
+  p.sample.mean_diameter  = prm.get_double("Mean diameter");
+  p.sample.distribution   = prm.get("Size distribution") == "uniform" ? SizeDistribution::uniform : SizeDistribution::bidisperse;
+  p.sample.dispersion     = prm.get_double("Size dispersion");
+  p.sample.diameter_ratio = prm.get_double("Diameter ratio");
+  p.sample.seed           = prm.get_integer("Seed");
+  p.sample.deposition_gap = prm.get_double("Deposition gap");
+  p.sample.aspect_ratio   = prm.get_double("Aspect ratio");
+  p.positions_file        = prm.get("Positions file");
+  p.box_width             = prm.get_double("Box width");
+  p.box_height            = prm.get_double("Box height");
+  prm.leave_subsection();
+  if (!(p.sample.mean_diameter > 0.))
+    invalid(file, "subsection Sample, parameter 'Mean diameter'", "must be > 0 (a diameter in m)");
+  if (!p.positions_file.empty())
+    {
+      if (std::filesystem::path(p.positions_file).is_relative())
+        p.positions_file = (dir / p.positions_file).string();
+      if (!std::filesystem::exists(p.positions_file))
+        invalid(file, "subsection Sample, parameter 'Positions file'", "file '" + p.positions_file + "' does not exist");
+      if (!(p.box_width > 0.) || !(p.box_height > 0.))
+        invalid(file, "subsection Sample, parameters 'Box width' and 'Box height'",
+                "must both be > 0 with a positions file (the walls would overlap)");
+    }
+
+  prm.enter_subsection("Materials");
+  const double rho      = prm.get_double("Density");
+  p.young_modulus       = prm.get_double("Young modulus");
+  const double mu       = prm.get_double("Grain friction");
+  p.wall_friction       = prm.get_double("Wall friction");
+  const unsigned n_mat  = prm.get_integer("Number of materials");
+  p.material_fractions  = doubles(prm.get("Material fractions"));
+  std::vector<double> mat_mu = doubles(prm.get("Material friction"));
+  const std::string   rule   = prm.get("Friction mixing rule");
+  const std::string   table  = prm.get("Friction table");
+  prm.leave_subsection();
+  if (!(rho > 0.))
+    invalid(file, "subsection Materials, parameter 'Density'", "must be > 0 (kg/m^3)");
+  if (!(p.young_modulus > 0.))
+    invalid(file, "subsection Materials, parameter 'Young modulus'", "must be > 0 (Pa)");
+  if (mat_mu.empty())
+    mat_mu.assign(n_mat, mu);
+  if (mat_mu.size() != n_mat)
+    invalid(file, "subsection Materials, parameter 'Material friction'",
+            "needs one value per material (" + std::to_string(n_mat) + ")");
+  if (p.material_fractions.empty())
+    p.material_fractions.assign(n_mat, 1. / n_mat);
+  if (p.material_fractions.size() != n_mat)
+    invalid(file, "subsection Materials, parameter 'Material fractions'", "needs one value per material (" + std::to_string(n_mat) + ")");
+  {
+    double sum = 0.;
+    for (double f : p.material_fractions)
+      sum += f;
+    if (std::abs(sum - 1.) > 1e-9)
+      invalid(file, "subsection Materials, parameter 'Material fractions'", "must sum to 1, got " + std::to_string(sum));
+  }
+  for (unsigned k = 0; k < n_mat; ++k)
+    p.materials.push_back(Material{rho, mat_mu[k]});
+  p.friction_rule = rule == "geometric" ? FrictionRule::geometric : rule == "arithmetic" ? FrictionRule::arithmetic : FrictionRule::table;
+  for (const std::string &entry : dealii::Utilities::split_string_list(table, ';'))
+    {
+      std::istringstream is(entry);
+      long               a, b;
+      double             m;
+      std::string        rest;
+      if (!(is >> a >> b >> m) || (is >> rest) || a < 0 || b < 0 || a >= long(n_mat) || b >= long(n_mat) || m < 0.)
+        invalid(file, "subsection Materials, parameter 'Friction table'",
+                "entry '" + entry + "' is not 'a b mu' with materials in [0, " + std::to_string(n_mat - 1) + "] and mu >= 0");
+      p.friction_table.emplace_back(a, b, m);
+    }
+
+  prm.enter_subsection("Gravity");
+  const std::vector<double> g = doubles(prm.get("Gravity"));
+  p.gravity = Vec2(g[0], g[1]);
+  prm.leave_subsection();
+
+  prm.enter_subsection("Time stepping");
+  p.time.h          = prm.get_double("Time step");
+  p.time.theta      = prm.get_double("Theta");
+  p.alert_diameters = prm.get_double("Alert distance");
+  p.time.alert      = p.alert_diameters * p.sample.mean_diameter;
+  prm.leave_subsection();
+  if (!(p.time.h > 0.))
+    invalid(file, "subsection Time stepping, parameter 'Time step'", "must be > 0 (s)");
+
+  prm.enter_subsection("Contact solver");
+  p.nlgs.tolerance     = prm.get_double("Tolerance");
+  p.nlgs.max_tolerance = prm.get_double("Maximum norm tolerance");
+  p.nlgs.max_sweeps    = prm.get_integer("Maximum sweeps");
+  prm.leave_subsection();
+  if (!(p.nlgs.tolerance > 0.) || !(p.nlgs.max_tolerance > 0.))
+    invalid(file, "subsection Contact solver, parameters 'Tolerance' and 'Maximum norm tolerance'", "must be > 0");
+
+  prm.enter_subsection("Compaction");
+  p.compaction.levels          = doubles(prm.get("Pressure levels"));
+  p.compaction.young_modulus   = p.young_modulus;
+  p.compaction.ramp_steps      = prm.get_integer("Ramp steps");
+  p.compaction.hold_window     = prm.get_integer("Hold window");
+  p.compaction.stability_tol   = prm.get_double("Stability tolerance");
+  p.compaction.max_level_steps = prm.get_integer("Maximum steps per level");
+  p.compaction.wall_mass       = prm.get_double("Wall mass");
+  prm.leave_subsection();
+  for (unsigned k = 0; k < p.compaction.levels.size(); ++k)
+    {
+      if (!(p.compaction.levels[k] > 0.))
+        invalid(file, "subsection Compaction, parameter 'Pressure levels'", "every level must be > 0");
+      if (k > 0 && !(p.compaction.levels[k] > p.compaction.levels[k - 1]))
+        invalid(file, "subsection Compaction, parameter 'Pressure levels'", "levels must increase");
+    }
+
+  prm.enter_subsection("Observables");
+  p.observables.bulk_margin     = prm.get_double("Bulk margin");
+  p.observables.force_threshold = prm.get_double("Force threshold");
+  p.observables.mean_diameter   = p.sample.mean_diameter;
+  prm.leave_subsection();
+
+  prm.enter_subsection("Output");
+  p.output_directory           = prm.get("Directory");
+  p.snapshots                  = prm.get_bool("Snapshots");
+  p.plots                      = prm.get_bool("Plots");
+  p.compaction.progress_every  = prm.get_integer("Progress interval");
+  prm.leave_subsection();
+  if (p.output_directory.empty())
+    invalid(file, "subsection Output, parameter 'Directory'", "must not be empty");
+  return p;
+}
+} // namespace softgrains

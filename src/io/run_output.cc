@@ -1,0 +1,154 @@
+#include <softgrains/io/atomic_file.h>
+#include <softgrains/io/run_output.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+namespace softgrains
+{
+namespace
+{
+/// Writes to two stream buffers (terminal and log file).
+class TeeBuf : public std::streambuf
+{
+public:
+  TeeBuf(std::streambuf *a, std::streambuf *b) : a_(a), b_(b) {}
+
+protected:
+  int overflow(int c) override
+  {
+    if (c == EOF)
+      return !EOF;
+    const int r1 = a_->sputc(c), r2 = b_->sputc(c);
+    return r1 == EOF || r2 == EOF ? EOF : c;
+  }
+  int sync() override { return a_->pubsync() | b_->pubsync(); }
+
+private:
+  std::streambuf *a_, *b_;
+};
+
+std::string num(double x)
+{
+  char b[32];
+  std::snprintf(b, sizeof b, "%.10g", x);
+  return b;
+}
+std::string json_string(const std::string &s)
+{
+  std::string o = "\"";
+  for (char c : s)
+    o += (c == '"' || c == '\\') ? std::string("\\") + c : std::string(1, c);
+  return o + "\"";
+}
+
+const char *csv_header =
+  "level,P_over_E,P,stable,step,level_steps,time,phi,phi_bulk,Z,Z_star,Z_star_bulk,rattler_fraction,"
+  "sigma_xx,sigma_yy,sigma_xy,sigma1,sigma2,P_sigma,P_sigma_over_P,mean_f,mean_l,sigma_l,eq1_ratio,"
+  "sliding_fraction,kinetic_energy,max_penetration_over_d,max_cone_excess,nlgs_sweeps,nlgs_quad_norm,"
+  "nlgs_max_norm,nlgs_converged,mean_sweeps,wall_time";
+} // namespace
+
+RunOutput::RunOutput(const RunParameters &p) : p_(p), dir_(p.output_directory)
+{
+  std::error_code ec;
+  std::filesystem::create_directories(dir_, ec);
+  if (ec)
+    throw InputError(p.file + ": subsection Output, parameter 'Directory': cannot create '" + dir_ + "': " + ec.message());
+  log_file_.open(dir_ + "/log", std::ios::trunc);
+  tee_ = std::make_unique<TeeBuf>(std::cout.rdbuf(), log_file_.rdbuf());
+  log_ = std::make_unique<std::ostream>(tee_.get());
+  if (p.snapshots)
+    snapshots_ = std::make_unique<SnapshotWriter>(dir_);
+}
+
+RunOutput::~RunOutput()
+{
+  if (log_)
+    log_->flush();
+}
+
+std::string RunOutput::csv() const
+{
+  std::ostringstream o;
+  o << csv_header << "\n";
+  for (const StableState &s : states_)
+    {
+      const StateObservables &b = s.obs;
+      const double vals[] = {double(s.level), s.P_over_E, s.P, double(s.stable), double(s.step), double(s.level_steps), s.time,
+                             b.phi, b.phi_bulk, b.Z, b.Z_star, b.Z_star_bulk, b.rattler_fraction, b.sigma(0, 0),
+                             b.sigma(1, 1), b.sigma(0, 1), b.sigma1, b.sigma2, b.P_sigma, b.P_sigma / s.P, b.mean_f,
+                             b.mean_l, b.sigma_l, b.eq1_ratio, b.sliding_fraction, b.kinetic_energy,
+                             b.max_penetration / p_.sample.mean_diameter, b.max_cone_excess, double(s.nlgs.sweeps),
+                             s.nlgs.quad_norm, s.nlgs.max_norm, double(s.nlgs.converged), s.mean_sweeps, s.wall_time};
+      for (unsigned k = 0; k < sizeof vals / sizeof vals[0]; ++k)
+        o << (k ? "," : "") << num(vals[k]);
+      o << "\n";
+    }
+  return o.str();
+}
+
+std::string RunOutput::json(const Scene &scene, const MoreauJean &stepper, double wall_time, bool final) const
+{
+  std::ostringstream o;
+  const StepTimings &t = stepper.timings();
+  o << "{\n  \"parameter_file\": " << json_string(p_.file) << ",\n  \"driver\": " << json_string(p_.driver)
+    << ",\n  \"grain_model\": \"rigid\",\n  \"complete\": " << (final ? "true" : "false")
+    << ",\n  \"machine\": " << json_string(machine_description()) << ",\n  \"n_grains\": " << scene.n_grains()
+    << ",\n  \"mean_diameter\": " << num(p_.sample.mean_diameter) << ",\n  \"young_modulus\": " << num(p_.young_modulus)
+    << ",\n  \"friction\": " << (scene.effects().friction ? "true" : "false") << ",\n  \"time_step\": " << num(p_.time.h)
+    << ",\n  \"theta\": " << num(p_.time.theta) << ",\n  \"nlgs_tolerance\": " << num(p_.nlgs.tolerance)
+    << ",\n  \"steps\": " << stepper.steps() << ",\n  \"steps_at_sweep_cap\": " << stepper.capped_steps()
+    << ",\n  \"mean_sweeps_per_step\": " << num(double(stepper.total_sweeps()) / std::max(1ul, stepper.steps()))
+    << ",\n  \"ns_per_contact_update\": "
+    << num(stepper.total_contact_updates() ? 1e9 * t.nlgs / stepper.total_contact_updates() : 0.)
+    << ",\n  \"wall_time\": {\"total\": " << num(wall_time) << ", \"step_loop\": " << num(t.total)
+    << ", \"detection\": " << num(t.detection) << ", \"nlgs\": " << num(t.nlgs) << "},\n  \"states\": [";
+  for (unsigned k = 0; k < states_.size(); ++k)
+    {
+      const StableState &s = states_[k];
+      o << (k ? ",\n" : "\n") << "    {\"P_over_E\": " << num(s.P_over_E) << ", \"stable\": " << (s.stable ? "true" : "false")
+        << ", \"phi\": " << num(s.obs.phi) << ", \"phi_bulk\": " << num(s.obs.phi_bulk) << ", \"Z\": " << num(s.obs.Z)
+        << ", \"Z_star\": " << num(s.obs.Z_star) << ", \"Z_star_bulk\": " << num(s.obs.Z_star_bulk)
+        << ", \"P_sigma_over_P\": " << num(s.obs.P_sigma / s.P) << ", \"eq1_ratio\": " << num(s.obs.eq1_ratio)
+        << ", \"wall_time\": " << num(s.wall_time) << "}";
+    }
+  o << "\n  ]\n}\n";
+  return o.str();
+}
+
+void RunOutput::record(const StableState &state, const Scene &scene, const MoreauJean &stepper)
+{
+  states_.push_back(state);
+  write_file_atomically(dir_ + "/compaction.csv", csv());
+  write_file_atomically(dir_ + "/summary.json", json(scene, stepper, state.wall_time, false));
+  if (snapshots_)
+    snapshots_->write(scene, stepper.contacts(), stepper.settings().h, stepper.time());
+}
+
+void RunOutput::finish(const Scene &scene, const MoreauJean &stepper, double wall_time)
+{
+  write_file_atomically(dir_ + "/summary.json", json(scene, stepper, wall_time, true));
+  const StepTimings &t = stepper.timings();
+  char line[256];
+  std::snprintf(line, sizeof line,
+                "done: %lu steps in %.2f s (detection %.2f s, NLGS %.2f s, %lu steps at the sweep cap)\n", stepper.steps(),
+                wall_time, t.detection, t.nlgs, stepper.capped_steps());
+  log() << line;
+  if (p_.plots)
+    {
+      const std::string script = std::string(SOFTGRAINS_SOURCE_DIR) + "/scripts/plot_compaction.py";
+      const std::string cmd    = "/usr/bin/python3 '" + script + "' '" + dir_ + "' > '" + dir_ + "/plot.log' 2>&1";
+      if (std::system(cmd.c_str()) != 0)
+        log() << "warning: plots not written (see " << dir_ << "/plot.log; they need python3-matplotlib)\n";
+      else
+        log() << "plots: " << dir_ << "/phi_P.png, " << dir_ << "/Z_phi.png\n";
+    }
+  log() << "results: " << dir_ << "/compaction.csv, summary.json" << (p_.snapshots ? ", snapshots.xdmf (ParaView)" : "")
+        << "\n";
+  log().flush();
+}
+} // namespace softgrains
