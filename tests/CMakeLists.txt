@@ -9,6 +9,7 @@ set(SOFTGRAINS_TESTS
   sample_generation
   geometry
   rigid_compaction
+  run_output
 )
 foreach(t ${SOFTGRAINS_TESTS})
   add_executable(test_${t} test_${t}.cc)
@@ -17,3 +18,31 @@ foreach(t ${SOFTGRAINS_TESTS})
   add_test(NAME ${t} COMMAND test_${t})
   set_tests_properties(${t} PROPERTIES LABELS "unit")
 endforeach()
+
+# Bad input: each case must exit with code 1 and a message naming the file and the parameter.
+function(bad_input name regex)
+  add_test(NAME bad_input_${name}
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:softgrains> -DPRM=${CMAKE_CURRENT_SOURCE_DIR}/input/${name}.prm
+            "-DREGEX=${regex}" -P ${CMAKE_CURRENT_SOURCE_DIR}/check_bad_input.cmake)
+  set_tests_properties(bad_input_${name} PROPERTIES LABELS "unit")
+endfunction()
+bad_input(unknown_parameter "unknown_parameter.prm.*Line <3>.*Numbr of grains")
+bad_input(bad_value "bad_value.prm.*Number of grains.*Integer")
+bad_input(negative_radius "negative_radius.prm.*Mean diameter.*Double 0")
+bad_input(overlapping_walls "overlapping_walls.prm.*Box width.*walls would overlap")
+bad_input(disk_outside_box "disk_outside_box.prm: subsection Sample: .*two_disks.txt:3: disk overlaps a wall")
+bad_input(missing_file "missing_file.prm.*Positions file.*no_such_file.txt.*does not exist")
+bad_input(decreasing_levels "decreasing_levels.prm.*Pressure levels.*must increase")
+add_test(NAME bad_input_missing_prm
+  COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:softgrains> -DPRM=/nonexistent/case.prm
+          "-DREGEX=/nonexistent/case.prm' does not exist" -P ${CMAKE_CURRENT_SOURCE_DIR}/check_bad_input.cmake)
+set_tests_properties(bad_input_missing_prm PROPERTIES LABELS "unit")
+
+# Benchmarks: not part of the default suite (scripts/test.sh -L benchmark). They write the
+# tables quoted in docs/performance.md into build/benchmarks/.
+add_executable(nlgs_benchmark benchmarks/nlgs_benchmark.cc)
+target_link_libraries(nlgs_benchmark softgrains_lib)
+deal_ii_setup_target(nlgs_benchmark)
+file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/benchmarks)
+add_test(NAME benchmark_nlgs COMMAND nlgs_benchmark ${CMAKE_BINARY_DIR}/benchmarks/nlgs.md)
+set_tests_properties(benchmark_nlgs PROPERTIES LABELS "benchmark" TIMEOUT 3600)

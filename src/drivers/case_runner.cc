@@ -11,7 +11,15 @@ namespace softgrains
 {
 Scene build_scene(const RunParameters &p)
 {
-  const DiskSample sample = p.positions_file.empty() ? deposit(p.sample) : read_sample(p.positions_file, p.box_width, p.box_height);
+  DiskSample sample;
+  try
+    {
+      sample = p.positions_file.empty() ? deposit(p.sample) : read_sample(p.positions_file, p.box_width, p.box_height);
+    }
+  catch (const InputError &e)
+    {
+      throw InputError(p.file + ": subsection Sample: " + e.what());
+    }
   Scene            s;
   s.materials = MaterialTable(p.materials, p.friction_rule, p.wall_friction);
   for (const auto &[a, b, mu] : p.friction_table)
@@ -48,9 +56,9 @@ Scene build_scene(const RunParameters &p)
 
 int run_case(const RunParameters &p)
 {
-  const auto t0 = std::chrono::steady_clock::now();
+  const auto t0    = std::chrono::steady_clock::now();
+  Scene      scene = build_scene(p); // before the run folder: bad input leaves nothing behind
   RunOutput  out(p);
-  Scene      scene = build_scene(p);
   const Effects e  = scene.effects();
   out.log() << "softgrains: " << p.file << "\n  " << scene.n_grains() << " rigid grains, effects: "
             << (e.friction ? "friction" : "frictionless") << (e.gravity ? ", gravity" : "")

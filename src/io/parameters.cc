@@ -195,8 +195,14 @@ RunParameters read_parameters(const std::string &file)
     {
       std::ostringstream msg;
       e.print_info(msg);
-      std::string m = msg.str();
-      while (!m.empty() && (m.back() == '\n' || m.back() == ' '))
+      // deal.II spreads its message over indented lines: one line reads better.
+      std::string m;
+      for (char c : msg.str())
+        if (!std::isspace(static_cast<unsigned char>(c)))
+          m += c;
+        else if (!m.empty() && m.back() != ' ')
+          m += ' ';
+      while (!m.empty() && m.back() == ' ')
         m.pop_back();
       throw InputError(file + ": " + m + " (softgrains --print-parameters lists every parameter)");
     }

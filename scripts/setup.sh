@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# Installs the Debian packages softgrains needs (only those missing), then configures and builds
+# it in Release under build/. Safe to run again: it does only what is left to do.
+#   scripts/setup.sh            install + build
+#   BUILD_DIR=... scripts/setup.sh
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build="${BUILD_DIR:-$here/build}"
+
+packages=(cmake make g++ libdeal.ii-dev libeigen3-dev libgtest-dev libboost-dev
+          python3-matplotlib python3-numpy python3-scipy)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing missing Debian packages: ${missing[*]}"
+  sudo=""
+  [ "$(id -u)" -eq 0 ] || sudo="sudo"
+  $sudo apt-get update -q
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q --no-install-recommends "${missing[@]}"
+fi
+
+jobs="$(nproc 2>/dev/null || echo 2)"
+cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release > "$build.cmake.log" 2>&1 || { cat "$build.cmake.log"; exit 1; }
+cmake --build "$build" -j "$jobs"
+echo "setup: built $build/softgrains"

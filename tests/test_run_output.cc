@@ -1,0 +1,84 @@
+// End-to-end run of a small .prm through the executable's code path, checking the run folder
+// against what the run itself reports (the reference is the in-memory state): one CSV row per
+// pressure level, a complete JSON summary, one HDF5 snapshot per state whose datasets have the
+// sizes of the scene (grains) and the XDMF index naming them, PNG plots, and no temporary file
+// left behind (atomic writes).
+#include <softgrains/drivers/case_runner.h>
+#include <softgrains/io/parameters.h>
+
+#include <gtest/gtest.h>
+#include <hdf5.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+using namespace softgrains;
+namespace fs = std::filesystem;
+
+namespace
+{
+hsize_t rows(const std::string &file, const char *set)
+{
+  const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  EXPECT_GE(f, 0) << file;
+  const hid_t d = H5Dopen2(f, set, H5P_DEFAULT);
+  const hid_t s = H5Dget_space(d);
+  hsize_t     dims[2] = {0, 0};
+  H5Sget_simple_extent_dims(s, dims, nullptr);
+  H5Sclose(s);
+  H5Dclose(d);
+  H5Fclose(f);
+  return dims[0];
+}
+std::string slurp(const std::string &f)
+{
+  std::ifstream     in(f);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+} // namespace
+
+TEST(RunOutput, FolderIsCompleteAndConsistent)
+{
+  const fs::path dir = fs::temp_directory_path() / "softgrains_test_run_output";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string prm = (dir / "case.prm").string();
+  {
+    std::ofstream f(prm);
+    f << "subsection Sample\n set Number of grains = 80\n end\n"
+      << "subsection Materials\n set Grain friction = 0.3\n end\n"
+      << "subsection Compaction\n set Pressure levels = 1e-4, 1e-3\n set Hold window = 200\n set Ramp steps = 200\n end\n"
+      << "subsection Output\n set Directory = " << (dir / "run").string() << "\n set Progress interval = 0\n end\n";
+  }
+  const RunParameters p = read_parameters(prm);
+  ASSERT_EQ(run_case(p), 0);
+  const fs::path run = dir / "run";
+  for (const char *f : {"log", "compaction.csv", "summary.json", "snapshots.xdmf", "phi_P.png", "Z_phi.png"})
+    EXPECT_TRUE(fs::exists(run / f)) << f;
+  for (const auto &e : fs::recursive_directory_iterator(run))
+    EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos) << e.path();
+
+  std::ifstream csv(run / "compaction.csv");
+  std::string   line;
+  unsigned      n = 0;
+  while (std::getline(csv, line))
+    ++n;
+  EXPECT_EQ(n, 1u + 2u) << "header + one row per level";
+
+  const std::string json = slurp((run / "summary.json").string());
+  EXPECT_NE(json.find("\"complete\": true"), std::string::npos);
+  EXPECT_NE(json.find("\"n_grains\": 80"), std::string::npos);
+
+  for (const char *snap : {"snapshots/snapshot_0000.h5", "snapshots/snapshot_0001.h5"})
+    {
+      EXPECT_EQ(rows((run / snap).string(), "/grains/centres"), 80u);
+      EXPECT_EQ(rows((run / snap).string(), "/walls/lines"), 4u);
+      EXPECT_GT(rows((run / snap).string(), "/contacts/lines"), 80u) << "a compacted sample has > N contacts";
+    }
+  const std::string xdmf = slurp((run / "snapshots.xdmf").string());
+  EXPECT_NE(xdmf.find("snapshots/snapshot_0001.h5:/grains/centres"), std::string::npos);
+  fs::remove_all(dir);
+}
