@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 using namespace softgrains;
 
 namespace
@@ -49,6 +51,7 @@ TEST(RigidCollision, MomentumConservedAndNormalVelocityZero)
       const Vec2 p1 = s.mass[0] * s.v[0].head<2>() + s.mass[1] * s.v[1].head<2>();
       // Momentum: the impulse enters both disks with opposite signs, conserved to round-off.
       EXPECT_NEAR((p1 - p0).norm() / p0.norm(), 0., 1e-13);
+      std::printf("collision offset=%g mu=%g: relative momentum change %.2e\n", offset, mu, (p1 - p0).norm() / p0.norm());
       if (offset > 0.)
         continue; // oblique: the disks slide apart after the impact, as they should
       // Head-on: a few steps later the disks move together, no bounce.

@@ -6,6 +6,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
 using namespace softgrains;
 
 TEST(RigidColumn, ForcesEqualSupportedWeight)
@@ -31,12 +35,14 @@ TEST(RigidColumn, ForcesEqualSupportedWeight)
     mj.step();
   const double m = s.mass[0];
   unsigned     seen = 0;
+  double       worst = 0.;
   for (const Contact &c : mj.contacts())
     {
       const double f = c.rn / h;
       if (c.b == s.wall_body(0))
         {
           EXPECT_NEAR(f / (n * m * g), 1., 1e-8) << "floor";
+          worst = std::max(worst, std::abs(f / (n * m * g) - 1.));
           ++seen;
         }
       else if (s.is_wall(c.b))
@@ -45,9 +51,11 @@ TEST(RigidColumn, ForcesEqualSupportedWeight)
         {
           const unsigned above = n - 1 - std::min(c.a, c.b);
           EXPECT_NEAR(f / (above * m * g), 1., 1e-8) << "pair " << c.a << "-" << c.b;
+          worst = std::max(worst, std::abs(f / (above * m * g) - 1.));
           ++seen;
         }
     }
   EXPECT_EQ(seen, n);
+  std::printf("column of %u disks: largest relative error of a contact force against the supported weight %.2e\n", n, worst);
   EXPECT_LT(s.kinetic_energy(), 1e-20);
 }

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 using namespace softgrains;
 
@@ -44,6 +45,8 @@ Outcome run_incline(double theta, double mu)
   o.accel  = v / T;
   o.roll   = v != 0. ? std::abs(s.v[0].z()) * R / v : 0.;
   o.status = mj.contacts().empty() ? ContactStatus::open : mj.contacts()[0].status;
+  std::printf("incline theta=%.1f deg mu=%.4f: a = %.6f m/s^2, omega R / v = %.6f, status %d\n", theta * 180. / M_PI, mu,
+              o.accel, o.roll, int(o.status));
   EXPECT_NEAR(s.wall_distance(0, s.position(0)) - R, 0., 1e-9) << "stays on the plane";
   return o;
 }
