@@ -10,6 +10,7 @@ set(SOFTGRAINS_TESTS
   geometry
   rigid_compaction
   run_output
+  walls_materials
 )
 foreach(t ${SOFTGRAINS_TESTS})
   add_executable(test_${t} test_${t}.cc)
