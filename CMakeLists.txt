@@ -27,3 +27,7 @@ deal_ii_setup_target(softgrains)
 
 enable_testing()
 add_subdirectory(tests)
+
+# Regenerates the mesh templates in meshes/ (not needed for a build: the meshes are committed).
+add_executable(make_disk_meshes EXCLUDE_FROM_ALL meshes/make_disk_meshes.cc)
+deal_ii_setup_target(make_disk_meshes)

@@ -11,6 +11,7 @@ set(SOFTGRAINS_TESTS
   rigid_compaction
   run_output
   walls_materials
+  deformable_grain
 )
 foreach(t ${SOFTGRAINS_TESTS})
   add_executable(test_${t} test_${t}.cc)

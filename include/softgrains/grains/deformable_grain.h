@@ -1,0 +1,95 @@
+#pragma once
+// A deformable grain: total-Lagrangian plane-strain neo-Hookean body on a shared mesh template.
+#include <softgrains/grains/mesh_template.h>
+#include <softgrains/grains/neo_hookean.h>
+
+#include <Eigen/Dense>
+#include <Eigen/Sparse>
+#include <memory>
+
+namespace softgrains
+{
+/// How the Moreau–Jean iteration matrix K^ = M + h^2 theta^2 K_t is factorised.
+enum class Factorisation
+{
+  dense, ///< Eigen LLT (LDLT if LLT fails): small templates
+  sparse ///< Eigen SimplicialLDLT, pattern analysed once per grain: large templates
+};
+
+/// State: displacement u and velocity v of every node (2 per node, x then y), relative to the
+/// reference configuration X = centre + s X_template, s = R * area_scale.
+/// Invariants: J > 0 at every quadrature point of an accepted state (checked by evaluate()).
+class DeformableGrain
+{
+public:
+  DeformableGrain(std::shared_ptr<const MeshTemplate> mesh, std::uint64_t id, const Vec2 &centre, double radius,
+                  unsigned material, const NeoHookean &law, double density, Factorisation factorisation);
+
+  const MeshTemplate &mesh() const { return *mesh_; }
+  std::uint64_t       id() const { return id_; }
+  unsigned            material() const { return material_; }
+  double              radius() const { return radius_; }
+  unsigned            n_dofs() const { return mesh_->n_dofs(); }
+  double              mass() const { return mass_total_; }
+  Vec2                reference(unsigned a) const { return centre0_ + scale_ * mesh_->X[a]; }
+  Vec2                position(unsigned a) const { return reference(a) + u.segment<2>(2 * a); }
+  Vec2                velocity(unsigned a) const { return v.segment<2>(2 * a); }
+
+  Eigen::VectorXd u, v;
+
+  struct Evaluation
+  {
+    double energy = 0.;
+    double J_min = 0., J_max = 0.; ///< pointwise, over the quadrature points
+    double area = 0.;              ///< current area = sum of cell areas
+    bool   inverted = false;       ///< some J <= 0 (nothing else is then valid)
+  };
+  /// Energy, internal force f = dE/du and (optionally) the tangent K = d2E/du2 at displacement
+  /// uu. Pass nullptr for what is not needed.
+  Evaluation evaluate(const Eigen::VectorXd &uu, Eigen::VectorXd *f_int, Eigen::MatrixXd *K_dense,
+                      std::vector<Eigen::Triplet<double>> *K_sparse) const;
+  /// Mean J and area of the current state, volumetric strain -ln(A/A0) for the snapshots.
+  Evaluation state() const { return evaluate(u, nullptr, nullptr, nullptr); }
+  /// Per-cell mean dilatation J_tilde of the current state.
+  std::vector<double> cell_dilatation() const;
+
+  /// M v for a velocity field (consistent mass).
+  Eigen::VectorXd mass_times(const Eigen::VectorXd &x) const;
+
+  // Moreau–Jean with Newton (DESIGN.md "Time stepping"); called by the time stepper.
+  /// Stores u_n, v_n and the theta-weighted explicit force part of the step.
+  void begin_step(double h, double theta, const Vec2 &gravity);
+  /// At velocity iterate vk: assembles R (without contact) and K^ = M + h^2 theta^2 K_t,
+  /// factorises K^ and returns v_free = vk - K^-1 R. Throws NumericalError if an element is
+  /// inverted at u(vk).
+  Eigen::VectorXd newton_free_velocity(const Eigen::VectorXd &vk);
+  /// K^-1 x with the current factorisation.
+  Eigen::VectorXd solve(const Eigen::VectorXd &x) const;
+  /// Displacement of the step for an end-of-step velocity: u_n + h ((1-theta) v_n + theta v).
+  Eigen::VectorXd displacement_for(const Eigen::VectorXd &vel) const;
+  /// Accept vel as v_{n+1} (and u accordingly).
+  void end_step(const Eigen::VectorXd &vel);
+  /// Restores u_n, v_n (step cut).
+  void restore_step();
+
+private:
+  std::shared_ptr<const MeshTemplate> mesh_;
+  std::uint64_t                       id_;
+  unsigned                            material_;
+  double                              radius_, scale_, density_, mass_total_;
+  Vec2                                centre0_;
+  NeoHookean                          law_;
+  Factorisation                       factorisation_;
+
+  // Step data.
+  double          h_ = 0., theta_ = 1.;
+  Eigen::VectorXd u_n_, v_n_, f_ext_, rhs_n_;
+  Eigen::MatrixXd K_dense_;
+  Eigen::LLT<Eigen::MatrixXd>  llt_;
+  Eigen::LDLT<Eigen::MatrixXd> ldlt_;
+  bool                         use_ldlt_ = false;
+  Eigen::SparseMatrix<double>                    K_sparse_;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> sparse_ldlt_;
+  bool                                           pattern_done_ = false;
+};
+} // namespace softgrains

@@ -1,0 +1,251 @@
+#include <softgrains/grains/deformable_grain.h>
+
+namespace softgrains
+{
+namespace
+{
+using Mat48 = Eigen::Matrix<double, 4, 8>;
+using Mat8  = Eigen::Matrix<double, 8, 8>;
+using Vec8  = Eigen::Matrix<double, 8, 1>;
+using Vec4  = Eigen::Vector4d;
+
+Vec4 vec(const Mat2 &A) { return Vec4(A(0, 0), A(0, 1), A(1, 0), A(1, 1)); }
+
+/// d2J/dF2 on (F00, F01, F10, F11): J = F00 F11 - F01 F10 is quadratic in F.
+Mat4 d2J()
+{
+  Mat4 D = Mat4::Zero();
+  D(0, 3) = D(3, 0) = 1.;
+  D(1, 2) = D(2, 1) = -1.;
+  return D;
+}
+} // namespace
+
+DeformableGrain::DeformableGrain(std::shared_ptr<const MeshTemplate> mesh, std::uint64_t id, const Vec2 &centre,
+                                 double radius, unsigned material, const NeoHookean &law, double density,
+                                 Factorisation factorisation)
+  : mesh_(std::move(mesh)), id_(id), material_(material), radius_(radius), scale_(radius * mesh_->area_scale),
+    density_(density), centre0_(centre), law_(law), factorisation_(factorisation)
+{
+  u = Eigen::VectorXd::Zero(n_dofs());
+  v = Eigen::VectorXd::Zero(n_dofs());
+  mass_total_ = density * scale_ * scale_ * mesh_->area;
+}
+
+DeformableGrain::Evaluation DeformableGrain::evaluate(const Eigen::VectorXd &uu, Eigen::VectorXd *f_int,
+                                                      Eigen::MatrixXd *K_dense,
+                                                      std::vector<Eigen::Triplet<double>> *K_sparse) const
+{
+  const MeshTemplate &m = *mesh_;
+  const double        inv_s = 1. / scale_, s2 = scale_ * scale_;
+  Evaluation          ev;
+  ev.J_min = HUGE_VAL;
+  ev.J_max = -HUGE_VAL;
+  if (f_int)
+    f_int->setZero(n_dofs());
+  if (K_dense)
+    K_dense->setZero(n_dofs(), n_dofs());
+  if (K_sparse)
+    K_sparse->clear();
+  static const Mat4 D2J = d2J();
+  const bool        need_K = K_dense || K_sparse;
+
+  for (unsigned c = 0; c < m.cells.size(); ++c)
+    {
+      const auto &nodes = m.cells[c];
+      Eigen::Matrix<double, 2, 4> x;
+      for (unsigned a = 0; a < 4; ++a)
+        x.col(a) = centre0_ + scale_ * m.X[nodes[a]] + uu.segment<2>(2 * nodes[a]);
+      Mat2   F[MeshTemplate::n_q];
+      double J[MeshTemplate::n_q], w[MeshTemplate::n_q];
+      double Jint = 0.;
+      for (unsigned q = 0; q < MeshTemplate::n_q; ++q)
+        {
+          F[q] = x * m.grad[c][q] * inv_s; // F_ij = sum_a x_a,i dN_a/dX_j
+          J[q] = F[q].determinant();
+          w[q] = m.JxW[c][q] * s2;
+          if (!(J[q] > 0.))
+            {
+              ev.inverted = true;
+              return ev;
+            }
+          ev.J_min = std::min(ev.J_min, J[q]);
+          ev.J_max = std::max(ev.J_max, J[q]);
+          Jint += J[q] * w[q];
+        }
+      const double A0 = m.cell_area[c] * s2, Jt = Jint / A0; // mean dilatation of the cell
+      ev.area += Jint;
+      double e = law_.kappa * A0 * NeoHookean::U(Jt);
+      if (!f_int && !need_K)
+        {
+          for (unsigned q = 0; q < MeshTemplate::n_q; ++q)
+            e += law_.psi_iso(F[q]) * w[q];
+          ev.energy += e;
+          continue;
+        }
+      Vec8 fe = Vec8::Zero(), gJ = Vec8::Zero();
+      Mat8 Ke = Mat8::Zero();
+      const double dU = law_.kappa * NeoHookean::dU(Jt);
+      for (unsigned q = 0; q < MeshTemplate::n_q; ++q)
+        {
+          e += law_.psi_iso(F[q]) * w[q];
+          // B: dF_ij / dx_ak = delta_ik dN_a/dX_j, rows (ij), columns (a k).
+          Mat48                               B = Mat48::Zero();
+          const Eigen::Matrix<double, 4, 2> g = m.grad[c][q] * inv_s;
+          for (unsigned a = 0; a < 4; ++a)
+            for (unsigned i = 0; i < 2; ++i)
+              for (unsigned j = 0; j < 2; ++j)
+                B(2 * i + j, 2 * a + i) = g(a, j);
+          const Mat2 FiT = F[q].inverse().transpose();
+          fe += B.transpose() * vec(law_.P_iso(F[q])) * w[q];
+          gJ += B.transpose() * vec(J[q] * FiT) * w[q]; // A0 dJ_tilde/dx
+          if (need_K)
+            Ke += B.transpose() * ((law_.A_iso(F[q]) + dU * D2J) * w[q]) * B;
+        }
+      ev.energy += e;
+      fe += dU * gJ;
+      if (need_K)
+        Ke += (law_.kappa * NeoHookean::d2U(Jt) / A0) * gJ * gJ.transpose();
+      for (unsigned a = 0; a < 4; ++a)
+        {
+          if (f_int)
+            f_int->segment<2>(2 * nodes[a]) += fe.segment<2>(2 * a);
+          for (unsigned b = 0; b < 4; ++b)
+            for (unsigned i = 0; i < 2; ++i)
+              for (unsigned k = 0; k < 2; ++k)
+                {
+                  const double val = Ke(2 * a + i, 2 * b + k);
+                  if (K_dense)
+                    (*K_dense)(2 * nodes[a] + i, 2 * nodes[b] + k) += val;
+                  if (K_sparse)
+                    K_sparse->emplace_back(2 * nodes[a] + i, 2 * nodes[b] + k, val);
+                }
+        }
+    }
+  return ev;
+}
+
+std::vector<double> DeformableGrain::cell_dilatation() const
+{
+  const MeshTemplate &m = *mesh_;
+  std::vector<double> out(m.cells.size());
+  for (unsigned c = 0; c < m.cells.size(); ++c)
+    {
+      Eigen::Matrix<double, 2, 4> x;
+      for (unsigned a = 0; a < 4; ++a)
+        x.col(a) = position(m.cells[c][a]);
+      double Jint = 0.;
+      for (unsigned q = 0; q < MeshTemplate::n_q; ++q)
+        Jint += (x * m.grad[c][q] / scale_).determinant() * m.JxW[c][q] * scale_ * scale_;
+      out[c] = Jint / (m.cell_area[c] * scale_ * scale_);
+    }
+  return out;
+}
+
+Eigen::VectorXd DeformableGrain::mass_times(const Eigen::VectorXd &x) const
+{
+  const double    f = density_ * scale_ * scale_;
+  Eigen::VectorXd y = Eigen::VectorXd::Zero(x.size());
+  for (int k = 0; k < mesh_->mass.outerSize(); ++k)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(mesh_->mass, k); it; ++it)
+      y.segment<2>(2 * it.row()) += f * it.value() * x.segment<2>(2 * it.col());
+  return y;
+}
+
+void DeformableGrain::begin_step(double h, double theta, const Vec2 &gravity)
+{
+  h_     = h;
+  theta_ = theta;
+  u_n_   = u;
+  v_n_   = v;
+  Eigen::VectorXd g(n_dofs());
+  for (unsigned a = 0; a < mesh_->n_nodes(); ++a)
+    g.segment<2>(2 * a) = gravity;
+  f_ext_ = mass_times(g); // consistent body force: int rho N_a g dV = sum_b M_ab g
+  rhs_n_ = mass_times(v_n_);
+  if (theta < 1.)
+    {
+      Eigen::VectorXd f;
+      evaluate(u_n_, &f, nullptr, nullptr);
+      rhs_n_ += h * (1. - theta) * (f_ext_ - f);
+    }
+}
+
+Eigen::VectorXd DeformableGrain::displacement_for(const Eigen::VectorXd &vel) const
+{
+  return u_n_ + h_ * ((1. - theta_) * v_n_ + theta_ * vel);
+}
+
+Eigen::VectorXd DeformableGrain::newton_free_velocity(const Eigen::VectorXd &vk)
+{
+  // R(v) = M (v - v_n) - h (1-theta) F_n - h theta F(u(v)), F = f_ext - f_int;
+  // dR/dv = M + h^2 theta^2 K_t.
+  const Eigen::VectorXd uk = displacement_for(vk);
+  Eigen::VectorXd       f;
+  const double          c = h_ * h_ * theta_ * theta_, mf = density_ * scale_ * scale_;
+  Evaluation            ev;
+  if (factorisation_ == Factorisation::dense)
+    {
+      ev = evaluate(uk, &f, &K_dense_, nullptr);
+      if (!ev.inverted)
+        {
+          K_dense_ *= c;
+          for (int k = 0; k < mesh_->mass.outerSize(); ++k)
+            for (Eigen::SparseMatrix<double>::InnerIterator it(mesh_->mass, k); it; ++it)
+              for (unsigned i = 0; i < 2; ++i)
+                K_dense_(2 * it.row() + i, 2 * it.col() + i) += mf * it.value();
+          llt_.compute(K_dense_);
+          use_ldlt_ = llt_.info() != Eigen::Success;
+          if (use_ldlt_)
+            ldlt_.compute(K_dense_);
+        }
+    }
+  else
+    {
+      std::vector<Eigen::Triplet<double>> t;
+      ev = evaluate(uk, &f, nullptr, &t);
+      if (!ev.inverted)
+        {
+          for (auto &x : t)
+            x = Eigen::Triplet<double>(x.row(), x.col(), c * x.value());
+          for (int k = 0; k < mesh_->mass.outerSize(); ++k)
+            for (Eigen::SparseMatrix<double>::InnerIterator it(mesh_->mass, k); it; ++it)
+              for (unsigned i = 0; i < 2; ++i)
+                t.emplace_back(2 * it.row() + i, 2 * it.col() + i, mf * it.value());
+          K_sparse_.resize(n_dofs(), n_dofs());
+          K_sparse_.setFromTriplets(t.begin(), t.end());
+          if (!pattern_done_)
+            {
+              sparse_ldlt_.analyzePattern(K_sparse_);
+              pattern_done_ = true;
+            }
+          sparse_ldlt_.factorize(K_sparse_);
+          if (sparse_ldlt_.info() != Eigen::Success)
+            throw NumericalError("grain " + std::to_string(id_) + ": sparse factorisation of M + h^2 theta^2 K_t failed");
+        }
+    }
+  if (ev.inverted)
+    throw NumericalError("grain " + std::to_string(id_) + ": inverted element (J <= 0)");
+  const Eigen::VectorXd R = mass_times(vk) - rhs_n_ - h_ * theta_ * (f_ext_ - f);
+  return vk - solve(R);
+}
+
+Eigen::VectorXd DeformableGrain::solve(const Eigen::VectorXd &x) const
+{
+  if (factorisation_ == Factorisation::sparse)
+    return sparse_ldlt_.solve(x);
+  return use_ldlt_ ? Eigen::VectorXd(ldlt_.solve(x)) : Eigen::VectorXd(llt_.solve(x));
+}
+
+void DeformableGrain::end_step(const Eigen::VectorXd &vel)
+{
+  u = displacement_for(vel);
+  v = vel;
+}
+
+void DeformableGrain::restore_step()
+{
+  u = u_n_;
+  v = v_n_;
+}
+} // namespace softgrains

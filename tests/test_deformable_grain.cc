@@ -1,0 +1,136 @@
+// The finite-element grain, checked against independent references:
+//  * template: the scaled mesh has area pi R^2 (by construction of the scaling) and a closed
+//    counter-clockwise boundary; the consistent mass sums to rho * area (partition of unity);
+//  * consistency: internal force = dE/du and tangent = df/du by central finite differences
+//    (relative error 1e-6: O(eps^2) truncation with eps = 1e-6 R on a strongly deformed state);
+//  * objectivity (frame indifference of neo-Hookean): a rigid motion with large rotations
+//    (0.3, pi/2, pi, 5 rad) and a translation gives zero energy and force to round-off (1e-8,
+//    see below) and keeps
+//    the area;
+//  * patch test: a homogeneous deformation gives zero force at every interior node;
+//  * incompressibility: nu = 0.4999 under a homogeneous volumetric compression costs
+//    kappa/mu ~ 5000 times the energy of an isochoric stretch of the same size.
+#include <softgrains/grains/deformable_grain.h>
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+using namespace softgrains;
+
+namespace
+{
+std::shared_ptr<const MeshTemplate> q48()
+{
+  return MeshTemplate::load(std::string(SOFTGRAINS_SOURCE_DIR) + "/meshes/disk_q48.msh");
+}
+
+DeformableGrain make(double nu = 0.3)
+{
+  return DeformableGrain(q48(), 0, Vec2(0.1, -0.2), 1e-3, 0, NeoHookean::from_young_poisson(1e7, nu), 1000.,
+                         Factorisation::dense);
+}
+
+Eigen::VectorXd affine(const DeformableGrain &g, const Mat2 &A, const Vec2 &t)
+{
+  // u = (A - I)(X - c) + t about the centre c = (0.1, -0.2).
+  Eigen::VectorXd u(g.n_dofs());
+  for (unsigned a = 0; a < g.mesh().n_nodes(); ++a)
+    {
+      const Vec2 X = g.reference(a) - Vec2(0.1, -0.2);
+      u.segment<2>(2 * a) = (A - Mat2::Identity()) * X + t;
+    }
+  return u;
+}
+} // namespace
+
+TEST(MeshTemplate, AreaBoundaryMass)
+{
+  const auto t = q48();
+  EXPECT_EQ(t->n_nodes(), 57u);
+  EXPECT_EQ(t->cells.size(), 48u);
+  EXPECT_EQ(t->boundary.size(), 16u);
+  EXPECT_NEAR(t->area * t->area_scale * t->area_scale, M_PI, 1e-12);
+  double signed_area = 0.;
+  for (unsigned k = 0; k < t->boundary.size(); ++k)
+    signed_area += 0.5 * cross(t->X[t->boundary[k]], t->X[t->boundary[(k + 1) % t->boundary.size()]]);
+  EXPECT_NEAR(signed_area, t->area, 1e-12) << "counter-clockwise, closed";
+  EXPECT_NEAR(Eigen::VectorXd(t->mass * Eigen::VectorXd::Ones(t->n_nodes())).sum(), t->area, 1e-12);
+}
+
+TEST(DeformableGrain, ForceAndTangentMatchFiniteDifferences)
+{
+  const DeformableGrain g = make(0.45);
+  Mat2                  A;
+  A << 0.8, 0.25, -0.1, 1.1;
+  std::mt19937                           rng(1);
+  std::uniform_real_distribution<double> U(-1., 1.);
+  Eigen::VectorXd                        u = affine(g, A, Vec2(1e-4, 0.));
+  for (int k = 0; k < u.size(); ++k)
+    u(k) += 2e-5 * U(rng); // not homogeneous
+  Eigen::VectorXd f;
+  Eigen::MatrixXd K;
+  g.evaluate(u, &f, &K, nullptr);
+  const double eps = 1e-9;
+  double       ferr = 0., fscale = f.cwiseAbs().maxCoeff(), kerr = 0., kscale = K.cwiseAbs().maxCoeff();
+  for (int i = 0; i < u.size(); ++i)
+    {
+      Eigen::VectorXd up = u, um = u, fp, fm;
+      up(i) += eps;
+      um(i) -= eps;
+      const double ep = g.evaluate(up, &fp, nullptr, nullptr).energy, em = g.evaluate(um, &fm, nullptr, nullptr).energy;
+      ferr = std::max(ferr, std::abs((ep - em) / (2 * eps) - f(i)));
+      kerr = std::max(kerr, ((fp - fm) / (2 * eps) - K.col(i)).cwiseAbs().maxCoeff());
+    }
+  EXPECT_LT(ferr / fscale, 1e-6);
+  EXPECT_LT(kerr / kscale, 1e-6);
+  EXPECT_LT((K - K.transpose()).cwiseAbs().maxCoeff() / kscale, 1e-12) << "hyperelastic: symmetric";
+}
+
+TEST(DeformableGrain, ObjectiveUnderLargeRotations)
+{
+  const DeformableGrain g  = make(0.4999);
+  const double          A0 = M_PI * 1e-6;
+  for (double angle : {0.3, M_PI / 2, M_PI, 5.})
+    {
+      Mat2 R;
+      R << std::cos(angle), -std::sin(angle), std::sin(angle), std::cos(angle);
+      Eigen::VectorXd f;
+      const auto      ev = g.evaluate(affine(g, R, Vec2(3e-3, -1e-3)), &f, nullptr, nullptr);
+      // Scale of the force: mu * R (N/m); energy scale mu R^2. Round-off: F is a sum of terms
+      // ~ (3R + R)/h_cell ~ 10 that cancel to O(1), so J carries ~1e-14 of error, which
+      // kappa/mu = 5000 (nu = 0.4999) turns into ~1e-10 mu R of force; 1e-8 leaves margin and
+      // still fails by 8 orders of magnitude for a non-objective law.
+      EXPECT_LT(f.cwiseAbs().maxCoeff() / (3.3e6 * 1e-3), 1e-8) << angle;
+      EXPECT_LT(std::abs(ev.energy) / (3.3e6 * 1e-6), 1e-10) << angle;
+      EXPECT_NEAR(ev.area / A0, 1., 1e-12) << angle;
+    }
+}
+
+TEST(DeformableGrain, PatchTest)
+{
+  const DeformableGrain g = make(0.3);
+  Mat2                  A;
+  A << 0.9, 0.2, 0.05, 1.05;
+  Eigen::VectorXd f;
+  g.evaluate(affine(g, A, Vec2::Zero()), &f, nullptr, nullptr);
+  std::vector<char> on_boundary(g.mesh().n_nodes(), 0);
+  for (unsigned a : g.mesh().boundary)
+    on_boundary[a] = 1;
+  double interior = 0., scale = f.cwiseAbs().maxCoeff();
+  for (unsigned a = 0; a < g.mesh().n_nodes(); ++a)
+    if (!on_boundary[a])
+      interior = std::max(interior, f.segment<2>(2 * a).norm());
+  EXPECT_GT(scale, 0.);
+  EXPECT_LT(interior / scale, 1e-10);
+}
+
+TEST(DeformableGrain, NearIncompressibleVolumetricStiffness)
+{
+  const DeformableGrain g = make(0.4999);
+  Mat2                  vol = 0.99 * Mat2::Identity(), iso;
+  iso << 1.01, 0., 0., 1. / 1.01;
+  const double ev = g.evaluate(affine(g, vol, Vec2::Zero()), nullptr, nullptr, nullptr).energy;
+  const double ei = g.evaluate(affine(g, iso, Vec2::Zero()), nullptr, nullptr, nullptr).energy;
+  EXPECT_GT(ev / ei, 1000.);
+}
