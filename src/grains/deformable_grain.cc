@@ -214,13 +214,13 @@ Eigen::VectorXd DeformableGrain::newton_free_velocity(const Eigen::VectorXd &vk)
                 t.emplace_back(2 * it.row() + i, 2 * it.col() + i, mf * it.value());
           K_sparse_.resize(n_dofs(), n_dofs());
           K_sparse_.setFromTriplets(t.begin(), t.end());
-          if (!pattern_done_)
+          if (!*pattern_done_)
             {
-              sparse_ldlt_.analyzePattern(K_sparse_);
-              pattern_done_ = true;
+              sparse_ldlt_->analyzePattern(K_sparse_);
+              *pattern_done_ = true;
             }
-          sparse_ldlt_.factorize(K_sparse_);
-          if (sparse_ldlt_.info() != Eigen::Success)
+          sparse_ldlt_->factorize(K_sparse_);
+          if (sparse_ldlt_->info() != Eigen::Success)
             throw NumericalError("grain " + std::to_string(id_) + ": sparse factorisation of M + h^2 theta^2 K_t failed");
         }
     }
@@ -233,7 +233,7 @@ Eigen::VectorXd DeformableGrain::newton_free_velocity(const Eigen::VectorXd &vk)
 Eigen::VectorXd DeformableGrain::solve(const Eigen::VectorXd &x) const
 {
   if (factorisation_ == Factorisation::sparse)
-    return sparse_ldlt_.solve(x);
+    return sparse_ldlt_->solve(x);
   return use_ldlt_ ? Eigen::VectorXd(ldlt_.solve(x)) : Eigen::VectorXd(llt_.solve(x));
 }
 

@@ -1,8 +1,9 @@
 #include <softgrains/nscd/moreau_jean.h>
 
-#include <chrono>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <functional>
 
 namespace softgrains
 {
@@ -42,26 +43,24 @@ void RigidBodyGroup::free_velocity(double h, double /*theta*/)
     }
 }
 
-void RigidBodyGroup::relation(Contact &c, bool side_a) const
+void RigidBodyGroup::rows(unsigned body, const Vec2 &point, const Vec2 &n, const Vec2 &t, double sign, Vec3 &hn,
+                          Vec3 &ht, Vec3 &gn, Vec3 &gt) const
 {
   // Velocity of a body point x_c: v + omega k x (x_c - x_body), so the rows of H are
   // (n_x, n_y, r x n) and (t_x, t_y, r x t) with r = x_c - x_body.
-  const unsigned body = side_a ? c.a : c.b;
-  const double   sign = side_a ? 1. : -1.;
-  const Vec2     r    = c.point - scene_.position(body);
-  Vec3           hn(c.n.x(), c.n.y(), cross(r, c.n));
-  Vec3           ht(c.t.x(), c.t.y(), cross(r, c.t));
-  hn *= sign;
-  ht *= sign;
-  const Mat3 &Minv = scene_.inv_mass[body];
+  const Vec2 r = point - scene_.position(body);
+  hn           = sign * Vec3(n.x(), n.y(), cross(r, n));
+  ht           = sign * Vec3(t.x(), t.y(), cross(r, t));
+  gn           = scene_.inv_mass[body] * hn;
+  gt           = scene_.inv_mass[body] * ht;
+}
+
+void RigidBodyGroup::relation(Contact &c, bool side_a) const
+{
   if (side_a)
-    {
-      c.hn_a = hn, c.ht_a = ht, c.gn_a = Minv * hn, c.gt_a = Minv * ht;
-    }
+    rows(c.a, c.point, c.n, c.t, 1., c.hn_a, c.ht_a, c.gn_a, c.gt_a);
   else
-    {
-      c.hn_b = hn, c.ht_b = ht, c.gn_b = Minv * hn, c.gt_b = Minv * ht;
-    }
+    rows(c.b, c.point, c.n, c.t, -1., c.hn_b, c.ht_b, c.gn_b, c.gt_b);
 }
 
 void RigidBodyGroup::update_positions(double h, double theta)
@@ -71,33 +70,77 @@ void RigidBodyGroup::update_positions(double h, double theta)
     s.q[b] += h * ((1. - theta) * v_prev_[b] + theta * s.v[b]);
 }
 
-MoreauJean::MoreauJean(Scene &scene, const TimeSettings &time, const NlgsSettings &nlgs)
-  : scene_(scene), time_(time), nlgs_(nlgs), effects_(scene.effects()), rigid_(scene),
+MoreauJean::MoreauJean(Scene &scene, const TimeSettings &time, const NlgsSettings &nlgs, const NewtonSettings &newton)
+  : scene_(scene), time_(time), nlgs_(nlgs), newton_(newton), effects_(scene.effects()), rigid_(scene),
     detector_(time.alert)
 {
   if (!(time.h > 0.) || time.theta < 0.5 || time.theta > 1.)
     throw InputError("time step must be > 0 and theta in [0.5, 1]");
+  blocks_.resize(scene.deformable.size());
 }
 
-void MoreauJean::build_relations()
+namespace
 {
-  const double h = time_.h, theta = time_.theta;
+/// The gap term g~/(h theta), g~ = g_n + h (1 - theta) u_n(v_n). With theta < 1 a contact
+/// predicted closed (g~ <= 0) gets the plain velocity Signorini condition u_n >= 0 (perfectly
+/// inelastic impact, Moreau 1988): a negative g~ there comes from the approach velocity, and
+/// removing it would push the grains apart with e = (1 - theta)/theta (a spurious
+/// restitution). With theta = 1, g~ = g_n and a negative value is a penetration left by the
+/// solver tolerance: it is removed.
+double gap_term(double gap, double un_prev, double h, double theta)
+{
+  const double g_pred = gap + h * (1. - theta) * un_prev;
+  return (g_pred > 0. || theta == 1. ? g_pred : 0.) / (h * theta);
+}
+} // namespace
+
+void MoreauJean::build_relations(double h)
+{
   const std::vector<Vec3> &vn = rigid_.previous_velocity();
   for (Contact &c : contacts_)
     {
       rigid_.relation(c, true);
       rigid_.relation(c, false);
-      c.w_nn = c.hn_a.dot(c.gn_a) + c.hn_b.dot(c.gn_b);
-      c.w_nt = c.hn_a.dot(c.gt_a) + c.hn_b.dot(c.gt_b);
-      c.w_tt = c.ht_a.dot(c.gt_a) + c.ht_b.dot(c.gt_b);
-      const double un_prev = c.hn_a.dot(vn[c.a]) + c.hn_b.dot(vn[c.b]);
-      // With theta < 1 a contact predicted closed (g~ <= 0) gets the plain velocity Signorini
-      // condition u_n >= 0 (perfectly inelastic impact, Moreau 1988): a negative g~ there comes
-      // from the approach velocity, and removing it would push the grains apart with
-      // e = (1 - theta)/theta (a spurious restitution). With theta = 1, g~ = g_n and a
-      // negative value is a penetration left by the solver tolerance: it is removed.
-      const double g_pred = c.gap + h * (1. - theta) * un_prev;
-      c.gap_term = (g_pred > 0. || theta == 1. ? g_pred : 0.) / (h * theta);
+      c.w_nn     = c.hn_a.dot(c.gn_a) + c.hn_b.dot(c.gn_b);
+      c.w_nt     = c.hn_a.dot(c.gt_a) + c.hn_b.dot(c.gt_b);
+      c.w_tt     = c.ht_a.dot(c.gt_a) + c.ht_b.dot(c.gt_b);
+      c.gap_term = gap_term(c.gap, c.hn_a.dot(vn[c.a]) + c.hn_b.dot(vn[c.b]), h, time_.theta);
+    }
+}
+
+void MoreauJean::build_node_relations(double h, const std::vector<Eigen::VectorXd> &v_n)
+{
+  for (ContactBlock &b : blocks_)
+    b.clear();
+  const std::vector<Vec3> &vn_rigid = rigid_.previous_velocity();
+  for (NodeContact &c : node_contacts_)
+    {
+      ContactBlock::Row ra;
+      ra.node[0] = c.node;
+      ra.n       = c.n;
+      ra.t       = c.t;
+      c.row_a    = blocks_[c.ga].add_row(ra);
+      double un_prev = c.n.dot(v_n[c.ga].segment<2>(2 * c.node));
+      if (c.target == NodeContact::Target::rigid)
+        {
+          rigid_.rows(c.b, c.point, c.n, c.t, -1., c.hn_b, c.ht_b, c.gn_b, c.gt_b);
+          un_prev += c.hn_b.dot(vn_rigid[c.b]);
+        }
+      else
+        {
+          ContactBlock::Row rb;
+          rb.n_nodes   = 2;
+          rb.node[0]   = c.node0;
+          rb.node[1]   = c.node1;
+          rb.weight[0] = -(1. - c.xi);
+          rb.weight[1] = -c.xi;
+          rb.n         = c.n;
+          rb.t         = c.t;
+          c.row_b      = blocks_[c.b].add_row(rb);
+          un_prev += rb.weight[0] * c.n.dot(v_n[c.b].segment<2>(2 * c.node0)) +
+                     rb.weight[1] * c.n.dot(v_n[c.b].segment<2>(2 * c.node1));
+        }
+      c.gap_term = gap_term(c.gap, un_prev, h, time_.theta);
     }
 }
 
@@ -113,38 +156,159 @@ void MoreauJean::warm_start()
         {
           c.rn = p->rn;
           c.rt = effects_.friction ? p->rt : 0.;
-          std::vector<Vec3> &v = scene_.v;
-          v[c.a] += c.gn_a * c.rn + c.gt_a * c.rt;
-          v[c.b] += c.gn_b * c.rn + c.gt_b * c.rt;
+        }
+    }
+  auto q = node_previous_.begin();
+  for (NodeContact &c : node_contacts_)
+    {
+      while (q != node_previous_.end() && q->key() < c.key())
+        ++q;
+      if (q != node_previous_.end() && q->key() == c.key())
+        {
+          c.rn = q->rn;
+          c.rt = effects_.friction ? q->rt : 0.;
         }
     }
 }
 
-NlgsReport MoreauJean::step()
+NlgsReport MoreauJean::attempt(double h)
 {
-  const auto t0 = Clock::now();
-  rigid_.free_velocity(time_.h, time_.theta);
+  const double theta = time_.theta;
+  const auto   t0    = Clock::now();
+  rigid_.free_velocity(h, theta);
+  const std::vector<Vec3> v_free_rigid = scene_.v;
+  const unsigned          G            = scene_.deformable.size();
+  std::vector<Eigen::VectorXd> v_n(G), v_k(G), v_free(G);
+  for (unsigned g = 0; g < G; ++g)
+    {
+      DeformableGrain &grain = scene_.deformable[g];
+      v_n[g] = v_k[g] = grain.v;
+      grain.begin_step(h, theta, effects_.gravity ? scene_.gravity : Vec2::Zero());
+    }
 
   const auto t1 = Clock::now();
   previous_.swap(contacts_);
   detector_.detect(scene_, contacts_);
+  node_previous_.swap(node_contacts_);
+  if (G > 0)
+    detect_node_contacts(scene_, time_.alert, node_contacts_);
+  else
+    node_contacts_.clear();
   timings_.detection += seconds_since(t1);
 
-  build_relations();
+  build_relations(h);
+  build_node_relations(h, v_n);
   warm_start();
 
-  const auto       t2  = Clock::now();
-  const NlgsReport rep = nlgs_.solve(contacts_, scene_.v, effects_.friction);
-  timings_.nlgs += seconds_since(t2);
-  total_sweeps_ += rep.sweeps;
-  total_updates_ += std::uint64_t(rep.sweeps) * contacts_.size();
+  NlgsReport rep;
+  newton_its_     = 0;
+  bool converged  = G == 0;
+  for (unsigned it = 0; it < std::max(1u, newton_.max_iterations); ++it)
+    {
+      ++newton_its_;
+      const auto tf = Clock::now();
+      for (unsigned g = 0; g < G; ++g)
+        {
+          v_free[g] = scene_.deformable[g].newton_free_velocity(v_k[g]);
+          blocks_[g].condense(scene_.deformable[g], v_free[g]);
+        }
+      for (NodeContact &c : node_contacts_)
+        {
+          const ContactBlock &A = blocks_[c.ga];
+          const unsigned      i = 2 * c.row_a;
+          c.w_nn = A.W(i, i), c.w_nt = A.W(i, i + 1), c.w_tt = A.W(i + 1, i + 1);
+          if (c.target == NodeContact::Target::rigid)
+            {
+              c.w_nn += c.hn_b.dot(c.gn_b), c.w_nt += c.hn_b.dot(c.gt_b), c.w_tt += c.ht_b.dot(c.gt_b);
+            }
+          else
+            {
+              const ContactBlock &B = blocks_[c.b];
+              const unsigned      j = 2 * c.row_b;
+              c.w_nn += B.W(j, j), c.w_nt += B.W(j, j + 1), c.w_tt += B.W(j + 1, j + 1);
+            }
+        }
+      timings_.fe += seconds_since(tf);
+
+      // Velocities = free velocities + the current impulses (warm start).
+      scene_.v = v_free_rigid;
+      for (const Contact &c : contacts_)
+        {
+          scene_.v[c.a] += c.gn_a * c.rn + c.gt_a * c.rt;
+          scene_.v[c.b] += c.gn_b * c.rn + c.gt_b * c.rt;
+        }
+      for (const NodeContact &c : node_contacts_)
+        {
+          blocks_[c.ga].apply(c.row_a, c.rn, c.rt);
+          if (c.target == NodeContact::Target::rigid)
+            scene_.v[c.b] += c.gn_b * c.rn + c.gt_b * c.rt;
+          else
+            blocks_[c.b].apply(c.row_b, c.rn, c.rt);
+        }
+
+      const auto t2 = Clock::now();
+      rep           = nlgs_.solve(contacts_, node_contacts_, scene_.v, blocks_, effects_.friction);
+      timings_.nlgs += seconds_since(t2);
+      total_sweeps_ += rep.sweeps;
+      total_updates_ += std::uint64_t(rep.sweeps) * (contacts_.size() + node_contacts_.size());
+      if (G == 0)
+        break;
+
+      double change = 0.;
+      for (unsigned g = 0; g < G; ++g)
+        {
+          const Eigen::VectorXd v_new = blocks_[g].velocity(v_free[g]);
+          change = std::max(change, h * theta * (v_new - v_k[g]).cwiseAbs().maxCoeff() / (2. * scene_.deformable[g].radius()));
+          v_k[g] = v_new;
+        }
+      if (!std::isfinite(change))
+        throw NumericalError("Newton: non-finite velocity");
+      if (change <= newton_.tolerance)
+        {
+          converged = true;
+          break;
+        }
+    }
+  if (!converged)
+    throw NumericalError("Newton did not converge in " + std::to_string(newton_.max_iterations) + " iterations");
+  for (unsigned g = 0; g < G; ++g)
+    scene_.deformable[g].end_step(v_k[g]);
   if (!rep.converged)
     ++capped_;
-
-  rigid_.update_positions(time_.h, time_.theta);
-  t_ += time_.h;
-  ++n_steps_;
+  rigid_.update_positions(h, theta);
+  t_ += h;
   timings_.total += seconds_since(t0);
+  return rep;
+}
+
+NlgsReport MoreauJean::step()
+{
+  // Step cut: a failed attempt (inverted element, Newton not converging) is undone and the
+  // interval is covered by two half steps, recursively, at most max_cuts deep.
+  std::function<NlgsReport(double, unsigned)> advance = [&](double h, unsigned depth) -> NlgsReport {
+    const std::vector<Vec3> q0 = scene_.q, v0 = scene_.v;
+    try
+      {
+        return attempt(h);
+      }
+    catch (const NumericalError &e)
+      {
+        if (scene_.deformable.empty() || depth >= newton_.max_cuts)
+          throw NumericalError(std::string(e.what()) + " at t = " + std::to_string(t_) + " s after " +
+                               std::to_string(depth) + " step cuts (h = " + std::to_string(h) + " s)");
+        scene_.q = q0;
+        scene_.v = v0;
+        for (DeformableGrain &g : scene_.deformable)
+          g.restore_step();
+        contacts_.swap(previous_);
+        node_contacts_.swap(node_previous_);
+        ++cuts_;
+        advance(0.5 * h, depth + 1);
+        return advance(0.5 * h, depth + 1);
+      }
+  };
+  const NlgsReport rep = advance(time_.h, 0);
+  ++n_steps_;
   return rep;
 }
 } // namespace softgrains

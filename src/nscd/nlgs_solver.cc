@@ -15,9 +15,8 @@ struct SweepNorms
 };
 
 template <bool Friction>
-SweepNorms sweep(std::vector<Contact> &contacts, std::vector<Vec3> &v)
+void sweep(std::vector<Contact> &contacts, std::vector<Vec3> &v, SweepNorms &s)
 {
-  SweepNorms s;
   for (Contact &c : contacts)
     {
       Vec3 &va = v[c.a];
@@ -61,20 +60,84 @@ SweepNorms sweep(std::vector<Contact> &contacts, std::vector<Vec3> &v)
         }
       s.active += (c.rn > 0.);
     }
-  s.max_dr = std::sqrt(s.max_dr);
-  return s;
+}
+
+template <bool Friction>
+void sweep(std::vector<NodeContact> &contacts, std::vector<Vec3> &v, std::vector<ContactBlock> &blocks, SweepNorms &s)
+{
+  for (NodeContact &c : contacts)
+    {
+      ContactBlock &A  = blocks[c.ga];
+      const bool    rb = c.target == NodeContact::Target::rigid;
+      double        un = A.u(2 * c.row_a) + c.gap_term - (c.w_nn * c.rn + c.w_nt * c.rt);
+      double        ut = A.u(2 * c.row_a + 1) - (c.w_nt * c.rn + c.w_tt * c.rt);
+      if (rb)
+        {
+          un += c.hn_b.dot(v[c.b]);
+          ut += c.ht_b.dot(v[c.b]);
+        }
+      else
+        {
+          un += blocks[c.b].u(2 * c.row_b);
+          ut += blocks[c.b].u(2 * c.row_b + 1);
+        }
+      double rn, rt = 0.;
+      if constexpr (Friction)
+        c.status = solve_signorini_coulomb(un, ut, c.w_nn, c.w_nt, c.w_tt, c.mu, rn, rt);
+      else
+        {
+          rn       = solve_signorini(un, c.w_nn);
+          c.status = rn > 0. ? ContactStatus::stick : ContactStatus::open;
+        }
+      const double dn = rn - c.rn, dt = rt - c.rt;
+      if (dn != 0. || dt != 0.)
+        {
+          A.apply(c.row_a, dn, dt);
+          if (rb)
+            v[c.b] += c.gn_b * dn + c.gt_b * dt;
+          else
+            blocks[c.b].apply(c.row_b, dn, dt);
+        }
+      c.rn = rn;
+      c.rt = rt;
+      const double d2 = dn * dn + dt * dt;
+      s.sum_dr2 += d2;
+      s.max_dr = std::max(s.max_dr, d2);
+      s.sum_r2 += rn * rn + rt * rt;
+      s.sum_r += std::sqrt(rn * rn + rt * rt);
+      s.active += (rn > 0.);
+    }
 }
 } // namespace
 
 NlgsReport NlgsSolver::solve(std::vector<Contact> &contacts, std::vector<Vec3> &v, bool friction) const
 {
+  std::vector<NodeContact>  none;
+  std::vector<ContactBlock> no_blocks;
+  return solve(contacts, none, v, no_blocks, friction);
+}
+
+NlgsReport NlgsSolver::solve(std::vector<Contact> &contacts, std::vector<NodeContact> &node_contacts,
+                             std::vector<Vec3> &v, std::vector<ContactBlock> &blocks, bool friction) const
+{
   NlgsReport rep;
-  if (contacts.empty())
+  if (contacts.empty() && node_contacts.empty())
     return rep;
   rep.converged = false;
   for (rep.sweeps = 1; rep.sweeps <= settings_.max_sweeps; ++rep.sweeps)
     {
-      const SweepNorms s = friction ? sweep<true>(contacts, v) : sweep<false>(contacts, v);
+      SweepNorms s;
+      if (friction)
+        {
+          sweep<true>(contacts, v, s);
+          sweep<true>(node_contacts, v, blocks, s);
+        }
+      else
+        {
+          sweep<false>(contacts, v, s);
+          sweep<false>(node_contacts, v, blocks, s);
+        }
+      s.max_dr = std::sqrt(s.max_dr);
       if (s.sum_r2 == 0.)
         {
           rep.quad_norm = rep.max_norm = 0.;

@@ -55,17 +55,30 @@ Effects Scene::effects() const
 {
   Effects e;
   e.friction = materials.any_friction();
-  e.gravity  = gravity.squaredNorm() > 0.;
+  e.gravity    = gravity.squaredNorm() > 0.;
+  e.deformable = !deformable.empty();
   return e;
 }
 
 double Scene::grain_area(unsigned i) const { return M_PI * grains[i].radius * grains[i].radius; }
+
+double Scene::total_grain_area() const
+{
+  double a = 0.;
+  for (unsigned i = 0; i < grains.size(); ++i)
+    a += grain_area(i);
+  for (const DeformableGrain &g : deformable)
+    a += g.state().area;
+  return a;
+}
 
 double Scene::total_grain_mass() const
 {
   double m = 0.;
   for (unsigned i = 0; i < grains.size(); ++i)
     m += mass[i];
+  for (const DeformableGrain &g : deformable)
+    m += g.mass();
   return m;
 }
 
@@ -77,6 +90,8 @@ double Scene::kinetic_energy() const
       const double r = grains[i].radius;
       e += 0.5 * mass[i] * (v[i].head<2>().squaredNorm() + 0.5 * r * r * v[i].z() * v[i].z());
     }
+  for (const DeformableGrain &g : deformable)
+    e += 0.5 * g.v.dot(g.mass_times(g.v));
   return e;
 }
 } // namespace softgrains

@@ -9,6 +9,30 @@
 
 namespace softgrains
 {
+/// Holds a factorisation object that cannot be copied: a copy starts empty (the copied grain
+/// refactorises at its next Newton iteration, as any grain does).
+template <class T>
+class FreshOnCopy
+{
+public:
+  FreshOnCopy() : p_(std::make_unique<T>()) {}
+  FreshOnCopy(const FreshOnCopy &) : p_(std::make_unique<T>()) {}
+  FreshOnCopy(FreshOnCopy &&) noexcept = default;
+  FreshOnCopy &operator=(const FreshOnCopy &)
+  {
+    p_ = std::make_unique<T>();
+    return *this;
+  }
+  FreshOnCopy &operator=(FreshOnCopy &&) noexcept = default;
+  T       &operator*() { return *p_; }
+  const T &operator*() const { return *p_; }
+  T       *operator->() { return p_.get(); }
+  const T *operator->() const { return p_.get(); }
+
+private:
+  std::unique_ptr<T> p_;
+};
+
 /// How the Moreau–Jean iteration matrix K^ = M + h^2 theta^2 K_t is factorised.
 enum class Factorisation
 {
@@ -89,7 +113,7 @@ private:
   Eigen::LDLT<Eigen::MatrixXd> ldlt_;
   bool                         use_ldlt_ = false;
   Eigen::SparseMatrix<double>                    K_sparse_;
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> sparse_ldlt_;
-  bool                                           pattern_done_ = false;
+  FreshOnCopy<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>> sparse_ldlt_;
+  FreshOnCopy<bool>                                               pattern_done_; ///< false until analysed
 };
 } // namespace softgrains

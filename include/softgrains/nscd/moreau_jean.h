@@ -1,6 +1,8 @@
 #pragma once
 // One Moreau–Jean theta-method time step with contacts solved by NLGS.
 #include <softgrains/contact/contact_detection.h>
+#include <softgrains/contact/node_detection.h>
+#include <softgrains/nscd/contact_block.h>
 #include <softgrains/grains/body_group.h>
 #include <softgrains/nscd/nlgs_solver.h>
 #include <softgrains/scene/scene.h>
@@ -16,8 +18,21 @@ struct TimeSettings
   double alert = 0.;   ///< alert distance of the detection, m
 };
 
+/// Newton loop of a step with deformable grains (DESIGN.md "Time stepping").
+struct NewtonSettings
+{
+  /// Converged when h theta max|v_{k+1} - v_k| (the position change a further iteration would
+  /// make) is below tolerance x the grain diameter.
+  double   tolerance      = 1e-9;
+  unsigned max_iterations = 25;
+  /// A step whose Newton loop fails (inverted element, no convergence) is cut in two, at most
+  /// this many times in a row, before the run stops.
+  unsigned max_cuts = 6;
+};
+
 struct StepTimings
 {
+  double fe = 0.; ///< assembly, factorisation and condensation of deformable grains
   double detection = 0., nlgs = 0., total = 0.; ///< seconds, accumulated over steps
 };
 
@@ -28,6 +43,10 @@ public:
   explicit RigidBodyGroup(Scene &scene) : scene_(scene) {}
   void free_velocity(double h, double theta) override;
   void relation(Contact &c, bool side_a) const override;
+  /// Rows and columns of rigid body `body` for a contact at `point` with frame (n, t), with
+  /// the given sign (+1 for side a, -1 for side b).
+  void rows(unsigned body, const Vec2 &point, const Vec2 &n, const Vec2 &t, double sign, Vec3 &hn, Vec3 &ht, Vec3 &gn,
+            Vec3 &gt) const;
   void update_positions(double h, double theta) override;
   /// v_n, kept for the theta position update and the gap prediction.
   const std::vector<Vec3> &previous_velocity() const { return v_prev_; }
@@ -49,10 +68,16 @@ private:
 class MoreauJean
 {
 public:
-  MoreauJean(Scene &scene, const TimeSettings &time, const NlgsSettings &nlgs);
+  MoreauJean(Scene &scene, const TimeSettings &time, const NlgsSettings &nlgs,
+             const NewtonSettings &newton = NewtonSettings());
 
+  /// One step of length h (cut into halves if a deformable grain's Newton loop fails).
   NlgsReport                  step();
   const std::vector<Contact> &contacts() const { return contacts_; }
+  const std::vector<NodeContact> &node_contacts() const { return node_contacts_; }
+  /// Newton iterations of the last step (0 without deformable grains) and step cuts so far.
+  unsigned                    newton_iterations() const { return newton_its_; }
+  unsigned long               step_cuts() const { return cuts_; }
   double                      time() const { return t_; }
   unsigned long               steps() const { return n_steps_; }
   const TimeSettings         &settings() const { return time_; }
@@ -64,16 +89,23 @@ public:
   unsigned long               total_contact_updates() const { return total_updates_; }
 
 private:
-  void build_relations();
-  void warm_start();
+  NlgsReport attempt(double h);
+  void       build_relations(double h);
+  void       build_node_relations(double h, const std::vector<Eigen::VectorXd> &v_n);
+  void       warm_start();
 
   Scene               &scene_;
   TimeSettings         time_;
   NlgsSolver           nlgs_;
+  NewtonSettings       newton_;
   Effects              effects_;
   RigidBodyGroup       rigid_;
   ContactDetector      detector_;
   std::vector<Contact> contacts_, previous_;
+  std::vector<NodeContact>  node_contacts_, node_previous_;
+  std::vector<ContactBlock> blocks_;
+  unsigned             newton_its_ = 0;
+  unsigned long        cuts_       = 0;
   double               t_ = 0.;
   unsigned long        n_steps_ = 0, capped_ = 0, total_sweeps_ = 0, total_updates_ = 0;
   StepTimings          timings_;

@@ -1,6 +1,8 @@
 #pragma once
 // Nonlinear Gauss–Seidel over the contacts (the LMGC90 reference solver).
 #include <softgrains/contact/contact.h>
+#include <softgrains/contact/node_contact.h>
+#include <softgrains/nscd/contact_block.h>
 
 #include <vector>
 
@@ -37,6 +39,10 @@ class NlgsSolver
 public:
   explicit NlgsSolver(const NlgsSettings &s) : settings_(s) {}
   NlgsReport solve(std::vector<Contact> &contacts, std::vector<Vec3> &v, bool friction) const;
+  /// Rigid contacts and deformable-node contacts together: node contacts read and update the
+  /// grains' condensed blocks (ContactBlock::u) instead of body velocities.
+  NlgsReport solve(std::vector<Contact> &contacts, std::vector<NodeContact> &node_contacts, std::vector<Vec3> &v,
+                   std::vector<ContactBlock> &blocks, bool friction) const;
   const NlgsSettings &settings() const { return settings_; }
 
 private:

@@ -1,6 +1,7 @@
 #pragma once
 // The scene: grains, walls, materials and the effects they switch on.
 #include <softgrains/core/types.h>
+#include <softgrains/grains/deformable_grain.h>
 #include <softgrains/grains/material.h>
 
 #include <string>
@@ -38,8 +39,9 @@ struct Wall
 /// effects").
 struct Effects
 {
-  bool friction = false; ///< some pair or the walls have mu > 0: tangential work is done
-  bool gravity  = false; ///< a non-zero gravity vector
+  bool friction   = false; ///< some pair or the walls have mu > 0: tangential work is done
+  bool gravity    = false; ///< a non-zero gravity vector
+  bool deformable = false; ///< some grain is a finite-element body: Newton and FE work
 };
 
 /// Bodies are numbered grains first, then walls: body(N + w) is wall w.
@@ -49,8 +51,10 @@ struct Effects
 class Scene
 {
 public:
-  std::vector<Grain> grains;
+  std::vector<Grain> grains; ///< rigid disks
   std::vector<Wall>  walls;
+  /// Finite-element grains. Their ids share one numbering with the rigid grains.
+  std::vector<DeformableGrain> deformable;
   MaterialTable      materials;
   Vec2               gravity = Vec2::Zero(); ///< m/s^2
 
@@ -76,6 +80,8 @@ public:
 
   Effects effects() const;
   double  grain_area(unsigned i) const;
+  /// Sum of the current areas of all grains, rigid and deformable.
+  double  total_grain_area() const;
   double  total_grain_mass() const;
   double  kinetic_energy() const;
 };

@@ -1,0 +1,48 @@
+#pragma once
+// A deformable grain's compliance condensed on its contact rows (its Delassus block).
+#include <softgrains/core/types.h>
+
+#include <Eigen/Dense>
+#include <vector>
+
+namespace softgrains
+{
+class DeformableGrain;
+
+/// One row pair (normal, tangent) per contact side on the grain: the relative-velocity
+/// contribution sum_k w_k v_{node_k} . (n, t), with w = +1 on the node side and
+/// -(1 - xi), -xi on the segment side.
+/// Invariants after condense(): G = K^-1 H^T (n_dofs x 2k), W = H G (2k x 2k, symmetric
+/// positive definite), u = H v_free + W r for the impulses r applied so far.
+struct ContactBlock
+{
+  struct Row
+  {
+    unsigned n_nodes = 1;
+    unsigned node[2] = {0, 0};
+    double   weight[2] = {1., 0.};
+    Vec2     n, t;
+  };
+  std::vector<Row> rows;
+  Eigen::MatrixXd  G, W;
+  Eigen::VectorXd  u, r;
+
+  void     clear() { rows.clear(); }
+  unsigned add_row(const Row &row)
+  {
+    rows.push_back(row);
+    return rows.size() - 1;
+  }
+  /// G, W and u = H v_free from the grain's current factorisation; r = 0.
+  void condense(const DeformableGrain &grain, const Eigen::VectorXd &v_free);
+  /// u += W(:, rows of k) dr for a change of impulse (dn, dt) on row k.
+  void apply(unsigned k, double dn, double dt)
+  {
+    u += W.col(2 * k) * dn + W.col(2 * k + 1) * dt;
+    r(2 * k) += dn;
+    r(2 * k + 1) += dt;
+  }
+  /// v_free + G r.
+  Eigen::VectorXd velocity(const Eigen::VectorXd &v_free) const { return rows.empty() ? v_free : Eigen::VectorXd(v_free + G * r); }
+};
+} // namespace softgrains
