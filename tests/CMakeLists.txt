@@ -12,6 +12,7 @@ set(SOFTGRAINS_TESTS
   run_output
   walls_materials
   deformable_grain
+  single_grain
 )
 foreach(t ${SOFTGRAINS_TESTS})
   add_executable(test_${t} test_${t}.cc)

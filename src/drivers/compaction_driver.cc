@@ -126,7 +126,7 @@ std::vector<StableState> CompactionDriver::run(const std::function<void(const St
       st.mean_sweeps = double(sweeps) / std::max(1ul, n);
       Vec2 lo, hi;
       box(lo, hi);
-      st.obs       = measure_state(scene_, stepper_.contacts(), stepper_.settings().h, lo, hi, P_target, obs_);
+      st.obs       = measure_state(scene_, stepper_.contacts(), stepper_.last_step_size(), lo, hi, P_target, obs_);
       st.wall_time = std::chrono::duration<double>(Clock::now() - t0).count();
       char line[320];
       std::snprintf(line, sizeof line,

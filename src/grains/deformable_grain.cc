@@ -23,10 +23,11 @@ Mat4 d2J()
 
 DeformableGrain::DeformableGrain(std::shared_ptr<const MeshTemplate> mesh, std::uint64_t id, const Vec2 &centre,
                                  double radius, unsigned material, const NeoHookean &law, double density,
-                                 Factorisation factorisation)
+                                 Factorisation factorisation, double orientation)
   : mesh_(std::move(mesh)), id_(id), material_(material), radius_(radius), scale_(radius * mesh_->area_scale),
     density_(density), centre0_(centre), law_(law), factorisation_(factorisation)
 {
+  Q_ << std::cos(orientation), -std::sin(orientation), std::sin(orientation), std::cos(orientation);
   u = Eigen::VectorXd::Zero(n_dofs());
   v = Eigen::VectorXd::Zero(n_dofs());
   mass_total_ = density * scale_ * scale_ * mesh_->area;
@@ -55,13 +56,14 @@ DeformableGrain::Evaluation DeformableGrain::evaluate(const Eigen::VectorXd &uu,
       const auto &nodes = m.cells[c];
       Eigen::Matrix<double, 2, 4> x;
       for (unsigned a = 0; a < 4; ++a)
-        x.col(a) = centre0_ + scale_ * m.X[nodes[a]] + uu.segment<2>(2 * nodes[a]);
+        x.col(a) = reference(nodes[a]) + uu.segment<2>(2 * nodes[a]);
       Mat2   F[MeshTemplate::n_q];
       double J[MeshTemplate::n_q], w[MeshTemplate::n_q];
       double Jint = 0.;
       for (unsigned q = 0; q < MeshTemplate::n_q; ++q)
         {
-          F[q] = x * m.grad[c][q] * inv_s; // F_ij = sum_a x_a,i dN_a/dX_j
+          // X = centre + s Q X^, so dN/dX = Q dN/dX^ / s; F_ij = sum_a x_a,i dN_a/dX_j.
+          F[q] = x * m.grad[c][q] * Q_.transpose() * inv_s;
           J[q] = F[q].determinant();
           w[q] = m.JxW[c][q] * s2;
           if (!(J[q] > 0.))
@@ -91,7 +93,7 @@ DeformableGrain::Evaluation DeformableGrain::evaluate(const Eigen::VectorXd &uu,
           e += law_.psi_iso(F[q]) * w[q];
           // B: dF_ij / dx_ak = delta_ik dN_a/dX_j, rows (ij), columns (a k).
           Mat48                               B = Mat48::Zero();
-          const Eigen::Matrix<double, 4, 2> g = m.grad[c][q] * inv_s;
+          const Eigen::Matrix<double, 4, 2> g = m.grad[c][q] * Q_.transpose() * inv_s;
           for (unsigned a = 0; a < 4; ++a)
             for (unsigned i = 0; i < 2; ++i)
               for (unsigned j = 0; j < 2; ++j)
@@ -136,10 +138,23 @@ std::vector<double> DeformableGrain::cell_dilatation() const
         x.col(a) = position(m.cells[c][a]);
       double Jint = 0.;
       for (unsigned q = 0; q < MeshTemplate::n_q; ++q)
-        Jint += (x * m.grad[c][q] / scale_).determinant() * m.JxW[c][q] * scale_ * scale_;
+        Jint += (x * m.grad[c][q] * Q_.transpose() / scale_).determinant() * m.JxW[c][q] * scale_ * scale_;
       out[c] = Jint / (m.cell_area[c] * scale_ * scale_);
     }
   return out;
+}
+
+Vec2 DeformableGrain::centroid() const
+{
+  // Consistent-mass centroid: sum_ab M_ab x_b / total mass (exact area centroid for Q1).
+  Eigen::VectorXd x(n_dofs());
+  for (unsigned a = 0; a < mesh_->n_nodes(); ++a)
+    x.segment<2>(2 * a) = position(a);
+  const Eigen::VectorXd Mx = mass_times(x);
+  Vec2                  c  = Vec2::Zero();
+  for (unsigned a = 0; a < mesh_->n_nodes(); ++a)
+    c += Mx.segment<2>(2 * a);
+  return c / mass_total_;
 }
 
 Eigen::VectorXd DeformableGrain::mass_times(const Eigen::VectorXd &x) const
@@ -194,10 +209,13 @@ Eigen::VectorXd DeformableGrain::newton_free_velocity(const Eigen::VectorXd &vk)
             for (Eigen::SparseMatrix<double>::InnerIterator it(mesh_->mass, k); it; ++it)
               for (unsigned i = 0; i < 2; ++i)
                 K_dense_(2 * it.row() + i, 2 * it.col() + i) += mf * it.value();
+          // K^ must be positive definite for W = H K^-1 H^T to be a compliance: if the
+          // tangent's negative part outweighs M / (h theta)^2 (high pressure, strongly
+          // distorted iterate), the step is cut, which raises M relative to h^2 K_t.
           llt_.compute(K_dense_);
-          use_ldlt_ = llt_.info() != Eigen::Success;
-          if (use_ldlt_)
-            ldlt_.compute(K_dense_);
+          if (llt_.info() != Eigen::Success)
+            throw NumericalError("grain " + std::to_string(id_) +
+                                 ": M + h^2 theta^2 K_t is not positive definite");
         }
     }
   else
@@ -220,8 +238,9 @@ Eigen::VectorXd DeformableGrain::newton_free_velocity(const Eigen::VectorXd &vk)
               *pattern_done_ = true;
             }
           sparse_ldlt_->factorize(K_sparse_);
-          if (sparse_ldlt_->info() != Eigen::Success)
-            throw NumericalError("grain " + std::to_string(id_) + ": sparse factorisation of M + h^2 theta^2 K_t failed");
+          if (sparse_ldlt_->info() != Eigen::Success || (sparse_ldlt_->vectorD().array() <= 0.).any())
+            throw NumericalError("grain " + std::to_string(id_) +
+                                 ": M + h^2 theta^2 K_t is not positive definite");
         }
     }
   if (ev.inverted)
@@ -234,7 +253,7 @@ Eigen::VectorXd DeformableGrain::solve(const Eigen::VectorXd &x) const
 {
   if (factorisation_ == Factorisation::sparse)
     return sparse_ldlt_->solve(x);
-  return use_ldlt_ ? Eigen::VectorXd(ldlt_.solve(x)) : Eigen::VectorXd(llt_.solve(x));
+  return llt_.solve(x);
 }
 
 void DeformableGrain::end_step(const Eigen::VectorXd &vel)

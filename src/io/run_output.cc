@@ -126,7 +126,7 @@ void RunOutput::record(const StableState &state, const Scene &scene, const Morea
   write_file_atomically(dir_ + "/compaction.csv", csv());
   write_file_atomically(dir_ + "/summary.json", json(scene, stepper, state.wall_time, false));
   if (snapshots_)
-    snapshots_->write(scene, stepper.contacts(), stepper.settings().h, stepper.time());
+    snapshots_->write(scene, stepper.contacts(), stepper.last_step_size(), stepper.time());
 }
 
 void RunOutput::finish(const Scene &scene, const MoreauJean &stepper, double wall_time)

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <functional>
 
 namespace softgrains
@@ -263,6 +265,9 @@ NlgsReport MoreauJean::attempt(double h)
         }
       if (!std::isfinite(change))
         throw NumericalError("Newton: non-finite velocity");
+      if (std::getenv("SOFTGRAINS_DEBUG_NEWTON"))
+        std::fprintf(stderr, "t %.4e it %u change %.3e sweeps %u node contacts %zu quad %.2e\n", t_, it, change, rep.sweeps,
+                     node_contacts_.size(), rep.quad_norm);
       if (change <= newton_.tolerance)
         {
           converged = true;
@@ -277,6 +282,7 @@ NlgsReport MoreauJean::attempt(double h)
     ++capped_;
   rigid_.update_positions(h, theta);
   t_ += h;
+  last_h_ = h;
   timings_.total += seconds_since(t0);
   return rep;
 }
@@ -296,6 +302,8 @@ NlgsReport MoreauJean::step()
         if (scene_.deformable.empty() || depth >= newton_.max_cuts)
           throw NumericalError(std::string(e.what()) + " at t = " + std::to_string(t_) + " s after " +
                                std::to_string(depth) + " step cuts (h = " + std::to_string(h) + " s)");
+        if (std::getenv("SOFTGRAINS_DEBUG_CUTS"))
+          std::fprintf(stderr, "step cut at t = %.6e s, h = %.3e: %s\n", t_, h, e.what());
         scene_.q = q0;
         scene_.v = v0;
         for (DeformableGrain &g : scene_.deformable)

@@ -36,9 +36,15 @@ private:
 /// How the Moreau–Jean iteration matrix K^ = M + h^2 theta^2 K_t is factorised.
 enum class Factorisation
 {
-  dense, ///< Eigen LLT (LDLT if LLT fails): small templates
+  dense, ///< Eigen LLT: small templates
   sparse ///< Eigen SimplicialLDLT, pattern analysed once per grain: large templates
 };
+
+/// Dense up to `dense_up_to` DOFs, sparse above (measured crossover: docs/performance.md).
+inline Factorisation choose_factorisation(unsigned n_dofs, unsigned dense_up_to = 200)
+{
+  return n_dofs <= dense_up_to ? Factorisation::dense : Factorisation::sparse;
+}
 
 /// State: displacement u and velocity v of every node (2 per node, x then y), relative to the
 /// reference configuration X = centre + s X_template, s = R * area_scale.
@@ -46,8 +52,11 @@ enum class Factorisation
 class DeformableGrain
 {
 public:
+  /// `orientation`: angle [rad] by which the template is turned in the reference
+  /// configuration.
   DeformableGrain(std::shared_ptr<const MeshTemplate> mesh, std::uint64_t id, const Vec2 &centre, double radius,
-                  unsigned material, const NeoHookean &law, double density, Factorisation factorisation);
+                  unsigned material, const NeoHookean &law, double density, Factorisation factorisation,
+                  double orientation = 0.);
 
   const MeshTemplate &mesh() const { return *mesh_; }
   std::uint64_t       id() const { return id_; }
@@ -55,7 +64,7 @@ public:
   double              radius() const { return radius_; }
   unsigned            n_dofs() const { return mesh_->n_dofs(); }
   double              mass() const { return mass_total_; }
-  Vec2                reference(unsigned a) const { return centre0_ + scale_ * mesh_->X[a]; }
+  Vec2                reference(unsigned a) const { return centre0_ + scale_ * (Q_ * mesh_->X[a]); }
   Vec2                position(unsigned a) const { return reference(a) + u.segment<2>(2 * a); }
   Vec2                velocity(unsigned a) const { return v.segment<2>(2 * a); }
 
@@ -74,6 +83,8 @@ public:
                       std::vector<Eigen::Triplet<double>> *K_sparse) const;
   /// Mean J and area of the current state, volumetric strain -ln(A/A0) for the snapshots.
   Evaluation state() const { return evaluate(u, nullptr, nullptr, nullptr); }
+  /// Centroid of the current configuration (area-weighted).
+  Vec2 centroid() const;
   /// Per-cell mean dilatation J_tilde of the current state.
   std::vector<double> cell_dilatation() const;
 
@@ -102,6 +113,7 @@ private:
   unsigned                            material_;
   double                              radius_, scale_, density_, mass_total_;
   Vec2                                centre0_;
+  Mat2                                Q_; ///< reference orientation of the template
   NeoHookean                          law_;
   Factorisation                       factorisation_;
 
@@ -110,8 +122,6 @@ private:
   Eigen::VectorXd u_n_, v_n_, f_ext_, rhs_n_;
   Eigen::MatrixXd K_dense_;
   Eigen::LLT<Eigen::MatrixXd>  llt_;
-  Eigen::LDLT<Eigen::MatrixXd> ldlt_;
-  bool                         use_ldlt_ = false;
   Eigen::SparseMatrix<double>                    K_sparse_;
   FreshOnCopy<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>> sparse_ldlt_;
   FreshOnCopy<bool>                                               pattern_done_; ///< false until analysed

@@ -77,6 +77,9 @@ public:
   const std::vector<NodeContact> &node_contacts() const { return node_contacts_; }
   /// Newton iterations of the last step (0 without deformable grains) and step cuts so far.
   unsigned                    newton_iterations() const { return newton_its_; }
+  /// Length of the last completed (sub)step: impulses of contacts() are over this time, so
+  /// forces are r / last_step_size() (it is h unless the step was cut).
+  double                      last_step_size() const { return last_h_; }
   unsigned long               step_cuts() const { return cuts_; }
   double                      time() const { return t_; }
   unsigned long               steps() const { return n_steps_; }
@@ -105,6 +108,7 @@ private:
   std::vector<NodeContact>  node_contacts_, node_previous_;
   std::vector<ContactBlock> blocks_;
   unsigned             newton_its_ = 0;
+  double               last_h_     = 0.;
   unsigned long        cuts_       = 0;
   double               t_ = 0.;
   unsigned long        n_steps_ = 0, capped_ = 0, total_sweeps_ = 0, total_updates_ = 0;

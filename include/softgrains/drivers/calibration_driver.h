@@ -1,0 +1,56 @@
+#pragma once
+// Single-grain calibration (Cantor et al. 2020, Fig. 5): one deformable grain between four
+// rigid frictionless walls, box side = grain diameter at the start (phi_p,0 = pi/4).
+#include <softgrains/nscd/moreau_jean.h>
+
+#include <functional>
+#include <ostream>
+#include <vector>
+
+namespace softgrains
+{
+struct CalibrationSettings
+{
+  /// Target grain packing fractions phi_p = A_grain / L^2, increasing, > pi/4: the walls are
+  /// driven (velocity mode) to the box side of each target in ramp_steps, then held.
+  std::vector<double> phi_targets;
+  double        young_modulus   = 1e7;
+  unsigned      ramp_steps      = 200;
+  unsigned      hold_window     = 100;
+  double        stability_tol   = 1e-4; ///< relative change of P_p over a hold window
+  unsigned long max_level_steps = 20000;
+  unsigned      progress_every  = 0;
+};
+
+struct CalibrationState
+{
+  unsigned      increment = 0;
+  double        phi_p = 0., P_p = 0., P_over_E = 0., eps_v = 0., K_p_over_E = 0.;
+  double        J_min = 0., J_max = 0.;    ///< pointwise over the grain's quadrature points
+  double        area_change = 0.;          ///< A/A0 - 1
+  double        max_penetration = 0.;      ///< m, node-to-wall
+  unsigned long steps = 0;
+  bool          stable = true;
+  unsigned      newton_iterations = 0;     ///< of the last step
+  double        wall_time = 0.;
+};
+
+/// The scene: grain 0 of scene.deformable, and the four walls of add_box_walls (velocity
+/// mode) at x, y in [0, 2R].
+class CalibrationDriver
+{
+public:
+  CalibrationDriver(Scene &scene, MoreauJean &stepper, const CalibrationSettings &s, std::ostream &log);
+  /// Runs the increments; K_p = dP_p/d eps_v (centred differences) is filled at the end.
+  std::vector<CalibrationState> run(const std::function<void(const CalibrationState &)> &on_state = {});
+
+private:
+  double box_side() const;
+  double wall_pressure() const;
+
+  Scene              &scene_;
+  MoreauJean         &stepper_;
+  CalibrationSettings settings_;
+  std::ostream       &log_;
+};
+} // namespace softgrains
