@@ -6,7 +6,8 @@
 //    confined incompressible body: the void space can only be filled at increasing pressure);
 //  * Eq. 5 fits it over that whole range with R^2 > 0.99; b within 0.08-0.15 (the paper's
 //    b = 0.12 depends on the range fitted; not tuned towards);
-//  * incompressibility: the grain area changes by less than 0.1 % up to the end (P_p/E ~ 0.5);
+//  * incompressibility: the grain area changes by less than 0.1 % up to the end (P_p/E = 0.36
+//    at phi_p = 0.975; beyond 0.975 this mesh's pressure stops rising, see docs/validation.md);
 //  * no locking: two mesh resolutions give P_p within 2 % at phi_p = 0.95;
 //  * robustness: no inverted element (J > 0 everywhere), penetration of the walls below 1e-3 d.
 #include <softgrains/drivers/calibration_driver.h>
@@ -37,7 +38,7 @@ std::vector<CalibrationState> calibrate(const std::string &mesh, std::vector<dou
                             choose_factorisation(t->n_dofs(), env("DENSE", 200)), M_PI / t->boundary.size());
   add_box_walls(s, 2 * R, 2 * R, WallMode::velocity, 0.);
   s.finalize();
-  MoreauJean mj(s, TimeSettings{env("H", 1e-5), 1., 0.02 * R}, NlgsSettings{1e-6, 1e-5, 2000}, NewtonSettings{env("NTOL", 1e-9), 30, 8});
+  MoreauJean mj(s, TimeSettings{env("H", 1e-5), 1., 0.02 * R}, NlgsSettings{1e-6, 1e-5, 2000}, NewtonSettings{env("NTOL", 1e-7), 30, 8});
   CalibrationSettings cs;
   cs.phi_targets   = targets;
   cs.young_modulus = E;
@@ -59,7 +60,7 @@ TEST(SingleGrain, CompactionCurveAndEq5)
   for (double p = 0.80; p < 0.9705; p += 0.01)
     targets.push_back(p);
   targets.push_back(0.975);
-  const char *mesh = std::getenv("MESH") ? std::getenv("MESH") : "disk_q80";
+  const char *mesh = std::getenv("MESH") ? std::getenv("MESH") : "disk_q192";
   const auto  st   = calibrate(mesh, targets);
   std::vector<double> phi, P;
   for (const CalibrationState &s : st)
@@ -68,8 +69,30 @@ TEST(SingleGrain, CompactionCurveAndEq5)
       P.push_back(s.P_over_E);
       std::printf("phi_p %.5f P/E %.5e K/E %.4e J [%.4f %.4f] dA/A0 %.2e pen/d %.1e newton %u\n", s.phi_p, s.P_over_E,
                   s.K_p_over_E, s.J_min, s.J_max, s.area_change, s.max_penetration / 1e-3, s.newton_iterations);
+      EXPECT_TRUE(s.stable) << s.phi_p;
+      EXPECT_GT(s.J_min, 0.) << "no inverted element";
+      EXPECT_LT(std::abs(s.area_change), 1e-3) << "incompressible: area within 0.1 %";
+      EXPECT_LT(s.max_penetration, 1e-3 * 1e-3) << "penetration below 1e-3 d";
     }
+  for (unsigned k = 1; k < P.size(); ++k)
+    EXPECT_GT(P[k], P[k - 1]) << "monotonic at phi_p = " << phi[k];
+  EXPECT_GE(phi.back(), 0.97);
   const Eq5Fit f = fit_eq5(phi, P, M_PI / 4.);
   std::printf("Eq. 5 fit over phi_p in [%.4f, %.4f]: b = %.4f, phi_p,max = %.5f, R^2 = %.5f\n", f.phi_from, f.phi_to, f.b,
               f.phi_max, f.r2);
+  EXPECT_GT(f.r2, 0.99);
+  EXPECT_GT(f.b, 0.08);
+  EXPECT_LT(f.b, 0.15);
+}
+
+TEST(SingleGrain, NoLockingTwoMeshesAgreeAtPhi095)
+{
+  // Same targets on two resolutions; at phi_p = 0.95 the pressures agree within 2 %.
+  const std::vector<double> targets = {0.80, 0.85, 0.90, 0.95};
+  const auto a = calibrate("disk_q192", targets), b = calibrate("disk_q320", targets);
+  const double Pa = a.back().P_over_E, Pb = b.back().P_over_E;
+  std::printf("phi_p 0.95: P_p/E = %.5f (disk_q192), %.5f (disk_q320), relative difference %.2f %%\n", Pa, Pb,
+              100. * std::abs(Pa - Pb) / Pb);
+  EXPECT_NEAR(a.back().phi_p, 0.95, 1e-3);
+  EXPECT_LT(std::abs(Pa - Pb) / Pb, 0.02);
 }

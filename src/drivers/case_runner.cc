@@ -1,4 +1,5 @@
 #include <softgrains/drivers/case_runner.h>
+#include <softgrains/drivers/calibration_driver.h>
 #include <softgrains/drivers/compaction_driver.h>
 #include <softgrains/io/run_output.h>
 
@@ -54,8 +55,38 @@ Scene build_scene(const RunParameters &p)
   return s;
 }
 
+namespace
+{
+int run_calibration(const RunParameters &p)
+{
+  const auto   t0 = std::chrono::steady_clock::now();
+  const double R  = 0.5 * p.sample.mean_diameter;
+  Scene        scene;
+  scene.materials = MaterialTable(p.materials, p.friction_rule, 0.); // Cantor: frictionless walls
+  const auto mesh = MeshTemplate::load(p.mesh_file);
+  // A facet, not a vertex, faces each wall: a compressed polygon touching a frictionless wall
+  // with a vertex is an unstable equilibrium (turning lowers its energy).
+  scene.deformable.emplace_back(mesh, 0, Vec2(R, R), R, 0, NeoHookean::from_young_poisson(p.young_modulus, p.poisson_ratio),
+                                p.materials[0].density, choose_factorisation(mesh->n_dofs(), p.dense_up_to),
+                                M_PI / mesh->boundary.size());
+  add_box_walls(scene, 2. * R, 2. * R, WallMode::velocity, 0.);
+  scene.finalize();
+  RunOutput out(p);
+  out.log() << "softgrains: " << p.file << "\n  calibration: one deformable grain, mesh " << mesh->name << " ("
+            << mesh->cells.size() << " cells, " << mesh->n_dofs() << " DOFs), nu = " << p.poisson_ratio
+            << "\n  output: " << out.directory() << "\n";
+  MoreauJean        stepper(scene, p.time, p.nlgs, p.newton);
+  CalibrationDriver driver(scene, stepper, p.calibration, out.log());
+  const auto states = driver.run([&](const CalibrationState &st) { out.record(st, scene, stepper); });
+  out.finish(states, scene, stepper, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  return 0;
+}
+} // namespace
+
 int run_case(const RunParameters &p)
 {
+  if (p.driver == "calibration")
+    return run_calibration(p);
   const auto t0    = std::chrono::steady_clock::now();
   Scene      scene = build_scene(p); // before the run folder: bad input leaves nothing behind
   RunOutput  out(p);

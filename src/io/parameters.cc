@@ -19,11 +19,44 @@ namespace
 {
 void declare(ParameterHandler &prm)
 {
-  prm.declare_entry("Driver", "compaction", Patterns::Selection("compaction"),
+  prm.declare_entry("Driver", "compaction", Patterns::Selection("compaction|calibration"),
                     "What the run does. compaction: isotropic compaction in a pressure-controlled box of four "
-                    "force-driven walls, one output row per stable state.");
-  prm.declare_entry("Grain model", "rigid", Patterns::Selection("rigid"),
-                    "rigid: rigid disks (the limiting case of deformable grains).");
+                    "force-driven walls, one output row per stable state. calibration: one deformable grain of "
+                    "diameter 'Mean diameter' between four rigid frictionless walls, box side = diameter at the "
+                    "start (phi_p,0 = pi/4), driven through 'Packing fractions' (Cantor et al. 2020, Fig. 5).");
+  prm.declare_entry("Grain model", "rigid", Patterns::Selection("rigid|deformable"),
+                    "rigid: rigid disks (the limiting case). deformable: plane-strain neo-Hookean finite-element "
+                    "grains on the mesh template 'Mesh' (subsection Deformable grains).");
+
+  prm.enter_subsection("Deformable grains");
+  prm.declare_entry("Mesh", "meshes/disk_q192.msh", Patterns::Anything(),
+                    "Mesh template (gmsh file, unit-radius disk): absolute, relative to the .prm file, or relative "
+                    "to the softgrains source folder (meshes/README.md lists them).");
+  prm.declare_entry("Poisson ratio", "0.4999", Patterns::Double(-0.99, 0.49999),
+                    "nu of the neo-Hookean law [-], below 0.5 (nearly incompressible: 0.4999).");
+  prm.declare_entry("Dense factorisation up to", "200", Patterns::Integer(0),
+                    "Grains with at most this many DOFs factorise M + h^2 theta^2 K_t densely (Eigen LLT), larger "
+                    "ones with a sparse LDLT [DOFs].");
+  prm.declare_entry("Newton tolerance", "1e-7", Patterns::Double(0.),
+                    "Newton stops when h theta max|dv| (the position change of one more iteration) is below this "
+                    "times the grain diameter [-].");
+  prm.declare_entry("Newton maximum iterations", "30", Patterns::Integer(1), "Per step; then the step is cut.");
+  prm.declare_entry("Maximum step cuts", "8", Patterns::Integer(0),
+                    "A failing step (inverted element, Newton not converging, K^ not positive definite) is halved at "
+                    "most this many times in a row before the run stops with a message.");
+  prm.leave_subsection();
+
+  prm.enter_subsection("Calibration");
+  prm.declare_entry("Packing fractions", "0.80, 0.82, 0.84, 0.86, 0.88, 0.90, 0.92, 0.94, 0.95, 0.96, 0.97, 0.975",
+                    Patterns::List(Patterns::Double(0.786, 0.9999), 1),
+                    "Increasing targets phi_p = A_grain / L^2 [-], each above pi/4.");
+  prm.declare_entry("Ramp steps", "50", Patterns::Integer(1), "Steps over which the walls move to the next target.");
+  prm.declare_entry("Hold window", "20", Patterns::Integer(1),
+                    "Steps between two checks of P_p; an increment is stable when P_p changed by less than "
+                    "'Stability tolerance' (relative) over one window.");
+  prm.declare_entry("Stability tolerance", "1e-4", Patterns::Double(0.), "Relative change of P_p over a hold window [-].");
+  prm.declare_entry("Maximum steps per increment", "20000", Patterns::Integer(1), "Then recorded as not stable.");
+  prm.leave_subsection();
 
   prm.enter_subsection("Sample");
   prm.declare_entry("Number of grains", "200", Patterns::Integer(1), "Number of disks N_p.");
@@ -209,7 +242,47 @@ RunParameters read_parameters(const std::string &file)
 
   RunParameters p;
   p.file   = file;
-  p.driver = prm.get("Driver");
+  p.driver      = prm.get("Driver");
+  p.deformable  = prm.get("Grain model") == "deformable";
+  prm.enter_subsection("Deformable grains");
+  p.mesh_file         = prm.get("Mesh");
+  p.poisson_ratio     = prm.get_double("Poisson ratio");
+  p.dense_up_to       = prm.get_integer("Dense factorisation up to");
+  p.newton.tolerance      = prm.get_double("Newton tolerance");
+  p.newton.max_iterations = prm.get_integer("Newton maximum iterations");
+  p.newton.max_cuts       = prm.get_integer("Maximum step cuts");
+  prm.leave_subsection();
+  prm.enter_subsection("Calibration");
+  p.calibration.phi_targets     = doubles(prm.get("Packing fractions"));
+  p.calibration.ramp_steps      = prm.get_integer("Ramp steps");
+  p.calibration.hold_window     = prm.get_integer("Hold window");
+  p.calibration.stability_tol   = prm.get_double("Stability tolerance");
+  p.calibration.max_level_steps = prm.get_integer("Maximum steps per increment");
+  prm.leave_subsection();
+  for (unsigned k = 1; k < p.calibration.phi_targets.size(); ++k)
+    if (!(p.calibration.phi_targets[k] > p.calibration.phi_targets[k - 1]))
+      invalid(file, "subsection Calibration, parameter 'Packing fractions'", "targets must increase");
+  if (p.deformable || p.driver == "calibration")
+    {
+      const std::filesystem::path m(p.mesh_file);
+      std::vector<std::filesystem::path> tried = {m};
+      if (m.is_relative())
+        tried = {std::filesystem::path(file).parent_path() / m, std::filesystem::path(SOFTGRAINS_SOURCE_DIR) / m};
+      p.mesh_file.clear();
+      for (const auto &t : tried)
+        if (std::filesystem::exists(t))
+          {
+            p.mesh_file = t.string();
+            break;
+          }
+      if (p.mesh_file.empty())
+        invalid(file, "subsection Deformable grains, parameter 'Mesh'",
+                "'" + m.string() + "' not found (relative paths: to the .prm file or the softgrains source folder)");
+    }
+  if (p.driver == "compaction" && p.deformable)
+    invalid(file, "parameter 'Grain model' = deformable with 'Driver' = compaction",
+            "deformable grain-grain contact (node-to-segment) is not implemented yet; use Driver = calibration "
+            "for one deformable grain, or Grain model = rigid");
   const std::filesystem::path dir = std::filesystem::path(file).parent_path();
 
   prm.enter_subsection("Sample");
@@ -309,6 +382,7 @@ RunParameters read_parameters(const std::string &file)
   prm.enter_subsection("Compaction");
   p.compaction.levels          = doubles(prm.get("Pressure levels"));
   p.compaction.young_modulus   = p.young_modulus;
+  p.calibration.young_modulus  = p.young_modulus;
   p.compaction.ramp_steps      = prm.get_integer("Ramp steps");
   p.compaction.hold_window     = prm.get_integer("Hold window");
   p.compaction.stability_tol   = prm.get_double("Stability tolerance");
@@ -334,6 +408,7 @@ RunParameters read_parameters(const std::string &file)
   p.snapshots                  = prm.get_bool("Snapshots");
   p.plots                      = prm.get_bool("Plots");
   p.compaction.progress_every  = prm.get_integer("Progress interval");
+  p.calibration.progress_every = p.compaction.progress_every;
   prm.leave_subsection();
   if (p.output_directory.empty())
     invalid(file, "subsection Output, parameter 'Directory'", "must not be empty");

@@ -1,5 +1,6 @@
 #include <softgrains/io/atomic_file.h>
 #include <softgrains/io/run_output.h>
+#include <softgrains/observables/compaction_fits.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -138,17 +139,85 @@ void RunOutput::finish(const Scene &scene, const MoreauJean &stepper, double wal
                 "done: %lu steps in %.2f s (detection %.2f s, NLGS %.2f s, %lu steps at the sweep cap)\n", stepper.steps(),
                 wall_time, t.detection, t.nlgs, stepper.capped_steps());
   log() << line;
-  if (p_.plots)
-    {
-      const std::string script = std::string(SOFTGRAINS_SOURCE_DIR) + "/scripts/plot_compaction.py";
-      const std::string cmd    = "/usr/bin/python3 '" + script + "' '" + dir_ + "' > '" + dir_ + "/plot.log' 2>&1";
-      if (std::system(cmd.c_str()) != 0)
-        log() << "warning: plots not written (see " << dir_ << "/plot.log; they need python3-matplotlib)\n";
-      else
-        log() << "plots: " << dir_ << "/phi_P.png, " << dir_ << "/Z_phi.png\n";
-    }
+  plot("plot_compaction.py", "phi_P.png, Z_phi.png");
   log() << "results: " << dir_ << "/compaction.csv, summary.json" << (p_.snapshots ? ", snapshots.xdmf (ParaView)" : "")
         << "\n";
+  log().flush();
+}
+
+void RunOutput::plot(const char *script, const char *outputs)
+{
+  if (!p_.plots)
+    return;
+  const std::string path = std::string(SOFTGRAINS_SOURCE_DIR) + "/scripts/" + script;
+  const std::string cmd  = "/usr/bin/python3 '" + path + "' '" + dir_ + "' > '" + dir_ + "/plot.log' 2>&1";
+  if (std::system(cmd.c_str()) != 0)
+    log() << "warning: plots not written (see " << dir_ << "/plot.log; they need python3-matplotlib)\n";
+  else
+    log() << "plots: " << outputs << " in " << dir_ << "\n";
+}
+
+std::string RunOutput::calibration_csv() const
+{
+  std::ostringstream o;
+  o << "increment,phi_p,P_p,P_p_over_E,eps_v,K_p_over_E,J_min,J_max,area_change,max_penetration_over_d,stable,steps,"
+       "newton_iterations,wall_time\n";
+  for (const CalibrationState &s : calibration_)
+    {
+      const double vals[] = {double(s.increment), s.phi_p, s.P_p, s.P_over_E, s.eps_v, s.K_p_over_E, s.J_min, s.J_max,
+                             s.area_change, s.max_penetration / p_.sample.mean_diameter, double(s.stable), double(s.steps),
+                             double(s.newton_iterations), s.wall_time};
+      for (unsigned k = 0; k < sizeof vals / sizeof vals[0]; ++k)
+        o << (k ? "," : "") << num(vals[k]);
+      o << "\n";
+    }
+  return o.str();
+}
+
+std::string RunOutput::calibration_json(const Scene &scene, const MoreauJean &stepper, double wall_time, bool final) const
+{
+  std::vector<double> phi, P;
+  for (const CalibrationState &s : calibration_)
+    phi.push_back(s.phi_p), P.push_back(s.P_over_E);
+  const Eq5Fit       f = fit_eq5(phi, P, M_PI / 4.);
+  const StepTimings &t = stepper.timings();
+  std::ostringstream o;
+  const DeformableGrain &g = scene.deformable.front();
+  o << "{\n  \"parameter_file\": " << json_string(p_.file) << ",\n  \"driver\": \"calibration\",\n  \"complete\": "
+    << (final ? "true" : "false") << ",\n  \"machine\": " << json_string(machine_description())
+    << ",\n  \"mesh\": " << json_string(g.mesh().name) << ",\n  \"cells\": " << g.mesh().cells.size()
+    << ",\n  \"dofs\": " << g.n_dofs() << ",\n  \"poisson_ratio\": " << num(p_.poisson_ratio)
+    << ",\n  \"time_step\": " << num(p_.time.h) << ",\n  \"steps\": " << stepper.steps()
+    << ",\n  \"step_cuts\": " << stepper.step_cuts() << ",\n  \"eq5_fit\": {\"b\": " << num(f.b)
+    << ", \"phi_p_max\": " << num(f.phi_max) << ", \"r2\": " << num(f.r2) << ", \"phi_p_from\": " << num(f.phi_from)
+    << ", \"phi_p_to\": " << num(f.phi_to) << ", \"points\": " << f.n << "},\n  \"wall_time\": {\"total\": " << num(wall_time)
+    << ", \"step_loop\": " << num(t.total) << ", \"fe\": " << num(t.fe) << ", \"detection\": " << num(t.detection)
+    << ", \"nlgs\": " << num(t.nlgs) << "}\n}\n";
+  return o.str();
+}
+
+void RunOutput::record(const CalibrationState &state, const Scene &scene, const MoreauJean &stepper)
+{
+  calibration_.push_back(state);
+  write_file_atomically(dir_ + "/calibration.csv", calibration_csv());
+  write_file_atomically(dir_ + "/summary.json", calibration_json(scene, stepper, state.wall_time, false));
+  if (snapshots_)
+    snapshots_->write(scene, stepper.contacts(), stepper.last_step_size(), stepper.time());
+}
+
+void RunOutput::finish(const std::vector<CalibrationState> &states, const Scene &scene, const MoreauJean &stepper,
+                       double wall_time)
+{
+  calibration_ = states; // now with K_p
+  write_file_atomically(dir_ + "/calibration.csv", calibration_csv());
+  write_file_atomically(dir_ + "/summary.json", calibration_json(scene, stepper, wall_time, true));
+  char line[200];
+  std::snprintf(line, sizeof line, "done: %lu steps, %lu step cuts, %.2f s (FE %.2f s, NLGS %.2f s)\n", stepper.steps(),
+                stepper.step_cuts(), wall_time, stepper.timings().fe, stepper.timings().nlgs);
+  log() << line;
+  plot("plot_calibration.py", "calibration.png");
+  log() << "results: " << dir_ << "/calibration.csv, summary.json (Eq. 5 fit)"
+        << (p_.snapshots ? ", snapshots.xdmf (ParaView)" : "") << "\n";
   log().flush();
 }
 } // namespace softgrains

@@ -3,6 +3,7 @@
 
 #include <hdf5.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
@@ -103,8 +104,8 @@ void SnapshotWriter::write(const Scene &scene, const std::vector<Contact> &conta
   {
     // Each wall as a segment spanning the grains' extent along it.
     const unsigned W = scene.walls.size();
-    Vec2           lo = scene.position(0), hi = lo;
-    for (unsigned i = 0; i < N; ++i)
+    Vec2 lo = scene.position(0), hi = lo;
+    for (unsigned i = 0; i < scene.n_bodies(); ++i)
       lo = lo.cwiseMin(scene.position(i)), hi = hi.cwiseMax(scene.position(i));
     const double           ext = (hi - lo).norm();
     std::vector<double>    pts(6 * W);
@@ -122,9 +123,46 @@ void SnapshotWriter::write(const Scene &scene, const std::vector<Contact> &conta
     dataset(g, "lines", lines, W, 2);
     H5Gclose(g);
   }
+  unsigned n_nodes = 0, n_cells = 0;
+  if (!scene.deformable.empty())
+    {
+      // Deformable grains: their meshes in the current configuration, with the mean dilatation
+      // J of each cell and the volumetric strain -ln J (the colouring of Cantor's Fig. 1).
+      std::vector<double>    pts, disp, J, eps, gid;
+      std::vector<long long> quads;
+      for (const DeformableGrain &g : scene.deformable)
+        {
+          const unsigned base = n_nodes;
+          for (unsigned a = 0; a < g.mesh().n_nodes(); ++a)
+            {
+              const Vec2 x = g.position(a);
+              pts.insert(pts.end(), {x.x(), x.y(), 0.});
+              disp.insert(disp.end(), {g.u(2 * a), g.u(2 * a + 1), 0.});
+            }
+          const std::vector<double> Jc = g.cell_dilatation();
+          for (unsigned c = 0; c < g.mesh().cells.size(); ++c)
+            {
+              const auto &v = g.mesh().cells[c]; // deal.II order 0,1,2,3 -> counter-clockwise 0,1,3,2
+              quads.insert(quads.end(), {base + v[0], base + v[1], base + v[3], base + v[2]});
+              J.push_back(Jc[c]);
+              eps.push_back(-std::log(Jc[c]));
+              gid.push_back(double(g.id()));
+            }
+          n_nodes += g.mesh().n_nodes();
+          n_cells += g.mesh().cells.size();
+        }
+      const hid_t g = H5Gcreate2(file, "deformable", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+      dataset(g, "points", pts, n_nodes, 3);
+      dataset(g, "displacement", disp, n_nodes, 3);
+      dataset(g, "cells", quads, n_cells, 4);
+      dataset(g, "J", J, n_cells, 1);
+      dataset(g, "volumetric_strain", eps, n_cells, 1);
+      dataset(g, "grain_id", gid, n_cells, 1);
+      H5Gclose(g);
+    }
   H5Fclose(file);
   commit_file(path);
-  entries_.push_back({name, time, N, unsigned(contacts.size()), unsigned(scene.walls.size())});
+  entries_.push_back({name, time, N, unsigned(contacts.size()), unsigned(scene.walls.size()), n_nodes, n_cells});
   write_xdmf();
 }
 
@@ -141,7 +179,25 @@ void SnapshotWriter::write_xdmf() const
       {
         x << " <Grid Name=\"" << block << "\" GridType=\"Uniform\"><Time Value=\"" << e.time << "\"/>\n";
         const std::string N = std::to_string(e.n_grains), M = std::to_string(e.n_contacts), W = std::to_string(e.n_walls);
-        if (std::string(block) == "grains")
+        if (std::string(block) == "deformable")
+          {
+            const std::string nn = std::to_string(e.n_nodes), nc = std::to_string(e.n_cells);
+            x << "  <Topology TopologyType=\"Quadrilateral\" NumberOfElements=\"" << nc << "\">";
+            item(e.file, "/deformable/cells", nc + " 4", "Int");
+            x << "</Topology>\n  <Geometry GeometryType=\"XYZ\">";
+            item(e.file, "/deformable/points", nn + " 3", "Float");
+            x << "</Geometry>\n";
+            for (const char *a : {"J", "volumetric_strain", "grain_id"})
+              {
+                x << "  <Attribute Name=\"" << a << "\" AttributeType=\"Scalar\" Center=\"Cell\">";
+                item(e.file, std::string("/deformable/") + a, nc, "Float");
+                x << "</Attribute>\n";
+              }
+            x << "  <Attribute Name=\"displacement\" AttributeType=\"Vector\" Center=\"Node\">";
+            item(e.file, "/deformable/displacement", nn + " 3", "Float");
+            x << "</Attribute>\n";
+          }
+        else if (std::string(block) == "grains")
           {
             x << "  <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << N << "\" NodesPerElement=\"1\"/>\n  <Geometry GeometryType=\"XYZ\">";
             item(e.file, "/grains/centres", N + " 3", "Float");
@@ -184,8 +240,13 @@ void SnapshotWriter::write_xdmf() const
     x << "</Grid>\n";
   };
   x << "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n<Xdmf Version=\"2.0\">\n<Domain>\n";
-  collection("grains");
-  collection("contacts");
+  if (!entries_.empty() && entries_.back().n_cells > 0)
+    collection("deformable");
+  if (!entries_.empty() && entries_.back().n_grains > 0)
+    {
+      collection("grains");
+      collection("contacts");
+    }
   collection("walls");
   x << "</Domain>\n</Xdmf>\n";
   write_file_atomically(directory_ + "/snapshots.xdmf", x.str());

@@ -289,8 +289,10 @@ NlgsReport MoreauJean::attempt(double h)
 
 NlgsReport MoreauJean::step()
 {
-  // Step cut: a failed attempt (inverted element, Newton not converging) is undone and the
-  // interval is covered by two half steps, recursively, at most max_cuts deep.
+  // Step cut: a failed attempt (inverted element, Newton not converging, K^ not positive
+  // definite) is undone and its interval covered by two half steps, recursively, at most
+  // max_cuts deep. The depth that worked is kept for the following steps (no attempt is wasted
+  // on a size that just failed) and relaxed by one level after 20 clean steps.
   std::function<NlgsReport(double, unsigned)> advance = [&](double h, unsigned depth) -> NlgsReport {
     const std::vector<Vec3> q0 = scene_.q, v0 = scene_.v;
     try
@@ -311,11 +313,21 @@ NlgsReport MoreauJean::step()
         contacts_.swap(previous_);
         node_contacts_.swap(node_previous_);
         ++cuts_;
+        clean_steps_ = 0;
+        level_       = std::max(level_, depth + 1);
         advance(0.5 * h, depth + 1);
         return advance(0.5 * h, depth + 1);
       }
   };
-  const NlgsReport rep = advance(time_.h, 0);
+  const unsigned level = level_, n = 1u << level;
+  NlgsReport     rep;
+  for (unsigned k = 0; k < n; ++k)
+    rep = advance(time_.h / n, level);
+  if (level_ > 0 && ++clean_steps_ >= 20)
+    {
+      --level_;
+      clean_steps_ = 0;
+    }
   ++n_steps_;
   return rep;
 }

@@ -2,6 +2,7 @@
 // Everything a run reads from its .prm file (deal.II ParameterHandler syntax). Declaration,
 // parsing and validation live in src/io/parameters.cc, the only place that includes
 // deal.II's ParameterHandler.
+#include <softgrains/drivers/calibration_driver.h>
 #include <softgrains/drivers/compaction_driver.h>
 #include <softgrains/grains/material.h>
 #include <softgrains/nscd/moreau_jean.h>
@@ -17,7 +18,13 @@ namespace softgrains
 struct RunParameters
 {
   std::string file;   ///< the .prm it came from
-  std::string driver; ///< "compaction"
+  std::string driver; ///< "compaction" or "calibration"
+  bool        deformable = false; ///< Grain model = deformable
+  std::string mesh_file;          ///< resolved path of the mesh template
+  double      poisson_ratio = 0.4999;
+  unsigned    dense_up_to   = 200;
+  NewtonSettings      newton;
+  CalibrationSettings calibration;
 
   SampleSpec  sample;
   std::string positions_file;

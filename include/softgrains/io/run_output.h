@@ -23,6 +23,10 @@ public:
   /// Everything written here goes to the terminal and to <dir>/log.
   std::ostream &log() { return *log_; }
   void          record(const StableState &state, const Scene &scene, const MoreauJean &stepper);
+  /// Calibration driver: one row per increment (calibration.csv), snapshot.
+  void record(const CalibrationState &state, const Scene &scene, const MoreauJean &stepper);
+  /// Calibration: final CSV (with K_p), JSON with the Eq. 5 fit, plot.
+  void finish(const std::vector<CalibrationState> &states, const Scene &scene, const MoreauJean &stepper, double wall_time);
   /// Final JSON (timings, totals) and plots.
   void          finish(const Scene &scene, const MoreauJean &stepper, double wall_time);
   const std::string &directory() const { return dir_; }
@@ -38,5 +42,9 @@ private:
   std::unique_ptr<std::ostream>   log_;
   std::unique_ptr<SnapshotWriter> snapshots_;
   std::vector<StableState>        states_;
+  std::vector<CalibrationState>   calibration_;
+  std::string calibration_csv() const;
+  std::string calibration_json(const Scene &scene, const MoreauJean &stepper, double wall_time, bool final) const;
+  void        plot(const char *script, const char *outputs);
 };
 } // namespace softgrains

@@ -26,7 +26,7 @@ private:
   {
     std::string file;
     double      time;
-    unsigned    n_grains, n_contacts, n_walls;
+    unsigned    n_grains, n_contacts, n_walls, n_nodes, n_cells;
   };
   std::vector<Entry> entries_;
 };

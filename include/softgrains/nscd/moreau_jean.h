@@ -109,6 +109,8 @@ private:
   std::vector<ContactBlock> blocks_;
   unsigned             newton_its_ = 0;
   double               last_h_     = 0.;
+  unsigned             level_      = 0; ///< current step subdivision: 2^level substeps per step
+  unsigned             clean_steps_ = 0;
   unsigned long        cuts_       = 0;
   double               t_ = 0.;
   unsigned long        n_steps_ = 0, capped_ = 0, total_sweeps_ = 0, total_updates_ = 0;
