@@ -9,6 +9,9 @@ deal_ii_initialize_cached_variables()
 project(softgrains CXX)
 
 set(CMAKE_CXX_STANDARD 17)
+# Built where it runs (scripts/setup.sh builds on the machine), so the vector units of this CPU
+# are used (AVX2/FMA for Eigen's dense kernels). Turn off to build a portable binary.
+option(SOFTGRAINS_NATIVE "Compile with -march=native" ON)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
@@ -20,6 +23,9 @@ target_include_directories(softgrains_lib PUBLIC ${CMAKE_SOURCE_DIR}/include)
 target_link_libraries(softgrains_lib Eigen3::Eigen)
 target_compile_definitions(softgrains_lib PUBLIC SOFTGRAINS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 deal_ii_setup_target(softgrains_lib)
+if(SOFTGRAINS_NATIVE)
+  target_compile_options(softgrains_lib PUBLIC -march=native)
+endif()
 
 add_executable(softgrains app/main.cc)
 target_link_libraries(softgrains softgrains_lib)

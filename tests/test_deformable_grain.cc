@@ -85,6 +85,12 @@ TEST(DeformableGrain, ForceAndTangentMatchFiniteDifferences)
   EXPECT_LT(ferr / fscale, 1e-6);
   EXPECT_LT(kerr / kscale, 1e-6);
   EXPECT_LT((K - K.transpose()).cwiseAbs().maxCoeff() / kscale, 1e-12) << "hyperelastic: symmetric";
+  // The sparse path assembles into the template's pattern: same matrix.
+  std::vector<double> values;
+  g.evaluate(u, nullptr, nullptr, &values);
+  Eigen::SparseMatrix<double> Ks = g.mesh().pattern;
+  std::copy(values.begin(), values.end(), Ks.valuePtr());
+  EXPECT_LT((Eigen::MatrixXd(Ks) - K).cwiseAbs().maxCoeff() / kscale, 1e-14);
 }
 
 TEST(DeformableGrain, ObjectiveUnderLargeRotations)
@@ -105,6 +111,20 @@ TEST(DeformableGrain, ObjectiveUnderLargeRotations)
       EXPECT_LT(std::abs(ev.energy) / (3.3e6 * 1e-6), 1e-10) << angle;
       EXPECT_NEAR(ev.area / A0, 1., 1e-12) << angle;
     }
+}
+
+TEST(NeoHookean, FusedEvaluationMatchesReference)
+{
+  const NeoHookean law = NeoHookean::from_young_poisson(1e7, 0.4999);
+  Mat2             F;
+  F << 0.9, 0.3, -0.2, 1.2;
+  double psi;
+  Mat2   P;
+  Mat4   A;
+  law.evaluate(F, psi, P, &A);
+  EXPECT_NEAR(psi, law.psi_iso(F), 1e-9 * std::abs(law.psi_iso(F)));
+  EXPECT_LT((P - law.P_iso(F)).norm(), 1e-12 * law.P_iso(F).norm());
+  EXPECT_LT((A - law.A_iso(F)).norm(), 1e-12 * law.A_iso(F).norm());
 }
 
 TEST(DeformableGrain, PatchTest)

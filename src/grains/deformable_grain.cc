@@ -34,8 +34,7 @@ DeformableGrain::DeformableGrain(std::shared_ptr<const MeshTemplate> mesh, std::
 }
 
 DeformableGrain::Evaluation DeformableGrain::evaluate(const Eigen::VectorXd &uu, Eigen::VectorXd *f_int,
-                                                      Eigen::MatrixXd *K_dense,
-                                                      std::vector<Eigen::Triplet<double>> *K_sparse) const
+                                                      Eigen::MatrixXd *K_dense, std::vector<double> *K_sparse) const
 {
   const MeshTemplate &m = *mesh_;
   const double        inv_s = 1. / scale_, s2 = scale_ * scale_;
@@ -47,7 +46,7 @@ DeformableGrain::Evaluation DeformableGrain::evaluate(const Eigen::VectorXd &uu,
   if (K_dense)
     K_dense->setZero(n_dofs(), n_dofs());
   if (K_sparse)
-    K_sparse->clear();
+    K_sparse->assign(m.pattern.nonZeros(), 0.);
   static const Mat4 D2J = d2J();
   const bool        need_K = K_dense || K_sparse;
 
@@ -90,7 +89,11 @@ DeformableGrain::Evaluation DeformableGrain::evaluate(const Eigen::VectorXd &uu,
       const double dU = law_.kappa * NeoHookean::dU(Jt);
       for (unsigned q = 0; q < MeshTemplate::n_q; ++q)
         {
-          e += law_.psi_iso(F[q]) * w[q];
+          double psi;
+          Mat2   P;
+          Mat4   A;
+          law_.evaluate(F[q], psi, P, need_K ? &A : nullptr);
+          e += psi * w[q];
           // B: dF_ij / dx_ak = delta_ik dN_a/dX_j, rows (ij), columns (a k).
           Mat48                               B = Mat48::Zero();
           const Eigen::Matrix<double, 4, 2> g = m.grad[c][q] * Q_.transpose() * inv_s;
@@ -99,30 +102,30 @@ DeformableGrain::Evaluation DeformableGrain::evaluate(const Eigen::VectorXd &uu,
               for (unsigned j = 0; j < 2; ++j)
                 B(2 * i + j, 2 * a + i) = g(a, j);
           const Mat2 FiT = F[q].inverse().transpose();
-          fe += B.transpose() * vec(law_.P_iso(F[q])) * w[q];
+          fe += B.transpose() * vec(P) * w[q];
           gJ += B.transpose() * vec(J[q] * FiT) * w[q]; // A0 dJ_tilde/dx
           if (need_K)
-            Ke += B.transpose() * ((law_.A_iso(F[q]) + dU * D2J) * w[q]) * B;
+            Ke += B.transpose() * ((A + dU * D2J) * w[q]) * B;
         }
       ev.energy += e;
       fe += dU * gJ;
       if (need_K)
         Ke += (law_.kappa * NeoHookean::d2U(Jt) / A0) * gJ * gJ.transpose();
-      for (unsigned a = 0; a < 4; ++a)
+      if (f_int)
+        for (unsigned a = 0; a < 4; ++a)
+          f_int->segment<2>(2 * nodes[a]) += fe.segment<2>(2 * a);
+      if (K_sparse)
         {
-          if (f_int)
-            f_int->segment<2>(2 * nodes[a]) += fe.segment<2>(2 * a);
-          for (unsigned b = 0; b < 4; ++b)
-            for (unsigned i = 0; i < 2; ++i)
-              for (unsigned k = 0; k < 2; ++k)
-                {
-                  const double val = Ke(2 * a + i, 2 * b + k);
-                  if (K_dense)
-                    (*K_dense)(2 * nodes[a] + i, 2 * nodes[b] + k) += val;
-                  if (K_sparse)
-                    K_sparse->emplace_back(2 * nodes[a] + i, 2 * nodes[b] + k, val);
-                }
+          const auto &entry = m.cell_entry[c];
+          double     *val   = K_sparse->data();
+          for (unsigned r = 0; r < 8; ++r)
+            for (unsigned q = 0; q < 8; ++q)
+              val[entry[8 * r + q]] += Ke(r, q);
         }
+      if (K_dense)
+        for (unsigned a = 0; a < 4; ++a)
+          for (unsigned b = 0; b < 4; ++b)
+            K_dense->block<2, 2>(2 * nodes[a], 2 * nodes[b]) += Ke.block<2, 2>(2 * a, 2 * b);
     }
   return ev;
 }
@@ -220,18 +223,15 @@ Eigen::VectorXd DeformableGrain::newton_free_velocity(const Eigen::VectorXd &vk)
     }
   else
     {
-      std::vector<Eigen::Triplet<double>> t;
-      ev = evaluate(uk, &f, nullptr, &t);
+      std::vector<double> values;
+      ev = evaluate(uk, &f, nullptr, &values);
       if (!ev.inverted)
         {
-          for (auto &x : t)
-            x = Eigen::Triplet<double>(x.row(), x.col(), c * x.value());
-          for (int k = 0; k < mesh_->mass.outerSize(); ++k)
-            for (Eigen::SparseMatrix<double>::InnerIterator it(mesh_->mass, k); it; ++it)
-              for (unsigned i = 0; i < 2; ++i)
-                t.emplace_back(2 * it.row() + i, 2 * it.col() + i, mf * it.value());
-          K_sparse_.resize(n_dofs(), n_dofs());
-          K_sparse_.setFromTriplets(t.begin(), t.end());
+          if (K_sparse_.nonZeros() == 0)
+            K_sparse_ = mesh_->pattern;
+          double *val = K_sparse_.valuePtr();
+          for (std::size_t k = 0; k < values.size(); ++k)
+            val[k] = c * values[k] + mf * mesh_->pattern_mass[k];
           if (!*pattern_done_)
             {
               sparse_ldlt_->analyzePattern(K_sparse_);

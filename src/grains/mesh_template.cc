@@ -7,6 +7,7 @@
 #include <deal.II/grid/grid_in.h>
 #include <deal.II/grid/tria.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -90,6 +91,38 @@ std::shared_ptr<const MeshTemplate> MeshTemplate::load(const std::string &msh_fi
     }
   t->mass.resize(t->n_nodes(), t->n_nodes());
   t->mass.setFromTriplets(m.begin(), m.end());
+
+  // Stiffness pattern and the map from cell entries to its value array.
+  {
+    std::vector<Eigen::Triplet<double>> p;
+    for (const auto &nodes : t->cells)
+      for (unsigned a = 0; a < 4; ++a)
+        for (unsigned b = 0; b < 4; ++b)
+          for (unsigned i = 0; i < 2; ++i)
+            for (unsigned k = 0; k < 2; ++k)
+              p.emplace_back(2 * nodes[a] + i, 2 * nodes[b] + k, 0.);
+    t->pattern.resize(t->n_dofs(), t->n_dofs());
+    t->pattern.setFromTriplets(p.begin(), p.end());
+    t->pattern.makeCompressed();
+    auto position = [&](unsigned row, unsigned col) {
+      const int *inner = t->pattern.innerIndexPtr();
+      const int *b = inner + t->pattern.outerIndexPtr()[col], *e = inner + t->pattern.outerIndexPtr()[col + 1];
+      return int(std::lower_bound(b, e, int(row)) - inner);
+    };
+    for (const auto &nodes : t->cells)
+      {
+        std::array<int, 64> entry;
+        for (unsigned r = 0; r < 8; ++r)
+          for (unsigned c = 0; c < 8; ++c)
+            entry[8 * r + c] = position(2 * nodes[r / 2] + r % 2, 2 * nodes[c / 2] + c % 2);
+        t->cell_entry.push_back(entry);
+      }
+    t->pattern_mass.assign(t->pattern.nonZeros(), 0.);
+    for (int k = 0; k < t->mass.outerSize(); ++k)
+      for (Eigen::SparseMatrix<double>::InnerIterator it(t->mass, k); it; ++it)
+        for (unsigned i = 0; i < 2; ++i)
+          t->pattern_mass[position(2 * it.row() + i, 2 * it.col() + i)] += it.value();
+  }
 
   // Boundary polyline: each boundary edge oriented with its cell on the left, then chained.
   std::map<unsigned, unsigned> next;

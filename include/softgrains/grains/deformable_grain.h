@@ -78,9 +78,10 @@ public:
     bool   inverted = false;       ///< some J <= 0 (nothing else is then valid)
   };
   /// Energy, internal force f = dE/du and (optionally) the tangent K = d2E/du2 at displacement
-  /// uu. Pass nullptr for what is not needed.
+  /// uu, dense or as values on the template's pattern (MeshTemplate::pattern). Pass nullptr for
+  /// what is not needed.
   Evaluation evaluate(const Eigen::VectorXd &uu, Eigen::VectorXd *f_int, Eigen::MatrixXd *K_dense,
-                      std::vector<Eigen::Triplet<double>> *K_sparse) const;
+                      std::vector<double> *K_pattern = nullptr) const;
   /// Mean J and area of the current state, volumetric strain -ln(A/A0) for the snapshots.
   Evaluation state() const { return evaluate(u, nullptr, nullptr, nullptr); }
   /// Centroid of the current configuration (area-weighted).

@@ -28,6 +28,13 @@ struct MeshTemplate
   std::vector<unsigned>                boundary;  ///< boundary nodes, counter-clockwise, closed
   Eigen::SparseMatrix<double>          mass;      ///< scalar consistent mass, n x n, unit rho and R
   double                               area = 0.; ///< of the polygonal mesh, unit radius
+  /// Sparsity pattern of the 2n x 2n stiffness (nodes sharing a cell), values zero; the
+  /// consistent mass on that pattern (unit rho and R); and for each cell the position in
+  /// the pattern's value array of each entry (r, c), r, c = 2a + i of the cell's 8 DOFs.
+  /// Grains assemble straight into a copy of the pattern: no triplets, no sorting.
+  Eigen::SparseMatrix<double>          pattern;
+  std::vector<double>                  pattern_mass;
+  std::vector<std::array<int, 64>>     cell_entry;
   /// Length factor applied on top of R so that the mesh area is pi R^2.
   double area_scale = 1.;
 

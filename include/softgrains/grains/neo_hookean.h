@@ -43,6 +43,38 @@ struct NeoHookean
     return mu * std::pow(J, -2. / 3.) * (F - (F.squaredNorm() + 1.) / 3. * FiT);
   }
 
+  /// psi_iso, P_iso and (if A != nullptr) A_iso at once, sharing J^(-2/3) and F^-T (the hot
+  /// path of the assembly; the separate functions above are the readable reference and are
+  /// checked against it in the tests).
+  void evaluate(const Mat2 &F, double &psi, Mat2 &P, Mat4 *A) const
+  {
+    const double J   = F.determinant();
+    const double c   = 1. / std::cbrt(J);
+    const double a   = c * c; // J^(-2/3)
+    const double I   = F.squaredNorm() + 1.;
+    Mat2         FiT;
+    FiT << F(1, 1) / J, -F(1, 0) / J, -F(0, 1) / J, F(0, 0) / J;
+    psi = 0.5 * mu * (a * I - 3.);
+    P   = mu * a * (F - I / 3. * FiT);
+    if (!A)
+      return;
+    // dP[dF] = mu (da F + a dF) - mu/3 (da I F^-T + a dI F^-T - a I F^-T dF^T F^-T),
+    // da = -2/3 a F^-T:dF, dI = 2 F:dF; column 2k+l is dF = e_k (x) e_l.
+    for (int k = 0; k < 2; ++k)
+      for (int l = 0; l < 2; ++l)
+        {
+          const double da = -2. / 3. * a * FiT(k, l), dI = 2. * F(k, l);
+          // (F^-T dF^T F^-T)_ij = F^-T_il F^-T_kj for dF = e_k (x) e_l.
+          Mat2 dP = (mu * da - mu / 3. * (da * I + a * dI) / 1.) * Mat2::Zero();
+          for (int i = 0; i < 2; ++i)
+            for (int j = 0; j < 2; ++j)
+              dP(i, j) = mu * da * F(i, j) - mu / 3. * (da * I + a * dI) * FiT(i, j) +
+                         mu / 3. * a * I * FiT(i, l) * FiT(k, j);
+          dP(k, l) += mu * a;
+          A->col(2 * k + l) << dP(0, 0), dP(0, 1), dP(1, 0), dP(1, 1);
+        }
+  }
+
   /// dP_iso/dF as a 4x4 matrix on (F00, F01, F10, F11): column kl is dP for dF = e_k (x) e_l.
   Mat4 A_iso(const Mat2 &F) const
   {
