@@ -13,6 +13,7 @@ set(SOFTGRAINS_TESTS
   walls_materials
   deformable_grain
   single_grain
+  newton_convergence
 )
 foreach(t ${SOFTGRAINS_TESTS})
   add_executable(test_${t} test_${t}.cc)

@@ -35,7 +35,7 @@ std::vector<CalibrationState> calibrate(const std::string &mesh, std::vector<dou
   // A facet, not a vertex, faces each wall: a compressed polygon touching a frictionless wall
   // with a vertex is an unstable equilibrium (turning lowers its energy).
   s.deformable.emplace_back(t, 0, Vec2(R, R), R, 0, NeoHookean::from_young_poisson(E, 0.4999), 1000.,
-                            choose_factorisation(t->n_dofs(), env("DENSE", 200)), M_PI / t->boundary.size());
+                            choose_factorisation(t->n_dofs(), env("DENSE", 100)), M_PI / t->boundary.size());
   add_box_walls(s, 2 * R, 2 * R, WallMode::velocity, 0.);
   s.finalize();
   MoreauJean mj(s, TimeSettings{env("H", 1e-5), 1., 0.02 * R}, NlgsSettings{1e-6, 1e-5, 2000}, NewtonSettings{env("NTOL", 1e-7), 30, 8});

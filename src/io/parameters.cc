@@ -34,7 +34,7 @@ void declare(ParameterHandler &prm)
                     "to the softgrains source folder (meshes/README.md lists them).");
   prm.declare_entry("Poisson ratio", "0.4999", Patterns::Double(-0.99, 0.49999),
                     "nu of the neo-Hookean law [-], below 0.5 (nearly incompressible: 0.4999).");
-  prm.declare_entry("Dense factorisation up to", "200", Patterns::Integer(0),
+  prm.declare_entry("Dense factorisation up to", "100", Patterns::Integer(0),
                     "Grains with at most this many DOFs factorise M + h^2 theta^2 K_t densely (Eigen LLT), larger "
                     "ones with a sparse LDLT [DOFs].");
   prm.declare_entry("Newton tolerance", "1e-7", Patterns::Double(0.),

@@ -204,6 +204,7 @@ NlgsReport MoreauJean::attempt(double h)
 
   NlgsReport rep;
   newton_its_     = 0;
+  newton_history_.clear();
   bool converged  = G == 0;
   for (unsigned it = 0; it < std::max(1u, newton_.max_iterations); ++it)
     {
@@ -265,6 +266,7 @@ NlgsReport MoreauJean::attempt(double h)
         }
       if (!std::isfinite(change))
         throw NumericalError("Newton: non-finite velocity");
+      newton_history_.push_back(change);
       if (std::getenv("SOFTGRAINS_DEBUG_NEWTON"))
         std::fprintf(stderr, "t %.4e it %u change %.3e sweeps %u node contacts %zu quad %.2e\n", t_, it, change, rep.sweeps,
                      node_contacts_.size(), rep.quad_norm);

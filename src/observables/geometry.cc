@@ -10,8 +10,10 @@ namespace
 // Antiderivative of sqrt(r^2 - x^2).
 double chord_primitive(double x, double r)
 {
+  // (r - x)(r + x) rather than r^2 - x^2: exactly 0 at x = +-r even when the compiler
+  // contracts to fused multiply-adds.
   x = std::clamp(x, -r, r);
-  return 0.5 * (x * std::sqrt(std::max(0., r * r - x * x)) + r * r * std::asin(x / r));
+  return 0.5 * (x * std::sqrt(std::max(0., (r - x) * (r + x))) + r * r * std::asin(x / r));
 }
 
 // Area of the disk (centred at the origin) in the quadrant {x <= X, y <= Y}:
@@ -25,7 +27,7 @@ double quadrant_area(double X, double Y, double r)
     return 2. * (chord_primitive(X, r) - chord_primitive(-r, r));
   // Where |x| < xb = sqrt(r^2 - Y^2) the chord is cut at Y (integrand s + Y); outside it the
   // whole chord counts if Y > 0 (integrand 2 s) and nothing if Y < 0.
-  const double xb = std::sqrt(r * r - Y * Y);
+  const double xb = std::sqrt(std::max(0., (r - Y) * (r + Y)));
   auto         whole = [&](double a, double b) { // integral of 2 s over [a, b]
     return b > a ? 2. * (chord_primitive(b, r) - chord_primitive(a, r)) : 0.;
   };

@@ -41,7 +41,7 @@ enum class Factorisation
 };
 
 /// Dense up to `dense_up_to` DOFs, sparse above (measured crossover: docs/performance.md).
-inline Factorisation choose_factorisation(unsigned n_dofs, unsigned dense_up_to = 200)
+inline Factorisation choose_factorisation(unsigned n_dofs, unsigned dense_up_to = 100)
 {
   return n_dofs <= dense_up_to ? Factorisation::dense : Factorisation::sparse;
 }

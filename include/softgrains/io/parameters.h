@@ -22,7 +22,7 @@ struct RunParameters
   bool        deformable = false; ///< Grain model = deformable
   std::string mesh_file;          ///< resolved path of the mesh template
   double      poisson_ratio = 0.4999;
-  unsigned    dense_up_to   = 200;
+  unsigned    dense_up_to   = 100;
   NewtonSettings      newton;
   CalibrationSettings calibration;
 

@@ -77,6 +77,8 @@ public:
   const std::vector<NodeContact> &node_contacts() const { return node_contacts_; }
   /// Newton iterations of the last step (0 without deformable grains) and step cuts so far.
   unsigned                    newton_iterations() const { return newton_its_; }
+  /// h theta max|v_{k+1} - v_k| / d of each Newton iteration of the last attempt.
+  const std::vector<double>  &newton_history() const { return newton_history_; }
   /// Length of the last completed (sub)step: impulses of contacts() are over this time, so
   /// forces are r / last_step_size() (it is h unless the step was cut).
   double                      last_step_size() const { return last_h_; }
@@ -108,6 +110,7 @@ private:
   std::vector<NodeContact>  node_contacts_, node_previous_;
   std::vector<ContactBlock> blocks_;
   unsigned             newton_its_ = 0;
+  std::vector<double>  newton_history_;
   double               last_h_     = 0.;
   unsigned             level_      = 0; ///< current step subdivision: 2^level substeps per step
   unsigned             clean_steps_ = 0;
