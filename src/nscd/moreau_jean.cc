@@ -146,31 +146,30 @@ void MoreauJean::build_node_relations(double h, const std::vector<Eigen::VectorX
     }
 }
 
-void MoreauJean::warm_start()
+namespace
 {
-  // Both lists are sorted by key: merge, and take the previous step's impulses.
-  auto p = previous_.begin();
-  for (Contact &c : contacts_)
+/// Both lists are sorted by key(): one merge carries the previous impulses over.
+template <class C>
+void carry_impulses(std::vector<C> &now, const std::vector<C> &before, bool friction)
+{
+  auto p = before.begin();
+  for (C &c : now)
     {
-      while (p != previous_.end() && p->key() < c.key())
+      while (p != before.end() && p->key() < c.key())
         ++p;
-      if (p != previous_.end() && p->key() == c.key())
+      if (p != before.end() && p->key() == c.key())
         {
           c.rn = p->rn;
-          c.rt = effects_.friction ? p->rt : 0.;
+          c.rt = friction ? p->rt : 0.;
         }
     }
-  auto q = node_previous_.begin();
-  for (NodeContact &c : node_contacts_)
-    {
-      while (q != node_previous_.end() && q->key() < c.key())
-        ++q;
-      if (q != node_previous_.end() && q->key() == c.key())
-        {
-          c.rn = q->rn;
-          c.rt = effects_.friction ? q->rt : 0.;
-        }
-    }
+}
+} // namespace
+
+void MoreauJean::warm_start()
+{
+  carry_impulses(contacts_, previous_, effects_.friction);
+  carry_impulses(node_contacts_, node_previous_, effects_.friction);
 }
 
 NlgsReport MoreauJean::attempt(double h)

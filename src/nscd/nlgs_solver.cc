@@ -10,8 +10,28 @@ namespace
 {
 struct SweepNorms
 {
-  double sum_dr2 = 0., sum_r2 = 0., sum_r = 0., max_dr = 0.;
+  double sum_dr2 = 0., sum_r2 = 0., sum_r = 0., max_dr = 0.; ///< max_dr holds |dr|^2 until the sweep ends
   unsigned active = 0;
+
+  /// One contact's update (dn, dt) and new impulse (rn, rt).
+  void add(double dn, double dt, double rn, double rt)
+  {
+    const double d2 = dn * dn + dt * dt, r2 = rn * rn + rt * rt;
+    sum_dr2 += d2;
+    max_dr = std::max(max_dr, d2);
+    sum_r2 += r2;
+    sum_r += std::sqrt(r2);
+    active += (rn > 0.);
+  }
+  /// Frictionless update: no tangential part, no square root.
+  void add_normal(double dn, double rn)
+  {
+    sum_dr2 += dn * dn;
+    max_dr = std::max(max_dr, dn * dn);
+    sum_r2 += rn * rn;
+    sum_r += rn;
+    active += (rn > 0.);
+  }
 };
 
 template <bool Friction>
@@ -35,11 +55,7 @@ void sweep(std::vector<Contact> &contacts, std::vector<Vec3> &v, SweepNorms &s)
             }
           c.rn = rn;
           c.rt = rt;
-          const double d2 = dn * dn + dt * dt;
-          s.sum_dr2 += d2;
-          s.max_dr = std::max(s.max_dr, d2);
-          s.sum_r2 += rn * rn + rt * rt;
-          s.sum_r += std::sqrt(rn * rn + rt * rt);
+          s.add(dn, dt, rn, rt);
         }
       else
         {
@@ -53,12 +69,8 @@ void sweep(std::vector<Contact> &contacts, std::vector<Vec3> &v, SweepNorms &s)
             }
           c.rn     = rn;
           c.status = rn > 0. ? ContactStatus::stick : ContactStatus::open;
-          s.sum_dr2 += dn * dn;
-          s.max_dr = std::max(s.max_dr, dn * dn);
-          s.sum_r2 += rn * rn;
-          s.sum_r += rn;
+          s.add_normal(dn, rn);
         }
-      s.active += (c.rn > 0.);
     }
 }
 
@@ -100,12 +112,7 @@ void sweep(std::vector<NodeContact> &contacts, std::vector<Vec3> &v, std::vector
         }
       c.rn = rn;
       c.rt = rt;
-      const double d2 = dn * dn + dt * dt;
-      s.sum_dr2 += d2;
-      s.max_dr = std::max(s.max_dr, d2);
-      s.sum_r2 += rn * rn + rt * rt;
-      s.sum_r += std::sqrt(rn * rn + rt * rt);
-      s.active += (rn > 0.);
+      s.add(dn, dt, rn, rt);
     }
 }
 } // namespace
