@@ -14,6 +14,7 @@ set(SOFTGRAINS_TESTS
   deformable_grain
   single_grain
   newton_convergence
+  two_grains
 )
 foreach(t ${SOFTGRAINS_TESTS})
   add_executable(test_${t} test_${t}.cc)

@@ -1,6 +1,7 @@
 #include <softgrains/contact/node_detection.h>
 
 #include <algorithm>
+#include <cmath>
 
 namespace softgrains
 {
@@ -59,6 +60,68 @@ void detect_node_contacts(const Scene &scene, double alert, std::vector<NodeCont
             }
         }
     }
+  // Node-to-segment between deformable grains, both directions: every boundary node of A
+  // against the closest boundary segment of B (projection inside the segment), signed gap
+  // along B's outward normal. Pairs are screened by bounding boxes (O(G^2) for now).
+  const unsigned G = scene.deformable.size();
+  std::vector<Vec2> lo(G), hi(G);
+  for (unsigned g = 0; g < G; ++g)
+    {
+      const DeformableGrain &grain = scene.deformable[g];
+      lo[g] = hi[g] = grain.position(grain.mesh().boundary[0]);
+      for (unsigned a : grain.mesh().boundary)
+        lo[g] = lo[g].cwiseMin(grain.position(a)), hi[g] = hi[g].cwiseMax(grain.position(a));
+    }
+  for (unsigned A = 0; A < G; ++A)
+    for (unsigned B = 0; B < G; ++B)
+      {
+        if (A == B || (lo[A].array() > hi[B].array() + alert).any() || (lo[B].array() > hi[A].array() + alert).any())
+          continue;
+        const DeformableGrain &ga = scene.deformable[A], &gb = scene.deformable[B];
+        const auto            &bb = gb.mesh().boundary;
+        const double           mu = scene.materials.mu(ga.material(), gb.material());
+        for (unsigned a : ga.mesh().boundary)
+          {
+            const Vec2 p = ga.position(a);
+            if ((p.array() < lo[B].array() - alert).any() || (p.array() > hi[B].array() + alert).any())
+              continue;
+            double   best = HUGE_VAL, best_gap = 0., best_xi = 0.;
+            unsigned best_k = 0;
+            for (unsigned k = 0; k < bb.size(); ++k)
+              {
+                const Vec2   q0 = gb.position(bb[k]), q1 = gb.position(bb[(k + 1) % bb.size()]);
+                const Vec2   e  = q1 - q0;
+                const double L2 = e.squaredNorm();
+                const double xi = (p - q0).dot(e) / L2;
+                if (xi < 0. || xi > 1.)
+                  continue;
+                const Vec2   n_out = Vec2(e.y(), -e.x()) / std::sqrt(L2); // boundary is counter-clockwise
+                const double gap   = (p - q0).dot(n_out);
+                if (std::abs(gap) < best)
+                  best = std::abs(gap), best_gap = gap, best_xi = xi, best_k = k;
+              }
+            // Penetrations deeper than a quarter of the grain are not this segment's business
+            // (the node is on the far side of B).
+            if (best == HUGE_VAL || best_gap >= alert || best_gap < -0.5 * gb.radius())
+              continue;
+            const Vec2 q0 = gb.position(bb[best_k]), q1 = gb.position(bb[(best_k + 1) % bb.size()]);
+            const Vec2 e  = (q1 - q0).normalized();
+            NodeContact c;
+            c.ga     = A;
+            c.node   = a;
+            c.target = NodeContact::Target::segment;
+            c.b      = B;
+            c.node0  = bb[best_k];
+            c.node1  = bb[(best_k + 1) % bb.size()];
+            c.xi     = best_xi;
+            c.n      = Vec2(e.y(), -e.x());
+            c.t      = Vec2(-c.n.y(), c.n.x());
+            c.point  = q0 + best_xi * (q1 - q0);
+            c.gap    = best_gap;
+            c.mu     = mu;
+            out.push_back(c);
+          }
+      }
   std::sort(out.begin(), out.end(), [](const NodeContact &x, const NodeContact &y) { return x.key() < y.key(); });
 }
 } // namespace softgrains

@@ -1,5 +1,6 @@
 #pragma once
-// Detection for deformable grains: node-to-line (walls) and node-to-disk (rigid grains).
+// Detection for deformable grains: node-to-line (walls), node-to-disk (rigid grains) and
+// node-to-segment (other deformable grains, both directions).
 #include <softgrains/contact/node_contact.h>
 #include <softgrains/scene/scene.h>
 
