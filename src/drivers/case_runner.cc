@@ -43,8 +43,22 @@ Scene build_scene(const RunParameters &p)
     std::mt19937_64 rng(p.sample.seed * 7919 + 17);
     std::shuffle(material.begin(), material.end(), rng);
   }
-  for (unsigned i = 0; i < N; ++i)
-    s.add_grain(i, sample.centres[i], sample.radii[i], material[i]);
+  if (p.deformable)
+    {
+      // One template for all grains, scaled per grain; orientations random (seeded) so that
+      // no mesh direction is preferred.
+      const auto                             mesh = MeshTemplate::load(p.mesh_file);
+      std::mt19937_64                        rng(p.sample.seed * 104729 + 3);
+      std::uniform_real_distribution<double> U(0., 2. * M_PI);
+      for (unsigned i = 0; i < N; ++i)
+        s.deformable.emplace_back(mesh, i, sample.centres[i], sample.radii[i], material[i],
+                                  NeoHookean::from_young_poisson(p.young_modulus, p.poisson_ratio),
+                                  p.materials[material[i]].density, choose_factorisation(mesh->n_dofs(), p.dense_up_to),
+                                  U(rng));
+    }
+  else
+    for (unsigned i = 0; i < N; ++i)
+      s.add_grain(i, sample.centres[i], sample.radii[i], material[i]);
 
   double mass = 0.;
   for (unsigned i = 0; i < N; ++i)
@@ -91,11 +105,12 @@ int run_case(const RunParameters &p)
   Scene      scene = build_scene(p); // before the run folder: bad input leaves nothing behind
   RunOutput  out(p);
   const Effects e  = scene.effects();
-  out.log() << "softgrains: " << p.file << "\n  " << scene.n_grains() << " rigid grains, effects: "
+  out.log() << "softgrains: " << p.file << "\n  " << scene.n_grains() << " rigid grains, " << scene.deformable.size()
+            << " deformable grains, effects: "
             << (e.friction ? "friction" : "frictionless") << (e.gravity ? ", gravity" : "")
             << (p.snapshots ? ", snapshots" : "") << (p.plots ? ", plots" : "") << "\n  output: " << out.directory()
             << "\n";
-  MoreauJean       stepper(scene, p.time, p.nlgs);
+  MoreauJean       stepper(scene, p.time, p.nlgs, p.newton);
   CompactionDriver driver(scene, stepper, p.compaction, p.observables, out.log());
   driver.run([&](const StableState &st) { out.record(st, scene, stepper); });
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -62,13 +62,20 @@ std::vector<StableState> CompactionDriver::run(const std::function<void(const St
   using Clock   = std::chrono::steady_clock;
   const auto t0 = Clock::now();
   std::vector<StableState> states;
-  double grain_area = 0.;
-  for (unsigned i = 0; i < scene_.n_grains(); ++i)
-    grain_area += scene_.grain_area(i);
+  // Rigid grains keep their area; deformable ones are measured in their current shape.
+  const double rigid_area = [&] {
+    double a = 0.;
+    for (unsigned i = 0; i < scene_.n_grains(); ++i)
+      a += scene_.grain_area(i);
+    return a;
+  }();
   auto phi_now = [&]() {
     Vec2 lo, hi;
     box(lo, hi);
-    return grain_area / (hi - lo).prod();
+    double a = rigid_area;
+    for (const DeformableGrain &g : scene_.deformable)
+      a += g.state().area;
+    return a / (hi - lo).prod();
   };
 
   double P_prev = 0.01 * settings_.levels.front() * settings_.young_modulus;
@@ -94,7 +101,7 @@ std::vector<StableState> CompactionDriver::run(const std::function<void(const St
               std::snprintf(line, sizeof line,
                             "level %u/%zu  P/E %.3e  step %lu  t %.4e s  phi %.5f  contacts %zu  sweeps %u%s\n",
                             k + 1, settings_.levels.size(), P / settings_.young_modulus, stepper_.steps(),
-                            stepper_.time(), phi_now(), stepper_.contacts().size(), rep.sweeps,
+                            stepper_.time(), phi_now(), stepper_.contacts().size() + stepper_.node_contacts().size(), rep.sweeps,
                             rep.converged ? "" : " (sweep cap)");
               log_ << line << std::flush;
             }
@@ -126,7 +133,8 @@ std::vector<StableState> CompactionDriver::run(const std::function<void(const St
       st.mean_sweeps = double(sweeps) / std::max(1ul, n);
       Vec2 lo, hi;
       box(lo, hi);
-      st.obs       = measure_state(scene_, stepper_.contacts(), stepper_.last_step_size(), lo, hi, P_target, obs_);
+      st.obs = measure_state(scene_, stepper_.contacts(), stepper_.node_contacts(), stepper_.last_step_size(), lo, hi,
+                             P_target, obs_);
       st.wall_time = std::chrono::duration<double>(Clock::now() - t0).count();
       char line[320];
       std::snprintf(line, sizeof line,

@@ -279,10 +279,6 @@ RunParameters read_parameters(const std::string &file)
         invalid(file, "subsection Deformable grains, parameter 'Mesh'",
                 "'" + m.string() + "' not found (relative paths: to the .prm file or the softgrains source folder)");
     }
-  if (p.driver == "compaction" && p.deformable)
-    invalid(file, "parameter 'Grain model' = deformable with 'Driver' = compaction",
-            "deformable grain-grain contact (node-to-segment) is not implemented yet; use Driver = calibration "
-            "for one deformable grain, or Grain model = rigid");
   const std::filesystem::path dir = std::filesystem::path(file).parent_path();
 
   prm.enter_subsection("Sample");

@@ -97,8 +97,8 @@ std::string RunOutput::json(const Scene &scene, const MoreauJean &stepper, doubl
   std::ostringstream o;
   const StepTimings &t = stepper.timings();
   o << "{\n  \"parameter_file\": " << json_string(p_.file) << ",\n  \"driver\": " << json_string(p_.driver)
-    << ",\n  \"grain_model\": \"rigid\",\n  \"complete\": " << (final ? "true" : "false")
-    << ",\n  \"machine\": " << json_string(machine_description()) << ",\n  \"n_grains\": " << scene.n_grains()
+    << ",\n  \"grain_model\": \"" << (p_.deformable ? "deformable" : "rigid") << "\",\n  \"complete\": " << (final ? "true" : "false")
+    << ",\n  \"machine\": " << json_string(machine_description()) << ",\n  \"n_grains\": " << scene.n_grains() + scene.deformable.size()
     << ",\n  \"mean_diameter\": " << num(p_.sample.mean_diameter) << ",\n  \"young_modulus\": " << num(p_.young_modulus)
     << ",\n  \"friction\": " << (scene.effects().friction ? "true" : "false") << ",\n  \"time_step\": " << num(p_.time.h)
     << ",\n  \"theta\": " << num(p_.time.theta) << ",\n  \"nlgs_tolerance\": " << num(p_.nlgs.tolerance)

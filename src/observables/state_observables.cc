@@ -3,55 +3,171 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 namespace softgrains
 {
-StateObservables measure_state(const Scene &scene, const std::vector<Contact> &contacts, double h,
-                               const Vec2 &lo, const Vec2 &hi, double P, const ObservableSettings &s)
+namespace
+{
+/// One interacting pair of bodies: grains are numbered rigid first, then deformable
+/// (Nr + g); `wall` >= 0 for a grain–wall pair.
+struct Pair
+{
+  unsigned a = 0, b = 0;
+  int      wall = -1;
+  Vec2     f = Vec2::Zero(); ///< total force on a, N/m
+  double   fn_max = 0.;      ///< largest normal force of its contacts (force-carrying test)
+};
+} // namespace
+
+StateObservables measure_state(const Scene &scene, const std::vector<Contact> &contacts,
+                               const std::vector<NodeContact> &node_contacts, double h, const Vec2 &lo, const Vec2 &hi,
+                               double P, const ObservableSettings &s)
 {
   StateObservables o;
   o.box_lo = lo;
   o.box_hi = hi;
-  const unsigned N = scene.n_grains();
-  const double   V = (hi - lo).prod();
+  const unsigned Nr = scene.n_grains(), Nd = scene.deformable.size(), N = Nr + Nd;
+  const double   V  = (hi - lo).prod();
 
-  // Packing fraction of the box and of the bulk window.
-  const Vec2 m = Vec2::Constant(s.bulk_margin * s.mean_diameter);
-  const Vec2 blo = lo + m, bhi = hi - m;
-  double     area = 0., bulk_area = 0.;
-  for (unsigned i = 0; i < N; ++i)
+  // Centroids and areas; packing fraction of the box and of the bulk window.
+  const Vec2          m = Vec2::Constant(s.bulk_margin * s.mean_diameter);
+  const Vec2          blo = lo + m, bhi = hi - m;
+  std::vector<Vec2>   centre(N);
+  double              area = 0., bulk_area = 0.;
+  auto inside = [&](const Vec2 &x) { return x.x() > blo.x() && x.x() < bhi.x() && x.y() > blo.y() && x.y() < bhi.y(); };
+  for (unsigned i = 0; i < Nr; ++i)
     {
+      centre[i] = scene.position(i);
       area += scene.grain_area(i);
       bulk_area += disk_rectangle_area(scene.position(i), scene.grains[i].radius, blo, bhi);
+    }
+  for (unsigned g = 0; g < Nd; ++g)
+    {
+      const DeformableGrain &grain = scene.deformable[g];
+      centre[Nr + g]               = grain.centroid();
+      const std::vector<double> J  = grain.cell_dilatation();
+      for (unsigned c = 0; c < grain.mesh().cells.size(); ++c)
+        {
+          // Cell area and centroid (bilinear cell: mean of its corners is close enough for the
+          // window test; the area is exact).
+          Vec2 x = Vec2::Zero();
+          for (unsigned v : grain.mesh().cells[c])
+            x += 0.25 * grain.position(v);
+          const double a = J[c] * grain.mesh().cell_area[c] * std::pow(grain.radius() * grain.mesh().area_scale, 2);
+          area += a;
+          if (inside(x))
+            bulk_area += a;
+        }
     }
   o.phi      = area / V;
   o.phi_bulk = (bhi - blo).minCoeff() > 0. ? bulk_area / (bhi - blo).prod() : 0.;
 
-  // Force threshold relative to the mean normal force of closed contacts.
-  double   fsum = 0.;
-  unsigned nclosed = 0;
+  // Pairs, stress, cone, penetration.
+  std::map<std::uint64_t, Pair> pairs;
+  // f is the force on body a; a pair of grains is stored once, as (min, max) with the force
+  // on the first.
+  auto add = [&](unsigned a, unsigned b, int wall, const Vec2 &f, double fn) {
+    const bool          w   = wall >= 0;
+    const unsigned      lo_ = w ? a : std::min(a, b), hi_ = w ? 0u : std::max(a, b);
+    const std::uint64_t key = (std::uint64_t(lo_) << 32) | (w ? 0xffff0000u + unsigned(wall) : hi_);
+    Pair               &p   = pairs[key];
+    p.a                     = lo_;
+    p.b                     = hi_;
+    p.wall                  = wall;
+    p.f += (w || a == lo_) ? f : Vec2(-f);
+    p.fn_max = std::max(p.fn_max, fn);
+  };
+  Eigen::Matrix2d sigma = Eigen::Matrix2d::Zero();
+  double          fsum = 0.;
+  unsigned        nclosed = 0, n_sliding = 0, n_frictional = 0;
   for (const Contact &c : contacts)
-    if (c.rn > 0.)
-      fsum += c.rn / h, ++nclosed;
-  const double threshold = nclosed ? s.force_threshold * fsum / nclosed : 0.;
-  auto carries = [&](const Contact &c) { return c.rn > 0. && c.rn / h > threshold; };
+    {
+      const Vec2 f = (c.rn * c.n + c.rt * c.t) / h; // on grain a
+      // Love–Weber: sum over grains of -f (x) (x_c - x_grain).
+      sigma -= f * (c.point - scene.position(c.a)).transpose();
+      if (!scene.is_wall(c.b))
+        sigma += f * (c.point - scene.position(c.b)).transpose();
+      add(c.a, scene.is_wall(c.b) ? 0 : c.b, scene.is_wall(c.b) ? int(c.b - Nr) : -1, f, c.rn / h);
+      if (c.rn > 0.)
+        fsum += c.rn / h, ++nclosed;
+      const double gap = scene.is_wall(c.b) ?
+                           scene.wall_distance(c.b - Nr, scene.position(c.a)) - scene.grains[c.a].radius :
+                           (scene.position(c.a) - scene.position(c.b)).norm() - scene.grains[c.a].radius -
+                             scene.grains[c.b].radius;
+      o.max_penetration = std::max(o.max_penetration, -gap);
+    }
+  for (const NodeContact &c : node_contacts)
+    {
+      const DeformableGrain &A = scene.deformable[c.ga];
+      const Vec2             f = (c.rn * c.n + c.rt * c.t) / h; // on grain A at its node
+      const Vec2             xp = A.position(c.node);
+      sigma -= f * (xp - centre[Nr + c.ga]).transpose();
+      double gap = 0.;
+      if (c.target == NodeContact::Target::segment)
+        {
+          const DeformableGrain &B = scene.deformable[c.b];
+          const Vec2 q0 = B.position(c.node0), q1 = B.position(c.node1), e = (q1 - q0).normalized();
+          sigma += f * (q0 + c.xi * (q1 - q0) - centre[Nr + c.b]).transpose();
+          add(Nr + c.ga, Nr + c.b, -1, f, c.rn / h);
+          gap = (xp - q0).dot(Vec2(e.y(), -e.x()));
+        }
+      else if (scene.is_wall(c.b))
+        {
+          add(Nr + c.ga, 0, int(c.b - Nr), f, c.rn / h);
+          gap = scene.wall_distance(c.b - Nr, xp);
+        }
+      else
+        {
+          sigma += f * (c.point - scene.position(c.b)).transpose();
+          add(Nr + c.ga, c.b, -1, f, c.rn / h);
+          gap = (xp - scene.position(c.b)).norm() - scene.grains[c.b].radius;
+        }
+      if (c.rn > 0.)
+        fsum += c.rn / h, ++nclosed;
+      o.max_penetration = std::max(o.max_penetration, -gap);
+    }
+  const double mean_contact_f = nclosed ? fsum / nclosed : 0.;
+  const double threshold      = s.force_threshold * mean_contact_f;
+  // Coulomb cone on every force-carrying contact; sliding counted on grain contacts with mu > 0.
+  auto cone_and_sliding = [&](double rn, double rt, double mu, bool grain_pair) {
+    if (!(rn > 0.) || rn / h <= threshold)
+      return;
+    o.max_cone_excess = std::max(o.max_cone_excess, (std::abs(rt) - mu * rn) / h);
+    if (grain_pair && mu > 0.)
+      {
+        ++n_frictional;
+        n_sliding += (std::abs(rt) >= mu * rn * (1. - 1e-9));
+      }
+  };
+  for (const Contact &c : contacts)
+    cone_and_sliding(c.rn, c.rt, c.mu, !scene.is_wall(c.b));
+  for (const NodeContact &c : node_contacts)
+    cone_and_sliding(c.rn, c.rt, c.mu, c.target == NodeContact::Target::segment || !scene.is_wall(c.b));
+  if (mean_contact_f > 0.)
+    o.max_cone_excess /= mean_contact_f;
+  o.sigma = sigma / V;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(0.5 * (o.sigma + o.sigma.transpose()));
+  o.sigma1  = eig.eigenvalues()(1);
+  o.sigma2  = eig.eigenvalues()(0);
+  o.P_sigma = 0.5 * (o.sigma1 + o.sigma2);
 
-  // Rattlers, iteratively.
-  const bool          friction = scene.effects().friction;
-  const unsigned      c_min    = friction ? 2 : 3;
-  std::vector<char>   rattler(N, 0);
+  // Rattlers, iteratively, on force-carrying pairs.
+  auto carries = [&](const Pair &p) { return p.fn_max > threshold && p.fn_max > 0.; };
+  const unsigned        c_min = scene.effects().friction ? 2 : 3;
+  std::vector<char>     rattler(N, 0);
   std::vector<unsigned> count(N);
   for (bool changed = true; changed;)
     {
       std::fill(count.begin(), count.end(), 0);
-      for (const Contact &c : contacts)
+      for (const auto &[k, p] : pairs)
         {
-          if (!carries(c) || rattler[c.a])
+          if (!carries(p) || rattler[p.a])
             continue;
-          if (scene.is_wall(c.b))
-            ++count[c.a];
-          else if (!rattler[c.b])
-            ++count[c.a], ++count[c.b];
+          if (p.wall >= 0)
+            ++count[p.a];
+          else if (!rattler[p.b])
+            ++count[p.a], ++count[p.b];
         }
       changed = false;
       for (unsigned i = 0; i < N; ++i)
@@ -59,75 +175,40 @@ StateObservables measure_state(const Scene &scene, const std::vector<Contact> &c
           rattler[i] = 1, changed = true;
     }
 
-  // Connectivity, stress, forces.
-  unsigned n_pairs = 0, n_pairs_star = 0, n_sliding = 0, n_frictional = 0;
-  double   lsum = 0., fn_sum = 0.;
+  unsigned              n_pairs = 0, n_pairs_star = 0;
+  double                lsum = 0., fn_sum = 0.;
   std::vector<unsigned> grain_contacts(N, 0);
-  Eigen::Matrix2d sigma = Eigen::Matrix2d::Zero();
-  for (const Contact &c : contacts)
+  for (const auto &[k, p] : pairs)
     {
-      const Vec2 f = (c.rn * c.n + c.rt * c.t) / h; // on grain a
-      // Love–Weber: sum over grains of -f (x) (x_c - x_grain); a pair gives f_a (x) l.
-      if (scene.is_wall(c.b))
-        sigma -= f * (c.point - scene.position(c.a)).transpose();
-      else
-        sigma += f * (scene.position(c.a) - scene.position(c.b)).transpose();
-      if (!carries(c))
-        continue;
-      o.max_cone_excess = std::max(o.max_cone_excess, (std::abs(c.rt) - c.mu * c.rn) / h);
-      if (scene.is_wall(c.b))
+      if (p.wall >= 0 || !carries(p))
         continue;
       ++n_pairs;
-      lsum += (scene.position(c.a) - scene.position(c.b)).norm();
-      fn_sum += c.rn / h;
-      if (c.mu > 0.)
-        {
-          ++n_frictional;
-          n_sliding += (std::abs(c.rt) >= c.mu * c.rn * (1. - 1e-9));
-        }
-      if (!rattler[c.a] && !rattler[c.b])
+      const Vec2 l = centre[p.a] - centre[p.b];
+      lsum += l.norm();
+      fn_sum += std::abs(p.f.dot(l.normalized()));
+      if (!rattler[p.a] && !rattler[p.b])
         {
           ++n_pairs_star;
-          ++grain_contacts[c.a];
-          ++grain_contacts[c.b];
+          ++grain_contacts[p.a];
+          ++grain_contacts[p.b];
         }
     }
-  o.sigma = sigma / V;
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(0.5 * (o.sigma + o.sigma.transpose()));
-  o.sigma1  = eig.eigenvalues()(1);
-  o.sigma2  = eig.eigenvalues()(0);
-  o.P_sigma = 0.5 * (o.sigma1 + o.sigma2);
-  if (nclosed)
-    o.max_cone_excess /= (fsum / nclosed);
-
-  unsigned n_rattlers = std::count(rattler.begin(), rattler.end(), 1);
-  o.n_force_pairs     = n_pairs;
-  o.Z                 = N ? 2. * n_pairs / N : 0.;
-  o.Z_star            = N > n_rattlers ? 2. * n_pairs_star / (N - n_rattlers) : 0.;
-  o.rattler_fraction  = N ? double(n_rattlers) / N : 0.;
-  unsigned bulk_contacts = 0;
+  const unsigned n_rattlers = std::count(rattler.begin(), rattler.end(), 1);
+  o.n_force_pairs           = n_pairs;
+  o.Z                       = N ? 2. * n_pairs / N : 0.;
+  o.Z_star                  = N > n_rattlers ? 2. * n_pairs_star / (N - n_rattlers) : 0.;
+  o.rattler_fraction        = N ? double(n_rattlers) / N : 0.;
+  unsigned bulk_contacts    = 0;
   for (unsigned i = 0; i < N; ++i)
-    {
-      const Vec2 x = scene.position(i);
-      if (!rattler[i] && x.x() > blo.x() && x.x() < bhi.x() && x.y() > blo.y() && x.y() < bhi.y())
-        ++o.n_bulk_grains, bulk_contacts += grain_contacts[i];
-    }
-  o.Z_star_bulk = o.n_bulk_grains ? double(bulk_contacts) / o.n_bulk_grains : 0.;
-  o.mean_f      = n_pairs ? fn_sum / n_pairs : 0.;
-  o.mean_l      = n_pairs ? lsum / n_pairs : 0.;
-  o.sigma_l     = o.mean_f * o.mean_l / (s.mean_diameter * s.mean_diameter);
-  o.eq1_ratio   = P > 0. ? o.phi * o.Z * o.sigma_l / (M_PI * P) : 0.;
+    if (!rattler[i] && inside(centre[i]))
+      ++o.n_bulk_grains, bulk_contacts += grain_contacts[i];
+  o.Z_star_bulk      = o.n_bulk_grains ? double(bulk_contacts) / o.n_bulk_grains : 0.;
+  o.mean_f           = n_pairs ? fn_sum / n_pairs : 0.;
+  o.mean_l           = n_pairs ? lsum / n_pairs : 0.;
+  o.sigma_l          = o.mean_f * o.mean_l / (s.mean_diameter * s.mean_diameter);
+  o.eq1_ratio        = P > 0. ? o.phi * o.Z * o.sigma_l / (M_PI * P) : 0.;
   o.sliding_fraction = n_frictional ? double(n_sliding) / n_frictional : 0.;
   o.kinetic_energy   = scene.kinetic_energy();
-
-  for (const Contact &c : contacts)
-    {
-      const double gap = scene.is_wall(c.b) ?
-                           scene.wall_distance(c.b - N, scene.position(c.a)) - scene.grains[c.a].radius :
-                           (scene.position(c.a) - scene.position(c.b)).norm() - scene.grains[c.a].radius -
-                             scene.grains[c.b].radius;
-      o.max_penetration = std::max(o.max_penetration, -gap);
-    }
   return o;
 }
 } // namespace softgrains

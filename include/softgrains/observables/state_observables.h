@@ -1,6 +1,7 @@
 #pragma once
 // Observables of one (stable) state: packing, connectivity, granular stress, forces.
 #include <softgrains/contact/contact.h>
+#include <softgrains/contact/node_contact.h>
 #include <softgrains/scene/scene.h>
 
 #include <Eigen/Dense>
@@ -42,6 +43,11 @@ struct StateObservables
 };
 
 /// The box is the rectangle [lo, hi] (inner faces of the walls); P the applied pressure.
-StateObservables measure_state(const Scene &scene, const std::vector<Contact> &contacts, double h,
-                               const Vec2 &lo, const Vec2 &hi, double P, const ObservableSettings &s);
+/// Deformable grains (numbered after the rigid ones in the counts) enter through their node
+/// contacts: node contacts between the same two bodies form one pair whose force is their sum
+/// (a pair counts once however many node contacts it has), the branch vector joins the
+/// centroids, and the stress takes every node force at its own point.
+StateObservables measure_state(const Scene &scene, const std::vector<Contact> &contacts,
+                               const std::vector<NodeContact> &node_contacts, double h, const Vec2 &lo, const Vec2 &hi,
+                               double P, const ObservableSettings &s);
 } // namespace softgrains
