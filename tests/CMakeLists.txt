@@ -15,6 +15,7 @@ set(SOFTGRAINS_TESTS
   single_grain
   newton_convergence
   two_grains
+  deformable_compaction
 )
 foreach(t ${SOFTGRAINS_TESTS})
   add_executable(test_${t} test_${t}.cc)
