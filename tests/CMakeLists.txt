@@ -16,6 +16,7 @@ set(SOFTGRAINS_TESTS
   newton_convergence
   two_grains
   deformable_compaction
+  rigid_limit
 )
 foreach(t ${SOFTGRAINS_TESTS})
   add_executable(test_${t} test_${t}.cc)
