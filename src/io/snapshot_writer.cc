@@ -173,6 +173,15 @@ void SnapshotWriter::write_xdmf() const
     x << "<DataItem Dimensions=\"" << dims << "\" NumberType=\"" << type << "\" Precision=\"8\" Format=\"HDF\">" << file
       << ":" << set << "</DataItem>";
   };
+  // <Attribute> of one dataset: scalar if dims has one number, vector if it is "n 3".
+  auto attribute = [&](const std::string &file, const std::string &block, const char *name, const char *center,
+                       const std::string &dims, const char *type = "Float") {
+    const bool vector = dims.find(' ') != std::string::npos;
+    x << "  <Attribute Name=\"" << name << "\" AttributeType=\"" << (vector ? "Vector" : "Scalar") << "\" Center=\""
+      << center << "\">";
+    item(file, "/" + block + "/" + name, dims, type);
+    x << "</Attribute>\n";
+  };
   auto collection = [&](const char *block) {
     x << "<Grid Name=\"" << block << "\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
     for (const Entry &e : entries_)
@@ -188,14 +197,8 @@ void SnapshotWriter::write_xdmf() const
             item(e.file, "/deformable/points", nn + " 3", "Float");
             x << "</Geometry>\n";
             for (const char *a : {"J", "volumetric_strain", "grain_id"})
-              {
-                x << "  <Attribute Name=\"" << a << "\" AttributeType=\"Scalar\" Center=\"Cell\">";
-                item(e.file, std::string("/deformable/") + a, nc, "Float");
-                x << "</Attribute>\n";
-              }
-            x << "  <Attribute Name=\"displacement\" AttributeType=\"Vector\" Center=\"Node\">";
-            item(e.file, "/deformable/displacement", nn + " 3", "Float");
-            x << "</Attribute>\n";
+              attribute(e.file, block, a, "Cell", nc);
+            attribute(e.file, block, "displacement", "Node", nn + " 3");
           }
         else if (std::string(block) == "grains")
           {
@@ -203,16 +206,9 @@ void SnapshotWriter::write_xdmf() const
             item(e.file, "/grains/centres", N + " 3", "Float");
             x << "</Geometry>\n";
             for (const char *a : {"radius", "rotation", "angular_velocity"})
-              {
-                x << "  <Attribute Name=\"" << a << "\" AttributeType=\"Scalar\" Center=\"Node\">";
-                item(e.file, std::string("/grains/") + a, N, "Float");
-                x << "</Attribute>\n";
-              }
-            x << "  <Attribute Name=\"id\" AttributeType=\"Scalar\" Center=\"Node\">";
-            item(e.file, "/grains/id", N, "Int");
-            x << "</Attribute>\n  <Attribute Name=\"velocity\" AttributeType=\"Vector\" Center=\"Node\">";
-            item(e.file, "/grains/velocity", N + " 3", "Float");
-            x << "</Attribute>\n";
+              attribute(e.file, block, a, "Node", N);
+            attribute(e.file, block, "id", "Node", N, "Int");
+            attribute(e.file, block, "velocity", "Node", N + " 3");
           }
         else
           {
@@ -225,14 +221,8 @@ void SnapshotWriter::write_xdmf() const
             if (std::string(block) == "contacts")
               {
                 for (const char *a : {"normal_force", "tangential_force", "gap"})
-                  {
-                    x << "  <Attribute Name=\"" << a << "\" AttributeType=\"Scalar\" Center=\"Cell\">";
-                    item(e.file, std::string("/contacts/") + a, M, "Float");
-                    x << "</Attribute>\n";
-                  }
-                x << "  <Attribute Name=\"force\" AttributeType=\"Vector\" Center=\"Cell\">";
-                item(e.file, "/contacts/force", M + " 3", "Float");
-                x << "</Attribute>\n";
+                  attribute(e.file, block, a, "Cell", M);
+                attribute(e.file, block, "force", "Cell", M + " 3");
               }
           }
         x << " </Grid>\n";
