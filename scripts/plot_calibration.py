@@ -10,18 +10,16 @@ import math
 import os
 import sys
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+import numpy as np
+from plot_common import plt, save
 
 
 def main(run):
     with open(os.path.join(run, "calibration.csv")) as f:
         rows = list(csv.DictReader(f))
     with open(os.path.join(run, "summary.json")) as f:
-        fit = json.load(f)["eq5_fit"]
+        summary = json.load(f)
+    fit = summary["eq5_fit"]
     phi = [float(r["phi_p"]) for r in rows]
     P = [float(r["P_p_over_E"]) for r in rows]
     phi0 = math.pi / 4
@@ -34,12 +32,10 @@ def main(run):
                 % (fit["b"], fit["phi_p_max"], fit["r2"]))
     ax.set_xlabel(r"$\phi_p$")
     ax.set_ylabel("$P_p/E$")
-    ax.set_title("single grain, %s" % json.load(open(os.path.join(run, "summary.json")))["mesh"])
+    ax.set_title("single grain, %s" % summary["mesh"])
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=8)
-    tmp = os.path.join(run, "calibration.png.tmp.png")
-    fig.savefig(tmp, dpi=120, bbox_inches="tight")
-    os.replace(tmp, os.path.join(run, "calibration.png"))
+    save(fig, os.path.join(run, "calibration.png"))
     return 0
 
 

@@ -85,7 +85,6 @@ std::shared_ptr<const MeshTemplate> MeshTemplate::load(const std::string &msh_fi
       t->cells.push_back(nodes);
       t->grad.push_back(g);
       t->JxW.push_back(w);
-      t->shape.push_back(N);
       t->cell_area.push_back(a);
       t->area += a;
     }

@@ -46,6 +46,15 @@ std::string json_string(const std::string &s)
   return o + "\"";
 }
 
+/// One CSV line of numbers.
+std::string csv_line(std::initializer_list<double> vals)
+{
+  std::string line;
+  for (double v : vals)
+    line += (line.empty() ? "" : ",") + num(v);
+  return line + "\n";
+}
+
 const char *csv_header =
   "level,P_over_E,P,stable,step,level_steps,time,phi,phi_bulk,Z,Z_star,Z_star_bulk,rattler_fraction,"
   "sigma_xx,sigma_yy,sigma_xy,sigma1,sigma2,P_sigma,P_sigma_over_P,mean_f,mean_l,sigma_l,eq1_ratio,"
@@ -79,15 +88,12 @@ std::string RunOutput::csv() const
   for (const StableState &s : states_)
     {
       const StateObservables &b = s.obs;
-      const double vals[] = {double(s.level), s.P_over_E, s.P, double(s.stable), double(s.step), double(s.level_steps), s.time,
-                             b.phi, b.phi_bulk, b.Z, b.Z_star, b.Z_star_bulk, b.rattler_fraction, b.sigma(0, 0),
-                             b.sigma(1, 1), b.sigma(0, 1), b.sigma1, b.sigma2, b.P_sigma, b.P_sigma / s.P, b.mean_f,
-                             b.mean_l, b.sigma_l, b.eq1_ratio, b.sliding_fraction, b.kinetic_energy,
-                             b.max_penetration / p_.sample.mean_diameter, b.max_cone_excess, double(s.nlgs.sweeps),
-                             s.nlgs.quad_norm, s.nlgs.max_norm, double(s.nlgs.converged), s.mean_sweeps, s.wall_time};
-      for (unsigned k = 0; k < sizeof vals / sizeof vals[0]; ++k)
-        o << (k ? "," : "") << num(vals[k]);
-      o << "\n";
+      o << csv_line({double(s.level), s.P_over_E, s.P, double(s.stable), double(s.step), double(s.level_steps), s.time,
+                     b.phi, b.phi_bulk, b.Z, b.Z_star, b.Z_star_bulk, b.rattler_fraction, b.sigma(0, 0), b.sigma(1, 1),
+                     b.sigma(0, 1), b.sigma1, b.sigma2, b.P_sigma, b.P_sigma / s.P, b.mean_f, b.mean_l, b.sigma_l,
+                     b.eq1_ratio, b.sliding_fraction, b.kinetic_energy, b.max_penetration / p_.sample.mean_diameter,
+                     b.max_cone_excess, double(s.nlgs.sweeps), s.nlgs.quad_norm, s.nlgs.max_norm,
+                     double(s.nlgs.converged), s.mean_sweeps, s.wall_time});
     }
   return o.str();
 }
@@ -124,8 +130,14 @@ std::string RunOutput::json(const Scene &scene, const MoreauJean &stepper, doubl
 void RunOutput::record(const StableState &state, const Scene &scene, const MoreauJean &stepper)
 {
   states_.push_back(state);
-  write_file_atomically(dir_ + "/compaction.csv", csv());
-  write_file_atomically(dir_ + "/summary.json", json(scene, stepper, state.wall_time, false));
+  write_state("compaction.csv", csv(), json(scene, stepper, state.wall_time, false), scene, stepper);
+}
+
+void RunOutput::write_state(const char *csv_name, const std::string &csv_text, const std::string &json_text,
+                            const Scene &scene, const MoreauJean &stepper)
+{
+  write_file_atomically(dir_ + "/" + csv_name, csv_text);
+  write_file_atomically(dir_ + "/summary.json", json_text);
   if (snapshots_)
     snapshots_->write(scene, stepper.contacts(), stepper.last_step_size(), stepper.time());
 }
@@ -163,14 +175,9 @@ std::string RunOutput::calibration_csv() const
   o << "increment,phi_p,P_p,P_p_over_E,eps_v,K_p_over_E,J_min,J_max,area_change,max_penetration_over_d,stable,steps,"
        "newton_iterations,wall_time\n";
   for (const CalibrationState &s : calibration_)
-    {
-      const double vals[] = {double(s.increment), s.phi_p, s.P_p, s.P_over_E, s.eps_v, s.K_p_over_E, s.J_min, s.J_max,
-                             s.area_change, s.max_penetration / p_.sample.mean_diameter, double(s.stable), double(s.steps),
-                             double(s.newton_iterations), s.wall_time};
-      for (unsigned k = 0; k < sizeof vals / sizeof vals[0]; ++k)
-        o << (k ? "," : "") << num(vals[k]);
-      o << "\n";
-    }
+    o << csv_line({double(s.increment), s.phi_p, s.P_p, s.P_over_E, s.eps_v, s.K_p_over_E, s.J_min, s.J_max,
+                   s.area_change, s.max_penetration / p_.sample.mean_diameter, double(s.stable), double(s.steps),
+                   double(s.newton_iterations), s.wall_time});
   return o.str();
 }
 
@@ -199,10 +206,8 @@ std::string RunOutput::calibration_json(const Scene &scene, const MoreauJean &st
 void RunOutput::record(const CalibrationState &state, const Scene &scene, const MoreauJean &stepper)
 {
   calibration_.push_back(state);
-  write_file_atomically(dir_ + "/calibration.csv", calibration_csv());
-  write_file_atomically(dir_ + "/summary.json", calibration_json(scene, stepper, state.wall_time, false));
-  if (snapshots_)
-    snapshots_->write(scene, stepper.contacts(), stepper.last_step_size(), stepper.time());
+  write_state("calibration.csv", calibration_csv(), calibration_json(scene, stepper, state.wall_time, false), scene,
+              stepper);
 }
 
 void RunOutput::finish(const std::vector<CalibrationState> &states, const Scene &scene, const MoreauJean &stepper,

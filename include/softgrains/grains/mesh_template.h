@@ -23,7 +23,6 @@ struct MeshTemplate
   std::vector<std::array<unsigned, 4>> cells; ///< node indices in deal.II vertex order
   std::vector<std::array<Grad, n_q>>   grad;  ///< per cell and quadrature point, unit radius
   std::vector<std::array<double, n_q>> JxW;   ///< quadrature weights, unit radius
-  std::vector<std::array<Eigen::Vector4d, n_q>> shape; ///< N_a at each quadrature point
   std::vector<double>                  cell_area; ///< unit radius
   std::vector<unsigned>                boundary;  ///< boundary nodes, counter-clockwise, closed
   Eigen::SparseMatrix<double>          mass;      ///< scalar consistent mass, n x n, unit rho and R

@@ -65,7 +65,7 @@ struct NeoHookean
         {
           const double da = -2. / 3. * a * FiT(k, l), dI = 2. * F(k, l);
           // (F^-T dF^T F^-T)_ij = F^-T_il F^-T_kj for dF = e_k (x) e_l.
-          Mat2 dP = (mu * da - mu / 3. * (da * I + a * dI) / 1.) * Mat2::Zero();
+          Mat2 dP;
           for (int i = 0; i < 2; ++i)
             for (int j = 0; j < 2; ++j)
               dP(i, j) = mu * da * F(i, j) - mu / 3. * (da * I + a * dI) * FiT(i, j) +

@@ -1,0 +1,15 @@
+"""Shared by the plot scripts: matplotlib without a display, atomic PNG writes."""
+import os
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402,F401  (re-exported for the scripts)
+
+
+def save(fig, path):
+    """Writes fig to path under a temporary name, then renames it (no half-written PNG)."""
+    tmp = path + ".tmp.png"
+    fig.savefig(tmp, dpi=120, bbox_inches="tight")
+    os.replace(tmp, path)
+    plt.close(fig)
