@@ -9,7 +9,12 @@
 //  * incompressibility: the grain area changes by less than 0.1 % up to the end (P_p/E = 0.36
 //    at phi_p = 0.975; beyond 0.975 this mesh's pressure stops rising, see docs/validation.md);
 //  * no locking: two mesh resolutions give P_p within 2 % at phi_p = 0.95;
-//  * robustness: no inverted element (J > 0 everywhere), penetration of the walls below 1e-3 d.
+//  * robustness: no inverted element (J > 0 everywhere), penetration of the walls below 1e-3 d;
+//  * hard case (pressure control): a sudden step of the wall pressure from P_p/E = 0.05 to 0.5
+//    (one step, force-driven walls) ends in a stable state whose measured wall pressure is the
+//    applied one within 1 % (statics of the box), with J > 0, the area within 0.1 % (at
+//    P/E = 0.5 the bulk modulus kappa = E / (3 (1 - 2 nu)) = 1667 E allows 3e-4), phi_p <= 1
+//    up to the penetration tolerance, and the walls penetrated by less than 1e-3 d.
 #include <softgrains/drivers/calibration_driver.h>
 #include <softgrains/drivers/compaction_driver.h>
 #include <softgrains/observables/compaction_fits.h>
@@ -25,7 +30,8 @@ using namespace softgrains;
 
 namespace
 {
-std::vector<CalibrationState> calibrate(const std::string &mesh, std::vector<double> targets)
+std::vector<CalibrationState> calibrate(const std::string &mesh, std::vector<double> targets,
+                                        CalibrationControl control = CalibrationControl::strain, unsigned ramp = 50)
 {
   auto env = [](const char *n, double d) { const char *v = std::getenv(n); return v ? std::atof(v) : d; };
   const double R = 0.5e-3, E = 1e7;
@@ -40,9 +46,10 @@ std::vector<CalibrationState> calibrate(const std::string &mesh, std::vector<dou
   s.finalize();
   MoreauJean mj(s, TimeSettings{env("H", 1e-5), 1., 0.02 * R}, NlgsSettings{1e-6, 1e-5, 2000}, NewtonSettings{env("NTOL", 1e-7), 30, 8});
   CalibrationSettings cs;
-  cs.phi_targets   = targets;
+  cs.control = control;
+  (control == CalibrationControl::strain ? cs.phi_targets : cs.pressure_levels) = targets;
   cs.young_modulus = E;
-  cs.ramp_steps    = env("RAMP", 50);
+  cs.ramp_steps    = env("RAMP", ramp);
   cs.hold_window   = env("HOLD", 20);
   cs.stability_tol = 1e-4;
   CalibrationDriver drv(s, mj, cs, std::cout);
@@ -95,4 +102,27 @@ TEST(SingleGrain, NoLockingTwoMeshesAgreeAtPhi095)
               100. * std::abs(Pa - Pb) / Pb);
   EXPECT_NEAR(a.back().phi_p, 0.95, 1e-3);
   EXPECT_LT(std::abs(Pa - Pb) / Pb, 0.02);
+}
+
+TEST(SingleGrain, SuddenPressureStepToHalfE)
+{
+  for (const char *mesh : {"disk_q48", "disk_q80"})
+    {
+      const auto st = calibrate(mesh, {0.05, 0.5}, CalibrationControl::pressure, 1);
+      ASSERT_EQ(st.size(), 2u);
+      for (const CalibrationState &s : st)
+        {
+          std::printf("%s: applied P/E %.3f: measured %.6f phi_p %.6f J [%.4f %.4f] dA/A0 %.2e pen/d %.1e steps %lu\n", mesh,
+                      s.P_applied_over_E, s.P_over_E, s.phi_p, s.J_min, s.J_max, s.area_change, s.max_penetration / 1e-3,
+                      s.steps);
+          EXPECT_TRUE(s.stable);
+          EXPECT_TRUE(std::isfinite(s.P_over_E) && std::isfinite(s.phi_p));
+          EXPECT_NEAR(s.P_over_E / s.P_applied_over_E, 1., 0.01);
+          EXPECT_GT(s.J_min, 0.);
+          EXPECT_LT(std::abs(s.area_change), 1e-3);
+          EXPECT_LT(s.phi_p, 1. + 1e-5);
+          EXPECT_LT(s.max_penetration, 1e-3 * 1e-3);
+        }
+      EXPECT_GT(st[1].phi_p, st[0].phi_p);
+    }
 }

@@ -11,6 +11,31 @@ CalibrationDriver::CalibrationDriver(Scene &scene, MoreauJean &stepper, const Ca
 {
   if (scene.deformable.size() != 1 || scene.n_grains() != 0 || scene.walls.size() != 4)
     throw std::logic_error("CalibrationDriver: needs one deformable grain and the four box walls");
+  const bool pressure = s.control == CalibrationControl::pressure;
+  for (Wall &w : scene_.walls)
+    {
+      w.mode  = pressure ? WallMode::force : WallMode::velocity;
+      w.speed = 0.;
+      w.force = 0.;
+      w.mass  = s.wall_mass > 0. ? s.wall_mass : scene.deformable[0].mass();
+    }
+  scene_.finalize(); // the walls' inverse masses follow their mode
+}
+
+double CalibrationDriver::box_area() const
+{
+  const double Lx = scene_.position(scene_.wall_body(1)).x() - scene_.position(scene_.wall_body(3)).x();
+  const double Ly = scene_.position(scene_.wall_body(2)).y() - scene_.position(scene_.wall_body(0)).y();
+  return Lx * Ly;
+}
+
+void CalibrationDriver::apply_pressure(double P)
+{
+  // Walls: bottom, right, top, left; force on a wall = P x the side it closes.
+  const double Lx = scene_.position(scene_.wall_body(1)).x() - scene_.position(scene_.wall_body(3)).x();
+  const double Ly = scene_.position(scene_.wall_body(2)).y() - scene_.position(scene_.wall_body(0)).y();
+  scene_.walls[0].force = scene_.walls[2].force = P * Lx;
+  scene_.walls[1].force = scene_.walls[3].force = P * Ly;
 }
 
 double CalibrationDriver::box_side() const
@@ -21,11 +46,12 @@ double CalibrationDriver::box_side() const
 
 double CalibrationDriver::wall_pressure() const
 {
-  // Mean over the four walls of (normal force on the wall) / (side length).
+  // Total normal force on the walls / perimeter (= the mean wall pressure of a square box).
   double f = 0.;
   for (const NodeContact &c : stepper_.node_contacts())
     f += c.rn;
-  return f / stepper_.last_step_size() / (4. * box_side());
+  const double perimeter = 4. * std::sqrt(box_area());
+  return f / stepper_.last_step_size() / perimeter;
 }
 
 std::vector<CalibrationState> CalibrationDriver::run(const std::function<void(const CalibrationState &)> &on_state)
@@ -35,43 +61,76 @@ std::vector<CalibrationState> CalibrationDriver::run(const std::function<void(co
   const double h = stepper_.settings().h;
   DeformableGrain &grain = scene_.deformable[0];
   const double     A0    = grain.state().area;
-  const double     phi0  = A0 / (box_side() * box_side());
+  const double     phi0  = A0 / box_area();
+  const bool       pressure = settings_.control == CalibrationControl::pressure;
+  const std::vector<double> &targets = pressure ? settings_.pressure_levels : settings_.phi_targets;
+  const double     E     = settings_.young_modulus;
+  double           P_prev = 0.;
   std::vector<CalibrationState> out;
-  for (unsigned k = 0; k < settings_.phi_targets.size(); ++k)
+  for (unsigned k = 0; k < targets.size(); ++k)
     {
-      // Incompressible grain: the target side assumes the area stays A0 (phi_p is then
-      // measured with the actual area).
-      const double L_target = std::sqrt(A0 / settings_.phi_targets[k]);
-      const double speed    = 0.5 * (box_side() - L_target) / (settings_.ramp_steps * h);
-      for (Wall &w : scene_.walls)
-        w.speed = speed;
       unsigned long n = 0;
-      for (; n < settings_.ramp_steps; ++n)
-        stepper_.step();
-      for (Wall &w : scene_.walls)
-        w.speed = 0.;
-      double P_ref  = wall_pressure();
+      if (pressure)
+        {
+          // Linear ramp of the applied pressure from the previous level (ramp_steps = 1 is a
+          // sudden step); the wall forces follow the current side lengths at every step.
+          const double P_target = targets[k] * E;
+          for (; n < settings_.ramp_steps; ++n)
+            {
+              apply_pressure(P_prev + (P_target - P_prev) * double(n + 1) / settings_.ramp_steps);
+              stepper_.step();
+            }
+          P_prev = P_target;
+        }
+      else
+        {
+          // Incompressible grain: the target side assumes the area stays A0 (phi_p is then
+          // measured with the actual area).
+          const double L_target = std::sqrt(A0 / targets[k]);
+          const double speed    = 0.5 * (box_side() - L_target) / (settings_.ramp_steps * h);
+          for (Wall &w : scene_.walls)
+            w.speed = speed;
+          for (; n < settings_.ramp_steps; ++n)
+            stepper_.step();
+          for (Wall &w : scene_.walls)
+            w.speed = 0.;
+        }
+      // Stable when the watched quantity (P_p under strain control, phi_p under pressure
+      // control) changed by less than stability_tol over a hold window.
+      auto watched = [&] {
+        if (!pressure)
+          return wall_pressure();
+        apply_pressure(P_prev);
+        return grain.state().area / box_area();
+      };
+      double ref    = watched();
       bool   stable = false;
       while (n < settings_.max_level_steps)
         {
           for (unsigned j = 0; j < settings_.hold_window; ++j, ++n)
-            stepper_.step();
-          const double P = wall_pressure();
-          if (!std::isfinite(P))
-            throw NumericalError("calibration: wall pressure is not finite");
-          if (std::abs(P - P_ref) <= settings_.stability_tol * std::abs(P))
+            {
+              if (pressure)
+                apply_pressure(P_prev);
+              stepper_.step();
+            }
+          const double now = watched();
+          if (!std::isfinite(now))
+            throw NumericalError(std::string("calibration: ") + (pressure ? "phi_p" : "wall pressure") +
+                                 " is not finite at step " + std::to_string(stepper_.steps()));
+          if (std::abs(now - ref) <= settings_.stability_tol * std::abs(now))
             {
               stable = true;
               break;
             }
-          P_ref = P;
+          ref = now;
         }
       const auto       ev = grain.state();
       CalibrationState st;
       st.increment   = k;
-      st.phi_p       = ev.area / (box_side() * box_side());
+      st.phi_p       = ev.area / box_area();
       st.P_p         = wall_pressure();
-      st.P_over_E    = st.P_p / settings_.young_modulus;
+      st.P_over_E    = st.P_p / E;
+      st.P_applied_over_E = pressure ? targets[k] : 0.;
       st.eps_v       = -std::log(phi0 / st.phi_p);
       st.J_min       = ev.J_min;
       st.J_max       = ev.J_max;
@@ -85,10 +144,12 @@ std::vector<CalibrationState> CalibrationDriver::run(const std::function<void(co
       st.stable            = stable;
       st.newton_iterations = stepper_.newton_iterations();
       st.wall_time         = std::chrono::duration<double>(Clock::now() - t0).count();
-      char line[300];
+      char line[340], applied[48] = "";
+      if (pressure)
+        std::snprintf(applied, sizeof applied, " (applied %.4e)", targets[k]);
       std::snprintf(line, sizeof line,
-                    "%s increment %u/%zu  phi_p %.5f  P_p/E %.4e  J in [%.4f, %.4f]  dA/A0 %.1e  steps %lu  cuts %lu\n",
-                    stable ? "stable" : "NOT STABLE", k + 1, settings_.phi_targets.size(), st.phi_p, st.P_over_E,
+                    "%s increment %u/%zu  phi_p %.5f  P_p/E %.4e%s  J in [%.4f, %.4f]  dA/A0 %.1e  steps %lu  cuts %lu\n",
+                    stable ? "stable" : "NOT STABLE", k + 1, targets.size(), st.phi_p, st.P_over_E, applied,
                     st.J_min, st.J_max, st.area_change, n, stepper_.step_cuts());
       log_ << line << std::flush;
       out.push_back(st);

@@ -47,14 +47,24 @@ void declare(ParameterHandler &prm)
   prm.leave_subsection();
 
   prm.enter_subsection("Calibration");
+  prm.declare_entry("Control", "strain", Patterns::Selection("strain|pressure"),
+                    "strain: the walls are moved to the box side of each 'Packing fractions' target; pressure: "
+                    "force-driven walls apply each of 'Pressure levels' (a pressure-step test).");
+  prm.declare_entry("Pressure levels", "0.01, 0.1, 0.5", Patterns::List(Patterns::Double(0.), 1),
+                    "Increasing applied P_p/E [-] under pressure control; the wall forces ramp linearly from the "
+                    "previous level over 'Ramp steps' (1 = a sudden step).");
+  prm.declare_entry("Wall mass", "0", Patterns::Double(0.),
+                    "Mass of each force-driven wall under pressure control [kg/m]; 0 = the grain's mass.");
   prm.declare_entry("Packing fractions", "0.80, 0.82, 0.84, 0.86, 0.88, 0.90, 0.92, 0.94, 0.95, 0.96, 0.97, 0.975",
                     Patterns::List(Patterns::Double(0.786, 0.9999), 1),
                     "Increasing targets phi_p = A_grain / L^2 [-], each above pi/4.");
-  prm.declare_entry("Ramp steps", "50", Patterns::Integer(1), "Steps over which the walls move to the next target.");
+  prm.declare_entry("Ramp steps", "50", Patterns::Integer(1),
+                    "Steps over which the walls move to the next target (or the pressure ramps to the next level).");
   prm.declare_entry("Hold window", "20", Patterns::Integer(1),
-                    "Steps between two checks of P_p; an increment is stable when P_p changed by less than "
-                    "'Stability tolerance' (relative) over one window.");
-  prm.declare_entry("Stability tolerance", "1e-4", Patterns::Double(0.), "Relative change of P_p over a hold window [-].");
+                    "Steps between two checks; an increment is stable when P_p (strain control) or phi_p "
+                    "(pressure control) changed by less than 'Stability tolerance' (relative) over one window.");
+  prm.declare_entry("Stability tolerance", "1e-4", Patterns::Double(0.),
+                    "Relative change of P_p (strain control) or phi_p (pressure control) over a hold window [-].");
   prm.declare_entry("Maximum steps per increment", "20000", Patterns::Integer(1), "Then recorded as not stable.");
   prm.leave_subsection();
 
@@ -253,6 +263,9 @@ RunParameters read_parameters(const std::string &file)
   p.newton.max_cuts       = prm.get_integer("Maximum step cuts");
   prm.leave_subsection();
   prm.enter_subsection("Calibration");
+  p.calibration.control = prm.get("Control") == "pressure" ? CalibrationControl::pressure : CalibrationControl::strain;
+  p.calibration.pressure_levels = doubles(prm.get("Pressure levels"));
+  p.calibration.wall_mass       = prm.get_double("Wall mass");
   p.calibration.phi_targets     = doubles(prm.get("Packing fractions"));
   p.calibration.ramp_steps      = prm.get_integer("Ramp steps");
   p.calibration.hold_window     = prm.get_integer("Hold window");
@@ -262,6 +275,9 @@ RunParameters read_parameters(const std::string &file)
   for (unsigned k = 1; k < p.calibration.phi_targets.size(); ++k)
     if (!(p.calibration.phi_targets[k] > p.calibration.phi_targets[k - 1]))
       invalid(file, "subsection Calibration, parameter 'Packing fractions'", "targets must increase");
+  for (unsigned k = 0; k < p.calibration.pressure_levels.size(); ++k)
+    if (!(p.calibration.pressure_levels[k] > (k ? p.calibration.pressure_levels[k - 1] : 0.)))
+      invalid(file, "subsection Calibration, parameter 'Pressure levels'", "levels must be > 0 and increase");
   if (p.deformable || p.driver == "calibration")
     {
       const std::filesystem::path m(p.mesh_file);

@@ -173,11 +173,11 @@ std::string RunOutput::calibration_csv() const
 {
   std::ostringstream o;
   o << "increment,phi_p,P_p,P_p_over_E,eps_v,K_p_over_E,J_min,J_max,area_change,max_penetration_over_d,stable,steps,"
-       "newton_iterations,wall_time\n";
+       "newton_iterations,wall_time,P_applied_over_E\n";
   for (const CalibrationState &s : calibration_)
     o << csv_line({double(s.increment), s.phi_p, s.P_p, s.P_over_E, s.eps_v, s.K_p_over_E, s.J_min, s.J_max,
                    s.area_change, s.max_penetration / p_.sample.mean_diameter, double(s.stable), double(s.steps),
-                   double(s.newton_iterations), s.wall_time});
+                   double(s.newton_iterations), s.wall_time, s.P_applied_over_E});
   return o.str();
 }
 

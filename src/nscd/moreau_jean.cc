@@ -248,6 +248,31 @@ NlgsReport MoreauJean::attempt(double h)
             blocks_[c.b].apply(c.row_b, c.rn, c.rt);
         }
 
+      // Residual of the dynamics at (v_k, r_{k-1}): v_free(v_k) + G r_{k-1} - v_k. r_{k-1}
+      // already satisfies the contact law at v_k (the previous NLGS solved it on the
+      // linearisation that produced v_k), so when this residual is below the tolerance the
+      // step is converged without another contact solve. Without this test the loop would wait
+      // for the NLGS to drift below the Newton tolerance within its own tolerance, which it may
+      // never do (each call stops after one sweep).
+      if (G > 0 && it > 0)
+        {
+          double residual = 0.;
+          std::vector<Eigen::VectorXd> v_fe(G);
+          for (unsigned g = 0; g < G; ++g)
+            {
+              v_fe[g]  = blocks_[g].velocity(v_free[g]);
+              residual = std::max(residual, h * theta * (v_fe[g] - v_k[g]).cwiseAbs().maxCoeff() /
+                                                (2. * scene_.deformable[g].radius()));
+            }
+          if (residual <= newton_.tolerance && rep.converged)
+            {
+              newton_history_.push_back(residual);
+              v_k.swap(v_fe);
+              converged = true;
+              break;
+            }
+        }
+
       const auto t2 = Clock::now();
       rep           = nlgs_.solve(contacts_, node_contacts_, scene_.v, blocks_, effects_.friction);
       timings_.nlgs += seconds_since(t2);

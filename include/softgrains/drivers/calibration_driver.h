@@ -9,15 +9,30 @@
 
 namespace softgrains
 {
+/// How the box is driven: strain increments (walls moved to a box side) or pressure steps
+/// (force-driven walls).
+enum class CalibrationControl
+{
+  strain,
+  pressure
+};
+
 struct CalibrationSettings
 {
-  /// Target grain packing fractions phi_p = A_grain / L^2, increasing, > pi/4: the walls are
-  /// driven (velocity mode) to the box side of each target in ramp_steps, then held.
+  CalibrationControl control = CalibrationControl::strain;
+  /// Strain control: target grain packing fractions phi_p = A_grain / L^2, increasing, > pi/4:
+  /// the walls are driven (velocity mode) to the box side of each target in ramp_steps, then held.
   std::vector<double> phi_targets;
+  /// Pressure control: applied P_p/E levels, increasing; the wall forces ramp linearly from the
+  /// previous level in ramp_steps (1 = a sudden step), then are held.
+  std::vector<double> pressure_levels;
+  /// Mass of each force-driven wall [kg/m]; 0 = the grain's mass.
+  double        wall_mass       = 0.;
   double        young_modulus   = 1e7;
   unsigned      ramp_steps      = 200;
   unsigned      hold_window     = 100;
-  double        stability_tol   = 1e-4; ///< relative change of P_p over a hold window
+  /// Relative change over a hold window of P_p (strain control) or of phi_p (pressure control).
+  double        stability_tol   = 1e-4;
   unsigned long max_level_steps = 20000;
   unsigned      progress_every  = 0;
 };
@@ -26,6 +41,7 @@ struct CalibrationState
 {
   unsigned      increment = 0;
   double        phi_p = 0., P_p = 0., P_over_E = 0., eps_v = 0., K_p_over_E = 0.;
+  double        P_applied_over_E = 0.;     ///< pressure control: the applied level (else 0)
   double        J_min = 0., J_max = 0.;    ///< pointwise over the grain's quadrature points
   double        area_change = 0.;          ///< A/A0 - 1
   double        max_penetration = 0.;      ///< m, node-to-wall
@@ -35,8 +51,9 @@ struct CalibrationState
   double        wall_time = 0.;
 };
 
-/// The scene: grain 0 of scene.deformable, and the four walls of add_box_walls (velocity
-/// mode) at x, y in [0, 2R].
+/// The scene: grain 0 of scene.deformable, and the four walls of add_box_walls at x, y in
+/// [0, 2R]. The driver sets the walls' mode (velocity for strain control, force for pressure
+/// control). P_p is always the measured one: the normal contact forces on the walls over 4 L.
 class CalibrationDriver
 {
 public:
@@ -46,6 +63,9 @@ public:
 
 private:
   double box_side() const;
+  double box_area() const;
+  /// Walls' forces for the pressure P [Pa] on the current sides.
+  void   apply_pressure(double P);
   double wall_pressure() const;
 
   Scene              &scene_;
