@@ -14,7 +14,13 @@
 //    (one step, force-driven walls) ends in a stable state whose measured wall pressure is the
 //    applied one within 1 % (statics of the box), with J > 0, the area within 0.1 % (at
 //    P/E = 0.5 the bulk modulus kappa = E / (3 (1 - 2 nu)) = 1667 E allows 3e-4), phi_p <= 1
-//    up to the penetration tolerance, and the walls penetrated by less than 1e-3 d.
+//    up to the penetration tolerance, and the walls penetrated by less than 1e-3 d;
+//  * the modified iteration matrix K^ + alpha M (Maximum mass shift) changes the path of the
+//    Newton loop, not its fixed point. The stable states of the two runs agree to 1e-5 where
+//    the equilibrium is unique (P_p/E = 0.5: the polygon fills the box). At P_p/E = 0.05 they
+//    differ by 2.5e-4 although each is stable to 1e-6: the runs take different substeps, and a
+//    frictionless polygon in a square box has several equilibria that differ by its
+//    orientation; 5e-4 bounds that.
 #include <softgrains/drivers/calibration_driver.h>
 #include <softgrains/drivers/compaction_driver.h>
 #include <softgrains/observables/compaction_fits.h>
@@ -31,7 +37,8 @@ using namespace softgrains;
 namespace
 {
 std::vector<CalibrationState> calibrate(const std::string &mesh, std::vector<double> targets,
-                                        CalibrationControl control = CalibrationControl::strain, unsigned ramp = 50)
+                                        CalibrationControl control = CalibrationControl::strain, unsigned ramp = 50,
+                                        double max_shift = 0.)
 {
   auto env = [](const char *n, double d) { const char *v = std::getenv(n); return v ? std::atof(v) : d; };
   const double R = 0.5e-3, E = 1e7;
@@ -44,14 +51,14 @@ std::vector<CalibrationState> calibrate(const std::string &mesh, std::vector<dou
                             choose_factorisation(t->n_dofs(), env("DENSE", 100)), M_PI / t->boundary.size());
   add_box_walls(s, 2 * R, 2 * R, WallMode::velocity, 0.);
   s.finalize();
-  MoreauJean mj(s, TimeSettings{env("H", 1e-5), 1., 0.02 * R}, NlgsSettings{1e-6, 1e-5, 2000}, NewtonSettings{env("NTOL", 1e-7), 30, 8});
+  MoreauJean mj(s, TimeSettings{env("H", 1e-5), 1., 0.02 * R}, NlgsSettings{1e-6, 1e-5, 2000}, NewtonSettings{env("NTOL", 1e-7), 30, 8, max_shift});
   CalibrationSettings cs;
   cs.control = control;
   (control == CalibrationControl::strain ? cs.phi_targets : cs.pressure_levels) = targets;
   cs.young_modulus = E;
   cs.ramp_steps    = env("RAMP", ramp);
   cs.hold_window   = env("HOLD", 20);
-  cs.stability_tol = 1e-4;
+  cs.stability_tol = env("STAB", 1e-4);
   CalibrationDriver drv(s, mj, cs, std::cout);
   auto out = drv.run();
   const StepTimings &tm = mj.timings();
@@ -124,5 +131,20 @@ TEST(SingleGrain, SuddenPressureStepToHalfE)
           EXPECT_LT(s.max_penetration, 1e-3 * 1e-3);
         }
       EXPECT_GT(st[1].phi_p, st[0].phi_p);
+    }
+}
+
+TEST(SingleGrain, MassShiftReachesTheSameStates)
+{
+  const auto cut   = calibrate("disk_q48", {0.05, 0.5}, CalibrationControl::pressure, 1, 0.);
+  const auto shift = calibrate("disk_q48", {0.05, 0.5}, CalibrationControl::pressure, 1, 1024.);
+  ASSERT_EQ(cut.size(), shift.size());
+  for (unsigned k = 0; k < cut.size(); ++k)
+    {
+      std::printf("P/E %.2f: phi_p %.6f (step cuts), %.6f (mass shift)\n", cut[k].P_applied_over_E, cut[k].phi_p,
+                  shift[k].phi_p);
+      EXPECT_TRUE(shift[k].stable);
+      EXPECT_NEAR(shift[k].phi_p / cut[k].phi_p, 1., k + 1 == cut.size() ? 1e-5 : 5e-4);
+      EXPECT_GT(shift[k].J_min, 0.);
     }
 }

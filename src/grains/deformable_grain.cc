@@ -216,9 +216,20 @@ Eigen::VectorXd DeformableGrain::newton_free_velocity(const Eigen::VectorXd &vk)
           // tangent's negative part outweighs M / (h theta)^2 (high pressure, strongly
           // distorted iterate), the step is cut, which raises M relative to h^2 K_t.
           llt_.compute(K_dense_);
-          if (llt_.info() != Eigen::Success)
-            throw NumericalError("grain " + std::to_string(id_) +
-                                 ": M + h^2 theta^2 K_t is not positive definite");
+          for (double alpha = 1.; llt_.info() != Eigen::Success; alpha *= 4.)
+            {
+              if (alpha > max_shift_)
+                throw NumericalError("grain " + std::to_string(id_) +
+                                     ": M + h^2 theta^2 K_t is not positive definite");
+              // Modified iteration matrix K^ + alpha M (the added part is (alpha - previous) M).
+              const double add = (alpha == 1. ? 1. : 0.75 * alpha) * mf;
+              for (int k = 0; k < mesh_->mass.outerSize(); ++k)
+                for (Eigen::SparseMatrix<double>::InnerIterator it(mesh_->mass, k); it; ++it)
+                  for (unsigned i = 0; i < 2; ++i)
+                    K_dense_(2 * it.row() + i, 2 * it.col() + i) += add * it.value();
+              llt_.compute(K_dense_);
+              ++shifted_;
+            }
         }
     }
   else
@@ -238,9 +249,20 @@ Eigen::VectorXd DeformableGrain::newton_free_velocity(const Eigen::VectorXd &vk)
               *pattern_done_ = true;
             }
           sparse_ldlt_->factorize(K_sparse_);
-          if (sparse_ldlt_->info() != Eigen::Success || (sparse_ldlt_->vectorD().array() <= 0.).any())
-            throw NumericalError("grain " + std::to_string(id_) +
-                                 ": M + h^2 theta^2 K_t is not positive definite");
+          auto spd = [&] {
+            return sparse_ldlt_->info() == Eigen::Success && (sparse_ldlt_->vectorD().array() > 0.).all();
+          };
+          for (double alpha = 1.; !spd(); alpha *= 4.)
+            {
+              if (alpha > max_shift_)
+                throw NumericalError("grain " + std::to_string(id_) +
+                                     ": M + h^2 theta^2 K_t is not positive definite");
+              const double add = (alpha == 1. ? 1. : 0.75 * alpha) * mf;
+              for (std::size_t k = 0; k < values.size(); ++k)
+                val[k] += add * mesh_->pattern_mass[k];
+              sparse_ldlt_->factorize(K_sparse_);
+              ++shifted_;
+            }
         }
     }
   if (ev.inverted)

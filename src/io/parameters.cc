@@ -44,6 +44,11 @@ void declare(ParameterHandler &prm)
   prm.declare_entry("Maximum step cuts", "8", Patterns::Integer(0),
                     "A failing step (inverted element, Newton not converging, K^ not positive definite) is halved at "
                     "most this many times in a row before the run stops with a message.");
+  prm.declare_entry("Maximum mass shift", "0", Patterns::Double(0.),
+                    "When M + h^2 theta^2 K_t is not positive definite, Newton first iterates with the modified matrix "
+                    "K^ + alpha M, alpha = 1, 4, 16, ... up to this value [-], and cuts the step only if that fails. "
+                    "0 = cut at once. Converges to the same state (docs/design.md); faster under sudden pressure steps, "
+                    "slower on slow ramps (docs/accuracy_vs_cost.md).");
   prm.leave_subsection();
 
   prm.enter_subsection("Calibration");
@@ -261,6 +266,7 @@ RunParameters read_parameters(const std::string &file)
   p.newton.tolerance      = prm.get_double("Newton tolerance");
   p.newton.max_iterations = prm.get_integer("Newton maximum iterations");
   p.newton.max_cuts       = prm.get_integer("Maximum step cuts");
+  p.newton.max_shift      = prm.get_double("Maximum mass shift");
   prm.leave_subsection();
   prm.enter_subsection("Calibration");
   p.calibration.control = prm.get("Control") == "pressure" ? CalibrationControl::pressure : CalibrationControl::strain;

@@ -79,6 +79,8 @@ MoreauJean::MoreauJean(Scene &scene, const TimeSettings &time, const NlgsSetting
   if (!(time.h > 0.) || time.theta < 0.5 || time.theta > 1.)
     throw InputError("time step must be > 0 and theta in [0.5, 1]");
   blocks_.resize(scene.deformable.size());
+  for (DeformableGrain &g : scene.deformable)
+    g.set_max_shift(newton_.max_shift);
 }
 
 namespace

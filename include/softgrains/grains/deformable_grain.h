@@ -107,6 +107,11 @@ public:
   void end_step(const Eigen::VectorXd &vel);
   /// Restores u_n, v_n (step cut).
   void restore_step();
+  /// When K^ is not positive definite, Newton iterates with K^ + alpha M, alpha = 1, 4, 16, ...
+  /// up to this bound (0: never; the step is cut instead). docs/design.md.
+  void          set_max_shift(double alpha) { max_shift_ = alpha; }
+  /// Factorisations that needed the shift so far.
+  unsigned long shifted_factorisations() const { return shifted_; }
 
 private:
   std::shared_ptr<const MeshTemplate> mesh_;
@@ -117,6 +122,8 @@ private:
   Mat2                                Q_; ///< reference orientation of the template
   NeoHookean                          law_;
   Factorisation                       factorisation_;
+  double                              max_shift_ = 0.;
+  unsigned long                       shifted_   = 0;
 
   // Step data.
   double          h_ = 0., theta_ = 1.;

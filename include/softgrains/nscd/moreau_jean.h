@@ -28,6 +28,9 @@ struct NewtonSettings
   /// A step whose Newton loop fails (inverted element, no convergence) is cut in two, at most
   /// this many times in a row, before the run stops.
   unsigned max_cuts = 6;
+  /// When K^ = M + h^2 theta^2 K_t is not positive definite, iterate with K^ + alpha M,
+  /// alpha = 1, 4, 16, ... up to this bound, before cutting the step (0: cut at once).
+  double max_shift = 0.;
 };
 
 struct StepTimings
