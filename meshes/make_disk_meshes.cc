@@ -3,9 +3,9 @@
 //   build/make_disk_meshes meshes/
 // Two families, both with boundary vertices on the circle (the spherical manifold is used while
 // refining, so interior vertices are placed by transfinite interpolation):
-//   disk_q48, disk_q192, disk_q768: GridGenerator::hyper_ball_balanced (12 cells) refined 1-3
-//     times; disk_q48 has LMGC90's built-in disk resolution (57 nodes, 48 Q4, 16 boundary
-//     segments).
+//   disk_q48, disk_q192, disk_q768, disk_q3072: GridGenerator::hyper_ball_balanced (12 cells)
+//     refined 1-4 times; disk_q48 has LMGC90's built-in disk resolution (57 nodes, 48 Q4, 16
+//     boundary segments); disk_q3072 (128 segments) resolves a Hertz contact.
 //   disk_q20, disk_q80, disk_q320, disk_q1280: GridGenerator::hyper_ball (5 cells) refined 1-4
 //     times; disk_q80 is the closest to Cantor et al.'s 92 triangles per grain.
 #include <deal.II/grid/grid_generator.h>
@@ -31,7 +31,7 @@ void write(const Triangulation<2> &tria, const std::string &dir, const std::stri
 int main(int argc, char **argv)
 {
   const std::string dir = argc > 1 ? argv[1] : ".";
-  for (unsigned r = 1; r <= 3; ++r)
+  for (unsigned r = 1; r <= 4; ++r)
     {
       Triangulation<2> tria;
       GridGenerator::hyper_ball_balanced(tria, Point<2>(), 1.);

@@ -17,6 +17,7 @@ set(SOFTGRAINS_TESTS
   two_grains
   deformable_compaction
   rigid_limit
+  hertz
 )
 foreach(t ${SOFTGRAINS_TESTS})
   add_executable(test_${t} test_${t}.cc)
