@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
+#include <string>
 
 namespace softgrains
 {
@@ -148,6 +149,46 @@ void MoreauJean::build_node_relations(double h, const std::vector<Eigen::VectorX
     }
 }
 
+void MoreauJean::update_segment_frames(const std::vector<Eigen::VectorXd> &v, double h, double fraction)
+{
+  // A segment's normal turns with its grain. Taken at q_n, it lags a grain turning at omega by
+  // h omega over the step, and the contact force gets a tangential part r h omega along the
+  // surface velocity: it does positive work on the rotation (anti-damping; growth rate about
+  // f h R / I per contact), and the rotation, which nothing else damps in a frictionless
+  // packing, grew until the grains spun: 95 % of the kinetic energy of a 12-grain sample was
+  // rigid rotation at 10-365 rad/s, all in one sense (the tangential parts turn both grains of
+  // a pair the same way). Normal, tangent and xi are therefore taken at the predicted mid-step
+  // positions u_n + fraction h v (fraction = 1/2, v = v_n): the lag cancels to first order and
+  // the kinetic energy of that sample at rest fell from 2e-5 to 2e-11 J/m. Taking them at the
+  // end-of-step positions of every Newton iterate also removes it, but makes the loop a slow
+  // fixed point (10 iterations instead of 1-2 per step, docs/design.md). The gap stays the
+  // detected one.
+  std::vector<char>            moved(scene_.deformable.size(), 0);
+  std::vector<Eigen::VectorXd> u_k(scene_.deformable.size());
+  auto                         position = [&](unsigned g, unsigned a) {
+    if (!moved[g])
+      u_k[g] = scene_.deformable[g].u + fraction * h * v[g], moved[g] = 1;
+    return Vec2(scene_.deformable[g].reference(a) + u_k[g].segment<2>(2 * a));
+  };
+  bool any = false;
+  for (NodeContact &c : node_contacts_)
+    {
+      if (c.target != NodeContact::Target::segment)
+        continue;
+      const Vec2   q0 = position(c.b, c.node0), q1 = position(c.b, c.node1), p = position(c.ga, c.node);
+      const Vec2   e  = q1 - q0;
+      const double L  = e.norm();
+      if (!(L > 0.))
+        continue;
+      c.n  = Vec2(e.y(), -e.x()) / L;
+      c.t  = Vec2(-c.n.y(), c.n.x());
+      c.xi = std::clamp((p - q0).dot(e) / (L * L), 0., 1.);
+      any  = true;
+    }
+  if (any)
+    build_node_relations(h, v_n_);
+}
+
 namespace
 {
 /// Both lists are sorted by key(): one merge carries the previous impulses over.
@@ -181,7 +222,9 @@ NlgsReport MoreauJean::attempt(double h)
   rigid_.free_velocity(h, theta);
   const std::vector<Vec3> v_free_rigid = scene_.v;
   const unsigned          G            = scene_.deformable.size();
-  std::vector<Eigen::VectorXd> v_n(G), v_k(G), v_free(G);
+  std::vector<Eigen::VectorXd> &v_n = v_n_;
+  std::vector<Eigen::VectorXd> v_k(G), v_free(G);
+  v_n.resize(G);
   for (unsigned g = 0; g < G; ++g)
     {
       DeformableGrain &grain = scene_.deformable[g];
@@ -207,6 +250,8 @@ NlgsReport MoreauJean::attempt(double h)
   newton_its_     = 0;
   newton_history_.clear();
   bool converged  = G == 0;
+  if (G > 0)
+    update_segment_frames(v_n, h, 0.5);
   for (unsigned it = 0; it < std::max(1u, newton_.max_iterations); ++it)
     {
       ++newton_its_;
