@@ -4,12 +4,7 @@ namespace softgrains
 {
 namespace
 {
-using Mat48 = Eigen::Matrix<double, 4, 8>;
-using Mat8  = Eigen::Matrix<double, 8, 8>;
-using Vec8  = Eigen::Matrix<double, 8, 1>;
-using Vec4  = Eigen::Vector4d;
-
-Vec4 vec(const Mat2 &A) { return Vec4(A(0, 0), A(0, 1), A(1, 0), A(1, 1)); }
+using Mat8 = Eigen::Matrix<double, 8, 8>;
 
 /// d2J/dF2 on (F00, F01, F10, F11): J = F00 F11 - F01 F10 is quadratic in F.
 Mat4 d2J()
@@ -48,6 +43,7 @@ DeformableGrain::Evaluation DeformableGrain::evaluate(const Eigen::VectorXd &uu,
   if (K_sparse)
     K_sparse->assign(m.pattern.nonZeros(), 0.);
   static const Mat4 D2J = d2J();
+  const Mat2        QT_s   = Q_.transpose() * inv_s;
   const bool        need_K = K_dense || K_sparse;
 
   for (unsigned c = 0; c < m.cells.size(); ++c)
@@ -56,13 +52,15 @@ DeformableGrain::Evaluation DeformableGrain::evaluate(const Eigen::VectorXd &uu,
       Eigen::Matrix<double, 2, 4> x;
       for (unsigned a = 0; a < 4; ++a)
         x.col(a) = reference(nodes[a]) + uu.segment<2>(2 * nodes[a]);
-      Mat2   F[MeshTemplate::n_q];
-      double J[MeshTemplate::n_q], w[MeshTemplate::n_q];
-      double Jint = 0.;
+      Mat2                        F[MeshTemplate::n_q];
+      Eigen::Matrix<double, 4, 2> G[MeshTemplate::n_q];
+      double                      J[MeshTemplate::n_q], w[MeshTemplate::n_q];
+      double                      Jint = 0.;
       for (unsigned q = 0; q < MeshTemplate::n_q; ++q)
         {
           // X = centre + s Q X^, so dN/dX = Q dN/dX^ / s; F_ij = sum_a x_a,i dN_a/dX_j.
-          F[q] = x * m.grad[c][q] * Q_.transpose() * inv_s;
+          G[q].noalias() = m.grad[c][q] * QT_s;
+          F[q].noalias() = x * G[q];
           J[q] = F[q].determinant();
           w[q] = m.JxW[c][q] * s2;
           if (!(J[q] > 0.))
@@ -84,8 +82,17 @@ DeformableGrain::Evaluation DeformableGrain::evaluate(const Eigen::VectorXd &uu,
           ev.energy += e;
           continue;
         }
-      Vec8 fe = Vec8::Zero(), gJ = Vec8::Zero();
-      Mat8 Ke = Mat8::Zero();
+      // B (dF_ij/dx_ak = delta_ik g_aj, g = dN/dX) is never formed: with the nodal gradients g
+      // (4x2) the force is fe(a, i) = sum_j P_ij g_aj, i.e. fe = P g^T, and the stiffness block
+      // of displacement components (i, k) is g C_ik g^T with C_ik the 2x2 block of
+      // C = A + dU d2J at rows (i, .) and columns (k, .): 192 multiply-adds per point instead
+      // of 384 for B^T C B.
+      Eigen::Matrix<double, 2, 4> fe = Eigen::Matrix<double, 2, 4>::Zero(), gJ = fe;
+      Mat4                        Kik[2][2];
+      if (need_K)
+        for (auto &row : Kik)
+          for (Mat4 &k : row)
+            k.setZero();
       const double dU = law_.kappa * NeoHookean::dU(Jt);
       for (unsigned q = 0; q < MeshTemplate::n_q; ++q)
         {
@@ -94,26 +101,35 @@ DeformableGrain::Evaluation DeformableGrain::evaluate(const Eigen::VectorXd &uu,
           Mat4   A;
           law_.evaluate(F[q], psi, P, need_K ? &A : nullptr);
           e += psi * w[q];
-          // B: dF_ij / dx_ak = delta_ik dN_a/dX_j, rows (ij), columns (a k).
-          Mat48                               B = Mat48::Zero();
-          const Eigen::Matrix<double, 4, 2> g = m.grad[c][q] * Q_.transpose() * inv_s;
-          for (unsigned a = 0; a < 4; ++a)
-            for (unsigned i = 0; i < 2; ++i)
-              for (unsigned j = 0; j < 2; ++j)
-                B(2 * i + j, 2 * a + i) = g(a, j);
-          const Mat2 FiT = F[q].inverse().transpose();
-          fe += B.transpose() * vec(P) * w[q];
-          gJ += B.transpose() * vec(J[q] * FiT) * w[q]; // A0 dJ_tilde/dx
+          const Eigen::Matrix<double, 4, 2> &g = G[q];
+          Mat2 JFiT;
+          JFiT << F[q](1, 1), -F[q](1, 0), -F[q](0, 1), F[q](0, 0); // J F^-T = cofactor of F
+          fe.noalias() += (w[q] * P) * g.transpose();
+          gJ.noalias() += (w[q] * JFiT) * g.transpose(); // A0 dJ_tilde/dx
           if (need_K)
-            Ke += B.transpose() * ((A + dU * D2J) * w[q]) * B;
+            {
+              const Mat4 C = (A + dU * D2J) * w[q];
+              for (unsigned i = 0; i < 2; ++i)
+                for (unsigned k = 0; k < 2; ++k)
+                  Kik[i][k].noalias() += g * C.block<2, 2>(2 * i, 2 * k) * g.transpose();
+            }
         }
       ev.energy += e;
       fe += dU * gJ;
+      // Back to the element's DOF order (2a + i).
+      Mat8 Ke;
       if (need_K)
-        Ke += (law_.kappa * NeoHookean::d2U(Jt) / A0) * gJ * gJ.transpose();
+        {
+          const double kv = law_.kappa * NeoHookean::d2U(Jt) / A0;
+          for (unsigned i = 0; i < 2; ++i)
+            for (unsigned k = 0; k < 2; ++k)
+              for (unsigned a = 0; a < 4; ++a)
+                for (unsigned b = 0; b < 4; ++b)
+                  Ke(2 * a + i, 2 * b + k) = Kik[i][k](a, b) + kv * gJ(i, a) * gJ(k, b);
+        }
       if (f_int)
         for (unsigned a = 0; a < 4; ++a)
-          f_int->segment<2>(2 * nodes[a]) += fe.segment<2>(2 * a);
+          f_int->segment<2>(2 * nodes[a]) += fe.col(a);
       if (K_sparse)
         {
           const auto &entry = m.cell_entry[c];
