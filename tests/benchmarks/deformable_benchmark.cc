@@ -3,8 +3,14 @@
 //     factorisation of M + h^2 K_t), dense and sparse, median of 7 repetitions of 20;
 //  2. accuracy against cost of the single-grain calibration: for each template, P_p/E at
 //     phi_p = 0.90 and 0.95 against the finest template, the Eq. 5 fit, and the wall time;
-//     then the same for three time steps on disk_q192.
+//     then the same for three time steps on disk_q192;
+//  3. a small multi-grain sample (20 grains, mu = 0.4, P/E 1e-3 and 1e-2): phi, Z* and
+//     P_sigma/P against the tightest NLGS and Newton tolerances, with the wall time;
+//  4. the same sample rigid and deformable on three templates at small P/E.
+// SAMPLE_ONLY=1 runs sections 3 and 4 only.
 #include <softgrains/drivers/calibration_driver.h>
+#include <softgrains/drivers/case_runner.h>
+#include <softgrains/io/parameters.h>
 #include <softgrains/drivers/compaction_driver.h>
 #include <softgrains/io/atomic_file.h>
 #include <softgrains/observables/compaction_fits.h>
@@ -14,6 +20,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <sstream>
 
@@ -94,12 +102,93 @@ double at(const Curve &c, double phi)
       return s.P_over_E;
   return NAN;
 }
+struct SampleRun
+{
+  std::vector<StableState> states;
+  double                   seconds = 0.;
+  unsigned long            steps = 0;
+};
+
+/// 20 grains (seed 3, uniform sizes +-10 %), mu = 0.4, h = 1e-5 s, through `levels`.
+SampleRun run_sample(const std::string &model, const std::string &mesh, double nlgs_tol, double newton_tol,
+                     const std::string &levels)
+{
+  const auto prm = std::filesystem::temp_directory_path() / "softgrains_benchmark_sample.prm";
+  std::ofstream(prm) << "set Grain model = " << model << "\n"
+                     << "subsection Sample\n set Number of grains = 20\n set Seed = 3\n end\n"
+                     << "subsection Materials\n set Grain friction = 0.4\n end\n"
+                     << "subsection Deformable grains\n set Mesh = meshes/" << mesh << ".msh\n set Newton tolerance = "
+                     << newton_tol << "\n end\n"
+                     << "subsection Time stepping\n set Time step = 1e-5\n set Alert distance = 0.02\n end\n"
+                     << "subsection Contact solver\n set Tolerance = " << nlgs_tol << "\n set Maximum norm tolerance = "
+                     << 10. * nlgs_tol << "\n end\n"
+                     << "subsection Compaction\n set Pressure levels = " << levels
+                     << "\n set Ramp steps = 300\n set Hold window = 200\n end\n";
+  const RunParameters p = read_parameters(prm.string());
+  Scene               s = build_scene(p);
+  MoreauJean          mj(s, p.time, p.nlgs, p.newton);
+  std::ostringstream  quiet;
+  const auto          t0 = Clock::now();
+  SampleRun           r;
+  r.states  = CompactionDriver(s, mj, p.compaction, p.observables, quiet).run();
+  r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  r.steps   = mj.steps();
+  std::filesystem::remove(prm);
+  return r;
+}
+
+void sample_sections(std::ostringstream &o)
+{
+  o << "\n### Small deformable sample: NLGS and Newton tolerances (20 grains, disk_q48, mu = 0.4, "
+       "P/E 1e-3 and 1e-2), reference NLGS 1e-7, Newton 1e-9\n\n"
+    << "| NLGS tol (quad; max = 10x) | Newton tol | phi at 1e-3 | phi at 1e-2 | error at 1e-2 | Z* at 1e-2 | "
+       "P_sigma/P at 1e-2 | steps | wall time, s |\n|---|---|---|---|---|---|---|---|---|\n";
+  const std::string levels = "1e-3, 1e-2";
+  const SampleRun   ref    = run_sample("deformable", "disk_q48", 1e-7, 1e-9, levels);
+  const double      phi_ref = ref.states.back().obs.phi;
+  auto row = [&](double nt, double wt, const SampleRun &r) {
+    char line[300];
+    std::snprintf(line, sizeof line, "| %.0e | %.0e | %.5f | %.5f | %+.3f %% | %.3f | %.5f | %lu | %.1f |\n", nt, wt,
+                  r.states[0].obs.phi, r.states.back().obs.phi, 100. * (r.states.back().obs.phi / phi_ref - 1.),
+                  r.states.back().obs.Z_star, r.states.back().obs.P_sigma / r.states.back().P, r.steps, r.seconds);
+    o << line;
+    std::cerr << line;
+  };
+  for (const auto &[nt, wt] : std::vector<std::pair<double, double>>{
+         {1e-4, 1e-7}, {1e-5, 1e-7}, {1e-6, 1e-7}, {1e-5, 1e-5}, {1e-5, 1e-6}, {1e-5, 1e-9}})
+    row(nt, wt, run_sample("deformable", "disk_q48", nt, wt, levels));
+  row(1e-7, 1e-9, ref);
+
+  o << "\n### Rigid against deformable at small P/E (the same 20 grains, NLGS 1e-5, Newton 1e-7)\n\n"
+    << "| model | phi at 1e-4 | difference to rigid | phi at 1e-3 | difference to rigid | Z* at 1e-3 | steps | "
+       "wall time, s |\n|---|---|---|---|---|---|---|---|\n";
+  const std::string small = "1e-4, 1e-3";
+  const SampleRun   rigid = run_sample("rigid", "disk_q48", 1e-5, 1e-7, small);
+  for (const std::string m : {"rigid", "disk_q20", "disk_q48", "disk_q192"})
+    {
+      const SampleRun r = m == "rigid" ? rigid : run_sample("deformable", m, 1e-5, 1e-7, small);
+      char            line[300];
+      std::snprintf(line, sizeof line, "| %s | %.5f | %+.3f %% | %.5f | %+.3f %% | %.3f | %lu | %.1f |\n", m.c_str(),
+                    r.states[0].obs.phi, 100. * (r.states[0].obs.phi / rigid.states[0].obs.phi - 1.),
+                    r.states.back().obs.phi, 100. * (r.states.back().obs.phi / rigid.states.back().obs.phi - 1.),
+                    r.states.back().obs.Z_star, r.steps, r.seconds);
+      o << line;
+      std::cerr << line;
+    }
+}
 } // namespace
 
 int main(int argc, char **argv)
 {
   std::ostringstream o;
-  o << "Machine: " << machine_description() << ". Release build.\n\n"
+  o << "Machine: " << machine_description() << ". Release build.\n";
+  if (std::getenv("SAMPLE_ONLY"))
+    {
+      sample_sections(o);
+      std::cout << o.str();
+      return 0;
+    }
+  o << "\n"
     << "### Newton iteration cost per template (assembly + factorisation), median of 7 x 20\n\n"
     << "| template | cells | DOFs | dense LLT, us | sparse LDLT, us |\n|---|---|---|---|---|\n";
   std::vector<std::string> fe_meshes = {"disk_q20", "disk_q48", "disk_q80", "disk_q192", "disk_q320", "disk_q768", "disk_q1280"};
@@ -146,6 +235,7 @@ int main(int argc, char **argv)
       o << row;
       std::cerr << row;
     }
+  sample_sections(o);
   std::cout << o.str();
   if (argc > 1)
     write_file_atomically(argv[1], o.str());
