@@ -47,12 +47,13 @@ double newton_iteration_us(const std::string &name, Factorisation f)
     }
   g.begin_step(1e-5, 1., Vec2::Zero());
   std::vector<double> t;
+  const int           reps = std::getenv("FE_REPS") ? std::max(1, std::atoi(std::getenv("FE_REPS"))) : 20;
   for (int r = 0; r < 7; ++r)
     {
       const auto t0 = Clock::now();
-      for (int k = 0; k < (std::getenv("FE_REPS") ? std::atoi(std::getenv("FE_REPS")) : 20); ++k)
+      for (int k = 0; k < reps; ++k)
         g.newton_free_velocity(g.v);
-      t.push_back(std::chrono::duration<double>(Clock::now() - t0).count() / 20);
+      t.push_back(std::chrono::duration<double>(Clock::now() - t0).count() / reps);
     }
   std::sort(t.begin(), t.end());
   return 1e6 * t[3];
