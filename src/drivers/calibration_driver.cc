@@ -22,26 +22,26 @@ CalibrationDriver::CalibrationDriver(Scene &scene, MoreauJean &stepper, const Ca
   scene_.finalize(); // the walls' inverse masses follow their mode
 }
 
-double CalibrationDriver::box_area() const
+Vec2 CalibrationDriver::box_lengths() const
 {
-  const double Lx = scene_.position(scene_.wall_body(1)).x() - scene_.position(scene_.wall_body(3)).x();
-  const double Ly = scene_.position(scene_.wall_body(2)).y() - scene_.position(scene_.wall_body(0)).y();
-  return Lx * Ly;
+  // Walls: bottom, right, top, left (add_box_walls).
+  return Vec2(scene_.position(scene_.wall_body(1)).x() - scene_.position(scene_.wall_body(3)).x(),
+              scene_.position(scene_.wall_body(2)).y() - scene_.position(scene_.wall_body(0)).y());
 }
+
+double CalibrationDriver::box_area() const { return box_lengths().prod(); }
 
 void CalibrationDriver::apply_pressure(double P)
 {
-  // Walls: bottom, right, top, left; force on a wall = P x the side it closes.
-  const double Lx = scene_.position(scene_.wall_body(1)).x() - scene_.position(scene_.wall_body(3)).x();
-  const double Ly = scene_.position(scene_.wall_body(2)).y() - scene_.position(scene_.wall_body(0)).y();
-  scene_.walls[0].force = scene_.walls[2].force = P * Lx;
-  scene_.walls[1].force = scene_.walls[3].force = P * Ly;
+  // Force on a wall = P x the side it closes.
+  const Vec2 L          = box_lengths();
+  scene_.walls[0].force = scene_.walls[2].force = P * L.x();
+  scene_.walls[1].force = scene_.walls[3].force = P * L.y();
 }
 
 double CalibrationDriver::box_side() const
 {
-  // Walls: bottom, right, top, left (add_box_walls); the box stays square.
-  return scene_.position(scene_.wall_body(1)).x() - scene_.position(scene_.wall_body(3)).x();
+  return box_lengths().x(); // the box stays square
 }
 
 double CalibrationDriver::wall_pressure() const

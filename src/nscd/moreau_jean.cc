@@ -170,7 +170,6 @@ void MoreauJean::update_segment_frames(const std::vector<Eigen::VectorXd> &v, do
       u_k[g] = scene_.deformable[g].u + fraction * h * v[g], moved[g] = 1;
     return Vec2(scene_.deformable[g].reference(a) + u_k[g].segment<2>(2 * a));
   };
-  bool any = false;
   for (NodeContact &c : node_contacts_)
     {
       if (c.target != NodeContact::Target::segment)
@@ -183,10 +182,7 @@ void MoreauJean::update_segment_frames(const std::vector<Eigen::VectorXd> &v, do
       c.n  = Vec2(e.y(), -e.x()) / L;
       c.t  = Vec2(-c.n.y(), c.n.x());
       c.xi = std::clamp((p - q0).dot(e) / (L * L), 0., 1.);
-      any  = true;
     }
-  if (any)
-    build_node_relations(h, v_n_);
 }
 
 namespace
@@ -222,9 +218,7 @@ NlgsReport MoreauJean::attempt(double h)
   rigid_.free_velocity(h, theta);
   const std::vector<Vec3> v_free_rigid = scene_.v;
   const unsigned          G            = scene_.deformable.size();
-  std::vector<Eigen::VectorXd> &v_n = v_n_;
-  std::vector<Eigen::VectorXd> v_k(G), v_free(G);
-  v_n.resize(G);
+  std::vector<Eigen::VectorXd> v_n(G), v_k(G), v_free(G);
   for (unsigned g = 0; g < G; ++g)
     {
       DeformableGrain &grain = scene_.deformable[g];
@@ -242,6 +236,8 @@ NlgsReport MoreauJean::attempt(double h)
     node_contacts_.clear();
   timings_.detection += seconds_since(t1);
 
+  if (G > 0)
+    update_segment_frames(v_n, h, 0.5);
   build_relations(h);
   build_node_relations(h, v_n);
   warm_start();
@@ -250,8 +246,6 @@ NlgsReport MoreauJean::attempt(double h)
   newton_its_     = 0;
   newton_history_.clear();
   bool converged  = G == 0;
-  if (G > 0)
-    update_segment_frames(v_n, h, 0.5);
   for (unsigned it = 0; it < std::max(1u, newton_.max_iterations); ++it)
     {
       ++newton_its_;

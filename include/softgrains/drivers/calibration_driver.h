@@ -62,6 +62,7 @@ public:
   std::vector<CalibrationState> run(const std::function<void(const CalibrationState &)> &on_state = {});
 
 private:
+  Vec2   box_lengths() const; ///< (L_x, L_y) between the walls
   double box_side() const;
   double box_area() const;
   /// Walls' forces for the pressure P [Pa] on the current sides.

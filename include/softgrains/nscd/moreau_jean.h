@@ -101,7 +101,8 @@ private:
   void       build_relations(double h);
   void       build_node_relations(double h, const std::vector<Eigen::VectorXd> &v_n);
   void       warm_start();
-  /// Node-to-segment frames (n, t, xi) at the positions u + fraction h v of the grains.
+  /// Node-to-segment frames (n, t, xi) at the positions u + fraction h v of the grains (before
+  /// the relations are built).
   void       update_segment_frames(const std::vector<Eigen::VectorXd> &v, double h, double fraction);
 
   Scene               &scene_;
@@ -114,7 +115,6 @@ private:
   std::vector<Contact> contacts_, previous_;
   std::vector<NodeContact>  node_contacts_, node_previous_;
   std::vector<ContactBlock> blocks_;
-  std::vector<Eigen::VectorXd> v_n_; ///< deformable grains' velocities at the start of the step
   unsigned             newton_its_ = 0;
   std::vector<double>  newton_history_;
   double               last_h_     = 0.;
