@@ -14,13 +14,16 @@ set(CMAKE_CXX_STANDARD 17)
 option(SOFTGRAINS_NATIVE "Compile with -march=native" ON)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+# CGAL (header-only; libcgal-dev comes with libdeal.ii-dev): the radical Voronoi cells, in
+# src/observables/voronoi.cc only.
+find_package(CGAL CONFIG REQUIRED)
 
 # The library: everything but main(). deal.II headers are used only where they are needed
 # (parameter handling), so most translation units compile in seconds.
 file(GLOB_RECURSE SOFTGRAINS_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cc)
 add_library(softgrains_lib ${SOFTGRAINS_SOURCES})
 target_include_directories(softgrains_lib PUBLIC ${CMAKE_SOURCE_DIR}/include)
-target_link_libraries(softgrains_lib Eigen3::Eigen)
+target_link_libraries(softgrains_lib Eigen3::Eigen CGAL::CGAL)
 target_compile_definitions(softgrains_lib PUBLIC SOFTGRAINS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 deal_ii_setup_target(softgrains_lib)
 if(SOFTGRAINS_NATIVE)

@@ -7,7 +7,7 @@ set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${BUILD_DIR:-$here/build}"
 
-packages=(cmake make g++ libdeal.ii-dev libeigen3-dev libgtest-dev libboost-dev
+packages=(cmake make g++ libdeal.ii-dev libcgal-dev libeigen3-dev libgtest-dev libboost-dev
           python3-matplotlib python3-numpy python3-scipy)
 missing=()
 for p in "${packages[@]}"; do

@@ -18,6 +18,7 @@ set(SOFTGRAINS_TESTS
   deformable_compaction
   rigid_limit
   hertz
+  voronoi
 )
 foreach(t ${SOFTGRAINS_TESTS})
   add_executable(test_${t} test_${t}.cc)
