@@ -8,6 +8,10 @@
 // to 0.5 in a 50-step ramp (a 50-fold pressure jump, the top of Cantor's range) must end
 // stable and physical with the same checks: at P/E = 0.5 the area change allowed by the bulk
 // modulus kappa = 1667 E is 3e-4, within the 0.1 % bound; the Coulomb cone holds exactly.
+// The hard case also computes the radical Voronoi cells: they tile the box (sum = box area to
+// 1e-9 relative), the mean per-grain Voronoi strain follows eps_v = -ln(phi0/phi) within 10 %
+// (not exactly: the plain mean of -ln(V_l/V_l,0) differs from -ln(sum V/sum V0) by the spread
+// of the cell strains, 2-5 % here), and the bulk modulus K = dP/d eps_v is positive.
 #include <softgrains/drivers/case_runner.h>
 #include <softgrains/drivers/compaction_driver.h>
 #include <softgrains/io/parameters.h>
@@ -47,8 +51,16 @@ void compact_and_check(const std::string &name, const std::string &body, unsigne
       EXPECT_LT(st.obs.max_penetration, 1e-3 * d);
       EXPECT_LT(st.obs.max_cone_excess, 1e-9);
       phi_prev = st.obs.phi;
-      std::printf("P/E %.1e: phi %.4f Z* %.3f P_sigma/P %.5f penetration/d %.1e\n", st.P_over_E, st.obs.phi,
-                  st.obs.Z_star, st.obs.P_sigma / st.P, st.obs.max_penetration / d);
+      std::printf("P/E %.1e: phi %.4f Z* %.3f P_sigma/P %.5f penetration/d %.1e eps_v %.4f <eps_c> %.4f K/E %.3f\n",
+                  st.P_over_E, st.obs.phi, st.obs.Z_star, st.obs.P_sigma / st.P, st.obs.max_penetration / d, st.eps_v,
+                  st.voronoi_strain, st.K_over_E);
+      if (p.observables.voronoi)
+        {
+          EXPECT_NEAR(st.obs.voronoi_total / (st.obs.box_hi - st.obs.box_lo).prod(), 1., 1e-9);
+          if (st.level > 0)
+            EXPECT_NEAR(st.voronoi_strain / st.eps_v, 1., 0.1);
+          EXPECT_GT(st.K_over_E, 0.);
+        }
     }
   double J_min = HUGE_VAL, dA = 0.;
   for (const DeformableGrain &g : s.deformable)
@@ -88,6 +100,7 @@ TEST(DeformableCompaction, FrictionalSampleToHalfEStaysPhysical)
                     "subsection Time stepping\n set Time step = 1e-5\n set Alert distance = 0.02\n end\n"
                     "subsection Contact solver\n set Tolerance = 1e-5\n set Maximum norm tolerance = 1e-4\n end\n"
                     "subsection Compaction\n set Pressure levels = 1e-2, 5e-1\n set Ramp steps = 50\n"
-                    " set Hold window = 100\n end\n",
+                    " set Hold window = 100\n end\n"
+                    "subsection Observables\n set Voronoi cells = true\n end\n",
                     50);
 }

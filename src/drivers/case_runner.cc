@@ -112,9 +112,9 @@ int run_case(const RunParameters &p)
             << "\n";
   MoreauJean       stepper(scene, p.time, p.nlgs, p.newton);
   CompactionDriver driver(scene, stepper, p.compaction, p.observables, out.log());
-  driver.run([&](const StableState &st) { out.record(st, scene, stepper); });
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  out.finish(scene, stepper, wall);
+  const auto   states = driver.run([&](const StableState &st) { out.record(st, scene, stepper); });
+  const double wall   = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  out.finish(states, scene, stepper, wall);
   return 0;
 }
 } // namespace softgrains

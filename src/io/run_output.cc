@@ -59,7 +59,7 @@ const char *csv_header =
   "level,P_over_E,P,stable,step,level_steps,time,phi,phi_bulk,Z,Z_star,Z_star_bulk,rattler_fraction,"
   "sigma_xx,sigma_yy,sigma_xy,sigma1,sigma2,P_sigma,P_sigma_over_P,mean_f,mean_l,sigma_l,eq1_ratio,"
   "sliding_fraction,kinetic_energy,max_penetration_over_d,max_cone_excess,nlgs_sweeps,nlgs_quad_norm,"
-  "nlgs_max_norm,nlgs_converged,mean_sweeps,wall_time";
+  "nlgs_max_norm,nlgs_converged,mean_sweeps,wall_time,eps_v,voronoi_strain,voronoi_strain_sd,voronoi_total_over_box,K_over_E";
 } // namespace
 
 RunOutput::RunOutput(const RunParameters &p) : p_(p), dir_(p.output_directory)
@@ -93,7 +93,8 @@ std::string RunOutput::csv() const
                      b.sigma(0, 1), b.sigma1, b.sigma2, b.P_sigma, b.P_sigma / s.P, b.mean_f, b.mean_l, b.sigma_l,
                      b.eq1_ratio, b.sliding_fraction, b.kinetic_energy, b.max_penetration / p_.sample.mean_diameter,
                      b.max_cone_excess, double(s.nlgs.sweeps), s.nlgs.quad_norm, s.nlgs.max_norm,
-                     double(s.nlgs.converged), s.mean_sweeps, s.wall_time});
+                     double(s.nlgs.converged), s.mean_sweeps, s.wall_time, s.eps_v, s.voronoi_strain,
+                     s.voronoi_strain_sd, b.voronoi_total / (b.box_hi - b.box_lo).prod(), s.K_over_E});
     }
   return o.str();
 }
@@ -121,6 +122,8 @@ std::string RunOutput::json(const Scene &scene, const MoreauJean &stepper, doubl
         << ", \"phi\": " << num(s.obs.phi) << ", \"phi_bulk\": " << num(s.obs.phi_bulk) << ", \"Z\": " << num(s.obs.Z)
         << ", \"Z_star\": " << num(s.obs.Z_star) << ", \"Z_star_bulk\": " << num(s.obs.Z_star_bulk)
         << ", \"P_sigma_over_P\": " << num(s.obs.P_sigma / s.P) << ", \"eq1_ratio\": " << num(s.obs.eq1_ratio)
+        << ", \"eps_v\": " << num(s.eps_v) << ", \"voronoi_strain\": " << num(s.voronoi_strain) << ", \"voronoi_strain_sd\": " << num(s.voronoi_strain_sd)
+        << ", \"K_over_E\": " << num(s.K_over_E) << ", \"kinetic_energy\": " << num(s.obs.kinetic_energy)
         << ", \"wall_time\": " << num(s.wall_time) << "}";
     }
   o << "\n  ]\n}\n";
@@ -142,8 +145,11 @@ void RunOutput::write_state(const char *csv_name, const std::string &csv_text, c
     snapshots_->write(scene, stepper.contacts(), stepper.last_step_size(), stepper.time());
 }
 
-void RunOutput::finish(const Scene &scene, const MoreauJean &stepper, double wall_time)
+void RunOutput::finish(const std::vector<StableState> &states, const Scene &scene, const MoreauJean &stepper,
+                       double wall_time)
 {
+  states_ = states; // now with K
+  write_file_atomically(dir_ + "/compaction.csv", csv());
   write_file_atomically(dir_ + "/summary.json", json(scene, stepper, wall_time, true));
   const StepTimings &t = stepper.timings();
   char line[256];

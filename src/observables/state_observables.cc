@@ -1,5 +1,6 @@
 #include <softgrains/observables/geometry.h>
 #include <softgrains/observables/state_observables.h>
+#include <softgrains/observables/voronoi.h>
 
 #include <algorithm>
 #include <cmath>
@@ -209,6 +210,17 @@ StateObservables measure_state(const Scene &scene, const std::vector<Contact> &c
   o.eq1_ratio        = P > 0. ? o.phi * o.Z * o.sigma_l / (M_PI * P) : 0.;
   o.sliding_fraction = n_frictional ? double(n_sliding) / n_frictional : 0.;
   o.kinetic_energy   = scene.kinetic_energy();
+  if (s.voronoi)
+    {
+      std::vector<double> radius(N);
+      for (unsigned i = 0; i < Nr; ++i)
+        radius[i] = scene.grains[i].radius;
+      for (unsigned g = 0; g < Nd; ++g)
+        radius[Nr + g] = std::sqrt(scene.deformable[g].state().area / M_PI);
+      VoronoiCells v  = radical_voronoi(centre, radius, lo, hi);
+      o.voronoi_area  = std::move(v.area);
+      o.voronoi_total = v.total;
+    }
   return o;
 }
 } // namespace softgrains

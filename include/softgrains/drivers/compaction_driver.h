@@ -34,6 +34,11 @@ struct StableState
   NlgsReport       nlgs;           ///< of the last step
   double           mean_sweeps = 0.; ///< over the level
   double           wall_time = 0.;   ///< s since the start of the run
+  /// Strains relative to the first stable state of the run (the reference phi0, V_l,0):
+  /// eps_v = -ln(phi0 / phi); with Voronoi cells, the mean over grains of
+  /// eps_c,l = -ln(V_l / V_l,0) (Cantor 2020). Bulk modulus K = dP/d eps_v by centred
+  /// differences over neighbouring states (one-sided at the ends), filled after the run.
+  double           eps_v = 0., voronoi_strain = 0., voronoi_strain_sd = 0., K_over_E = 0.;
 };
 
 /// Builds the scene of a sample in its box: grains, then walls bottom, right, top, left

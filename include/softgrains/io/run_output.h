@@ -27,8 +27,8 @@ public:
   void record(const CalibrationState &state, const Scene &scene, const MoreauJean &stepper);
   /// Calibration: final CSV (with K_p), JSON with the Eq. 5 fit, plot.
   void finish(const std::vector<CalibrationState> &states, const Scene &scene, const MoreauJean &stepper, double wall_time);
-  /// Final JSON (timings, totals) and plots.
-  void          finish(const Scene &scene, const MoreauJean &stepper, double wall_time);
+  /// Compaction: final CSV and JSON (with K, timings, totals) and plots.
+  void finish(const std::vector<StableState> &states, const Scene &scene, const MoreauJean &stepper, double wall_time);
   const std::string &directory() const { return dir_; }
 
 private:

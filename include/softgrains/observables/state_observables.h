@@ -17,6 +17,8 @@ struct ObservableSettings
   /// The bulk window is the box inset by this many mean diameters on every side.
   double bulk_margin = 3.;
   double mean_diameter = 1e-3;
+  /// Radical Voronoi cells of the grains (Cantor 2020's Voronoi strain); off unless asked for.
+  bool voronoi = false;
 };
 
 /// Rattlers (documented criterion): a grain is a rattler if it has fewer than
@@ -40,6 +42,11 @@ struct StateObservables
   double max_penetration = 0.;  ///< m, over all contacts, at the current positions
   double max_cone_excess = 0.;  ///< max (|f_t| - mu f_n) / <f_n>, <= 0 when Coulomb holds
   Vec2   box_lo = Vec2::Zero(), box_hi = Vec2::Zero();
+  /// With ObservableSettings::voronoi: the radical Voronoi cell area of every grain (rigid
+  /// first, then deformable; a deformable grain enters with its centroid and the radius of a
+  /// disk of its current area), clipped to the box, and their sum.
+  std::vector<double> voronoi_area;
+  double              voronoi_total = 0.;
 };
 
 /// The box is the rectangle [lo, hi] (inner faces of the walls); P the applied pressure.
