@@ -19,6 +19,7 @@ set(SOFTGRAINS_TESTS
   rigid_limit
   hertz
   voronoi
+  compaction_fits
 )
 foreach(t ${SOFTGRAINS_TESTS})
   add_executable(test_${t} test_${t}.cc)

@@ -156,6 +156,9 @@ void declare(ParameterHandler &prm)
                     "The bulk window (bulk phi, bulk Z*) is the box inset by this many mean diameters [-].");
   prm.declare_entry("Force threshold", "1e-6", Patterns::Double(0.),
                     "A contact carries force if f_n > threshold x <f_n> [-] (Z, rattlers).");
+  prm.declare_entry("Single-grain b", "0", Patterns::Double(0.),
+                    "b of Eq. 5 from a single-grain calibration of the same template (summary.json of a calibration "
+                    "run) [-]. With b > 0 the summary fits phi_max of Eq. 6 and gives Eq. 7's K; 0 = skip.");
   prm.declare_entry("Voronoi cells", "false", Patterns::Bool(),
                     "Radical Voronoi cells of the grains at every stable state, clipped to the box: the mean "
                     "Voronoi strain eps_c = <-ln(V_l / V_l,0)> against the first stable state (Cantor et al. 2020).");
@@ -422,6 +425,7 @@ RunParameters read_parameters(const std::string &file)
   p.observables.bulk_margin     = prm.get_double("Bulk margin");
   p.observables.force_threshold = prm.get_double("Force threshold");
   p.observables.voronoi         = prm.get_bool("Voronoi cells");
+  p.observables.single_grain_b  = prm.get_double("Single-grain b");
   p.observables.mean_diameter   = p.sample.mean_diameter;
   prm.leave_subsection();
 

@@ -114,16 +114,30 @@ std::string RunOutput::json(const Scene &scene, const MoreauJean &stepper, doubl
     << ",\n  \"ns_per_contact_update\": "
     << num(stepper.total_contact_updates() ? 1e9 * t.nlgs / stepper.total_contact_updates() : 0.)
     << ",\n  \"wall_time\": {\"total\": " << num(wall_time) << ", \"step_loop\": " << num(t.total)
-    << ", \"detection\": " << num(t.detection) << ", \"nlgs\": " << num(t.nlgs) << "},\n  \"states\": [";
+    << ", \"detection\": " << num(t.detection) << ", \"nlgs\": " << num(t.nlgs) << "}";
+  // Cantor 2020 analysis over the stable states so far: the Z-phi law on Z* (rattlers
+  // excluded), Eq. 6 for phi_max with the single-grain b, and Eq. 2 / Eq. 7 against K.
+  std::vector<double> phi, Z, P;
+  for (const StableState &s : states_)
+    phi.push_back(s.obs.phi), Z.push_back(s.obs.Z_star), P.push_back(s.P_over_E);
+  const ZPhiFit z   = fit_z_phi(phi, Z);
+  const double  b   = p_.observables.single_grain_b;
+  const Eq6Fit  eq6 = b > 0. ? fit_eq6(phi, P, b, z) : Eq6Fit();
+  o << ",\n  \"analysis\": {\"z_phi\": {\"on\": \"Z_star\", \"phi0\": " << num(z.phi0) << ", \"Z0\": " << num(z.Z0)
+    << ", \"k\": " << num(z.k) << ", \"alpha\": " << num(z.alpha) << ", \"r2\": " << num(z.r2) << ", \"points\": " << z.n
+    << "}, \"eq6\": {\"b\": " << num(b) << ", \"phi_max\": " << num(eq6.phi_max) << ", \"r2\": " << num(eq6.r2)
+    << "}},\n  \"states\": [";
   for (unsigned k = 0; k < states_.size(); ++k)
     {
       const StableState &s = states_[k];
+      const double       K2 = eq6.phi_max > 0. ? eq7_K(s.obs.phi, b, z, eq6.phi_max) : 0.;
       o << (k ? ",\n" : "\n") << "    {\"P_over_E\": " << num(s.P_over_E) << ", \"stable\": " << (s.stable ? "true" : "false")
         << ", \"phi\": " << num(s.obs.phi) << ", \"phi_bulk\": " << num(s.obs.phi_bulk) << ", \"Z\": " << num(s.obs.Z)
         << ", \"Z_star\": " << num(s.obs.Z_star) << ", \"Z_star_bulk\": " << num(s.obs.Z_star_bulk)
         << ", \"P_sigma_over_P\": " << num(s.obs.P_sigma / s.P) << ", \"eq1_ratio\": " << num(s.obs.eq1_ratio)
         << ", \"eps_v\": " << num(s.eps_v) << ", \"voronoi_strain\": " << num(s.voronoi_strain) << ", \"voronoi_strain_sd\": " << num(s.voronoi_strain_sd)
-        << ", \"K_over_E\": " << num(s.K_over_E) << ", \"kinetic_energy\": " << num(s.obs.kinetic_energy)
+        << ", \"K_over_E\": " << num(s.K_over_E) << ", \"K_eq2_over_E\": " << num(eq2_K(s.obs.phi, s.obs.Z_star, z.phi0, z.Z0))
+        << ", \"K_eq7_over_E\": " << num(K2) << ", \"kinetic_energy\": " << num(s.obs.kinetic_energy)
         << ", \"wall_time\": " << num(s.wall_time) << "}";
     }
   o << "\n  ]\n}\n";

@@ -29,44 +29,124 @@ Trial best_b(const std::vector<double> &phi, const std::vector<double> &y, doubl
 }
 } // namespace
 
+namespace
+{
+/// Minimises sse(phi_max) over (phi_top, hi]: a grid in log distance above phi_top, then golden
+/// section around the best node.
+template <class F>
+double minimise_phi_max(double phi_top, double hi, const F &sse)
+{
+  const double lo = phi_top + 1e-9;
+  double       best = lo, best_sse = HUGE_VAL;
+  const int    n = 400;
+  for (int k = 0; k <= n; ++k)
+    {
+      const double pm = phi_top + (hi - phi_top) * std::pow(1e-7, 1. - double(k) / n);
+      const double s  = sse(pm);
+      if (s < best_sse)
+        best_sse = s, best = pm;
+    }
+  double       a = std::max(lo, phi_top + (best - phi_top) * 0.9), c = std::min(hi, phi_top + (best - phi_top) * 1.1);
+  const double g = 0.5 * (std::sqrt(5.) - 1.);
+  for (int it = 0; it < 200; ++it)
+    {
+      const double x1 = c - g * (c - a), x2 = a + g * (c - a);
+      if (sse(x1) < sse(x2))
+        c = x2;
+      else
+        a = x1;
+    }
+  return 0.5 * (a + c);
+}
+
+double r_squared(const std::vector<double> &y, double sse)
+{
+  double mean = 0., sst = 0.;
+  for (double v : y)
+    mean += v / y.size();
+  for (double v : y)
+    sst += (v - mean) * (v - mean);
+  return sst > 0. ? 1. - sse / sst : 0.;
+}
+} // namespace
+
 Eq5Fit fit_eq5(const std::vector<double> &phi, const std::vector<double> &y, double phi0)
 {
   Eq5Fit f;
   f.n = phi.size();
   if (phi.size() < 2)
     return f;
-  f.phi_from = *std::min_element(phi.begin(), phi.end());
-  f.phi_to   = *std::max_element(phi.begin(), phi.end());
-  const double lo = f.phi_to + 1e-9, hi = 1.2;
-  // Grid in log distance above the largest phi, then golden section around the best node.
-  double best = lo, best_sse = HUGE_VAL;
-  const int n = 400;
-  for (int k = 0; k <= n; ++k)
-    {
-      const double pm = f.phi_to + (hi - f.phi_to) * std::pow(1e-7, 1. - double(k) / n);
-      const double s  = best_b(phi, y, phi0, pm).sse;
-      if (s < best_sse)
-        best_sse = s, best = pm;
-    }
-  double a = std::max(lo, f.phi_to + (best - f.phi_to) * 0.9), c = std::min(hi, f.phi_to + (best - f.phi_to) * 1.1);
-  const double g = 0.5 * (std::sqrt(5.) - 1.);
-  for (int it = 0; it < 200; ++it)
-    {
-      const double x1 = c - g * (c - a), x2 = a + g * (c - a);
-      if (best_b(phi, y, phi0, x1).sse < best_b(phi, y, phi0, x2).sse)
-        c = x2;
-      else
-        a = x1;
-    }
-  f.phi_max       = 0.5 * (a + c);
-  const Trial t   = best_b(phi, y, phi0, f.phi_max);
-  f.b             = t.b;
-  double mean = 0., sst = 0.;
-  for (double v : y)
-    mean += v / y.size();
-  for (double v : y)
-    sst += (v - mean) * (v - mean);
-  f.r2 = sst > 0. ? 1. - t.sse / sst : 0.;
+  f.phi_from    = *std::min_element(phi.begin(), phi.end());
+  f.phi_to      = *std::max_element(phi.begin(), phi.end());
+  f.phi_max     = minimise_phi_max(f.phi_to, 1.2, [&](double pm) { return best_b(phi, y, phi0, pm).sse; });
+  const Trial t = best_b(phi, y, phi0, f.phi_max);
+  f.b           = t.b;
+  f.r2          = r_squared(y, t.sse);
   return f;
+}
+
+ZPhiFit fit_z_phi(const std::vector<double> &phi, const std::vector<double> &Z)
+{
+  ZPhiFit f;
+  if (phi.empty())
+    return f;
+  f.phi0 = phi.front();
+  f.Z0   = Z.front();
+  std::vector<double> x, y;
+  for (std::size_t k = 1; k < phi.size(); ++k)
+    if (phi[k] > f.phi0 && Z[k] > f.Z0)
+      x.push_back(std::log(phi[k] - f.phi0)), y.push_back(std::log(Z[k] - f.Z0));
+  if (x.size() < 2)
+    return f;
+  double mx = 0., my = 0.;
+  for (std::size_t k = 0; k < x.size(); ++k)
+    mx += x[k] / x.size(), my += y[k] / x.size();
+  double sxy = 0., sxx = 0.;
+  for (std::size_t k = 0; k < x.size(); ++k)
+    sxy += (x[k] - mx) * (y[k] - my), sxx += (x[k] - mx) * (x[k] - mx);
+  if (!(sxx > 0.))
+    return f;
+  f.alpha    = sxy / sxx;
+  f.k        = std::exp(my - f.alpha * mx);
+  double sse = 0.;
+  for (std::size_t k = 0; k < x.size(); ++k)
+    sse += std::pow(y[k] - (my + f.alpha * (x[k] - mx)), 2);
+  f.r2 = r_squared(y, sse);
+  f.n  = x.size();
+  return f;
+}
+
+double eq6_P(double phi, double b, const ZPhiFit &z, double phi_max)
+{
+  const double Z = z.Z0 + (phi > z.phi0 ? z.k * std::pow(phi - z.phi0, z.alpha) : 0.);
+  return -(b * phi / (2. * M_PI)) * Z * std::log((phi_max - phi) / (phi_max - z.phi0));
+}
+
+Eq6Fit fit_eq6(const std::vector<double> &phi, const std::vector<double> &y, double b, const ZPhiFit &z)
+{
+  Eq6Fit f;
+  f.n = phi.size();
+  if (phi.size() < 2 || z.n == 0)
+    return f;
+  auto sse = [&](double pm) {
+    double s = 0.;
+    for (std::size_t k = 0; k < phi.size(); ++k)
+      s += std::pow(y[k] - eq6_P(phi[k], b, z, pm), 2);
+    return s;
+  };
+  f.phi_max = minimise_phi_max(*std::max_element(phi.begin(), phi.end()), 1.2, sse);
+  f.r2      = r_squared(y, sse(f.phi_max));
+  return f;
+}
+
+double eq2_K(double phi, double Z, double phi0, double Z0)
+{
+  return (Z * phi / M_PI) * (1.25 - phi0 / (2. * phi)) - Z0 * phi / (4. * M_PI);
+}
+
+double eq7_K(double phi, double b, const ZPhiFit &z, double phi_max)
+{
+  const double Z = z.Z0 + (phi > z.phi0 ? z.k * std::pow(phi - z.phi0, z.alpha) : 0.);
+  return b * phi * phi * Z / (2. * M_PI * (phi_max - phi));
 }
 } // namespace softgrains

@@ -16,4 +16,31 @@ struct Eq5Fit
 /// fit is a one-dimensional minimisation over phi_max in (max phi, 1.2], by a grid then golden
 /// section. R^2 = 1 - SSE / SST on P/E.
 Eq5Fit fit_eq5(const std::vector<double> &phi, const std::vector<double> &P_over_E, double phi0);
+
+/// Z-phi law (Cantor 2020, Fig. 3): Z - Z0 = k (phi - phi0)^alpha. The jammed reference
+/// (phi0, Z0) is the first, lowest-pressure stable state; k and alpha come from linear least
+/// squares of ln(Z - Z0) on ln(phi - phi0) over the later states with phi > phi0 and Z > Z0
+/// (r2 on the logarithms). n = 0 when fewer than two such states exist.
+struct ZPhiFit
+{
+  double   phi0 = 0., Z0 = 0., k = 0., alpha = 0., r2 = 0.;
+  unsigned n = 0;
+};
+ZPhiFit fit_z_phi(const std::vector<double> &phi, const std::vector<double> &Z);
+
+/// Eq. 6: P/E = -(b phi / 2 pi) {Z0 + k (phi - phi0)^alpha} ln((phi_max - phi) / (phi_max - phi0)).
+double eq6_P(double phi, double b, const ZPhiFit &z, double phi_max);
+/// Eq. 6 fitted for phi_max alone (b from the single-grain calibration, the Z-phi law given):
+/// least squares on P/E over phi_max in (max phi, 1.2], grid then golden section; R^2 on P/E.
+struct Eq6Fit
+{
+  double   phi_max = 0., r2 = 0.;
+  unsigned n = 0;
+};
+Eq6Fit fit_eq6(const std::vector<double> &phi, const std::vector<double> &P_over_E, double b, const ZPhiFit &z);
+
+/// Eq. 2 (small-strain estimate): K1/E = (Z phi / pi)(5/4 - phi0 / (2 phi)) - Z0 phi / (4 pi).
+double eq2_K(double phi, double Z, double phi0, double Z0);
+/// Eq. 7: K2/E = b phi^2 {Z0 + k (phi - phi0)^alpha} / (2 pi (phi_max - phi)).
+double eq7_K(double phi, double b, const ZPhiFit &z, double phi_max);
 } // namespace softgrains

@@ -19,6 +19,9 @@ struct ObservableSettings
   double mean_diameter = 1e-3;
   /// Radical Voronoi cells of the grains (Cantor 2020's Voronoi strain); off unless asked for.
   bool voronoi = false;
+  /// b of Eq. 5 from a single-grain calibration: with b > 0 the run's summary fits phi_max of
+  /// Eq. 6 and evaluates Eq. 7; 0 = skip.
+  double single_grain_b = 0.;
 };
 
 /// Rattlers (documented criterion): a grain is a rattler if it has fewer than

@@ -1,0 +1,56 @@
+// The fits of Cantor et al. 2020 recover the parameters of data generated from the models
+// themselves (exact up to the minimiser's resolution), and the closed forms match the paper's:
+//  * Eq. 5 data (b = 0.12, phi_max = 0.98, phi0 = pi/4): b and phi_max to 1e-6;
+//  * Z-phi law data (phi0 = 0.80, Z0 = 3.1, k = 5.1, alpha = 0.5): k and alpha to 1e-9,
+//    R^2 = 1 (the fit is linear in the logarithms);
+//  * Eq. 6 data built from that law with b = 0.12, phi_max = 0.99: phi_max to 1e-6, R^2 = 1;
+//  * Eq. 7 is phi dP/dphi of Eq. 6 near phi_max (the log term dominates): at phi = 0.989 the
+//    centred derivative of Eq. 6 and Eq. 7 agree to 2 % (the neglected terms are the
+//    derivative of phi {Z0 + k (phi - phi0)^alpha}, small there);
+//  * Eq. 2 at phi = phi0 reduces to (Z0 phi0 / pi)(5/4 - 1/2) - Z0 phi0 / (4 pi) = Z0 phi0 / (2 pi).
+#include <softgrains/observables/compaction_fits.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace softgrains;
+
+TEST(CompactionFits, Eq5RecoversItsParameters)
+{
+  std::vector<double> phi, P;
+  for (double p = 0.80; p < 0.975; p += 0.01)
+    phi.push_back(p), P.push_back(-0.12 * std::log((0.98 - p) / (0.98 - M_PI / 4.)));
+  const Eq5Fit f = fit_eq5(phi, P, M_PI / 4.);
+  EXPECT_NEAR(f.b, 0.12, 1e-6);
+  EXPECT_NEAR(f.phi_max, 0.98, 1e-6);
+  EXPECT_NEAR(f.r2, 1., 1e-10);
+}
+
+TEST(CompactionFits, ZPhiLawAndEq6RecoverTheirParameters)
+{
+  std::vector<double> phi, Z, P;
+  ZPhiFit             law;
+  law.phi0 = 0.80, law.Z0 = 3.1, law.k = 5.1, law.alpha = 0.5, law.n = 1;
+  for (double p = 0.80; p < 0.985; p += 0.0123)
+    {
+      phi.push_back(p);
+      Z.push_back(law.Z0 + law.k * std::pow(p - law.phi0, law.alpha));
+      P.push_back(eq6_P(p, 0.12, law, 0.99));
+    }
+  const ZPhiFit z = fit_z_phi(phi, Z);
+  EXPECT_EQ(z.n, phi.size() - 1);
+  EXPECT_NEAR(z.phi0, 0.80, 1e-15);
+  EXPECT_NEAR(z.Z0, 3.1, 1e-15);
+  EXPECT_NEAR(z.k, 5.1, 1e-9);
+  EXPECT_NEAR(z.alpha, 0.5, 1e-9);
+  EXPECT_NEAR(z.r2, 1., 1e-12);
+  const Eq6Fit f = fit_eq6(phi, P, 0.12, z);
+  EXPECT_NEAR(f.phi_max, 0.99, 1e-6);
+  EXPECT_NEAR(f.r2, 1., 1e-10);
+
+  const double x = 0.989, dx = 1e-7;
+  const double K6 = x * (eq6_P(x + dx, 0.12, z, 0.99) - eq6_P(x - dx, 0.12, z, 0.99)) / (2. * dx);
+  EXPECT_NEAR(eq7_K(x, 0.12, z, 0.99) / K6, 1., 0.02);
+  EXPECT_NEAR(eq2_K(0.8, 3.1, 0.8, 3.1), 3.1 * 0.8 / (2. * M_PI), 1e-14);
+}
