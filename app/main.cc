@@ -1,11 +1,13 @@
 // softgrains: runs the study a .prm file describes.
-//   softgrains case.prm            run it
+//   softgrains case.prm [--set Subsection/Name=value ...]   run it (with overrides)
 //   softgrains --print-parameters  every parameter with default, allowed values, documentation
 #include <softgrains/drivers/case_runner.h>
 #include <softgrains/io/parameters.h>
 
 #include <cstring>
 #include <iostream>
+#include <string>
+#include <vector>
 
 int main(int argc, char **argv)
 {
@@ -15,14 +17,22 @@ int main(int argc, char **argv)
       print_parameters(std::cout);
       return 0;
     }
-  if (argc != 2 || argv[1][0] == '-')
+  std::vector<std::string> overrides;
+  bool                     usage = argc < 2 || argv[1][0] == '-';
+  for (int k = 2; k < argc && !usage; k += 2)
+    if (std::strcmp(argv[k], "--set") != 0 || k + 1 >= argc)
+      usage = true;
+    else
+      overrides.emplace_back(argv[k + 1]);
+  if (usage)
     {
-      std::cerr << "usage: softgrains <case.prm>\n       softgrains --print-parameters\n";
+      std::cerr << "usage: softgrains <case.prm> [--set Subsection/Name=value ...]\n"
+                   "       softgrains --print-parameters\n";
       return 2;
     }
   try
     {
-      return run_case(read_parameters(argv[1]));
+      return run_case(read_parameters(argv[1], overrides));
     }
   catch (const InputError &e)
     {

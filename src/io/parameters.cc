@@ -235,7 +235,7 @@ void print_parameters(std::ostream &out)
   walk(tree, "");
 }
 
-RunParameters read_parameters(const std::string &file)
+RunParameters read_parameters(const std::string &file, const std::vector<std::string> &overrides)
 {
   if (!std::filesystem::exists(file))
     throw InputError("parameter file '" + file + "' does not exist");
@@ -259,6 +259,34 @@ RunParameters read_parameters(const std::string &file)
       while (!m.empty() && m.back() == ' ')
         m.pop_back();
       throw InputError(file + ": " + m + " (softgrains --print-parameters lists every parameter)");
+    }
+  // Command-line overrides "Subsection/.../Name=value", applied after the file.
+  for (const std::string &o : overrides)
+    {
+      const auto eq = o.find('=');
+      if (eq == std::string::npos || eq == 0)
+        throw InputError("--set '" + o + "': expected Subsection/Name=value");
+      std::vector<std::string> path;
+      std::string              part;
+      for (char c : o.substr(0, eq))
+        if (c == '/')
+          path.push_back(part), part.clear();
+        else
+          part += c;
+      path.push_back(part);
+      for (std::size_t k = 0; k + 1 < path.size(); ++k)
+        prm.enter_subsection(path[k]);
+      try
+        {
+          prm.set(path.back(), o.substr(eq + 1));
+        }
+      catch (const dealii::ExceptionBase &e)
+        {
+          throw InputError("--set '" + o + "': no such parameter, or a value it does not allow "
+                           "(softgrains --print-parameters lists every parameter)");
+        }
+      for (std::size_t k = 0; k + 1 < path.size(); ++k)
+        prm.leave_subsection();
     }
 
   RunParameters p;

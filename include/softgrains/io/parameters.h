@@ -54,5 +54,7 @@ void print_parameters(std::ostream &out);
 
 /// Reads and validates a .prm file. Throws InputError with a message naming the file, the line
 /// or parameter, and what would be valid.
-RunParameters read_parameters(const std::string &file);
+/// `overrides`: "Subsection/.../Name=value" strings applied after the file (the command line's
+/// --set), each checked against the parameter's pattern.
+RunParameters read_parameters(const std::string &file, const std::vector<std::string> &overrides = {});
 } // namespace softgrains
