@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# The Cantor et al. 2020 study (issue #4): the five grain frictions of one study size as
+# independent runs, then the report.
+#   scripts/run_cantor2020.sh [reduced|mid|full] [parallel jobs, default 1]
+# Runs whose summary.json is complete are skipped, so an interrupted sweep resumes at the
+# first unfinished friction (within a run there is no checkpoint yet: an interrupted run
+# starts again). Output: results/cantor2020/<size>_mu<mu>/, docs/cantor2020.md and
+# docs/cantor2020/*.png.
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+size="${1:-reduced}"
+jobs="${2:-1}"
+case "$size" in reduced|mid|full) ;; *) echo "usage: $0 [reduced|mid|full] [jobs]" >&2; exit 2 ;; esac
+[[ "$jobs" =~ ^[1-9][0-9]*$ ]] || { echo "$0: jobs must be a positive integer, got '$jobs'" >&2; exit 2; }
+[ -x "$here/build/softgrains" ] || "$here/scripts/setup.sh"
+cd "$here"
+run_one() {
+  local mu="$1" out="results/cantor2020/${size}_mu$1"
+  if [ -f "$out/summary.json" ] && grep -q '"complete": true' "$out/summary.json"; then
+    echo "cantor2020: $out is complete, skipped"
+    return 0
+  fi
+  echo "cantor2020: running mu = $mu -> $out"
+  build/softgrains "cases/cantor2020/$size.prm" --set "Materials/Grain friction=$mu" --set "Output/Directory=$out" \
+    > /dev/null
+  echo "cantor2020: mu = $mu done"
+}
+export -f run_one
+export size
+printf '%s\n' 0 0.2 0.4 0.6 0.8 | xargs -P "$jobs" -I{} bash -c 'run_one {}'
+/usr/bin/python3 scripts/cantor2020_report.py results/cantor2020/"${size}"_mu*
