@@ -111,7 +111,11 @@ std::vector<StableState> CompactionDriver::run(const std::function<void(const St
               const double phi = phi_now();
               if (!std::isfinite(phi))
                 throw NumericalError("compaction: phi is not finite at step " + std::to_string(stepper_.steps()));
-              if (std::abs(phi - phi_ref) / phi < settings_.stability_tol)
+              Vec2 lo, hi;
+              box(lo, hi);
+              const bool quiet = !(settings_.kinetic_tol > 0.) ||
+                                 scene_.kinetic_energy() <= settings_.kinetic_tol * P_target * (hi - lo).prod();
+              if (std::abs(phi - phi_ref) / phi < settings_.stability_tol && quiet)
                 {
                   stable = true;
                   break;

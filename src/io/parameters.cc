@@ -145,6 +145,9 @@ void declare(ParameterHandler &prm)
                     "Steps between two stability checks: a level is stable when phi changed by less than "
                     "'Stability tolerance' (relative) over one window.");
   prm.declare_entry("Stability tolerance", "5e-4", Patterns::Double(0.), "Relative change of phi over a hold window [-].");
+  prm.declare_entry("Kinetic energy tolerance", "0", Patterns::Double(0.),
+                    "With > 0, a level is stable only when also the kinetic energy is below this times P x box "
+                    "area [-] (grains that keep turning do not change phi). 0 = phi alone.");
   prm.declare_entry("Maximum steps per level", "200000", Patterns::Integer(1),
                     "A level that is not stable after this many steps is recorded as not stable.");
   prm.declare_entry("Wall mass", "0", Patterns::Double(0.),
@@ -439,6 +442,7 @@ RunParameters read_parameters(const std::string &file, const std::vector<std::st
   p.compaction.hold_window     = prm.get_integer("Hold window");
   p.compaction.stability_tol   = prm.get_double("Stability tolerance");
   p.compaction.max_level_steps = prm.get_integer("Maximum steps per level");
+  p.compaction.kinetic_tol     = prm.get_double("Kinetic energy tolerance");
   p.compaction.wall_mass       = prm.get_double("Wall mass");
   prm.leave_subsection();
   for (unsigned k = 0; k < p.compaction.levels.size(); ++k)

@@ -17,6 +17,9 @@ struct CompactionSettings
   unsigned      ramp_steps      = 1000; ///< steps to move from one level to the next
   unsigned      hold_window     = 500;  ///< steps between two stability checks
   double        stability_tol   = 5e-4; ///< relative change of phi over a window
+  /// With > 0, a level is stable only when also KE <= this x P V (V the box area): phi alone
+  /// misses grains that keep turning without changing phi (docs/design.md).
+  double        kinetic_tol     = 0.;
   unsigned long max_level_steps = 200000;
   double        wall_mass       = 0.;   ///< kg/m; 0 = total grain mass / sqrt(N)
   unsigned      progress_every  = 2000; ///< steps between progress lines (0 = none)
