@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
-# Sets up, builds and runs the default test suite (all tests but the 'benchmark' label).
+# Sets up, builds and runs the default test suite (all tests but the 'benchmark' and 'study'
+# labels).
 #   scripts/test.sh               default suite
 #   scripts/test.sh -L benchmark  the benchmarks (they write docs tables, minutes)
+#   scripts/test.sh -L study      the reduced Cantor 2020 study (about 10 minutes)
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$here/scripts/setup.sh"
 cd "$here/build"
 if [ $# -eq 0 ]; then
-  set -- -LE benchmark
+  set -- -LE "benchmark|study"
 fi
 ctest --output-on-failure "$@"

@@ -48,6 +48,13 @@ add_test(NAME bad_input_missing_prm
           "-DREGEX=/nonexistent/case.prm' does not exist" -P ${CMAKE_CURRENT_SOURCE_DIR}/check_bad_input.cmake)
 set_tests_properties(bad_input_missing_prm PROPERTIES LABELS "unit")
 
+# The reduced Cantor 2020 study: opt-in (scripts/test.sh -L study), about 10 minutes per friction.
+add_executable(test_cantor2020_reduced test_cantor2020_reduced.cc)
+target_link_libraries(test_cantor2020_reduced softgrains_lib GTest::gtest GTest::gtest_main)
+deal_ii_setup_target(test_cantor2020_reduced)
+add_test(NAME cantor2020_reduced COMMAND test_cantor2020_reduced)
+set_tests_properties(cantor2020_reduced PROPERTIES LABELS "study" TIMEOUT 7200)
+
 # Benchmarks: not part of the default suite (scripts/test.sh -L benchmark). They write the
 # tables quoted in docs/performance.md into build/benchmarks/.
 add_executable(nlgs_benchmark benchmarks/nlgs_benchmark.cc)
