@@ -41,7 +41,9 @@ TEST(Cantor2020Reduced, CompactionLawAndObservables)
       EXPECT_NEAR(st.obs.P_sigma / st.P, 1., 0.01) << st.P_over_E;
       EXPECT_NEAR(st.obs.voronoi_total / (st.obs.box_hi - st.obs.box_lo).prod(), 1., 1e-6);
       if (st.eps_v > 0.01)
-        EXPECT_NEAR(st.voronoi_strain / st.eps_v, 1., 0.01) << st.P_over_E;
+        {
+          EXPECT_NEAR(st.voronoi_strain / st.eps_v, 1., 0.01) << st.P_over_E;
+        }
       phi_prev = st.obs.phi;
       phi.push_back(st.obs.phi), Z.push_back(st.obs.Z_star), P.push_back(st.P_over_E);
     }

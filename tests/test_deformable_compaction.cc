@@ -58,7 +58,9 @@ void compact_and_check(const std::string &name, const std::string &body, unsigne
         {
           EXPECT_NEAR(st.obs.voronoi_total / (st.obs.box_hi - st.obs.box_lo).prod(), 1., 1e-9);
           if (st.level > 0)
-            EXPECT_NEAR(st.voronoi_strain / st.eps_v, 1., 0.1);
+            {
+              EXPECT_NEAR(st.voronoi_strain / st.eps_v, 1., 0.1);
+            }
           EXPECT_GT(st.K_over_E, 0.);
         }
     }

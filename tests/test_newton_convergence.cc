@@ -44,6 +44,8 @@ TEST(Newton, QuadraticConvergenceNearIncompressible)
       EXPECT_LE(e.size(), 10u);
       for (unsigned k = 0; k + 1 < e.size(); ++k)
         if (e[k] < 1e-2 && e[k + 1] > 1e-10) // below 1e-10: round-off floor (1e-16 x kappa/mu x DOFs)
-          EXPECT_LT(e[k + 1], 100. * e[k] * e[k]) << "iteration " << k + 1;
+          {
+            EXPECT_LT(e[k + 1], 100. * e[k] * e[k]) << "iteration " << k + 1;
+          }
     }
 }
