@@ -294,6 +294,13 @@ Eigen::VectorXd DeformableGrain::solve(const Eigen::VectorXd &x) const
   return llt_.solve(x);
 }
 
+Eigen::MatrixXd DeformableGrain::solve_many(const Eigen::MatrixXd &X) const
+{
+  if (factorisation_ == Factorisation::sparse)
+    return sparse_ldlt_->solve(X);
+  return llt_.solve(X);
+}
+
 void DeformableGrain::end_step(const Eigen::VectorXd &vel)
 {
   u = displacement_for(vel);

@@ -18,9 +18,7 @@ void ContactBlock::condense(const DeformableGrain &grain, const Eigen::VectorXd 
         Ht.block<2, 1>(d, 2 * j) += rows[j].weight[m] * rows[j].n;
         Ht.block<2, 1>(d, 2 * j + 1) += rows[j].weight[m] * rows[j].t;
       }
-  G = Eigen::MatrixXd(n, 2 * k);
-  for (unsigned c = 0; c < 2 * k; ++c)
-    G.col(c) = grain.solve(Ht.col(c));
+  G = grain.solve_many(Ht); // all 2k columns in one blocked solve
   W = Ht.transpose() * G;
   W = 0.5 * (W + W.transpose()).eval(); // symmetric up to the solver's round-off
   u = Ht.transpose() * v_free;

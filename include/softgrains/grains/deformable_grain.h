@@ -101,6 +101,8 @@ public:
   Eigen::VectorXd newton_free_velocity(const Eigen::VectorXd &vk);
   /// K^-1 x with the current factorisation.
   Eigen::VectorXd solve(const Eigen::VectorXd &x) const;
+  /// K^-1 X for many right-hand sides at once (blocked triangular solves).
+  Eigen::MatrixXd solve_many(const Eigen::MatrixXd &X) const;
   /// Displacement of the step for an end-of-step velocity: u_n + h ((1-theta) v_n + theta v).
   Eigen::VectorXd displacement_for(const Eigen::VectorXd &vel) const;
   /// Accept vel as v_{n+1} (and u accordingly).
