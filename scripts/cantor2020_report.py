@@ -54,61 +54,58 @@ def main(runs):
     os.makedirs(out_dir, exist_ok=True)
     figs = []
 
-    fig, ax = plt.subplots(figsize=(6, 4.5))
-    for d in data:
-        a = d["summary"]["analysis"]
-        ax.semilogx(d["P"], d["phi"], "o", label="mu = %g" % d["mu"])
-        if a["eq6"]["phi_max"] > 0:
-            x = np.linspace(d["phi"][0], min(a["eq6"]["phi_max"] - 1e-4, d["phi"].max() + 0.01), 200)
-            ax.semilogx(eq6(x, a["eq6"]["b"], a["z_phi"], a["eq6"]["phi_max"]), x, "-", color=ax.lines[-1].get_color())
-    ax.set_xlabel("P/E")
-    ax.set_ylabel("phi")
-    ax.set_title("Fig. 2: packing fraction against pressure (lines: Eq. 6)")
-    ax.legend(fontsize=8)
-    figs.append(("fig2_phi_P.png", fig))
+    def figure(name, title, xlabel, ylabel, draw, legend_size=8):
+        """One report figure: draw(ax) plots the runs; labels, title and legend are set here."""
+        fig, ax = plt.subplots(figsize=(6, 4.5))
+        draw(ax)
+        ax.set_xlabel(xlabel)
+        ax.set_ylabel(ylabel)
+        ax.set_title(title)
+        ax.legend(fontsize=legend_size)
+        figs.append((name, fig))
 
-    fig, ax = plt.subplots(figsize=(6, 4.5))
-    for d in data:
-        z = d["summary"]["analysis"]["z_phi"]
-        x, y = d["phi"] - z["phi0"], d["Z"] - z["Z0"]
-        m = (x > 0) & (y > 0)
-        ax.loglog(x[m], y[m], "o", label="mu = %g: k %.2f, alpha %.2f" % (d["mu"], z["k"], z["alpha"]))
-        if z["points"] > 0:
-            xx = np.logspace(np.log10(x[m].min()), np.log10(x[m].max()), 50)
-            ax.loglog(xx, z["k"] * xx ** z["alpha"], "-", color=ax.lines[-1].get_color())
-    xx = np.logspace(-3, -0.5, 20)
-    ax.loglog(xx, PAPER["k"] * xx ** PAPER["alpha"], "k--", label="paper: k 5.1, alpha 0.5")
-    ax.set_xlabel("phi - phi0")
-    ax.set_ylabel("Z - Z0")
-    ax.set_title("Fig. 3: Z-phi law (Z* without rattlers)")
-    ax.legend(fontsize=7)
-    figs.append(("fig3_Z_phi.png", fig))
+    def fig2(ax):
+        for d in data:
+            a = d["summary"]["analysis"]
+            ax.semilogx(d["P"], d["phi"], "o", label="mu = %g" % d["mu"])
+            if a["eq6"]["phi_max"] > 0:
+                x = np.linspace(d["phi"][0], min(a["eq6"]["phi_max"] - 1e-4, d["phi"].max() + 0.01), 200)
+                ax.semilogx(eq6(x, a["eq6"]["b"], a["z_phi"], a["eq6"]["phi_max"]), x, "-",
+                            color=ax.lines[-1].get_color())
 
-    fig, ax = plt.subplots(figsize=(6, 4.5))
-    for d in data:
-        a = d["summary"]["analysis"]
-        z = a["z_phi"]
-        ax.semilogy(d["phi"], d["K"], "o", label="mu = %g measured" % d["mu"])
-        c = ax.lines[-1].get_color()
-        ax.semilogy(d["phi"], eq2(d["phi"], d["Z"], z["phi0"], z["Z0"]), ":", color=c)
-        if a["eq6"]["phi_max"] > 0:
-            ax.semilogy(d["phi"], eq7(d["phi"], a["eq6"]["b"], z, a["eq6"]["phi_max"]), "-", color=c)
-    ax.set_xlabel("phi")
-    ax.set_ylabel("K/E")
-    ax.set_title("Fig. 4: bulk modulus (dotted: Eq. 2, solid: Eq. 7)")
-    ax.legend(fontsize=7)
-    figs.append(("fig4_K_phi.png", fig))
+    def fig3(ax):
+        for d in data:
+            z = d["summary"]["analysis"]["z_phi"]
+            x, y = d["phi"] - z["phi0"], d["Z"] - z["Z0"]
+            m = (x > 0) & (y > 0)
+            ax.loglog(x[m], y[m], "o", label="mu = %g: k %.2f, alpha %.2f" % (d["mu"], z["k"], z["alpha"]))
+            if z["points"] > 0:
+                xx = np.logspace(np.log10(x[m].min()), np.log10(x[m].max()), 50)
+                ax.loglog(xx, z["k"] * xx ** z["alpha"], "-", color=ax.lines[-1].get_color())
+        xx = np.logspace(-3, -0.5, 20)
+        ax.loglog(xx, PAPER["k"] * xx ** PAPER["alpha"], "k--", label="paper: k 5.1, alpha 0.5")
 
-    fig, ax = plt.subplots(figsize=(6, 4.5))
-    for d in data:
-        ax.plot(d["eps_v"], d["eps_c"], "o", label="mu = %g" % d["mu"])
-    m = max(d["eps_v"].max() for d in data)
-    ax.plot([0, m], [0, m], "k--", label="<eps_c> = eps_v")
-    ax.set_xlabel("eps_v = -ln(phi0/phi)")
-    ax.set_ylabel("mean Voronoi strain <eps_c,l>")
-    ax.set_title("Fig. 6: Voronoi strain against the macroscopic strain")
-    ax.legend(fontsize=8)
-    figs.append(("fig6_voronoi.png", fig))
+    def fig4(ax):
+        for d in data:
+            a = d["summary"]["analysis"]
+            z = a["z_phi"]
+            ax.semilogy(d["phi"], d["K"], "o", label="mu = %g measured" % d["mu"])
+            c = ax.lines[-1].get_color()
+            ax.semilogy(d["phi"], eq2(d["phi"], d["Z"], z["phi0"], z["Z0"]), ":", color=c)
+            if a["eq6"]["phi_max"] > 0:
+                ax.semilogy(d["phi"], eq7(d["phi"], a["eq6"]["b"], z, a["eq6"]["phi_max"]), "-", color=c)
+
+    def fig6(ax):
+        for d in data:
+            ax.plot(d["eps_v"], d["eps_c"], "o", label="mu = %g" % d["mu"])
+        m = max(d["eps_v"].max() for d in data)
+        ax.plot([0, m], [0, m], "k--", label="<eps_c> = eps_v")
+
+    figure("fig2_phi_P.png", "Fig. 2: packing fraction against pressure (lines: Eq. 6)", "P/E", "phi", fig2)
+    figure("fig3_Z_phi.png", "Fig. 3: Z-phi law (Z* without rattlers)", "phi - phi0", "Z - Z0", fig3, 7)
+    figure("fig4_K_phi.png", "Fig. 4: bulk modulus (dotted: Eq. 2, solid: Eq. 7)", "phi", "K/E", fig4, 7)
+    figure("fig6_voronoi.png", "Fig. 6: Voronoi strain against the macroscopic strain", "eps_v = -ln(phi0/phi)",
+           "mean Voronoi strain <eps_c,l>", fig6)
 
     for name, fig in figs:
         save(fig, os.path.join(out_dir, name))
