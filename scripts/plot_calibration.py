@@ -8,10 +8,9 @@ import csv
 import json
 import math
 import os
-import sys
 
 import numpy as np
-from plot_common import plt, save
+from plot_common import cli, plt, save
 
 
 def main(run):
@@ -40,7 +39,4 @@ def main(run):
 
 
 if __name__ == "__main__":
-    if len(sys.argv) != 2:
-        print(__doc__)
-        sys.exit(2)
-    sys.exit(main(sys.argv[1]))
+    cli(main, __doc__)

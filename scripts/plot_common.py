@@ -1,5 +1,6 @@
 """Shared by the plot scripts: matplotlib without a display, atomic PNG writes."""
 import os
+import sys
 
 import matplotlib
 
@@ -13,3 +14,11 @@ def save(fig, path):
     fig.savefig(tmp, dpi=120, bbox_inches="tight")
     os.replace(tmp, path)
     plt.close(fig)
+
+
+def cli(main, doc):
+    """The scripts' command line: one argument, RUN_DIR; otherwise print the usage (doc)."""
+    if len(sys.argv) != 2:
+        print(doc)
+        sys.exit(2)
+    sys.exit(main(sys.argv[1]))

@@ -7,9 +7,8 @@ RUN_DIR/Z_phi.png (written under a temporary name, then renamed).
 """
 import csv
 import os
-import sys
 
-from plot_common import plt, save
+from plot_common import cli, plt, save
 
 
 def main(run):
@@ -47,7 +46,4 @@ def main(run):
 
 
 if __name__ == "__main__":
-    if len(sys.argv) != 2:
-        print(__doc__)
-        sys.exit(2)
-    sys.exit(main(sys.argv[1]))
+    cli(main, __doc__)

@@ -204,6 +204,18 @@ std::string demangle(const std::string &s)
 {
   throw InputError(file + ": " + where + ": " + what);
 }
+
+/// The values of a list parameter: strictly increasing, and > 0 if `positive`.
+void check_increasing(const std::string &file, const std::string &where, const std::vector<double> &v, bool positive)
+{
+  for (std::size_t k = 0; k < v.size(); ++k)
+    {
+      if (positive && !(v[k] > 0.))
+        invalid(file, where, "every value must be > 0");
+      if (k > 0 && !(v[k] > v[k - 1]))
+        invalid(file, where, "values must increase");
+    }
+}
 } // namespace
 
 void print_parameters(std::ostream &out)
@@ -315,12 +327,8 @@ RunParameters read_parameters(const std::string &file, const std::vector<std::st
   p.calibration.stability_tol   = prm.get_double("Stability tolerance");
   p.calibration.max_level_steps = prm.get_integer("Maximum steps per increment");
   prm.leave_subsection();
-  for (unsigned k = 1; k < p.calibration.phi_targets.size(); ++k)
-    if (!(p.calibration.phi_targets[k] > p.calibration.phi_targets[k - 1]))
-      invalid(file, "subsection Calibration, parameter 'Packing fractions'", "targets must increase");
-  for (unsigned k = 0; k < p.calibration.pressure_levels.size(); ++k)
-    if (!(p.calibration.pressure_levels[k] > (k ? p.calibration.pressure_levels[k - 1] : 0.)))
-      invalid(file, "subsection Calibration, parameter 'Pressure levels'", "levels must be > 0 and increase");
+  check_increasing(file, "subsection Calibration, parameter 'Packing fractions'", p.calibration.phi_targets, false);
+  check_increasing(file, "subsection Calibration, parameter 'Pressure levels'", p.calibration.pressure_levels, true);
   if (p.deformable || p.driver == "calibration")
     {
       const std::filesystem::path m(p.mesh_file);
@@ -445,13 +453,7 @@ RunParameters read_parameters(const std::string &file, const std::vector<std::st
   p.compaction.kinetic_tol     = prm.get_double("Kinetic energy tolerance");
   p.compaction.wall_mass       = prm.get_double("Wall mass");
   prm.leave_subsection();
-  for (unsigned k = 0; k < p.compaction.levels.size(); ++k)
-    {
-      if (!(p.compaction.levels[k] > 0.))
-        invalid(file, "subsection Compaction, parameter 'Pressure levels'", "every level must be > 0");
-      if (k > 0 && !(p.compaction.levels[k] > p.compaction.levels[k - 1]))
-        invalid(file, "subsection Compaction, parameter 'Pressure levels'", "levels must increase");
-    }
+  check_increasing(file, "subsection Compaction, parameter 'Pressure levels'", p.compaction.levels, true);
 
   prm.enter_subsection("Observables");
   p.observables.bulk_margin     = prm.get_double("Bulk margin");
