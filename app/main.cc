@@ -1,7 +1,9 @@
 // softgrains: runs the study a .prm file describes.
-//   softgrains case.prm [--set Subsection/Name=value ...]   run it (with overrides)
+//   softgrains case.prm [--set Subsection/Name=value ...] [--resume]   run it (with overrides;
+//                              --resume continues an interrupted compaction from its checkpoint)
 //   softgrains --print-parameters  every parameter with default, allowed values, documentation
 #include <softgrains/drivers/case_runner.h>
+#include <softgrains/drivers/compaction_driver.h>
 #include <softgrains/io/parameters.h>
 
 #include <cstring>
@@ -18,21 +20,29 @@ int main(int argc, char **argv)
       return 0;
     }
   std::vector<std::string> overrides;
-  bool                     usage = argc < 2 || argv[1][0] == '-';
-  for (int k = 2; k < argc && !usage; k += 2)
-    if (std::strcmp(argv[k], "--set") != 0 || k + 1 >= argc)
+  bool                     usage = argc < 2 || argv[1][0] == '-', resume = false;
+  for (int k = 2; k < argc && !usage; ++k)
+    if (std::strcmp(argv[k], "--resume") == 0)
+      resume = true;
+    else if (std::strcmp(argv[k], "--set") != 0 || k + 1 >= argc)
       usage = true;
     else
-      overrides.emplace_back(argv[k + 1]);
+      overrides.emplace_back(argv[++k]);
   if (usage)
     {
-      std::cerr << "usage: softgrains <case.prm> [--set Subsection/Name=value ...]\n"
+      std::cerr << "usage: softgrains <case.prm> [--set Subsection/Name=value ...] [--resume]\n"
                    "       softgrains --print-parameters\n";
       return 2;
     }
   try
     {
-      return run_case(read_parameters(argv[1], overrides));
+      return run_case(read_parameters(argv[1], overrides), resume);
+    }
+  catch (const Interrupted &e)
+    {
+      std::cerr << "softgrains: " << e.what() << "\n  to continue: softgrains " << argv[1]
+                << " [the same --set options] --resume\n";
+      return 130;
     }
   catch (const InputError &e)
     {

@@ -2,9 +2,8 @@
 # The Cantor et al. 2020 study (issue #4): the five grain frictions of one study size as
 # independent runs, then the report.
 #   scripts/run_cantor2020.sh [reduced|mid|full] [parallel jobs, default 1]
-# Runs whose summary.json is complete are skipped, so an interrupted sweep resumes at the
-# first unfinished friction (within a run there is no checkpoint yet: an interrupted run
-# starts again). Output: results/cantor2020/<size>_mu<mu>/, docs/cantor2020.md and
+# Runs whose summary.json is complete are skipped; an interrupted run continues from its
+# checkpoint (--resume), so an interrupted sweep loses at most a few minutes. Output: results/cantor2020/<size>_mu<mu>/, docs/cantor2020.md and
 # docs/cantor2020/*.png.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -22,7 +21,7 @@ run_one() {
   fi
   echo "cantor2020: running mu = $mu -> $out"
   build/softgrains "cases/cantor2020/$size.prm" --set "Materials/Grain friction=$mu" --set "Output/Directory=$out" \
-    > /dev/null
+    --resume > /dev/null
   echo "cantor2020: mu = $mu done"
 }
 export -f run_one

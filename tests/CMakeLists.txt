@@ -20,6 +20,7 @@ set(SOFTGRAINS_TESTS
   hertz
   voronoi
   compaction_fits
+  checkpoint
 )
 foreach(t ${SOFTGRAINS_TESTS})
   add_executable(test_${t} test_${t}.cc)

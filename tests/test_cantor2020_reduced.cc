@@ -6,7 +6,8 @@
 //  * Eq. 6 (b of disk_q48's calibration) fits phi(P) with R^2 > 0.98;
 //  * statics: P_sigma = P within 1 % at every stable state;
 //  * the radical Voronoi cells tile the box: areas sum to the box area within 1e-6;
-//  * the mean Voronoi strain follows eps_v within 1 % where eps_v > 0.01.
+//  * the mean Voronoi strain (weighted by V_l,0, equal to eps_v to first order) follows eps_v
+//    within 1 % where eps_v > 0.01.
 #include <softgrains/drivers/case_runner.h>
 #include <softgrains/drivers/compaction_driver.h>
 #include <softgrains/io/parameters.h>

@@ -8,6 +8,9 @@
 //    centred derivative of Eq. 6 and Eq. 7 agree to 2 % (the neglected terms are the
 //    derivative of phi {Z0 + k (phi - phi0)^alpha}, small there);
 //  * Eq. 2 at phi = phi0 reduces to (Z0 phi0 / pi)(5/4 - 1/2) - Z0 phi0 / (4 pi) = Z0 phi0 / (2 pi).
+//  * Eq. 3 / Eq. 4 (single grain at the same strain): P_p = 0 at eps_v = 0; at fixed Z phi, K
+//    of Eq. 3 is the eps_v-derivative of Eq. 4 (centred difference, 1e-6); P_p/E of Eq. 5 at
+//    phi_p = 0.9 with b = 0.12, phi_p,max = 0.98: -0.12 ln(0.08 / (0.98 - pi/4)).
 #include <softgrains/observables/compaction_fits.h>
 
 #include <gtest/gtest.h>
@@ -53,4 +56,19 @@ TEST(CompactionFits, ZPhiLawAndEq6RecoverTheirParameters)
   const double K6 = x * (eq6_P(x + dx, 0.12, z, 0.99) - eq6_P(x - dx, 0.12, z, 0.99)) / (2. * dx);
   EXPECT_NEAR(eq7_K(x, 0.12, z, 0.99) / K6, 1., 0.02);
   EXPECT_NEAR(eq2_K(0.8, 3.1, 0.8, 3.1), 3.1 * 0.8 / (2. * M_PI), 1e-14);
+}
+
+TEST(CompactionFits, Eq3IsTheStrainDerivativeOfEq4)
+{
+  const double b = 0.12, phi_p_max = 0.98, phi = 0.9, Z = 4.2, c = Z * phi / (2. * M_PI);
+  EXPECT_NEAR(eq4_P(0., phi, Z, b, phi_p_max), 0., 1e-15);
+  const double eps_09 = std::log(0.9 / (0.25 * M_PI));
+  EXPECT_NEAR(eq4_P(eps_09, phi, Z, b, phi_p_max) / c, -b * std::log(0.08 / (phi_p_max - 0.25 * M_PI)), 1e-12);
+  for (double eps : {0.01, 0.1, 0.2})
+    {
+      const double h = 1e-6;
+      const double dP = (eq4_P(eps + h, phi, Z, b, phi_p_max) - eq4_P(eps - h, phi, Z, b, phi_p_max)) / (2. * h);
+      EXPECT_NEAR(eq3_K(eps, phi, Z, b, phi_p_max) / dP, 1., 1e-6) << eps;
+    }
+  EXPECT_EQ(eq4_P(0.3, phi, Z, b, phi_p_max), 0.); // phi_p = 1.06 > phi_p,max: no single-grain state
 }

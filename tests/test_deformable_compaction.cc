@@ -9,9 +9,10 @@
 // stable and physical with the same checks: at P/E = 0.5 the area change allowed by the bulk
 // modulus kappa = 1667 E is 3e-4, within the 0.1 % bound; the Coulomb cone holds exactly.
 // The hard case also computes the radical Voronoi cells: they tile the box (sum = box area to
-// 1e-9 relative), the mean per-grain Voronoi strain follows eps_v = -ln(phi0/phi) within 10 %
-// (not exactly: the plain mean of -ln(V_l/V_l,0) differs from -ln(sum V/sum V0) by the spread
-// of the cell strains, 2-5 % here), and the bulk modulus K = dP/d eps_v is positive.
+// 1e-9 relative), the mean per-grain Voronoi strain (weighted by V_l,0) follows
+// eps_v = -ln(phi0/phi) within 10 % (not exactly: it exceeds eps_v by half the variance of the
+// cell strains, which a 50-fold jump makes large), and the bulk modulus K = dP/d eps_v is
+// positive.
 #include <softgrains/drivers/case_runner.h>
 #include <softgrains/drivers/compaction_driver.h>
 #include <softgrains/io/parameters.h>

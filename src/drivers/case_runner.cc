@@ -1,26 +1,74 @@
 #include <softgrains/drivers/case_runner.h>
 #include <softgrains/drivers/calibration_driver.h>
 #include <softgrains/drivers/compaction_driver.h>
+#include <softgrains/io/checkpoint.h>
 #include <softgrains/io/run_output.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
+#include <iostream>
 #include <random>
 
 namespace softgrains
 {
-Scene build_scene(const RunParameters &p)
+DiskSample initial_sample(const RunParameters &p)
 {
-  DiskSample sample;
   try
     {
-      sample = p.positions_file.empty() ? deposit(p.sample) : read_sample(p.positions_file, p.box_width, p.box_height);
+      return p.positions_file.empty() ? deposit(p.sample) : read_sample(p.positions_file, p.box_width, p.box_height);
     }
   catch (const InputError &e)
     {
       throw InputError(p.file + ": subsection Sample: " + e.what());
     }
+}
+
+Scene build_scene(const RunParameters &p) { return build_scene(p, initial_sample(p)); }
+
+DiskSample prepare_rigid(const RunParameters &p, const DiskSample &sample, std::ostream &log)
+{
+  const auto   t0 = std::chrono::steady_clock::now();
+  RunParameters r = p;
+  r.deformable    = false;
+  r.compaction.levels.resize(1);
+  ObservableSettings obs = p.observables;
+  obs.voronoi            = false;
+  // The disks circumscribe the grains' polygons (the template is scaled to the disk's area, so
+  // its vertices stand out of the disk): touching disks then leave polygons that do not overlap.
+  const auto mesh = MeshTemplate::load(p.mesh_file);
+  double     r_max = 0.;
+  for (unsigned a : mesh->boundary)
+    r_max = std::max(r_max, mesh->X[a].norm());
+  DiskSample disks = sample;
+  for (double &R : disks.radii)
+    R *= mesh->area_scale * r_max;
+  Scene            s     = build_scene(r, disks);
+  MoreauJean       mj(s, r.time, r.nlgs);
+  CompactionDriver drv(s, mj, r.compaction, obs, log);
+  log << "rigid preparation: " << s.n_grains() << " rigid disks to P/E = " << r.compaction.levels[0] << "\n";
+  const std::vector<StableState> st = drv.run();
+  if (st.empty() || !st.back().stable)
+    throw NumericalError("rigid preparation: the disks did not reach a stable state at the first pressure level "
+                         "within 'Maximum steps per level'");
+  Vec2 lo, hi;
+  drv.box(lo, hi);
+  DiskSample out = sample;
+  out.width      = hi.x() - lo.x();
+  out.height     = hi.y() - lo.y();
+  for (unsigned i = 0; i < s.n_grains(); ++i)
+    out.centres[i] = s.position(i) - lo;
+  char line[200];
+  std::snprintf(line, sizeof line, "rigid preparation done: phi %.5f, Z* %.3f, %lu steps, %.1f s\n", st.back().obs.phi,
+                st.back().obs.Z_star, mj.steps(),
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  log << line << std::flush;
+  return out;
+}
+
+Scene build_scene(const RunParameters &p, const DiskSample &sample)
+{
   Scene            s;
   s.materials = MaterialTable(p.materials, p.friction_rule, p.wall_friction);
   for (const auto &[a, b, mu] : p.friction_table)
@@ -97,23 +145,56 @@ int run_calibration(const RunParameters &p)
 }
 } // namespace
 
-int run_case(const RunParameters &p)
+int run_case(const RunParameters &p, bool resume)
 {
   if (p.driver == "calibration")
-    return run_calibration(p);
-  const auto t0    = std::chrono::steady_clock::now();
-  Scene      scene = build_scene(p); // before the run folder: bad input leaves nothing behind
-  RunOutput  out(p);
-  const Effects e  = scene.effects();
-  out.log() << "softgrains: " << p.file << "\n  " << scene.n_grains() << " rigid grains, " << scene.deformable.size()
-            << " deformable grains, effects: "
+    {
+      if (resume)
+        std::cout << "softgrains: calibration runs take no checkpoints (minutes); starting from the beginning\n";
+      return run_calibration(p);
+    }
+  const auto        t0         = std::chrono::steady_clock::now();
+  const DiskSample  sample     = initial_sample(p);
+  Scene             scene      = build_scene(p, sample); // before the run folder: bad input leaves nothing behind
+  const std::string checkpoint = checkpoint_path(p.output_directory);
+  const bool        resuming   = resume && std::filesystem::exists(checkpoint);
+  RunOutput         out(p, resuming);
+  if (p.deformable && p.rigid_preparation)
+    {
+      // Deterministic: a resumed run repeats it to rebuild the grains' reference positions
+      // (the checkpoint checks them).
+      if (resuming)
+        out.log() << "repeating the rigid preparation to rebuild the grains\n";
+      scene = build_scene(p, prepare_rigid(p, sample, out.log()));
+    }
+  MoreauJean        stepper(scene, p.time, p.nlgs, p.newton);
+  CompactionDriver  driver(scene, stepper, p.compaction, p.observables, out.log());
+  double            wall_before = 0.;
+  if (resuming)
+    {
+      const CompactionProgress progress =
+        read_checkpoint(checkpoint, p.fingerprint, stepper, [&](BinaryIn &in) { out.load_state(in); });
+      out.restore_states(progress.states);
+      driver.resume_from(progress);
+      wall_before = progress.wall_time;
+    }
+  else
+    std::filesystem::remove(checkpoint); // a stale one from an earlier run must not be resumed later
+  const Effects e = scene.effects();
+  out.log() << "softgrains: " << p.file << (resuming ? " (resumed from " + checkpoint + ")" : std::string()) << "\n  "
+            << scene.n_grains() << " rigid grains, " << scene.deformable.size() << " deformable grains, effects: "
             << (e.friction ? "friction" : "frictionless") << (e.gravity ? ", gravity" : "")
             << (p.snapshots ? ", snapshots" : "") << (p.plots ? ", plots" : "") << "\n  output: " << out.directory()
             << "\n";
-  MoreauJean       stepper(scene, p.time, p.nlgs, p.newton);
-  CompactionDriver driver(scene, stepper, p.compaction, p.observables, out.log());
-  const auto   states = driver.run([&](const StableState &st) { out.record(st, scene, stepper); });
-  const double wall   = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (resume && !resuming)
+    out.log() << "  no checkpoint in " << out.directory() << ": starting from the beginning\n";
+  install_interrupt_handlers();
+  const auto states = driver.run([&](const StableState &st) { out.record(st, scene, stepper); },
+                                 [&](const CompactionProgress &progress) {
+                                   write_checkpoint(checkpoint, p.fingerprint, stepper, progress,
+                                                    [&](BinaryOut &o) { out.save_state(o); });
+                                 });
+  const double wall = wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   out.finish(states, scene, stepper, wall);
   return 0;
 }

@@ -1,4 +1,5 @@
 #include <softgrains/drivers/compaction_driver.h>
+#include <softgrains/io/checkpoint.h>
 
 #include <chrono>
 #include <cmath>
@@ -57,11 +58,11 @@ void CompactionDriver::apply_pressure(double P)
   scene_.walls[left].force = scene_.walls[right].force = P * L.y();
 }
 
-std::vector<StableState> CompactionDriver::run(const std::function<void(const StableState &)> &on_state)
+std::vector<StableState> CompactionDriver::run(const std::function<void(const StableState &)>        &on_state,
+                                              const std::function<void(const CompactionProgress &)> &checkpoint)
 {
   using Clock   = std::chrono::steady_clock;
   const auto t0 = Clock::now();
-  std::vector<StableState> states;
   // Rigid grains keep their area; deformable ones are measured in their current shape.
   const double rigid_area = [&] {
     double a = 0.;
@@ -78,31 +79,61 @@ std::vector<StableState> CompactionDriver::run(const std::function<void(const St
     return a / (hi - lo).prod();
   };
 
-  double P_prev = 0.01 * settings_.levels.front() * settings_.young_modulus;
-  for (unsigned k = 0; k < settings_.levels.size(); ++k)
+  CompactionProgress pr;
+  if (resuming_)
     {
-      const double  P_target = settings_.levels[k] * settings_.young_modulus;
-      unsigned long n = 0, sweeps = 0;
-      double        phi_ref = phi_now();
-      bool          stable  = false;
-      NlgsReport    rep;
+      pr = resume_;
+      char line[200];
+      std::snprintf(line, sizeof line, "resumed at level %u/%zu, step %lu of the level (step %lu of the run)\n",
+                    pr.level + 1, settings_.levels.size(), pr.level_steps, stepper_.steps());
+      log_ << line << std::flush;
+    }
+  else
+    {
+      pr.P_prev  = 0.01 * settings_.levels.front() * settings_.young_modulus;
+      pr.phi_ref = phi_now();
+    }
+  resuming_          = false;
+  const double wall0 = pr.wall_time;
+  auto         wall  = [&] { return wall0 + std::chrono::duration<double>(Clock::now() - t0).count(); };
+  double       last_checkpoint = wall();
+  const bool   checkpoints     = checkpoint && settings_.checkpoint_seconds > 0.;
+  auto         take_checkpoint = [&] {
+    if (!checkpoints)
+      return;
+    pr.wall_time = wall();
+    checkpoint(pr);
+    last_checkpoint = pr.wall_time;
+  };
+
+  while (pr.level < settings_.levels.size())
+    {
+      const unsigned k        = pr.level;
+      const double   P_target = settings_.levels[k] * settings_.young_modulus;
+      const double   P_prev   = pr.P_prev;
+      unsigned long &n        = pr.level_steps;
+      bool           stable   = false;
       while (n < settings_.max_level_steps)
         {
           // Geometric ramp from the previous level to this one.
           const double s = std::min(1., double(n + 1) / std::max(1u, settings_.ramp_steps));
           const double P = P_prev * std::pow(P_target / P_prev, s);
           apply_pressure(P);
-          rep = stepper_.step();
-          sweeps += rep.sweeps;
+          pr.rep = stepper_.step();
+          pr.sweeps += pr.rep.sweeps;
           ++n;
           if (settings_.progress_every && stepper_.steps() % settings_.progress_every == 0)
             {
+              Vec2 lo, hi;
+              box(lo, hi);
               char line[256];
               std::snprintf(line, sizeof line,
-                            "level %u/%zu  P/E %.3e  step %lu  t %.4e s  phi %.5f  contacts %zu  sweeps %u%s\n",
+                            "level %u/%zu  P/E %.3e  step %lu  t %.4e s  phi %.5f  KE/PV %.2e  contacts %zu  sweeps "
+                            "%u%s\n",
                             k + 1, settings_.levels.size(), P / settings_.young_modulus, stepper_.steps(),
-                            stepper_.time(), phi_now(), stepper_.contacts().size() + stepper_.node_contacts().size(), rep.sweeps,
-                            rep.converged ? "" : " (sweep cap)");
+                            stepper_.time(), phi_now(), scene_.kinetic_energy() / (P * (hi - lo).prod()),
+                            stepper_.contacts().size() + stepper_.node_contacts().size(), pr.rep.sweeps,
+                            pr.rep.converged ? "" : " (sweep cap)");
               log_ << line << std::flush;
             }
           if (n >= settings_.ramp_steps && (n - settings_.ramp_steps) % settings_.hold_window == 0 &&
@@ -115,15 +146,24 @@ std::vector<StableState> CompactionDriver::run(const std::function<void(const St
               box(lo, hi);
               const bool quiet = !(settings_.kinetic_tol > 0.) ||
                                  scene_.kinetic_energy() <= settings_.kinetic_tol * P_target * (hi - lo).prod();
-              if (std::abs(phi - phi_ref) / phi < settings_.stability_tol && quiet)
+              if (std::abs(phi - pr.phi_ref) / phi < settings_.stability_tol && quiet)
                 {
                   stable = true;
                   break;
                 }
-              phi_ref = phi;
+              pr.phi_ref = phi;
             }
           else if (n == settings_.ramp_steps)
-            phi_ref = phi_now();
+            pr.phi_ref = phi_now();
+          if (interrupt_requested())
+            {
+              take_checkpoint();
+              throw Interrupted("interrupted at step " + std::to_string(stepper_.steps()) + " (level " +
+                                std::to_string(k + 1) + ")" +
+                                (checkpoints ? "; the checkpoint resumes it" : "; no checkpoint (Checkpoint interval = 0)"));
+            }
+          if (checkpoints && wall() - last_checkpoint >= settings_.checkpoint_seconds)
+            take_checkpoint();
         }
       StableState st;
       st.level       = k;
@@ -133,34 +173,41 @@ std::vector<StableState> CompactionDriver::run(const std::function<void(const St
       st.level_steps = n;
       st.time        = stepper_.time();
       st.stable      = stable;
-      st.nlgs        = rep;
-      st.mean_sweeps = double(sweeps) / std::max(1ul, n);
-      Vec2 lo, hi;
+      st.nlgs        = pr.rep;
+      st.mean_sweeps = double(pr.sweeps) / std::max(1ul, n);
+      const auto t_analysis = Clock::now();
+      Vec2       lo, hi;
       box(lo, hi);
       st.obs = measure_state(scene_, stepper_.contacts(), stepper_.node_contacts(), stepper_.last_step_size(), lo, hi,
                              P_target, obs_);
-      if (!states.empty())
+      if (!pr.states.empty())
         {
-          const StableState &ref = states.front();
+          const StableState &ref = pr.states.front();
           st.eps_v               = -std::log(ref.obs.phi / st.obs.phi);
-          // Per-grain Voronoi strains eps_c,l = -ln(V_l / V_l,0): their mean and spread. The
-          // cells tile the box, so -ln(sum V / sum V0) is eps_v exactly for grains that keep
-          // their area; the plain mean differs from it by the spread of the cell strains
-          // (measured -2 to -5 % on 50 frictional grains up to P/E = 0.5; a V0-weighted mean
-          // is off by as much the other way).
+          // Per-grain Voronoi strains eps_c,l = -ln(V_l / V_l,0) (Cantor 2020) and their mean
+          // <eps_c,l>, weighted by the reference cell areas V_l,0. The cells tile the box, so
+          // sum V_l / sum V_l,0 = phi0/phi for grains that keep their area: this mean equals
+          // eps_v to first order in the spread of the cell strains ("by construction",
+          // Cantor 2020) and exceeds it by half their V0-weighted variance (Jensen). The
+          // unweighted mean differs from eps_v already at first order, by the correlation of
+          // cell size and cell strain (large cells, around voids, close more): it is reported
+          // as voronoi_strain_plain. docs/design.md.
           const auto &V = st.obs.voronoi_area, &V0 = ref.obs.voronoi_area;
-          double      sum = 0., sum2 = 0.;
+          double      sum = 0., sum2 = 0., wsum = 0., w = 0.;
           unsigned    n = 0;
           for (std::size_t i = 0; i < V.size() && i < V0.size(); ++i)
             if (V[i] > 0. && V0[i] > 0.)
               {
                 const double e = -std::log(V[i] / V0[i]);
                 sum += e, sum2 += e * e, ++n;
+                wsum += V0[i] * e, w += V0[i];
               }
-          st.voronoi_strain    = n ? sum / n : 0.;
-          st.voronoi_strain_sd = n > 1 ? std::sqrt(std::max(0., (sum2 - sum * sum / n) / (n - 1))) : 0.;
+          st.voronoi_strain       = w > 0. ? wsum / w : 0.;
+          st.voronoi_strain_plain = n ? sum / n : 0.;
+          st.voronoi_strain_sd    = n > 1 ? std::sqrt(std::max(0., (sum2 - sum * sum / n) / (n - 1))) : 0.;
         }
-      st.wall_time = std::chrono::duration<double>(Clock::now() - t0).count();
+      st.analysis_time = std::chrono::duration<double>(Clock::now() - t_analysis).count();
+      st.wall_time     = wall();
       char line[320];
       std::snprintf(line, sizeof line,
                     "%s level %u/%zu  P/E %.3e  phi %.5f (bulk %.5f)  Z* %.3f  P_sigma/P %.5f  steps %lu  "
@@ -168,11 +215,17 @@ std::vector<StableState> CompactionDriver::run(const std::function<void(const St
                     stable ? "stable" : "NOT STABLE (step cap)", k + 1, settings_.levels.size(), st.P_over_E,
                     st.obs.phi, st.obs.phi_bulk, st.obs.Z_star, st.obs.P_sigma / P_target, n, st.mean_sweeps);
       log_ << line << std::flush;
-      states.push_back(st);
+      pr.states.push_back(st);
       if (on_state)
         on_state(st);
-      P_prev = P_target;
+      pr.P_prev = P_target;
+      ++pr.level;
+      pr.level_steps = pr.sweeps = 0;
+      pr.rep                     = NlgsReport();
+      pr.phi_ref                 = phi_now();
+      take_checkpoint();
     }
+  std::vector<StableState> states = std::move(pr.states);
   // K = dP/d eps_v, centred differences (one-sided at the ends).
   for (std::size_t k = 0; k < states.size(); ++k)
     {

@@ -152,6 +152,12 @@ void declare(ParameterHandler &prm)
                     "A level that is not stable after this many steps is recorded as not stable.");
   prm.declare_entry("Wall mass", "0", Patterns::Double(0.),
                     "Mass of each force-driven wall [kg/m]; 0: total grain mass / sqrt(N_p).");
+  prm.declare_entry("Preparation", "none", Patterns::Selection("none|rigid"),
+                    "Deformable grains only. rigid: the deposited sample is first compacted as rigid disks (same "
+                    "radii, friction, walls, stability criteria) to the first pressure level; the deformable grains "
+                    "start from those positions at rest. It replaces thousands of FE steps of the collapse of the "
+                    "loose deposit, which also sets frictionless polygons spinning (docs/design.md). none: the "
+                    "deformable grains compact the deposit themselves.");
   prm.leave_subsection();
 
   prm.enter_subsection("Observables");
@@ -162,6 +168,9 @@ void declare(ParameterHandler &prm)
   prm.declare_entry("Single-grain b", "0", Patterns::Double(0.),
                     "b of Eq. 5 from a single-grain calibration of the same template (summary.json of a calibration "
                     "run) [-]. With b > 0 the summary fits phi_max of Eq. 6 and gives Eq. 7's K; 0 = skip.");
+  prm.declare_entry("Single-grain phi_max", "0", Patterns::Double(0., 1.),
+                    "phi_p,max of the same single-grain Eq. 5 fit: with 'Single-grain b', the summary evaluates "
+                    "Eq. 3 (K) and Eq. 4 (P) from the single grain at the same volumetric strain. 0 = skip.");
   prm.declare_entry("Voronoi cells", "false", Patterns::Bool(),
                     "Radical Voronoi cells of the grains at every stable state, clipped to the box: the mean "
                     "Voronoi strain eps_c = <-ln(V_l / V_l,0)> against the first stable state (Cantor et al. 2020).");
@@ -174,6 +183,10 @@ void declare(ParameterHandler &prm)
                     "Write an HDF5 snapshot of grains and contacts per stable state, with snapshots.xdmf for ParaView.");
   prm.declare_entry("Plots", "true", Patterns::Bool(), "Write PNG plots phi(P) and Z(phi) at the end (python3-matplotlib).");
   prm.declare_entry("Progress interval", "2000", Patterns::Integer(0), "Steps between progress lines (0: none).");
+  prm.declare_entry("Checkpoint interval", "10", Patterns::Double(0.),
+                    "Compaction: minutes of wall time between checkpoints inside a level (<dir>/checkpoint, written "
+                    "atomically; one is also written at every stable state and on SIGINT/SIGTERM); 0 = none. "
+                    "softgrains case.prm --resume continues from it.");
   prm.leave_subsection();
 }
 
@@ -452,6 +465,7 @@ RunParameters read_parameters(const std::string &file, const std::vector<std::st
   p.compaction.max_level_steps = prm.get_integer("Maximum steps per level");
   p.compaction.kinetic_tol     = prm.get_double("Kinetic energy tolerance");
   p.compaction.wall_mass       = prm.get_double("Wall mass");
+  p.rigid_preparation          = prm.get("Preparation") == "rigid";
   prm.leave_subsection();
   check_increasing(file, "subsection Compaction, parameter 'Pressure levels'", p.compaction.levels, true);
 
@@ -460,6 +474,7 @@ RunParameters read_parameters(const std::string &file, const std::vector<std::st
   p.observables.force_threshold = prm.get_double("Force threshold");
   p.observables.voronoi         = prm.get_bool("Voronoi cells");
   p.observables.single_grain_b  = prm.get_double("Single-grain b");
+  p.observables.single_grain_phi_max = prm.get_double("Single-grain phi_max");
   p.observables.mean_diameter   = p.sample.mean_diameter;
   prm.leave_subsection();
 
@@ -469,7 +484,36 @@ RunParameters read_parameters(const std::string &file, const std::vector<std::st
   p.plots                      = prm.get_bool("Plots");
   p.compaction.progress_every  = prm.get_integer("Progress interval");
   p.calibration.progress_every = p.compaction.progress_every;
+  p.compaction.checkpoint_seconds = 60. * prm.get_double("Checkpoint interval");
   prm.leave_subsection();
+  // Every value that shapes the run (all but subsection Output), as deal.II prints them: a
+  // checkpoint only resumes the case that wrote it.
+  {
+    std::ostringstream all;
+    prm.print_parameters(all, ParameterHandler::ShortPRM);
+    std::istringstream in(all.str());
+    int                skip_depth = 0, depth = 0;
+    for (std::string line; std::getline(in, line);)
+      {
+        const auto first = line.find_first_not_of(' ');
+        const std::string word = first == std::string::npos ? "" : line.substr(first);
+        if (word.rfind("subsection ", 0) == 0)
+          {
+            ++depth;
+            if (!skip_depth && word == "subsection Output")
+              skip_depth = depth;
+          }
+        const bool skipped = skip_depth > 0;
+        if (word == "end")
+          {
+            if (skip_depth == depth)
+              skip_depth = 0;
+            --depth;
+          }
+        if (!skipped && !word.empty() && word[0] != '#')
+          p.fingerprint += line + "\n";
+      }
+  }
   if (p.output_directory.empty())
     invalid(file, "subsection Output, parameter 'Directory'", "must not be empty");
   return p;

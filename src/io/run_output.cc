@@ -1,7 +1,10 @@
 #include <softgrains/io/atomic_file.h>
+#include <softgrains/io/binary_stream.h>
 #include <softgrains/io/run_output.h>
 #include <softgrains/observables/compaction_fits.h>
 
+#include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -59,16 +62,16 @@ const char *csv_header =
   "level,P_over_E,P,stable,step,level_steps,time,phi,phi_bulk,Z,Z_star,Z_star_bulk,rattler_fraction,"
   "sigma_xx,sigma_yy,sigma_xy,sigma1,sigma2,P_sigma,P_sigma_over_P,mean_f,mean_l,sigma_l,eq1_ratio,"
   "sliding_fraction,kinetic_energy,max_penetration_over_d,max_cone_excess,nlgs_sweeps,nlgs_quad_norm,"
-  "nlgs_max_norm,nlgs_converged,mean_sweeps,wall_time,eps_v,voronoi_strain,voronoi_strain_sd,voronoi_total_over_box,K_over_E";
+  "nlgs_max_norm,nlgs_converged,mean_sweeps,wall_time,eps_v,voronoi_strain,voronoi_strain_plain,voronoi_strain_sd,voronoi_total_over_box,K_over_E";
 } // namespace
 
-RunOutput::RunOutput(const RunParameters &p) : p_(p), dir_(p.output_directory)
+RunOutput::RunOutput(const RunParameters &p, bool resume) : p_(p), dir_(p.output_directory)
 {
   std::error_code ec;
   std::filesystem::create_directories(dir_, ec);
   if (ec)
     throw InputError(p.file + ": subsection Output, parameter 'Directory': cannot create '" + dir_ + "': " + ec.message());
-  log_file_.open(dir_ + "/log", std::ios::trunc);
+  log_file_.open(dir_ + "/log", resume ? std::ios::app : std::ios::trunc);
   tee_ = std::make_unique<TeeBuf>(std::cout.rdbuf(), log_file_.rdbuf());
   log_ = std::make_unique<std::ostream>(tee_.get());
   if (p.snapshots)
@@ -79,6 +82,21 @@ RunOutput::~RunOutput()
 {
   if (log_)
     log_->flush();
+}
+
+void RunOutput::save_state(BinaryOut &out) const
+{
+  out.put(output_seconds_);
+  out.put(bool(snapshots_));
+  if (snapshots_)
+    snapshots_->save_state(out);
+}
+
+void RunOutput::load_state(BinaryIn &in)
+{
+  in.get(output_seconds_);
+  if (in.get<bool>() && snapshots_)
+    snapshots_->load_state(in);
 }
 
 std::string RunOutput::csv() const
@@ -93,7 +111,7 @@ std::string RunOutput::csv() const
                      b.sigma(0, 1), b.sigma1, b.sigma2, b.P_sigma, b.P_sigma / s.P, b.mean_f, b.mean_l, b.sigma_l,
                      b.eq1_ratio, b.sliding_fraction, b.kinetic_energy, b.max_penetration / p_.sample.mean_diameter,
                      b.max_cone_excess, double(s.nlgs.sweeps), s.nlgs.quad_norm, s.nlgs.max_norm,
-                     double(s.nlgs.converged), s.mean_sweeps, s.wall_time, s.eps_v, s.voronoi_strain,
+                     double(s.nlgs.converged), s.mean_sweeps, s.wall_time, s.eps_v, s.voronoi_strain, s.voronoi_strain_plain,
                      s.voronoi_strain_sd, b.voronoi_total / (b.box_hi - b.box_lo).prod(), s.K_over_E});
     }
   return o.str();
@@ -102,7 +120,10 @@ std::string RunOutput::csv() const
 std::string RunOutput::json(const Scene &scene, const MoreauJean &stepper, double wall_time, bool final) const
 {
   std::ostringstream o;
-  const StepTimings &t = stepper.timings();
+  const StepTimings &t        = stepper.timings();
+  double             analysis = 0.;
+  for (const StableState &s : states_)
+    analysis += s.analysis_time;
   o << "{\n  \"parameter_file\": " << json_string(p_.file) << ",\n  \"driver\": " << json_string(p_.driver)
     << ",\n  \"grain_model\": \"" << (p_.deformable ? "deformable" : "rigid") << "\",\n  \"complete\": " << (final ? "true" : "false")
     << ",\n  \"machine\": " << json_string(machine_description()) << ",\n  \"n_grains\": " << scene.n_grains() + scene.deformable.size()
@@ -115,7 +136,8 @@ std::string RunOutput::json(const Scene &scene, const MoreauJean &stepper, doubl
     << ",\n  \"ns_per_contact_update\": "
     << num(stepper.total_contact_updates() ? 1e9 * t.nlgs / stepper.total_contact_updates() : 0.)
     << ",\n  \"wall_time\": {\"total\": " << num(wall_time) << ", \"step_loop\": " << num(t.total)
-    << ", \"detection\": " << num(t.detection) << ", \"nlgs\": " << num(t.nlgs) << "}";
+    << ", \"fe\": " << num(t.fe) << ", \"detection\": " << num(t.detection) << ", \"nlgs\": " << num(t.nlgs)
+    << ", \"analysis\": " << num(analysis) << ", \"output\": " << num(output_seconds_) << "}";
   // Cantor 2020 analysis over the stable states so far: the Z-phi law on Z* (rattlers
   // excluded), Eq. 6 for phi_max with the single-grain b, and Eq. 2 / Eq. 7 against K.
   std::vector<double> phi, Z, P;
@@ -124,10 +146,11 @@ std::string RunOutput::json(const Scene &scene, const MoreauJean &stepper, doubl
   const ZPhiFit z   = fit_z_phi(phi, Z);
   const double  b   = p_.observables.single_grain_b;
   const Eq6Fit  eq6 = b > 0. ? fit_eq6(phi, P, b, z) : Eq6Fit();
+  const double  phi_p_max = b > 0. ? p_.observables.single_grain_phi_max : 0.;
   o << ",\n  \"analysis\": {\"z_phi\": {\"on\": \"Z_star\", \"phi0\": " << num(z.phi0) << ", \"Z0\": " << num(z.Z0)
     << ", \"k\": " << num(z.k) << ", \"alpha\": " << num(z.alpha) << ", \"r2\": " << num(z.r2) << ", \"points\": " << z.n
     << "}, \"eq6\": {\"b\": " << num(b) << ", \"phi_max\": " << num(eq6.phi_max) << ", \"r2\": " << num(eq6.r2)
-    << "}},\n  \"states\": [";
+    << "}, \"eq3_eq4\": {\"b\": " << num(b) << ", \"phi_p_max\": " << num(phi_p_max) << "}},\n  \"states\": [";
   for (unsigned k = 0; k < states_.size(); ++k)
     {
       const StableState &s = states_[k];
@@ -136,9 +159,14 @@ std::string RunOutput::json(const Scene &scene, const MoreauJean &stepper, doubl
         << ", \"phi\": " << num(s.obs.phi) << ", \"phi_bulk\": " << num(s.obs.phi_bulk) << ", \"Z\": " << num(s.obs.Z)
         << ", \"Z_star\": " << num(s.obs.Z_star) << ", \"Z_star_bulk\": " << num(s.obs.Z_star_bulk)
         << ", \"P_sigma_over_P\": " << num(s.obs.P_sigma / s.P) << ", \"eq1_ratio\": " << num(s.obs.eq1_ratio)
-        << ", \"eps_v\": " << num(s.eps_v) << ", \"voronoi_strain\": " << num(s.voronoi_strain) << ", \"voronoi_strain_sd\": " << num(s.voronoi_strain_sd)
+        << ", \"eps_v\": " << num(s.eps_v) << ", \"voronoi_strain\": " << num(s.voronoi_strain)
+        << ", \"voronoi_strain_plain\": " << num(s.voronoi_strain_plain) << ", \"voronoi_strain_sd\": " << num(s.voronoi_strain_sd)
         << ", \"K_over_E\": " << num(s.K_over_E) << ", \"K_eq2_over_E\": " << num(eq2_K(s.obs.phi, s.obs.Z_star, z.phi0, z.Z0))
-        << ", \"K_eq7_over_E\": " << num(K2) << ", \"kinetic_energy\": " << num(s.obs.kinetic_energy)
+        << ", \"K_eq7_over_E\": " << num(K2)
+        << ", \"P_eq4_over_E\": " << num(phi_p_max > 0. ? eq4_P(s.eps_v, s.obs.phi, s.obs.Z_star, b, phi_p_max) : 0.)
+        << ", \"K_eq3_over_E\": " << num(phi_p_max > 0. ? eq3_K(s.eps_v, s.obs.phi, s.obs.Z_star, b, phi_p_max) : 0.)
+        << ", \"eps_v_l\": " << num(s.obs.mean_l > 0. ? -2. * std::log(s.obs.mean_l / p_.sample.mean_diameter) : 0.)
+        << ", \"kinetic_energy\": " << num(s.obs.kinetic_energy)
         << ", \"wall_time\": " << num(s.wall_time) << "}";
     }
   o << "\n  ]\n}\n";
@@ -154,10 +182,12 @@ void RunOutput::record(const StableState &state, const Scene &scene, const Morea
 void RunOutput::write_state(const char *csv_name, const std::string &csv_text, const std::string &json_text,
                             const Scene &scene, const MoreauJean &stepper)
 {
+  const auto t0 = std::chrono::steady_clock::now();
   write_file_atomically(dir_ + "/" + csv_name, csv_text);
   write_file_atomically(dir_ + "/summary.json", json_text);
   if (snapshots_)
     snapshots_->write(scene, stepper.contacts(), stepper.last_step_size(), stepper.time());
+  output_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 void RunOutput::finish(const std::vector<StableState> &states, const Scene &scene, const MoreauJean &stepper,

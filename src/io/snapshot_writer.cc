@@ -1,4 +1,5 @@
 #include <softgrains/io/atomic_file.h>
+#include <softgrains/io/binary_stream.h>
 #include <softgrains/io/snapshot_writer.h>
 
 #include <hdf5.h>
@@ -240,5 +241,22 @@ void SnapshotWriter::write_xdmf() const
   collection("walls");
   x << "</Domain>\n</Xdmf>\n";
   write_file_atomically(directory_ + "/snapshots.xdmf", x.str());
+}
+
+void SnapshotWriter::save_state(BinaryOut &out) const
+{
+  out.put(std::uint64_t(entries_.size()));
+  for (const Entry &e : entries_)
+    out.put(e.file), out.put(e.time), out.put(e.n_grains), out.put(e.n_contacts), out.put(e.n_walls), out.put(e.n_nodes),
+      out.put(e.n_cells);
+}
+
+void SnapshotWriter::load_state(BinaryIn &in)
+{
+  entries_.resize(in.count(8));
+  for (Entry &e : entries_)
+    in.get(e.file), in.get(e.time), in.get(e.n_grains), in.get(e.n_contacts), in.get(e.n_walls), in.get(e.n_nodes),
+      in.get(e.n_cells);
+  write_xdmf(); // drops snapshots written after the checkpoint from the index
 }
 } // namespace softgrains

@@ -1,3 +1,4 @@
+#include <softgrains/io/binary_stream.h>
 #include <softgrains/nscd/moreau_jean.h>
 
 #include <algorithm>
@@ -397,5 +398,53 @@ NlgsReport MoreauJean::step()
     }
   ++n_steps_;
   return rep;
+}
+
+void MoreauJean::save_state(BinaryOut &out) const
+{
+  out.put(std::uint32_t(scene_.n_bodies())), out.put(std::uint32_t(scene_.deformable.size()));
+  out.put(scene_.q), out.put(scene_.v);
+  for (const DeformableGrain &g : scene_.deformable)
+    out.put(g.reference(0)), out.put(g.u), out.put(g.v);
+  out.put(t_), out.put(n_steps_), out.put(level_), out.put(clean_steps_), out.put(cuts_), out.put(capped_);
+  out.put(total_sweeps_), out.put(total_updates_), out.put(timings_);
+  // The warm start of the next step needs the keys and impulses of this step's contacts only.
+  out.put(std::uint64_t(contacts_.size()));
+  for (const Contact &c : contacts_)
+    out.put(c.a), out.put(c.b), out.put(c.rn), out.put(c.rt), out.put(c.status);
+  out.put(std::uint64_t(node_contacts_.size()));
+  for (const NodeContact &c : node_contacts_)
+    out.put(c.ga), out.put(c.node), out.put(c.target), out.put(c.b), out.put(c.rn), out.put(c.rt), out.put(c.status);
+}
+
+void MoreauJean::load_state(BinaryIn &in)
+{
+  const auto n_bodies = in.get<std::uint32_t>(), n_deformable = in.get<std::uint32_t>();
+  if (n_bodies != scene_.n_bodies() || n_deformable != scene_.deformable.size())
+    throw InputError(in.source() + ": the checkpoint has " + std::to_string(n_bodies) + " bodies (" +
+                     std::to_string(n_deformable) + " deformable), the case " + std::to_string(scene_.n_bodies()) +
+                     " (" + std::to_string(scene_.deformable.size()) + ")");
+  in.get(scene_.q), in.get(scene_.v);
+  for (DeformableGrain &g : scene_.deformable)
+    {
+      // u is measured from the reference configuration: it must be the one the checkpoint's
+      // run was built with (the same sample, the same preparation).
+      if (in.get<Vec2>() != g.reference(0))
+        throw InputError(in.source() + ": grain " + std::to_string(g.id()) +
+                         " was built at another reference position (another sample or preparation)");
+      in.get(g.u), in.get(g.v);
+      if (g.u.size() != g.n_dofs() || g.v.size() != g.n_dofs())
+        throw InputError(in.source() + ": a grain's DOF count differs from the case's mesh");
+    }
+  if (scene_.q.size() != n_bodies || scene_.v.size() != n_bodies)
+    throw InputError(in.source() + ": corrupt body state");
+  in.get(t_), in.get(n_steps_), in.get(level_), in.get(clean_steps_), in.get(cuts_), in.get(capped_);
+  in.get(total_sweeps_), in.get(total_updates_), in.get(timings_);
+  contacts_.resize(in.count(8));
+  for (Contact &c : contacts_)
+    in.get(c.a), in.get(c.b), in.get(c.rn), in.get(c.rt), in.get(c.status);
+  node_contacts_.resize(in.count(8));
+  for (NodeContact &c : node_contacts_)
+    in.get(c.ga), in.get(c.node), in.get(c.target), in.get(c.b), in.get(c.rn), in.get(c.rt), in.get(c.status);
 }
 } // namespace softgrains

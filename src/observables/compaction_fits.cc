@@ -149,4 +149,20 @@ double eq7_K(double phi, double b, const ZPhiFit &z, double phi_max)
   const double Z = z.Z0 + (phi > z.phi0 ? z.k * std::pow(phi - z.phi0, z.alpha) : 0.);
   return b * phi * phi * Z / (2. * M_PI * (phi_max - phi));
 }
+
+double eq4_P(double eps_v, double phi, double Z, double b, double phi_p_max)
+{
+  const double phi_p0 = 0.25 * M_PI, phi_p = phi_p0 * std::exp(eps_v);
+  if (!(phi_p < phi_p_max))
+    return 0.;
+  return Z * phi / (2. * M_PI) * (-b * std::log((phi_p_max - phi_p) / (phi_p_max - phi_p0)));
+}
+
+double eq3_K(double eps_v, double phi, double Z, double b, double phi_p_max)
+{
+  const double phi_p = 0.25 * M_PI * std::exp(eps_v);
+  if (!(phi_p < phi_p_max))
+    return 0.;
+  return Z * phi / (2. * M_PI) * b * phi_p / (phi_p_max - phi_p);
+}
 } // namespace softgrains

@@ -1,6 +1,8 @@
 // CGAL's headers are heavy: this translation unit is the only one that includes them.
 #include <softgrains/observables/voronoi.h>
 
+#include <algorithm>
+
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Regular_triangulation_2.h>
 #include <CGAL/Regular_triangulation_vertex_base_2.h>
@@ -60,6 +62,11 @@ VoronoiCells radical_voronoi(const std::vector<Vec2> &centres, const std::vector
       neighbours[i].push_back(j);
       neighbours[j].push_back(i);
     }
+  // The range constructor inserts in a spatial order drawn from CGAL's global random source,
+  // so the edge order changes from call to call: clip in index order, and the areas are the
+  // same to the last bit for the same input (a resumed run repeats the uninterrupted one).
+  for (auto &nb : neighbours)
+    std::sort(nb.begin(), nb.end());
   std::vector<char> present(N, 0);
   for (auto v = rt.finite_vertices_begin(); v != rt.finite_vertices_end(); ++v)
     present[v->info()] = 1;

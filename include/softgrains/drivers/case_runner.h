@@ -1,14 +1,27 @@
 #pragma once
 // From parameters to a finished run: builds the scene the .prm describes and runs its driver.
 #include <softgrains/io/parameters.h>
+#include <softgrains/scene/sample_generation.h>
 #include <softgrains/scene/scene.h>
+
+#include <ostream>
 
 namespace softgrains
 {
 /// Sample (deposited or read), materials assigned by number fractions (deterministic for the
 /// seed), the four walls of the box, gravity.
 Scene build_scene(const RunParameters &p);
+/// The same for a given sample (centres, radii, box).
+Scene build_scene(const RunParameters &p, const DiskSample &sample);
+/// The sample the parameters describe: deposited, or read from the positions file.
+DiskSample initial_sample(const RunParameters &p);
+/// Compaction/Preparation = rigid: the sample compacted as rigid disks to the first pressure
+/// level until stable; returns their positions in a box [0, W] x [0, H] of the final walls.
+DiskSample prepare_rigid(const RunParameters &p, const DiskSample &sample, std::ostream &log);
 
-/// Runs the driver and writes the run folder. Returns 0 on success.
-int run_case(const RunParameters &p);
+/// Runs the driver and writes the run folder. Returns 0 on success. Compaction runs write
+/// <dir>/checkpoint (io/checkpoint.h); with resume, a run whose folder holds one continues
+/// from it (and starts from the beginning when there is none). Throws Interrupted after the
+/// checkpoint a SIGINT/SIGTERM asked for.
+int run_case(const RunParameters &p, bool resume = false);
 } // namespace softgrains

@@ -5,6 +5,7 @@
 #include <softgrains/scene/sample_generation.h>
 
 #include <functional>
+#include <stdexcept>
 #include <ostream>
 #include <vector>
 
@@ -23,6 +24,9 @@ struct CompactionSettings
   unsigned long max_level_steps = 200000;
   double        wall_mass       = 0.;   ///< kg/m; 0 = total grain mass / sqrt(N)
   unsigned      progress_every  = 2000; ///< steps between progress lines (0 = none)
+  /// Wall seconds between two checkpoints inside a level (a checkpoint is also taken at every
+  /// stable state and on SIGINT/SIGTERM); 0 = no checkpoints.
+  double        checkpoint_seconds = 600.;
 };
 
 /// One row per stable state.
@@ -37,11 +41,34 @@ struct StableState
   NlgsReport       nlgs;           ///< of the last step
   double           mean_sweeps = 0.; ///< over the level
   double           wall_time = 0.;   ///< s since the start of the run
+  double           analysis_time = 0.; ///< s spent measuring this state (observables, Voronoi)
   /// Strains relative to the first stable state of the run (the reference phi0, V_l,0):
-  /// eps_v = -ln(phi0 / phi); with Voronoi cells, the mean over grains of
-  /// eps_c,l = -ln(V_l / V_l,0) (Cantor 2020). Bulk modulus K = dP/d eps_v by centred
-  /// differences over neighbouring states (one-sided at the ends), filled after the run.
-  double           eps_v = 0., voronoi_strain = 0., voronoi_strain_sd = 0., K_over_E = 0.;
+  /// eps_v = -ln(phi0 / phi); with Voronoi cells, eps_c,l = -ln(V_l / V_l,0) per grain (Cantor
+  /// 2020): voronoi_strain is their mean weighted by V_l,0 (equal to eps_v to first order),
+  /// voronoi_strain_plain the unweighted mean, voronoi_strain_sd the unweighted spread. Bulk
+  /// modulus K = dP/d eps_v by centred differences over neighbouring states (one-sided at the
+  /// ends), filled after the run.
+  double           eps_v = 0., voronoi_strain = 0., voronoi_strain_plain = 0., voronoi_strain_sd = 0., K_over_E = 0.;
+};
+
+/// Where a compaction run stands: with the stepper's state (MoreauJean::save_state), enough to
+/// resume it exactly.
+struct CompactionProgress
+{
+  unsigned                 level       = 0; ///< index of the level being run
+  unsigned long            level_steps = 0; ///< steps done in it
+  unsigned long            sweeps      = 0; ///< NLGS sweeps in it
+  double                   phi_ref = 0., P_prev = 0.;
+  NlgsReport               rep;
+  double                   wall_time = 0.; ///< s of the run so far, over all its sessions
+  std::vector<StableState> states;         ///< recorded so far
+};
+
+/// Thrown after the checkpoint that a SIGINT or SIGTERM asked for.
+class Interrupted : public std::runtime_error
+{
+public:
+  using std::runtime_error::runtime_error;
 };
 
 /// Builds the scene of a sample in its box: grains, then walls bottom, right, top, left
@@ -57,7 +84,13 @@ class CompactionDriver
 public:
   CompactionDriver(Scene &scene, MoreauJean &stepper, const CompactionSettings &settings,
                    const ObservableSettings &obs, std::ostream &log);
-  std::vector<StableState> run(const std::function<void(const StableState &)> &on_state = {});
+  /// checkpoint(progress) is called at every stable state (after on_state), every
+  /// settings.checkpoint_seconds of wall time, and when a SIGINT/SIGTERM arrived (then run()
+  /// throws Interrupted); without settings.checkpoint_seconds > 0 it is never called.
+  std::vector<StableState> run(const std::function<void(const StableState &)>        &on_state   = {},
+                               const std::function<void(const CompactionProgress &)> &checkpoint = {});
+  /// The next run() continues from `progress` (the stepper restored from the same checkpoint).
+  void resume_from(const CompactionProgress &progress) { resume_ = progress, resuming_ = true; }
 
   /// Inner faces of the walls: lo = (left, bottom), hi = (right, top).
   void box(Vec2 &lo, Vec2 &hi) const;
@@ -70,5 +103,7 @@ private:
   CompactionSettings settings_;
   ObservableSettings obs_;
   std::ostream      &log_;
+  CompactionProgress resume_;
+  bool               resuming_ = false;
 };
 } // namespace softgrains

@@ -42,11 +42,15 @@ struct RunParameters
   double             alert_diameters = 0.05;
   NlgsSettings       nlgs;
   CompactionSettings compaction;
+  bool               rigid_preparation = false; ///< Compaction/Preparation = rigid
   ObservableSettings observables;
 
   std::string output_directory;
   bool        snapshots = true;
   bool        plots     = true;
+  /// Every parameter outside subsection Output, one "set Name = value" line each, in
+  /// deal.II's order: what a checkpoint must match to be resumed.
+  std::string fingerprint;
 };
 
 /// Prints every parameter with its default, allowed values and documentation (units included).

@@ -12,13 +12,16 @@
 
 namespace softgrains
 {
+class BinaryOut;
+class BinaryIn;
 /// Owns the run folder. The CSV and the JSON summary are rewritten atomically after every
 /// stable state (an interrupted run keeps every state recorded so far); the log is appended
 /// and flushed line by line.
 class RunOutput
 {
 public:
-  explicit RunOutput(const RunParameters &p);
+  /// resume: the folder holds an interrupted run; the log is continued, not started over.
+  explicit RunOutput(const RunParameters &p, bool resume = false);
   ~RunOutput();
   /// Everything written here goes to the terminal and to <dir>/log.
   std::ostream &log() { return *log_; }
@@ -30,6 +33,11 @@ public:
   /// Compaction: final CSV and JSON (with K, timings, totals) and plots.
   void finish(const std::vector<StableState> &states, const Scene &scene, const MoreauJean &stepper, double wall_time);
   const std::string &directory() const { return dir_; }
+  /// Checkpoint: the snapshot list (the recorded states come back through the driver's
+  /// progress, restore_states()).
+  void save_state(BinaryOut &out) const;
+  void load_state(BinaryIn &in);
+  void restore_states(const std::vector<StableState> &states) { states_ = states; }
 
 private:
   std::string csv() const;
@@ -43,6 +51,7 @@ private:
   std::unique_ptr<SnapshotWriter> snapshots_;
   std::vector<StableState>        states_;
   std::vector<CalibrationState>   calibration_;
+  double                          output_seconds_ = 0.; ///< writing CSV, JSON, snapshots
   std::string calibration_csv() const;
   std::string calibration_json(const Scene &scene, const MoreauJean &stepper, double wall_time, bool final) const;
   void        plot(const char *script, const char *outputs);

@@ -8,6 +8,8 @@
 
 namespace softgrains
 {
+class BinaryOut;
+class BinaryIn;
 /// snapshots/snapshot_NNNN.h5 in the run folder, plus snapshots.xdmf (a temporal collection of
 /// two blocks: grains as points with radius, id, velocity, rotation; contacts as segments
 /// between the grain centres, or centre to contact point for walls, with normal and tangential
@@ -17,6 +19,9 @@ class SnapshotWriter
 public:
   explicit SnapshotWriter(const std::string &run_directory);
   void write(const Scene &scene, const std::vector<Contact> &contacts, double h, double time);
+  /// Checkpoint: the list of snapshots written so far (a resumed run continues it).
+  void save_state(BinaryOut &out) const;
+  void load_state(BinaryIn &in);
 
 private:
   void write_xdmf() const;

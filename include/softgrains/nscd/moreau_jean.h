@@ -11,6 +11,9 @@
 
 namespace softgrains
 {
+class BinaryOut;
+class BinaryIn;
+
 struct TimeSettings
 {
   double h     = 1e-5; ///< time step, s
@@ -95,6 +98,13 @@ public:
   unsigned long               capped_steps() const { return capped_; }
   unsigned long               total_sweeps() const { return total_sweeps_; }
   unsigned long               total_contact_updates() const { return total_updates_; }
+
+  /// Checkpoint: the scene's state (bodies, deformable grains' u and v), the clock, the step
+  /// subdivision, the counters and timings, and the last step's impulses (the next step's warm
+  /// start), so that a resumed run repeats the uninterrupted one step for step.
+  void save_state(BinaryOut &out) const;
+  /// Restores what save_state wrote into a stepper built from the same parameters.
+  void load_state(BinaryIn &in);
 
 private:
   NlgsReport attempt(double h);

@@ -43,4 +43,11 @@ Eq6Fit fit_eq6(const std::vector<double> &phi, const std::vector<double> &P_over
 double eq2_K(double phi, double Z, double phi0, double Z0);
 /// Eq. 7: K2/E = b phi^2 {Z0 + k (phi - phi0)^alpha} / (2 pi (phi_max - phi)).
 double eq7_K(double phi, double b, const ZPhiFit &z, double phi_max);
+
+/// The single grain between four walls compressed by the same volumetric strain eps_v = eps_v,p
+/// (Cantor 2020, Fig. 5): phi_p = (pi/4) exp(eps_v), P_p/E from Eq. 5 with the calibration's b
+/// and phi_p,max, K_p/E = dP_p/d eps_v,p / E = b phi_p / (phi_p,max - phi_p).
+/// Eq. 4: P/E ~ (Z phi / 2 pi) P_p/E; Eq. 3: K/E ~ (Z phi / 2 pi) K_p/E. 0 past phi_p,max.
+double eq4_P(double eps_v, double phi, double Z, double b, double phi_p_max);
+double eq3_K(double eps_v, double phi, double Z, double b, double phi_p_max);
 } // namespace softgrains

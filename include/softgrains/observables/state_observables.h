@@ -22,6 +22,9 @@ struct ObservableSettings
   /// b of Eq. 5 from a single-grain calibration: with b > 0 the run's summary fits phi_max of
   /// Eq. 6 and evaluates Eq. 7; 0 = skip.
   double single_grain_b = 0.;
+  /// phi_p,max of the same Eq. 5 fit: with b, the summary evaluates Eq. 3 and Eq. 4 (the
+  /// single grain at the same volumetric strain); 0 = skip.
+  double single_grain_phi_max = 0.;
 };
 
 /// Rattlers (documented criterion): a grain is a rattler if it has fewer than

@@ -1,0 +1,132 @@
+#include <softgrains/io/atomic_file.h>
+#include <softgrains/io/binary_stream.h>
+#include <softgrains/io/checkpoint.h>
+
+#include <csignal>
+#include <fstream>
+#include <sstream>
+
+namespace softgrains
+{
+namespace
+{
+volatile std::sig_atomic_t interrupt_flag = 0;
+
+extern "C" void on_signal(int sig)
+{
+  interrupt_flag = 1;
+  std::signal(sig, SIG_DFL); // a second signal kills as usual
+}
+
+constexpr char     magic[8] = {'S', 'G', 'C', 'K', 'P', 'T', '\0', '\0'};
+constexpr unsigned version  = 1;
+
+/// Every field of a StableState, once, for both directions (f is put or get).
+template <class State, class F>
+void visit(State &s, F &&f)
+{
+  f(s.level), f(s.P_over_E), f(s.P), f(s.step), f(s.level_steps), f(s.time), f(s.stable);
+  auto &o = s.obs;
+  f(o.phi), f(o.phi_bulk), f(o.Z), f(o.Z_star), f(o.Z_star_bulk), f(o.rattler_fraction), f(o.n_force_pairs),
+    f(o.n_bulk_grains);
+  f(o.sigma(0, 0)), f(o.sigma(0, 1)), f(o.sigma(1, 0)), f(o.sigma(1, 1)), f(o.sigma1), f(o.sigma2), f(o.P_sigma);
+  f(o.mean_f), f(o.mean_l), f(o.sigma_l), f(o.eq1_ratio), f(o.sliding_fraction), f(o.kinetic_energy),
+    f(o.max_penetration), f(o.max_cone_excess);
+  f(o.box_lo.x()), f(o.box_lo.y()), f(o.box_hi.x()), f(o.box_hi.y()), f(o.voronoi_area), f(o.voronoi_total);
+  f(s.nlgs), f(s.mean_sweeps), f(s.wall_time), f(s.analysis_time), f(s.eps_v), f(s.voronoi_strain), f(s.voronoi_strain_plain), f(s.voronoi_strain_sd), f(s.K_over_E);
+}
+
+/// "set Name   = value" with single spaces.
+std::string squeeze(const std::string &line)
+{
+  std::string out;
+  for (char c : line)
+    if (c != ' ' || (!out.empty() && out.back() != ' '))
+      out += c;
+  while (!out.empty() && out.back() == ' ')
+    out.pop_back();
+  return out;
+}
+
+std::string first_difference(const std::string &a, const std::string &b)
+{
+  std::istringstream ia(a), ib(b);
+  std::string        la, lb;
+  while (true)
+    {
+      const bool ga = bool(std::getline(ia, la)), gb = bool(std::getline(ib, lb));
+      if (!ga && !gb)
+        return "";
+      if (la != lb || ga != gb)
+        return "checkpoint '" + (ga ? squeeze(la) : std::string("(nothing)")) + "', case '" +
+               (gb ? squeeze(lb) : std::string("(nothing)")) + "'";
+    }
+}
+} // namespace
+
+void install_interrupt_handlers()
+{
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+}
+bool interrupt_requested() { return interrupt_flag != 0; }
+void set_interrupt_requested(bool on) { interrupt_flag = on ? 1 : 0; }
+
+std::string checkpoint_path(const std::string &run_directory) { return run_directory + "/checkpoint"; }
+
+void write_checkpoint(const std::string &path, const std::string &fingerprint, const MoreauJean &stepper,
+                      const CompactionProgress &progress, const std::function<void(BinaryOut &)> &output_state)
+{
+  BinaryOut out;
+  for (char c : magic)
+    out.put(c);
+  out.put(version);
+  out.put(fingerprint);
+  stepper.save_state(out);
+  out.put(progress.level), out.put(progress.level_steps), out.put(progress.sweeps), out.put(progress.phi_ref),
+    out.put(progress.P_prev), out.put(progress.rep), out.put(progress.wall_time);
+  out.put(std::uint64_t(progress.states.size()));
+  for (const StableState &s : progress.states)
+    visit(s, [&](const auto &x) { out.put(x); });
+  BinaryOut tail;
+  if (output_state)
+    output_state(tail);
+  out.put(tail.bytes());
+  write_file_atomically(path, out.bytes());
+}
+
+CompactionProgress read_checkpoint(const std::string &path, const std::string &fingerprint, MoreauJean &stepper,
+                                   const std::function<void(BinaryIn &)> &output_state)
+{
+  std::ifstream file(path, std::ios::binary);
+  if (!file)
+    throw InputError("checkpoint '" + path + "' cannot be read");
+  std::ostringstream bytes;
+  bytes << file.rdbuf();
+  BinaryIn in(bytes.str(), "checkpoint '" + path + "'");
+  for (char c : magic)
+    if (in.get<char>() != c)
+      throw InputError(in.source() + ": not a softgrains checkpoint");
+  if (const auto v = in.get<unsigned>(); v != version)
+    throw InputError(in.source() + ": format version " + std::to_string(v) + ", this build reads version " +
+                     std::to_string(version));
+  const auto stored = in.get<std::string>();
+  if (stored != fingerprint)
+    throw InputError(in.source() + " was written for other parameters (first difference: " +
+                     first_difference(stored, fingerprint) +
+                     "); run without --resume to start over, or restore the parameters");
+  stepper.load_state(in);
+  CompactionProgress p;
+  in.get(p.level), in.get(p.level_steps), in.get(p.sweeps), in.get(p.phi_ref), in.get(p.P_prev), in.get(p.rep),
+    in.get(p.wall_time);
+  p.states.resize(in.count(8));
+  for (StableState &s : p.states)
+    visit(s, [&](auto &x) { in.get(x); });
+  BinaryIn tail(in.get<std::string>(), in.source());
+  if (output_state)
+    output_state(tail);
+  if (!in.at_end())
+    throw InputError(in.source() + ": unexpected bytes after the end");
+  return p;
+}
+} // namespace softgrains

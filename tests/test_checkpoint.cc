@@ -1,0 +1,202 @@
+// Checkpoint and restart (io/checkpoint.h). A compaction interrupted in the middle of a level
+// (by the flag a SIGINT/SIGTERM raises) and resumed from its checkpoint in a fresh scene and
+// stepper must repeat the uninterrupted run exactly: the same steps, the same stable states
+// bit for bit (phi, Z*, P_sigma, Voronoi strain, K) and the same final positions. That holds
+// because the checkpoint carries everything a step depends on: the bodies and grains, the
+// clock and step subdivision, and the last step's impulses (the next step's warm start).
+// Checked on 12 frictional deformable grains (node contacts, tangential impulses) and on 60
+// rigid disks. Bad checkpoints stop with a message naming the file: other parameters (with
+// the first line that differs), a truncated file, a file that is not a checkpoint.
+#include <softgrains/drivers/case_runner.h>
+#include <softgrains/drivers/compaction_driver.h>
+#include <softgrains/io/checkpoint.h>
+#include <softgrains/io/parameters.h>
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+using namespace softgrains;
+
+namespace
+{
+RunParameters parameters(const std::string &name, const std::string &body, const std::vector<std::string> &overrides = {})
+{
+  const auto prm = std::filesystem::temp_directory_path() / ("softgrains_ckpt_" + name + ".prm");
+  std::ofstream(prm) << body;
+  RunParameters p = read_parameters(prm.string(), overrides);
+  std::filesystem::remove(prm);
+  return p;
+}
+
+struct Finished
+{
+  std::vector<StableState> states;
+  unsigned long            steps = 0;
+  std::vector<Vec3>        q;
+  std::vector<Eigen::VectorXd> u;
+};
+
+Finished finish(const Scene &s, const MoreauJean &mj, std::vector<StableState> states)
+{
+  Finished f{std::move(states), mj.steps(), s.q, {}};
+  for (const DeformableGrain &g : s.deformable)
+    f.u.push_back(g.u);
+  return f;
+}
+
+void expect_same(const Finished &a, const Finished &b)
+{
+  ASSERT_EQ(a.states.size(), b.states.size());
+  EXPECT_EQ(a.steps, b.steps);
+  for (std::size_t k = 0; k < a.states.size(); ++k)
+    {
+      const StableState &x = a.states[k], &y = b.states[k];
+      EXPECT_EQ(x.step, y.step) << k;
+      EXPECT_EQ(x.level_steps, y.level_steps) << k;
+      EXPECT_EQ(x.obs.phi, y.obs.phi) << k;
+      EXPECT_EQ(x.obs.Z_star, y.obs.Z_star) << k;
+      EXPECT_EQ(x.obs.P_sigma, y.obs.P_sigma) << k;
+      EXPECT_EQ(x.eps_v, y.eps_v) << k;
+      EXPECT_EQ(x.voronoi_strain, y.voronoi_strain) << k;
+      EXPECT_EQ(x.K_over_E, y.K_over_E) << k;
+      EXPECT_EQ(x.mean_sweeps, y.mean_sweeps) << k;
+    }
+  ASSERT_EQ(a.q.size(), b.q.size());
+  for (std::size_t i = 0; i < a.q.size(); ++i)
+    EXPECT_EQ(a.q[i], b.q[i]) << "body " << i;
+  ASSERT_EQ(a.u.size(), b.u.size());
+  for (std::size_t g = 0; g < a.u.size(); ++g)
+    EXPECT_EQ(a.u[g], b.u[g]) << "grain " << g;
+}
+
+/// Runs the case uninterrupted, then again with a checkpoint at every step and an interrupt
+/// `after` steps into the run, then resumed from the checkpoint; the two must agree exactly.
+void interrupt_and_resume(const RunParameters &p, unsigned long after)
+{
+  const std::string path = (std::filesystem::temp_directory_path() / "softgrains_test_checkpoint").string();
+  Finished          reference;
+  {
+    Scene            s = build_scene(p);
+    MoreauJean       mj(s, p.time, p.nlgs, p.newton);
+    CompactionDriver drv(s, mj, p.compaction, p.observables, std::cout);
+    reference = finish(s, mj, drv.run());
+  }
+  ASSERT_GT(reference.steps, after + 10);
+  CompactionSettings every_step = p.compaction;
+  every_step.checkpoint_seconds = 1e-12;
+  unsigned long written = 0, interrupted_at = 0;
+  {
+    Scene            s = build_scene(p);
+    MoreauJean       mj(s, p.time, p.nlgs, p.newton);
+    CompactionDriver drv(s, mj, every_step, p.observables, std::cout);
+    set_interrupt_requested(false);
+    try
+      {
+        drv.run({}, [&](const CompactionProgress &progress) {
+          write_checkpoint(path, p.fingerprint, mj, progress);
+          ++written;
+          if (mj.steps() == after)
+            set_interrupt_requested(true); // as a signal would
+        });
+        FAIL() << "the run was not interrupted";
+      }
+    catch (const Interrupted &e)
+      {
+        interrupted_at = mj.steps();
+        std::printf("%s (%lu checkpoints written)\n", e.what(), written);
+      }
+    set_interrupt_requested(false);
+  }
+  EXPECT_EQ(interrupted_at, after + 1);
+  Scene            s = build_scene(p);
+  MoreauJean       mj(s, p.time, p.nlgs, p.newton);
+  CompactionDriver drv(s, mj, p.compaction, p.observables, std::cout);
+  const CompactionProgress progress = read_checkpoint(path, p.fingerprint, mj);
+  EXPECT_EQ(mj.steps(), interrupted_at);
+  EXPECT_GT(progress.level_steps, 0u); // inside a level, not at a stable state
+  drv.resume_from(progress);
+  const Finished resumed = finish(s, mj, drv.run());
+  expect_same(reference, resumed);
+  std::filesystem::remove(path);
+}
+
+const std::string deformable_case = "set Grain model = deformable\n"
+                                    "subsection Sample\n set Number of grains = 12\n set Seed = 3\n end\n"
+                                    "subsection Materials\n set Grain friction = 0.4\n end\n"
+                                    "subsection Deformable grains\n set Mesh = meshes/disk_q20.msh\n end\n"
+                                    "subsection Time stepping\n set Time step = 1e-5\n set Alert distance = 0.02\n end\n"
+                                    "subsection Contact solver\n set Tolerance = 1e-5\n end\n"
+                                    "subsection Compaction\n set Pressure levels = 1e-3, 1e-2\n set Ramp steps = 100\n"
+                                    " set Hold window = 100\n end\n"
+                                    "subsection Observables\n set Voronoi cells = true\n end\n";
+} // namespace
+
+TEST(Checkpoint, DeformableRunResumesExactly)
+{
+  // Level 1 takes a few hundred steps: step 150 is inside it, past the ramp.
+  interrupt_and_resume(parameters("deformable", deformable_case), 150);
+}
+
+TEST(Checkpoint, RigidRunResumesExactly)
+{
+  interrupt_and_resume(parameters("rigid", "subsection Sample\n set Number of grains = 60\n set Seed = 2\n end\n"
+                                           "subsection Materials\n set Grain friction = 0.3\n end\n"
+                                           "subsection Compaction\n set Pressure levels = 1e-4, 1e-3, 1e-2\n"
+                                           " set Ramp steps = 200\n set Hold window = 200\n end\n"),
+                       700);
+}
+
+TEST(Checkpoint, BadCheckpointsStopWithAMessage)
+{
+  const RunParameters p    = parameters("bad", deformable_case);
+  const std::string   path = (std::filesystem::temp_directory_path() / "softgrains_test_bad_checkpoint").string();
+  Scene               s    = build_scene(p);
+  MoreauJean          mj(s, p.time, p.nlgs, p.newton);
+  CompactionProgress  progress;
+  write_checkpoint(path, p.fingerprint, mj, progress);
+  EXPECT_NO_THROW(read_checkpoint(path, p.fingerprint, mj));
+
+  const RunParameters other = parameters("bad", deformable_case, {"Materials/Grain friction=0.2"});
+  try
+    {
+      read_checkpoint(path, other.fingerprint, mj);
+      ADD_FAILURE() << "other parameters accepted";
+    }
+  catch (const InputError &e)
+    {
+      const std::string m = e.what();
+      std::printf("%s\n", m.c_str());
+      EXPECT_NE(m.find(path), std::string::npos);
+      EXPECT_NE(m.find("Grain friction = 0.4"), std::string::npos);
+      EXPECT_NE(m.find("Grain friction = 0.2"), std::string::npos);
+    }
+
+  std::string bytes;
+  {
+    std::ifstream     in(path, std::ios::binary);
+    std::stringstream b;
+    b << in.rdbuf();
+    bytes = b.str();
+  }
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes.substr(0, bytes.size() / 2);
+  EXPECT_THROW(
+    {
+      try
+        {
+          read_checkpoint(path, p.fingerprint, mj);
+        }
+      catch (const InputError &e)
+        {
+          EXPECT_NE(std::string(e.what()).find("truncated"), std::string::npos) << e.what();
+          throw;
+        }
+    },
+    InputError);
+  std::ofstream(path, std::ios::trunc) << "set Driver = compaction\n";
+  EXPECT_THROW(read_checkpoint(path, p.fingerprint, mj), InputError);
+  std::filesystem::remove(path);
+}
