@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Regenerates docs/cantor2020.md and docs/cantor2020/*.png from Cantor 2020 study run folders
 (compaction runs with 'Voronoi cells' on and 'Single-grain b' set), next to the paper's values.
-Usage: /usr/bin/python3 scripts/cantor2020_report.py RUN_DIR [RUN_DIR ...]"""
+Usage: /usr/bin/python3 scripts/cantor2020_report.py [--single-grain CALIBRATION_DIR] RUN_DIR [RUN_DIR ...]
+(the calibration run of the study's mesh template gives Fig. 5: scripts/run_cantor2020.sh makes it)."""
 import csv
 import json
 import os
@@ -15,6 +16,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 DOCS = os.path.join(HERE, "..", "docs")
 # ../shared/reference/README.md (Cantor et al. 2020)
 PAPER = {"k": 5.1, "alpha": 0.5, "phi_max": {0.0: 0.998, 0.8: 0.968}}
+TOL = {"k": 0.25, "alpha": 0.25, "eq7": 0.20}  # issue #4's acceptance bounds
 
 
 def load(run):
@@ -28,7 +30,22 @@ def load(run):
     col = lambda name: np.array([float(r[name]) for r in rows])
     return {"run": run, "mu": mu, "summary": summary, "P": col("P_over_E"), "phi": col("phi"),
             "Z": col("Z_star"), "K": col("K_over_E"), "eps_v": col("eps_v"), "eps_c": col("voronoi_strain"),
-            "vor_total": col("voronoi_total_over_box"), "P_sigma": col("P_sigma_over_P"), "stable": col("stable")}
+            "vor_total": col("voronoi_total_over_box"), "P_sigma": col("P_sigma_over_P"), "stable": col("stable"),
+            "eps_c_plain": col("voronoi_strain_plain") if "voronoi_strain_plain" in rows[0] else col("voronoi_strain"),
+            "mean_l": col("mean_l")}
+
+
+def load_single(run):
+    with open(os.path.join(run, "summary.json")) as f:
+        summary = json.load(f)
+    with open(os.path.join(run, "calibration.csv")) as f:
+        rows = list(csv.DictReader(f))
+    col = lambda name: np.array([float(r[name]) for r in rows])
+    return {"run": run, "summary": summary, "phi_p": col("phi_p"), "P_p": col("P_p_over_E")}
+
+
+def eq5(phi_p, b, phi_p_max):
+    return -b * np.log((phi_p_max - phi_p) / (phi_p_max - np.pi / 4))
 
 
 def eq6(phi, b, z, phi_max):
@@ -45,8 +62,16 @@ def eq2(phi, Z, phi0, Z0):
     return (Z * phi / np.pi) * (1.25 - phi0 / (2 * phi)) - Z0 * phi / (4 * np.pi)
 
 
-def main(runs):
-    data = sorted((load(r) for r in runs), key=lambda d: d["mu"])
+def main(args):
+    single = None
+    if len(args) >= 2 and args[0] == "--single-grain":
+        single = load_single(args[1])
+        args = args[2:]
+    runs = args
+    missing = [r for r in runs if not os.path.exists(os.path.join(r, "summary.json"))]
+    for r in missing:
+        print("cantor2020_report: %s has no summary.json (no stable state yet), left out" % r)
+    data = sorted((load(r) for r in runs if r not in missing), key=lambda d: d["mu"])
     if not data:
         print("no runs given")
         return 1
@@ -101,9 +126,37 @@ def main(runs):
         m = max(d["eps_v"].max() for d in data)
         ax.plot([0, m], [0, m], "k--", label="<eps_c> = eps_v")
 
+    def fig5(ax):
+        f = single["summary"]["eq5_fit"]
+        ax.plot(single["phi_p"], single["P_p"], "ks", label="one grain, %s (%d cells)" % (
+            single["summary"]["mesh"], single["summary"]["cells"]))
+        x = np.linspace(np.pi / 4, min(f["phi_p_max"] - 1e-4, single["phi_p"].max() + 0.005), 200)
+        ax.plot(x, eq5(x, f["b"], f["phi_p_max"]), "k-",
+                label="Eq. 5: b %.4f, phi_p,max %.4f (R^2 %.3f)" % (f["b"], f["phi_p_max"], f["r2"]))
+        for d in data:
+            ax.plot(d["phi"], d["P"], "o-", ms=3, lw=0.8, label="%d grains, mu = %g: phi(P)" % (
+                d["summary"]["n_grains"], d["mu"]))
+        ax.set_yscale("log")
+
+    def fig5b(ax):
+        for d in data:
+            st = d["summary"]["states"]
+            P = np.array([s["P_over_E"] for s in st])
+            P4 = np.array([s.get("P_eq4_over_E", 0.) for s in st])
+            m = P4 > 0
+            ax.loglog(P[m], P4[m], "o", label="mu = %g" % d["mu"])
+        lo = min(d["P"].min() for d in data)
+        ax.loglog([lo, 1], [lo, 1], "k--", label="Eq. 4 = measured")
+
     figure("fig2_phi_P.png", "Fig. 2: packing fraction against pressure (lines: Eq. 6)", "P/E", "phi", fig2)
     figure("fig3_Z_phi.png", "Fig. 3: Z-phi law (Z* without rattlers)", "phi - phi0", "Z - Z0", fig3, 7)
     figure("fig4_K_phi.png", "Fig. 4: bulk modulus (dotted: Eq. 2, solid: Eq. 7)", "phi", "K/E", fig4, 7)
+    if single:
+        figure("fig5_single_grain.png", "Fig. 5: one grain between four walls (points, Eq. 5) and the packings",
+               "phi_p (one grain), phi (packings)", "P_p/E, P/E", fig5, 7)
+    if any(s.get("P_eq4_over_E", 0) > 0 for d in data for s in d["summary"]["states"]):
+        figure("fig5b_eq4.png", "Eq. 4: P ~ (Z phi / 2 pi) P_p at the same strain", "measured P/E",
+               "Eq. 4 P/E", fig5b)
     figure("fig6_voronoi.png", "Fig. 6: Voronoi strain against the macroscopic strain", "eps_v = -ln(phi0/phi)",
            "mean Voronoi strain <eps_c,l>", fig6)
 
@@ -128,18 +181,86 @@ def main(runs):
             d["phi"].min(), d["phi"].max(), z["Z0"], z["k"], z["alpha"], z["r2"], e6["phi_max"],
             " (%.3f)" % paper if paper else "", e6["r2"], np.abs(d["P_sigma"] - 1).max(),
             np.abs(d["vor_total"] - 1).max(), s["wall_time"]["total"], s["machine"]))
+    lines += ["", "Each run's wall time split by stage (s): FE (assembly, factorisation, condensation), contact "
+              "detection, NLGS, analysis (observables, Voronoi cells), output (CSV, JSON, snapshots).", "",
+              "| mu | total | FE | detection | NLGS | analysis | output | steps |", "|---|---|---|---|---|---|---|---|"]
+    for d in data:
+        w = d["summary"]["wall_time"]
+        lines.append("| %g | %.0f | %s | %.0f | %.0f | %s | %s | %d |" % (
+            d["mu"], w["total"], "%.0f" % w["fe"] if "fe" in w else "-", w["detection"], w["nlgs"],
+            "%.1f" % w["analysis"] if "analysis" in w else "-", "%.1f" % w["output"] if "output" in w else "-",
+            d["summary"]["steps"]))
+
+    # Acceptance against the paper (issue #4), evaluated on these runs.
+    checks = []
+    for d in data:
+        z = d["summary"]["analysis"]["z_phi"]
+        checks.append(("alpha within 25 %% of 0.5, mu = %g" % d["mu"], "%.3f" % z["alpha"],
+                       abs(z["alpha"] / PAPER["alpha"] - 1) <= TOL["alpha"]))
+        checks.append(("k within 25 %% of 5.1, mu = %g" % d["mu"], "%.2f" % z["k"], abs(z["k"] / PAPER["k"] - 1) <= TOL["k"]))
+    pm = {round(d["mu"], 3): d["summary"]["analysis"]["eq6"]["phi_max"] for d in data}
+    if 0.0 in pm:
+        checks.append(("phi_max >= 0.99 at mu = 0", "%.4f" % pm[0.0], pm[0.0] >= 0.99))
+    if 0.0 in pm and 0.8 in pm:
+        checks.append(("phi_max(0.8) < phi_max(0)", "%.4f < %.4f" % (pm[0.8], pm[0.0]), pm[0.8] < pm[0.0]))
+    for d in data:
+        r = [st["K_eq7_over_E"] / st["K_over_E"] for st in d["summary"]["states"][1:]
+             if st["K_over_E"] > 0 and st["K_eq7_over_E"] > 0]
+        if r:
+            inside = sum(abs(x - 1) <= TOL["eq7"] for x in r)
+            checks.append(("Eq. 7 within 20 %% of the measured K, mu = %g" % d["mu"],
+                           "%d of %d states; median ratio %.2f" % (inside, len(r), np.median(r)), inside == len(r)))
+    mus = [d["mu"] for d in data]
+    if len(data) >= 3:
+        for key, name in (("phi0", "phi0"), ("Z0", "Z0")):
+            v = [d["summary"]["analysis"]["z_phi"][key] for d in data]
+            checks.append(("%s falls with mu (paper's trend)" % name, ", ".join("%.3f" % x for x in v),
+                           all(b <= a for a, b in zip(v, v[1:]))))
+        v = [pm[round(m, 3)] for m in mus]
+        checks.append(("phi_max falls with mu (paper's trend)", ", ".join("%.4f" % x for x in v),
+                       all(b <= a for a, b in zip(v, v[1:]))))
+    lines += ["", "## Acceptance against the paper", "",
+              "Evaluated on the runs above (the issue's bounds; a study smaller than the paper's 1500 grains "
+              "is a check of the machinery, not of the numbers).", "",
+              "| check | measured | holds |", "|---|---|---|"]
+    lines += ["| %s | %s | %s |" % (c, m, "yes" if ok else "**no**") for c, m, ok in checks]
+
     lines += ["", "## Figures", ""]
     for name, _ in figs:
         lines.append("![%s](cantor2020/%s)" % (name, name))
         lines.append("")
-    lines += ["## Eq. 7 against the measured bulk modulus", "",
-              "| mu | phi | K/E measured | Eq. 7 | Eq. 7 / measured | Eq. 2 |", "|---|---|---|---|---|---|"]
+
+    lines += ["## Strains: Voronoi cells and branch lengths", "",
+              "eps_v = -ln(phi0/phi); <eps_c,l> = mean of -ln(V_l/V_l,0) over the radical Voronoi cells, weighted "
+              "by V_l,0 (equal to eps_v to first order; it exceeds eps_v by half the variance of the cell strains), "
+              "and unweighted (differs at first order: large cells, around voids, close more). "
+              "eps_v,l = -2 ln(<l>/<l>_0) from the mean branch length (the paper writes 2 ln(<l>/d); here "
+              "relative to the first state, as eps_v is); the paper observes eps_v = 2 eps_v,l.", "",
+              "| mu | P/E | eps_v | <eps_c,l> weighted / eps_v | unweighted / eps_v | eps_v / (2 eps_v,l) |",
+              "|---|---|---|---|---|---|"]
+    for d in data:
+        l0 = d["mean_l"][0]
+        for k in range(1, len(d["P"])):
+            ev = d["eps_v"][k]
+            evl = -2 * np.log(d["mean_l"][k] / l0) if d["mean_l"][k] > 0 and l0 > 0 else float("nan")
+            lines.append("| %g | %.3g | %.4f | %.4f | %.4f | %s |" % (
+                d["mu"], d["P"][k], ev, d["eps_c"][k] / ev if ev else float("nan"),
+                d["eps_c_plain"][k] / ev if ev else float("nan"), "%.3f" % (ev / (2 * evl)) if evl > 0 else "-"))
+
+    lines += ["", "## Eq. 2, 3, 4 and 7 against the measured bulk modulus and pressure", "",
+              "Eq. 3 and Eq. 4: the single grain at the same volumetric strain (b and phi_p,max of the "
+              "calibration of the same template), times Z phi / (2 pi).", "",
+              "| mu | phi | K/E measured | Eq. 7 | Eq. 7 / measured | Eq. 2 | Eq. 3 / measured | Eq. 4 P / P |",
+              "|---|---|---|---|---|---|---|---|"]
     for d in data:
         for st in d["summary"]["states"]:
             if st["K_over_E"] > 0:
-                lines.append("| %g | %.4f | %.4g | %.4g | %.3f | %.4g |" % (
+                K3, P4 = st.get("K_eq3_over_E", 0.), st.get("P_eq4_over_E", 0.)
+                lines.append("| %g | %.4f | %.4g | %.4g | %s | %.4g | %s | %s |" % (
                     d["mu"], st["phi"], st["K_over_E"], st["K_eq7_over_E"],
-                    st["K_eq7_over_E"] / st["K_over_E"] if st["K_eq7_over_E"] > 0 else float("nan"), st["K_eq2_over_E"]))
+                    "%.3f" % (st["K_eq7_over_E"] / st["K_over_E"]) if st["K_eq7_over_E"] > 0 else "-",
+                    st["K_eq2_over_E"], "%.3f" % (K3 / st["K_over_E"]) if K3 > 0 else "-",
+                    "%.3f" % (P4 / st["P_over_E"]) if P4 > 0 else "-"))
     text = "\n".join(lines) + "\n"
     path = os.path.join(DOCS, "cantor2020.md")
     tmp = path + ".tmp"

@@ -20,11 +20,25 @@ run_one() {
     return 0
   fi
   echo "cantor2020: running mu = $mu -> $out"
-  build/softgrains "cases/cantor2020/$size.prm" --set "Materials/Grain friction=$mu" --set "Output/Directory=$out" \
-    --resume > /dev/null
-  echo "cantor2020: mu = $mu done"
+  if build/softgrains "cases/cantor2020/$size.prm" --set "Materials/Grain friction=$mu" --set "Output/Directory=$out" \
+    --resume > /dev/null; then
+    echo "cantor2020: mu = $mu done"
+  else
+    echo "cantor2020: mu = $mu FAILED (exit code $?; see $out/log)"
+    return 1
+  fi
 }
 export -f run_one
 export size
-printf '%s\n' 0 0.2 0.4 0.6 0.8 | xargs -P "$jobs" -I{} bash -c 'run_one {}'
-/usr/bin/python3 scripts/cantor2020_report.py results/cantor2020/"${size}"_mu*
+# Fig. 5: the single grain of the study's mesh template between four walls (seconds).
+mesh="$(sed -n 's/^ *set Mesh *= *//p' "cases/cantor2020/$size.prm")"
+single="results/cantor2020/${size}_single_grain"
+if ! { [ -f "$single/summary.json" ] && grep -q '"complete": true' "$single/summary.json"; }; then
+  echo "cantor2020: single-grain calibration of $mesh -> $single"
+  build/softgrains cases/single_grain_calibration.prm --set "Deformable grains/Mesh=$mesh" \
+    --set "Output/Directory=$single" > /dev/null
+fi
+status=0
+printf '%s\n' 0 0.2 0.4 0.6 0.8 | xargs -P "$jobs" -I{} bash -c 'run_one {}' || status=$?
+/usr/bin/python3 scripts/cantor2020_report.py --single-grain "$single" results/cantor2020/"${size}"_mu*
+exit "$status"

@@ -126,12 +126,13 @@ std::vector<StableState> CompactionDriver::run(const std::function<void(const St
             {
               Vec2 lo, hi;
               box(lo, hi);
-              char line[256];
+              char line[300];
               std::snprintf(line, sizeof line,
-                            "level %u/%zu  P/E %.3e  step %lu  t %.4e s  phi %.5f  KE/PV %.2e  contacts %zu  sweeps "
-                            "%u%s\n",
+                            "level %u/%zu  P/E %.3e  step %lu  t %.4e s  phi %.5f  KE/PV %.2e (translation %.2e)  "
+                            "contacts %zu  sweeps %u%s\n",
                             k + 1, settings_.levels.size(), P / settings_.young_modulus, stepper_.steps(),
                             stepper_.time(), phi_now(), scene_.kinetic_energy() / (P * (hi - lo).prod()),
+                            scene_.translational_kinetic_energy() / (P * (hi - lo).prod()),
                             stepper_.contacts().size() + stepper_.node_contacts().size(), pr.rep.sweeps,
                             pr.rep.converged ? "" : " (sweep cap)");
               log_ << line << std::flush;
@@ -144,8 +145,12 @@ std::vector<StableState> CompactionDriver::run(const std::function<void(const St
                 throw NumericalError("compaction: phi is not finite at step " + std::to_string(stepper_.steps()));
               Vec2 lo, hi;
               box(lo, hi);
-              const bool quiet = !(settings_.kinetic_tol > 0.) ||
-                                 scene_.kinetic_energy() <= settings_.kinetic_tol * P_target * (hi - lo).prod();
+              // Translation only: a rattler spinning in its cage keeps its rotational energy for
+              // ever (nothing dissipates it without friction) and changes neither phi nor the
+              // stress (docs/design.md).
+              const bool quiet =
+                !(settings_.kinetic_tol > 0.) ||
+                scene_.translational_kinetic_energy() <= settings_.kinetic_tol * P_target * (hi - lo).prod();
               if (std::abs(phi - pr.phi_ref) / phi < settings_.stability_tol && quiet)
                 {
                   stable = true;

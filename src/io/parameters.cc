@@ -146,8 +146,9 @@ void declare(ParameterHandler &prm)
                     "'Stability tolerance' (relative) over one window.");
   prm.declare_entry("Stability tolerance", "5e-4", Patterns::Double(0.), "Relative change of phi over a hold window [-].");
   prm.declare_entry("Kinetic energy tolerance", "0", Patterns::Double(0.),
-                    "With > 0, a level is stable only when also the kinetic energy is below this times P x box "
-                    "area [-] (grains that keep turning do not change phi). 0 = phi alone.");
+                    "With > 0, a level is stable only when also the translational kinetic energy of the grains "
+                    "(centre-of-mass motion; spinning rattlers keep theirs for ever) is below this times P x box "
+                    "area [-]. 0 = phi alone.");
   prm.declare_entry("Maximum steps per level", "200000", Patterns::Integer(1),
                     "A level that is not stable after this many steps is recorded as not stable.");
   prm.declare_entry("Wall mass", "0", Patterns::Double(0.),

@@ -94,4 +94,21 @@ double Scene::kinetic_energy() const
     e += 0.5 * g.v.dot(g.mass_times(g.v));
   return e;
 }
+
+double Scene::translational_kinetic_energy() const
+{
+  double e = 0.;
+  for (unsigned i = 0; i < grains.size(); ++i)
+    e += 0.5 * mass[i] * v[i].head<2>().squaredNorm();
+  for (const DeformableGrain &g : deformable)
+    {
+      // Momentum p = sum over the x (y) rows of M v; KE of the centroid = |p|^2 / (2 m).
+      const Eigen::VectorXd Mv = g.mass_times(g.v);
+      Vec2                  p  = Vec2::Zero();
+      for (unsigned a = 0; a < g.mesh().n_nodes(); ++a)
+        p += Mv.segment<2>(2 * a);
+      e += 0.5 * p.squaredNorm() / g.mass();
+    }
+  return e;
+}
 } // namespace softgrains

@@ -18,8 +18,9 @@ struct CompactionSettings
   unsigned      ramp_steps      = 1000; ///< steps to move from one level to the next
   unsigned      hold_window     = 500;  ///< steps between two stability checks
   double        stability_tol   = 5e-4; ///< relative change of phi over a window
-  /// With > 0, a level is stable only when also KE <= this x P V (V the box area): phi alone
-  /// misses grains that keep turning without changing phi (docs/design.md).
+  /// With > 0, a level is stable only when also the translational KE (centre-of-mass motion of
+  /// the grains) <= this x P V (V the box area): phi alone passes grains still sliding past
+  /// each other slowly; spinning rattlers, which keep their energy, do not count (docs/design.md).
   double        kinetic_tol     = 0.;
   unsigned long max_level_steps = 200000;
   double        wall_mass       = 0.;   ///< kg/m; 0 = total grain mass / sqrt(N)

@@ -84,5 +84,7 @@ public:
   double  total_grain_area() const;
   double  total_grain_mass() const;
   double  kinetic_energy() const;
+  /// The part of it in the grains' centre-of-mass motion: no rotation, no vibration.
+  double  translational_kinetic_energy() const;
 };
 } // namespace softgrains
