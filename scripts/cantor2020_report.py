@@ -29,9 +29,12 @@ def load(run):
         mu = float(run.rstrip("/").rsplit("_mu", 1)[-1]) if "_mu" in run else float("nan")
     col = lambda name: np.array([float(r[name]) for r in rows])
     return {"run": run, "mu": mu, "summary": summary, "P": col("P_over_E"), "phi": col("phi"),
-            "Z": col("Z_star"), "K": col("K_over_E"), "eps_v": col("eps_v"), "eps_c": col("voronoi_strain"),
+            "Z": col("Z_star"), "K": col("K_over_E"), "eps_v": col("eps_v"), "eps_c": col("voronoi_strain_plain") if "voronoi_strain_plain" in rows[0] else col("voronoi_strain"),
             "vor_total": col("voronoi_total_over_box"), "P_sigma": col("P_sigma_over_P"), "stable": col("stable"),
-            "eps_c_plain": col("voronoi_strain_plain") if "voronoi_strain_plain" in rows[0] else col("voronoi_strain"),
+            # <eps_c,l> unweighted and weighted by V_l,0 (runs of 2026-12-13 wrote the weighted one
+            # as voronoi_strain and the unweighted one as voronoi_strain_plain)
+            "eps_c_weighted": col("voronoi_strain_weighted") if "voronoi_strain_weighted" in rows[0] else
+            col("voronoi_strain") if "voronoi_strain_plain" in rows[0] else col("voronoi_strain") * np.nan,
             "mean_l": col("mean_l")}
 
 
@@ -231,12 +234,12 @@ def main(args):
         lines.append("")
 
     lines += ["## Strains: Voronoi cells and branch lengths", "",
-              "eps_v = -ln(phi0/phi); <eps_c,l> = mean of -ln(V_l/V_l,0) over the radical Voronoi cells, weighted "
-              "by V_l,0 (equal to eps_v to first order; it exceeds eps_v by half the variance of the cell strains), "
-              "and unweighted (differs at first order: large cells, around voids, close more). "
+              "eps_v = -ln(phi0/phi); <eps_c,l> = mean of -ln(V_l/V_l,0) over the radical Voronoi cells of the "
+              "grains (the paper's average), and the same weighted by V_l,0 (equal to eps_v to first order; it "
+              "exceeds eps_v by half the variance of the cell strains). "
               "eps_v,l = -2 ln(<l>/<l>_0) from the mean branch length (the paper writes 2 ln(<l>/d); here "
               "relative to the first state, as eps_v is); the paper observes eps_v = 2 eps_v,l.", "",
-              "| mu | P/E | eps_v | <eps_c,l> weighted / eps_v | unweighted / eps_v | eps_v / (2 eps_v,l) |",
+              "| mu | P/E | eps_v | <eps_c,l> / eps_v | V0-weighted / eps_v | eps_v / (2 eps_v,l) |",
               "|---|---|---|---|---|---|"]
     for d in data:
         l0 = d["mean_l"][0]
@@ -245,7 +248,7 @@ def main(args):
             evl = -2 * np.log(d["mean_l"][k] / l0) if d["mean_l"][k] > 0 and l0 > 0 else float("nan")
             lines.append("| %g | %.3g | %.4f | %.4f | %.4f | %s |" % (
                 d["mu"], d["P"][k], ev, d["eps_c"][k] / ev if ev else float("nan"),
-                d["eps_c_plain"][k] / ev if ev else float("nan"), "%.3f" % (ev / (2 * evl)) if evl > 0 else "-"))
+                d["eps_c_weighted"][k] / ev if ev else float("nan"), "%.3f" % (ev / (2 * evl)) if evl > 0 else "-"))
 
     lines += ["", "## Eq. 2, 3, 4 and 7 against the measured bulk modulus and pressure", "",
               "Eq. 3 and Eq. 4: the single grain at the same volumetric strain (b and phi_p,max of the "

@@ -6,8 +6,7 @@
 //  * Eq. 6 (b of disk_q48's calibration) fits phi(P) with R^2 > 0.98;
 //  * statics: P_sigma = P within 1 % at every stable state;
 //  * the radical Voronoi cells tile the box: areas sum to the box area within 1e-6;
-//  * the mean Voronoi strain (weighted by V_l,0, equal to eps_v to first order) follows eps_v
-//    within 1 % where eps_v > 0.01.
+//  * the mean Voronoi strain <eps_c,l> follows eps_v within 1 % where eps_v > 0.01.
 #include <softgrains/drivers/case_runner.h>
 #include <softgrains/drivers/compaction_driver.h>
 #include <softgrains/io/parameters.h>
@@ -26,7 +25,7 @@ TEST(Cantor2020Reduced, CompactionLawAndObservables)
   const std::string mu = std::getenv("MU") ? std::getenv("MU") : "0.4";
   const RunParameters p =
     read_parameters(std::string(SOFTGRAINS_SOURCE_DIR) + "/cases/cantor2020/reduced.prm", {"Materials/Grain friction=" + mu});
-  Scene              s = build_scene(p);
+  Scene              s = prepared_scene(p, initial_sample(p), std::cout); // with its rigid preparation
   MoreauJean         mj(s, p.time, p.nlgs, p.newton);
   CompactionDriver   drv(s, mj, p.compaction, p.observables, std::cout);
   const auto         states = drv.run();

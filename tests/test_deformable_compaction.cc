@@ -8,11 +8,13 @@
 // to 0.5 in a 50-step ramp (a 50-fold pressure jump, the top of Cantor's range) must end
 // stable and physical with the same checks: at P/E = 0.5 the area change allowed by the bulk
 // modulus kappa = 1667 E is 3e-4, within the 0.1 % bound; the Coulomb cone holds exactly.
+// Rigid preparation (Compaction/Preparation = rigid): the same 12 grains, first compacted as
+// circumscribing rigid disks, must start without overlaps and pass the same checks, with the
+// kinetic-energy criterion on (translational KE <= 1e-6 P V).
 // The hard case also computes the radical Voronoi cells: they tile the box (sum = box area to
-// 1e-9 relative), the mean per-grain Voronoi strain (weighted by V_l,0) follows
-// eps_v = -ln(phi0/phi) within 10 % (not exactly: it exceeds eps_v by half the variance of the
-// cell strains, which a 50-fold jump makes large), and the bulk modulus K = dP/d eps_v is
-// positive.
+// 1e-9 relative), the mean per-grain Voronoi strain follows eps_v = -ln(phi0/phi) within 10 %
+// (not exactly: the plain mean of -ln(V_l/V_l,0) differs from -ln(sum V/sum V0) by the spread
+// of the cell strains, 2-5 % here), and the bulk modulus K = dP/d eps_v is positive.
 #include <softgrains/drivers/case_runner.h>
 #include <softgrains/drivers/compaction_driver.h>
 #include <softgrains/io/parameters.h>
@@ -34,7 +36,7 @@ void compact_and_check(const std::string &name, const std::string &body, unsigne
   const auto prm = std::filesystem::temp_directory_path() / ("softgrains_" + name + ".prm");
   std::ofstream(prm) << "set Grain model = deformable\n" << body;
   const RunParameters p = read_parameters(prm.string());
-  Scene               s = build_scene(p);
+  Scene               s = prepared_scene(p, initial_sample(p), std::cout);
   ASSERT_EQ(s.deformable.size(), n_grains);
   MoreauJean       mj(s, p.time, p.nlgs, p.newton);
   CompactionDriver drv(s, mj, p.compaction, p.observables, std::cout);
@@ -91,6 +93,19 @@ TEST(DeformableCompaction, SmallSampleIsStaticAndPhysical)
                     "subsection Contact solver\n set Tolerance = 1e-5\n set Maximum norm tolerance = 1e-4\n end\n"
                     "subsection Compaction\n set Pressure levels = 1e-3, 2e-2\n set Ramp steps = 300\n"
                     " set Hold window = 200\n end\n",
+                    12);
+}
+
+TEST(DeformableCompaction, RigidPreparationStartsWithoutOverlaps)
+{
+  compact_and_check("deformable_compaction_prepared",
+                    "subsection Sample\n set Number of grains = 12\n set Seed = 3\n end\n"
+                    "subsection Deformable grains\n set Mesh = meshes/disk_q48.msh\n end\n"
+                    "subsection Time stepping\n set Time step = 1e-5\n set Alert distance = 0.02\n end\n"
+                    "subsection Contact solver\n set Tolerance = 1e-5\n set Maximum norm tolerance = 1e-4\n end\n"
+                    "subsection Compaction\n set Pressure levels = 1e-3, 2e-2\n set Ramp steps = 300\n"
+                    " set Hold window = 200\n set Kinetic energy tolerance = 1e-6\n set Preparation = rigid\n"
+                    " set Maximum steps per level = 20000\n end\n",
                     12);
 }
 

@@ -67,6 +67,11 @@ DiskSample prepare_rigid(const RunParameters &p, const DiskSample &sample, std::
   return out;
 }
 
+Scene prepared_scene(const RunParameters &p, const DiskSample &sample, std::ostream &log)
+{
+  return p.deformable && p.rigid_preparation ? build_scene(p, prepare_rigid(p, sample, log)) : build_scene(p, sample);
+}
+
 Scene build_scene(const RunParameters &p, const DiskSample &sample)
 {
   Scene            s;
@@ -165,7 +170,7 @@ int run_case(const RunParameters &p, bool resume)
       // (the checkpoint checks them).
       if (resuming)
         out.log() << "repeating the rigid preparation to rebuild the grains\n";
-      scene = build_scene(p, prepare_rigid(p, sample, out.log()));
+      scene = prepared_scene(p, sample, out.log());
     }
   MoreauJean        stepper(scene, p.time, p.nlgs, p.newton);
   CompactionDriver  driver(scene, stepper, p.compaction, p.observables, out.log());

@@ -190,13 +190,13 @@ std::vector<StableState> CompactionDriver::run(const std::function<void(const St
           const StableState &ref = pr.states.front();
           st.eps_v               = -std::log(ref.obs.phi / st.obs.phi);
           // Per-grain Voronoi strains eps_c,l = -ln(V_l / V_l,0) (Cantor 2020) and their mean
-          // <eps_c,l>, weighted by the reference cell areas V_l,0. The cells tile the box, so
-          // sum V_l / sum V_l,0 = phi0/phi for grains that keep their area: this mean equals
-          // eps_v to first order in the spread of the cell strains ("by construction",
-          // Cantor 2020) and exceeds it by half their V0-weighted variance (Jensen). The
-          // unweighted mean differs from eps_v already at first order, by the correlation of
-          // cell size and cell strain (large cells, around voids, close more): it is reported
-          // as voronoi_strain_plain. docs/design.md.
+          // <eps_c,l> over the grains, which the paper finds equal to eps_v. The cells tile the
+          // box, so -ln(sum V_l / sum V_l,0) is eps_v exactly for grains that keep their area;
+          // the plain mean differs from it through the correlation of cell size and cell strain
+          // (measured within 0.6 % for eps_v > 0.01 once the reference state is static; 8-13 %
+          // at eps_v < 3e-4). The mean weighted by V_l,0 equals eps_v to first order and exceeds
+          // it by half the weighted variance of the cell strains (1.2 % at P/E = 0.24): reported
+          // as voronoi_strain_weighted. docs/design.md.
           const auto &V = st.obs.voronoi_area, &V0 = ref.obs.voronoi_area;
           double      sum = 0., sum2 = 0., wsum = 0., w = 0.;
           unsigned    n = 0;
@@ -207,8 +207,8 @@ std::vector<StableState> CompactionDriver::run(const std::function<void(const St
                 sum += e, sum2 += e * e, ++n;
                 wsum += V0[i] * e, w += V0[i];
               }
-          st.voronoi_strain       = w > 0. ? wsum / w : 0.;
-          st.voronoi_strain_plain = n ? sum / n : 0.;
+          st.voronoi_strain          = n ? sum / n : 0.;
+          st.voronoi_strain_weighted = w > 0. ? wsum / w : 0.;
           st.voronoi_strain_sd    = n > 1 ? std::sqrt(std::max(0., (sum2 - sum * sum / n) / (n - 1))) : 0.;
         }
       st.analysis_time = std::chrono::duration<double>(Clock::now() - t_analysis).count();

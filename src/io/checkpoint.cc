@@ -33,7 +33,7 @@ void visit(State &s, F &&f)
   f(o.mean_f), f(o.mean_l), f(o.sigma_l), f(o.eq1_ratio), f(o.sliding_fraction), f(o.kinetic_energy),
     f(o.max_penetration), f(o.max_cone_excess);
   f(o.box_lo.x()), f(o.box_lo.y()), f(o.box_hi.x()), f(o.box_hi.y()), f(o.voronoi_area), f(o.voronoi_total);
-  f(s.nlgs), f(s.mean_sweeps), f(s.wall_time), f(s.analysis_time), f(s.eps_v), f(s.voronoi_strain), f(s.voronoi_strain_plain), f(s.voronoi_strain_sd), f(s.K_over_E);
+  f(s.nlgs), f(s.mean_sweeps), f(s.wall_time), f(s.analysis_time), f(s.eps_v), f(s.voronoi_strain), f(s.voronoi_strain_weighted), f(s.voronoi_strain_sd), f(s.K_over_E);
 }
 
 /// "set Name   = value" with single spaces.

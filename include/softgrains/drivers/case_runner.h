@@ -18,6 +18,9 @@ DiskSample initial_sample(const RunParameters &p);
 /// Compaction/Preparation = rigid: the sample compacted as rigid disks to the first pressure
 /// level until stable; returns their positions in a box [0, W] x [0, H] of the final walls.
 DiskSample prepare_rigid(const RunParameters &p, const DiskSample &sample, std::ostream &log);
+/// The scene a compaction run starts from: build_scene, after the rigid preparation if the
+/// parameters ask for it.
+Scene prepared_scene(const RunParameters &p, const DiskSample &sample, std::ostream &log);
 
 /// Runs the driver and writes the run folder. Returns 0 on success. Compaction runs write
 /// <dir>/checkpoint (io/checkpoint.h); with resume, a run whose folder holds one continues

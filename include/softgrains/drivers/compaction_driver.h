@@ -45,11 +45,12 @@ struct StableState
   double           analysis_time = 0.; ///< s spent measuring this state (observables, Voronoi)
   /// Strains relative to the first stable state of the run (the reference phi0, V_l,0):
   /// eps_v = -ln(phi0 / phi); with Voronoi cells, eps_c,l = -ln(V_l / V_l,0) per grain (Cantor
-  /// 2020): voronoi_strain is their mean weighted by V_l,0 (equal to eps_v to first order),
-  /// voronoi_strain_plain the unweighted mean, voronoi_strain_sd the unweighted spread. Bulk
+  /// 2020): voronoi_strain is their mean over the grains (the paper's <eps_c,l>),
+  /// voronoi_strain_weighted the mean weighted by V_l,0 (equal to eps_v to first order),
+  /// voronoi_strain_sd the spread. Bulk
   /// modulus K = dP/d eps_v by centred differences over neighbouring states (one-sided at the
   /// ends), filled after the run.
-  double           eps_v = 0., voronoi_strain = 0., voronoi_strain_plain = 0., voronoi_strain_sd = 0., K_over_E = 0.;
+  double           eps_v = 0., voronoi_strain = 0., voronoi_strain_weighted = 0., voronoi_strain_sd = 0., K_over_E = 0.;
 };
 
 /// Where a compaction run stands: with the stepper's state (MoreauJean::save_state), enough to
