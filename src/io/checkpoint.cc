@@ -19,7 +19,7 @@ extern "C" void on_signal(int sig)
 }
 
 constexpr char     magic[8] = {'S', 'G', 'C', 'K', 'P', 'T', '\0', '\0'};
-constexpr unsigned version  = 1;
+constexpr unsigned version  = 2; // 2: total Newton iterations
 
 /// Every field of a StableState, once, for both directions (f is put or get).
 template <class State, class F>

@@ -250,6 +250,7 @@ NlgsReport MoreauJean::attempt(double h)
   for (unsigned it = 0; it < std::max(1u, newton_.max_iterations); ++it)
     {
       ++newton_its_;
+      ++total_newton_its_;
       const auto tf = Clock::now();
       for (unsigned g = 0; g < G; ++g)
         {
@@ -407,7 +408,7 @@ void MoreauJean::save_state(BinaryOut &out) const
   for (const DeformableGrain &g : scene_.deformable)
     out.put(g.reference(0)), out.put(g.u), out.put(g.v);
   out.put(t_), out.put(n_steps_), out.put(level_), out.put(clean_steps_), out.put(cuts_), out.put(capped_);
-  out.put(total_sweeps_), out.put(total_updates_), out.put(timings_);
+  out.put(total_sweeps_), out.put(total_updates_), out.put(total_newton_its_), out.put(timings_);
   // The warm start of the next step needs the keys and impulses of this step's contacts only.
   out.put(std::uint64_t(contacts_.size()));
   for (const Contact &c : contacts_)
@@ -439,7 +440,7 @@ void MoreauJean::load_state(BinaryIn &in)
   if (scene_.q.size() != n_bodies || scene_.v.size() != n_bodies)
     throw InputError(in.source() + ": corrupt body state");
   in.get(t_), in.get(n_steps_), in.get(level_), in.get(clean_steps_), in.get(cuts_), in.get(capped_);
-  in.get(total_sweeps_), in.get(total_updates_), in.get(timings_);
+  in.get(total_sweeps_), in.get(total_updates_), in.get(total_newton_its_), in.get(timings_);
   contacts_.resize(in.count(8));
   for (Contact &c : contacts_)
     in.get(c.a), in.get(c.b), in.get(c.rn), in.get(c.rt), in.get(c.status);

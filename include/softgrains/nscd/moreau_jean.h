@@ -98,6 +98,9 @@ public:
   unsigned long               capped_steps() const { return capped_; }
   unsigned long               total_sweeps() const { return total_sweeps_; }
   unsigned long               total_contact_updates() const { return total_updates_; }
+  /// Newton iterations over all steps and substeps (each one assembles, factorises and
+  /// condenses every deformable grain).
+  unsigned long               total_newton_iterations() const { return total_newton_its_; }
 
   /// Checkpoint: the scene's state (bodies, deformable grains' u and v), the clock, the step
   /// subdivision, the counters and timings, and the last step's impulses (the next step's warm
@@ -132,7 +135,7 @@ private:
   unsigned             clean_steps_ = 0;
   unsigned long        cuts_       = 0;
   double               t_ = 0.;
-  unsigned long        n_steps_ = 0, capped_ = 0, total_sweeps_ = 0, total_updates_ = 0;
+  unsigned long        n_steps_ = 0, capped_ = 0, total_sweeps_ = 0, total_updates_ = 0, total_newton_its_ = 0;
   StepTimings          timings_;
 };
 } // namespace softgrains
