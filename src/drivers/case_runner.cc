@@ -33,6 +33,9 @@ DiskSample prepare_rigid(const RunParameters &p, const DiskSample &sample, std::
   RunParameters r = p;
   r.deformable    = false;
   r.compaction.levels.resize(1);
+  // Rigid steps are cheap: the preparation gets at least the default cap, whatever the
+  // deformable levels are allowed.
+  r.compaction.max_level_steps = std::max(p.compaction.max_level_steps, 200000ul);
   ObservableSettings obs = p.observables;
   obs.voronoi            = false;
   // The disks circumscribe the grains' polygons (the template is scaled to the disk's area, so

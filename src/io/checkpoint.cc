@@ -107,8 +107,9 @@ CompactionProgress read_checkpoint(const std::string &path, const std::string &f
   for (char c : magic)
     if (in.get<char>() != c)
       throw InputError(in.source() + ": not a softgrains checkpoint");
-  if (const auto v = in.get<unsigned>(); v != version)
-    throw InputError(in.source() + ": format version " + std::to_string(v) + ", this build reads version " +
+  in.version = in.get<unsigned>();
+  if (in.version < 1 || in.version > version)
+    throw InputError(in.source() + ": format version " + std::to_string(in.version) + ", this build reads versions 1 to " +
                      std::to_string(version));
   const auto stored = in.get<std::string>();
   if (stored != fingerprint)

@@ -155,7 +155,7 @@ void declare(ParameterHandler &prm)
                     "Mass of each force-driven wall [kg/m]; 0: total grain mass / sqrt(N_p).");
   prm.declare_entry("Preparation", "none", Patterns::Selection("none|rigid"),
                     "Deformable grains only. rigid: the deposited sample is first compacted as rigid disks (same "
-                    "radii, friction, walls, stability criteria) to the first pressure level; the deformable grains "
+                    "radii, friction, walls, stability criteria; at least 200000 steps) to the first pressure level; the deformable grains "
                     "start from those positions at rest. It replaces thousands of FE steps of the collapse of the "
                     "loose deposit, which also sets frictionless polygons spinning (docs/design.md). none: the "
                     "deformable grains compact the deposit themselves.");

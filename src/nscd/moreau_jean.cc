@@ -440,7 +440,10 @@ void MoreauJean::load_state(BinaryIn &in)
   if (scene_.q.size() != n_bodies || scene_.v.size() != n_bodies)
     throw InputError(in.source() + ": corrupt body state");
   in.get(t_), in.get(n_steps_), in.get(level_), in.get(clean_steps_), in.get(cuts_), in.get(capped_);
-  in.get(total_sweeps_), in.get(total_updates_), in.get(total_newton_its_), in.get(timings_);
+  in.get(total_sweeps_), in.get(total_updates_);
+  if (in.version >= 2)
+    in.get(total_newton_its_);
+  in.get(timings_);
   contacts_.resize(in.count(8));
   for (Contact &c : contacts_)
     in.get(c.a), in.get(c.b), in.get(c.rn), in.get(c.rt), in.get(c.status);

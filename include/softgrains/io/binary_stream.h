@@ -101,6 +101,9 @@ public:
     return x;
   }
   bool               at_end() const { return pos_ == bytes_.size(); }
+  /// The format version of what is being read (set by the reader of the header), so that
+  /// readers can skip fields older files do not have.
+  unsigned           version = 0;
   const std::string &source() const { return source_; }
 
   /// A stored element count, checked against the bytes left (each element takes at least
