@@ -172,15 +172,16 @@ def main(args):
              "Grains per run: %s; grain frictions run: %s (the study has 0, 0.2, 0.4, 0.6, 0.8)."
              % (", ".join(str(n) for n in sizes), ", ".join("%g" % d["mu"] for d in data)),
              "Paper values: `../shared/reference/README.md` (Cantor et al. 2020).", "",
-             "| mu | run | states (stable) | phi range | Z0 | k (paper 5.1) | alpha (paper 0.5) | R^2 Z-phi | "
+             "| mu | run | complete | states (stable) | phi range | Z0 | k (paper 5.1) | alpha (paper 0.5) | R^2 Z-phi | "
              "phi_max Eq. 6 (paper) | R^2 Eq. 6 | max abs(P_sigma/P - 1) | Voronoi sum / box - 1 | wall time, s | machine |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for d in data:
         s, a = d["summary"], d["summary"]["analysis"]
         z, e6 = a["z_phi"], a["eq6"]
         paper = PAPER["phi_max"].get(round(d["mu"], 3))
-        lines.append("| %g | `%s` | %d (%d) | %.4f–%.4f | %.3f | %.2f | %.3f | %.3f | %.4f%s | %.3f | %.1e | %.1e | %.0f | %s |" % (
-            d["mu"], os.path.relpath(d["run"], os.path.join(HERE, "..")), len(d["P"]), int(d["stable"].sum()),
+        lines.append("| %g | `%s` | %s | %d (%d) | %.4f–%.4f | %.3f | %.2f | %.3f | %.3f | %.4f%s | %.3f | %.1e | %.1e | %.0f | %s |" % (
+            d["mu"], os.path.relpath(d["run"], os.path.join(HERE, "..")), "yes" if s.get("complete") else "**no** (running or stopped)",
+            len(d["P"]), int(d["stable"].sum()),
             d["phi"].min(), d["phi"].max(), z["Z0"], z["k"], z["alpha"], z["r2"], e6["phi_max"],
             " (%.3f)" % paper if paper else "", e6["r2"], np.abs(d["P_sigma"] - 1).max(),
             np.abs(d["vor_total"] - 1).max(), s["wall_time"]["total"], s["machine"]))
