@@ -21,6 +21,11 @@
 //    differ by 2.5e-4 although each is stable to 1e-6: the runs take different substeps, and a
 //    frictionless polygon in a square box has several equilibria that differ by its
 //    orientation; 5e-4 bounds that.
+//  * the chord iteration (Iteration matrix = once per step) also keeps the fixed point: under
+//    strain control the pressures at phi_p = 0.85, 0.90, 0.95 agree with full Newton's to 1e-4
+//    (measured: 8 digits at 0.85 and 0.90, 2.7e-6 at 0.95, where the runs took different
+//    substeps; the hold criterion, P_p changing by less than 1e-4 over a window, bounds what a
+//    different path may leave).
 #include <softgrains/drivers/calibration_driver.h>
 #include <softgrains/drivers/compaction_driver.h>
 #include <softgrains/observables/compaction_fits.h>
@@ -38,7 +43,7 @@ namespace
 {
 std::vector<CalibrationState> calibrate(const std::string &mesh, std::vector<double> targets,
                                         CalibrationControl control = CalibrationControl::strain, unsigned ramp = 50,
-                                        double max_shift = 0.)
+                                        double max_shift = 0., bool chord = false)
 {
   auto env = [](const char *n, double d) { const char *v = std::getenv(n); return v ? std::atof(v) : d; };
   const double R = 0.5e-3, E = 1e7;
@@ -51,7 +56,7 @@ std::vector<CalibrationState> calibrate(const std::string &mesh, std::vector<dou
                             choose_factorisation(t->n_dofs(), env("DENSE", 100)), M_PI / t->boundary.size());
   add_box_walls(s, 2 * R, 2 * R, WallMode::velocity, 0.);
   s.finalize();
-  MoreauJean mj(s, TimeSettings{env("H", 1e-5), 1., 0.02 * R}, NlgsSettings{1e-6, 1e-5, 2000}, NewtonSettings{env("NTOL", 1e-7), 30, 8, max_shift});
+  MoreauJean mj(s, TimeSettings{env("H", 1e-5), 1., 0.02 * R}, NlgsSettings{1e-6, 1e-5, 2000}, NewtonSettings{env("NTOL", 1e-7), 30, 8, max_shift, chord});
   CalibrationSettings cs;
   cs.control = control;
   (control == CalibrationControl::strain ? cs.phi_targets : cs.pressure_levels) = targets;
@@ -146,5 +151,19 @@ TEST(SingleGrain, MassShiftReachesTheSameStates)
       EXPECT_TRUE(shift[k].stable);
       EXPECT_NEAR(shift[k].phi_p / cut[k].phi_p, 1., k + 1 == cut.size() ? 1e-5 : 5e-4);
       EXPECT_GT(shift[k].J_min, 0.);
+    }
+}
+
+TEST(SingleGrain, ChordIterationReachesTheSameStates)
+{
+  const auto full  = calibrate("disk_q48", {0.85, 0.90, 0.95});
+  const auto chord = calibrate("disk_q48", {0.85, 0.90, 0.95}, CalibrationControl::strain, 50, 0., true);
+  ASSERT_EQ(full.size(), chord.size());
+  for (unsigned k = 0; k < full.size(); ++k)
+    {
+      std::printf("phi_p %.4f: P_p/E %.8f (full Newton), %.8f (chord)\n", full[k].phi_p, full[k].P_over_E,
+                  chord[k].P_over_E);
+      EXPECT_TRUE(chord[k].stable);
+      EXPECT_NEAR(chord[k].P_over_E / full[k].P_over_E, 1., 1e-4);
     }
 }

@@ -287,6 +287,16 @@ Eigen::VectorXd DeformableGrain::newton_free_velocity(const Eigen::VectorXd &vk)
   return vk - solve(R);
 }
 
+Eigen::VectorXd DeformableGrain::chord_free_velocity(const Eigen::VectorXd &vk) const
+{
+  Eigen::VectorXd  f;
+  const Evaluation ev = evaluate(displacement_for(vk), &f, nullptr, nullptr);
+  if (ev.inverted)
+    throw NumericalError("grain " + std::to_string(id_) + ": inverted element (J <= 0)");
+  const Eigen::VectorXd R = mass_times(vk) - rhs_n_ - h_ * theta_ * (f_ext_ - f);
+  return vk - solve(R);
+}
+
 Eigen::VectorXd DeformableGrain::solve(const Eigen::VectorXd &x) const
 {
   if (factorisation_ == Factorisation::sparse)

@@ -49,6 +49,11 @@ void declare(ParameterHandler &prm)
                     "K^ + alpha M, alpha = 1, 4, 16, ... up to this value [-], and cuts the step only if that fails. "
                     "0 = cut at once. Converges to the same state (docs/design.md); faster under sudden pressure steps, "
                     "slower on slow ramps (docs/accuracy_vs_cost.md).");
+  prm.declare_entry("Iteration matrix", "every iteration", Patterns::Selection("every iteration|once per step"),
+                    "every iteration: full Newton (tangent, factorisation and condensed contact blocks refreshed at "
+                    "each iteration). once per step: those of the step's first iteration are kept (chord method; "
+                    "each later iteration assembles the internal force only); the same tolerance decides "
+                    "convergence (docs/accuracy_vs_cost.md).");
   prm.leave_subsection();
 
   prm.enter_subsection("Calibration");
@@ -330,6 +335,7 @@ RunParameters read_parameters(const std::string &file, const std::vector<std::st
   p.newton.max_iterations = prm.get_integer("Newton maximum iterations");
   p.newton.max_cuts       = prm.get_integer("Maximum step cuts");
   p.newton.max_shift      = prm.get_double("Maximum mass shift");
+  p.newton.chord          = prm.get("Iteration matrix") == "once per step";
   prm.leave_subsection();
   prm.enter_subsection("Calibration");
   p.calibration.control = prm.get("Control") == "pressure" ? CalibrationControl::pressure : CalibrationControl::strain;

@@ -10,7 +10,7 @@ void ContactBlock::condense(const DeformableGrain &grain, const Eigen::VectorXd 
   u = Eigen::VectorXd::Zero(2 * k);
   if (k == 0)
     return;
-  Eigen::MatrixXd Ht = Eigen::MatrixXd::Zero(n, 2 * k);
+  Ht = Eigen::MatrixXd::Zero(n, 2 * k);
   for (unsigned j = 0; j < k; ++j)
     for (unsigned m = 0; m < rows[j].n_nodes; ++m)
       {

@@ -252,11 +252,18 @@ NlgsReport MoreauJean::attempt(double h)
       ++newton_its_;
       ++total_newton_its_;
       const auto tf = Clock::now();
+      const bool refresh = it == 0 || !newton_.chord;
       for (unsigned g = 0; g < G; ++g)
-        {
-          v_free[g] = scene_.deformable[g].newton_free_velocity(v_k[g]);
-          blocks_[g].condense(scene_.deformable[g], v_free[g]);
-        }
+        if (refresh)
+          {
+            v_free[g] = scene_.deformable[g].newton_free_velocity(v_k[g]);
+            blocks_[g].condense(scene_.deformable[g], v_free[g]);
+          }
+        else
+          {
+            v_free[g] = scene_.deformable[g].chord_free_velocity(v_k[g]);
+            blocks_[g].update_free(v_free[g]);
+          }
       for (NodeContact &c : node_contacts_)
         {
           const ContactBlock &A = blocks_[c.ga];

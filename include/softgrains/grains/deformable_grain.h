@@ -99,6 +99,9 @@ public:
   /// factorises K^ and returns v_free = vk - K^-1 R. Throws NumericalError if an element is
   /// inverted at u(vk).
   Eigen::VectorXd newton_free_velocity(const Eigen::VectorXd &vk);
+  /// The same with the iteration matrix of the last newton_free_velocity() (chord
+  /// iteration): assembles the internal force only, no tangent, no factorisation.
+  Eigen::VectorXd chord_free_velocity(const Eigen::VectorXd &vk) const;
   /// K^-1 x with the current factorisation.
   Eigen::VectorXd solve(const Eigen::VectorXd &x) const;
   /// K^-1 X for many right-hand sides at once (blocked triangular solves).

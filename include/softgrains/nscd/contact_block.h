@@ -24,6 +24,7 @@ struct ContactBlock
     Vec2     n, t;
   };
   std::vector<Row> rows;
+  Eigen::MatrixXd  Ht; ///< H^T (n_dofs x 2k), kept for update_free()
   Eigen::MatrixXd  G, W;
   Eigen::VectorXd  u, r;
 
@@ -35,6 +36,12 @@ struct ContactBlock
   }
   /// G, W and u = H v_free from the grain's current factorisation; r = 0.
   void condense(const DeformableGrain &grain, const Eigen::VectorXd &v_free);
+  /// Chord iterations: G and W kept (same factorisation, same rows); u = H v_free; r = 0.
+  void update_free(const Eigen::VectorXd &v_free)
+  {
+    r = Eigen::VectorXd::Zero(2 * rows.size());
+    u = rows.empty() ? Eigen::VectorXd::Zero(0) : Eigen::VectorXd(Ht.transpose() * v_free);
+  }
   /// u += W(:, rows of k) dr for a change of impulse (dn, dt) on row k.
   void apply(unsigned k, double dn, double dt)
   {

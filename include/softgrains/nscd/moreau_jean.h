@@ -34,6 +34,9 @@ struct NewtonSettings
   /// When K^ = M + h^2 theta^2 K_t is not positive definite, iterate with K^ + alpha M,
   /// alpha = 1, 4, 16, ... up to this bound, before cutting the step (0: cut at once).
   double max_shift = 0.;
+  /// true: the iteration matrix and the condensed blocks of the first iteration of a step are
+  /// kept for its later iterations (chord method); false: refreshed at every iteration.
+  bool chord = false;
 };
 
 struct StepTimings
