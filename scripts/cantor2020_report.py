@@ -195,37 +195,40 @@ def main(args):
             "%.1f" % w["analysis"] if "analysis" in w else "-", "%.1f" % w["output"] if "output" in w else "-",
             d["summary"]["steps"]))
 
-    # Acceptance against the paper (issue #4), evaluated on these runs.
+    # Acceptance against the paper (issue #4), on the complete runs only (a partial curve has no
+    # top to fit phi_max on, and no K).
+    done = [d for d in data if d["summary"].get("complete")]
     checks = []
-    for d in data:
+    for d in done:
         z = d["summary"]["analysis"]["z_phi"]
         checks.append(("alpha within 25 %% of 0.5, mu = %g" % d["mu"], "%.3f" % z["alpha"],
                        abs(z["alpha"] / PAPER["alpha"] - 1) <= TOL["alpha"]))
         checks.append(("k within 25 %% of 5.1, mu = %g" % d["mu"], "%.2f" % z["k"], abs(z["k"] / PAPER["k"] - 1) <= TOL["k"]))
-    pm = {round(d["mu"], 3): d["summary"]["analysis"]["eq6"]["phi_max"] for d in data}
+    pm = {round(d["mu"], 3): d["summary"]["analysis"]["eq6"]["phi_max"] for d in done}
     if 0.0 in pm:
         checks.append(("phi_max >= 0.99 at mu = 0", "%.4f" % pm[0.0], pm[0.0] >= 0.99))
     if 0.0 in pm and 0.8 in pm:
         checks.append(("phi_max(0.8) < phi_max(0)", "%.4f < %.4f" % (pm[0.8], pm[0.0]), pm[0.8] < pm[0.0]))
-    for d in data:
+    for d in done:
         r = [st["K_eq7_over_E"] / st["K_over_E"] for st in d["summary"]["states"][1:]
              if st["K_over_E"] > 0 and st["K_eq7_over_E"] > 0]
         if r:
             inside = sum(abs(x - 1) <= TOL["eq7"] for x in r)
             checks.append(("Eq. 7 within 20 %% of the measured K, mu = %g" % d["mu"],
                            "%d of %d states; median ratio %.2f" % (inside, len(r), np.median(r)), inside == len(r)))
-    mus = [d["mu"] for d in data]
-    if len(data) >= 3:
+    mus = [d["mu"] for d in done]
+    if len(done) >= 3:
         for key, name in (("phi0", "phi0"), ("Z0", "Z0")):
-            v = [d["summary"]["analysis"]["z_phi"][key] for d in data]
+            v = [d["summary"]["analysis"]["z_phi"][key] for d in done]
             checks.append(("%s falls with mu (paper's trend)" % name, ", ".join("%.3f" % x for x in v),
                            all(b <= a for a, b in zip(v, v[1:]))))
         v = [pm[round(m, 3)] for m in mus]
         checks.append(("phi_max falls with mu (paper's trend)", ", ".join("%.4f" % x for x in v),
                        all(b <= a for a, b in zip(v, v[1:]))))
     lines += ["", "## Acceptance against the paper", "",
-              "Evaluated on the runs above (the issue's bounds; a study smaller than the paper's 1500 grains "
-              "is a check of the machinery, not of the numbers).", "",
+              "Evaluated on the complete runs above (%s; the issue's bounds). A study smaller than the paper's "
+              "1500 grains is a check of the machinery, not of the numbers." % (
+                  "mu = " + ", ".join("%g" % d["mu"] for d in done) if done else "none yet"), "",
               "| check | measured | holds |", "|---|---|---|"]
     lines += ["| %s | %s | %s |" % (c, m, "yes" if ok else "**no**") for c, m, ok in checks]
 
