@@ -4,7 +4,8 @@
 // bit for bit (phi, Z*, P_sigma, Voronoi strain, K) and the same final positions. That holds
 // because the checkpoint carries everything a step depends on: the bodies and grains, the
 // clock and step subdivision, and the last step's impulses (the next step's warm start).
-// Checked on 12 frictional deformable grains (node contacts, tangential impulses) and on 60
+// Checked on 12 frictional deformable grains (node contacts, tangential impulses), once more
+// with the iteration matrices kept across steps (rebuilt from the checkpoint), and on 60
 // rigid disks. Bad checkpoints stop with a message naming the file: other parameters (with
 // the first line that differs), a truncated file, a file that is not a checkpoint.
 #include <softgrains/drivers/case_runner.h>
@@ -141,6 +142,15 @@ TEST(Checkpoint, DeformableRunResumesExactly)
   interrupt_and_resume(parameters("deformable", deformable_case), 150);
 }
 
+TEST(Checkpoint, DeformableRunWithKeptIterationMatricesResumesExactly)
+{
+  // The kept matrices are part of the state: the checkpoint stores where each was assembled
+  // and the resumed run rebuilds them, so that it repeats the uninterrupted run bit for bit.
+  interrupt_and_resume(parameters("deformable_kept", deformable_case,
+                                  {"Deformable grains/Iteration matrix=kept across steps"}),
+                       150);
+}
+
 TEST(Checkpoint, RigidRunResumesExactly)
 {
   interrupt_and_resume(parameters("rigid", "subsection Sample\n set Number of grains = 60\n set Seed = 2\n end\n"
@@ -199,4 +209,24 @@ TEST(Checkpoint, BadCheckpointsStopWithAMessage)
   std::ofstream(path, std::ios::trunc) << "set Driver = compaction\n";
   EXPECT_THROW(read_checkpoint(path, p.fingerprint, mj), InputError);
   std::filesystem::remove(path);
+}
+
+TEST(Checkpoint, FingerprintListsChangedParametersOnly)
+{
+  // A checkpoint written before a parameter existed lists every parameter but that one; the
+  // parameter, added later at its default, must not make the checkpoint unreadable. The
+  // fingerprint therefore keeps only values that differ from the defaults (and never Output).
+  const std::string old_listing = "subsection Deformable grains\n"
+                                  "  set Maximum mass shift = 0\n"
+                                  "  set Mesh               = meshes/disk_q20.msh\n"
+                                  "end\n"
+                                  "subsection Output\n  set Directory = results/x\nend\n";
+  const std::string expected    = "set Deformable grains/Mesh = meshes/disk_q20.msh\n";
+  EXPECT_EQ(canonical_fingerprint(old_listing), expected);
+  EXPECT_EQ(canonical_fingerprint(expected), expected);
+  const RunParameters p = parameters("fp", "subsection Deformable grains\n set Mesh = meshes/disk_q20.msh\n"
+                                           " set Iteration matrix = every iteration\n end\n"
+                                           "set Grain model = deformable\n");
+  EXPECT_NE(p.fingerprint.find(expected), std::string::npos) << p.fingerprint;
+  EXPECT_EQ(p.fingerprint.find("Iteration matrix"), std::string::npos) << "a default value is listed";
 }

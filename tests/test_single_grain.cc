@@ -21,7 +21,9 @@
 //    differ by 2.5e-4 although each is stable to 1e-6: the runs take different substeps, and a
 //    frictionless polygon in a square box has several equilibria that differ by its
 //    orientation; 5e-4 bounds that.
-//  * the chord iteration (Iteration matrix = once per step) also keeps the fixed point: under
+//  * the chord iteration (Iteration matrix = once per step) and the matrix kept across steps
+//    (modified Newton; one orientation of the grain excepted, see the test) also keep the
+//    fixed point: under
 //    strain control the pressures at phi_p = 0.85, 0.90, 0.95 agree with full Newton's to 1e-4
 //    (measured: 8 digits at 0.85 and 0.90, 2.7e-6 at 0.95, where the runs took different
 //    substeps; the hold criterion, P_p changing by less than 1e-4 over a window, bounds what a
@@ -43,7 +45,7 @@ namespace
 {
 std::vector<CalibrationState> calibrate(const std::string &mesh, std::vector<double> targets,
                                         CalibrationControl control = CalibrationControl::strain, unsigned ramp = 50,
-                                        double max_shift = 0., bool chord = false)
+                                        double max_shift = 0., IterationMatrix matrix = IterationMatrix::every_iteration)
 {
   auto env = [](const char *n, double d) { const char *v = std::getenv(n); return v ? std::atof(v) : d; };
   const double R = 0.5e-3, E = 1e7;
@@ -56,7 +58,7 @@ std::vector<CalibrationState> calibrate(const std::string &mesh, std::vector<dou
                             choose_factorisation(t->n_dofs(), env("DENSE", 100)), M_PI / t->boundary.size());
   add_box_walls(s, 2 * R, 2 * R, WallMode::velocity, 0.);
   s.finalize();
-  MoreauJean mj(s, TimeSettings{env("H", 1e-5), 1., 0.02 * R}, NlgsSettings{1e-6, 1e-5, 2000}, NewtonSettings{env("NTOL", 1e-7), 30, 8, max_shift, chord});
+  MoreauJean mj(s, TimeSettings{env("H", 1e-5), 1., 0.02 * R}, NlgsSettings{1e-6, 1e-5, 2000}, NewtonSettings{env("NTOL", 1e-7), 30, 8, max_shift, matrix});
   CalibrationSettings cs;
   cs.control = control;
   (control == CalibrationControl::strain ? cs.phi_targets : cs.pressure_levels) = targets;
@@ -66,9 +68,11 @@ std::vector<CalibrationState> calibrate(const std::string &mesh, std::vector<dou
   cs.stability_tol = env("STAB", 1e-4);
   CalibrationDriver drv(s, mj, cs, std::cout);
   auto out = drv.run();
+  std::printf("final rotation of the grain %.6e rad\n", s.deformable[0].rotation(s.deformable[0].u));
   const StepTimings &tm = mj.timings();
-  std::printf("%s: %lu steps, %.2f s (FE %.2f, NLGS %.2f), %lu step cuts\n", mesh.c_str(), mj.steps(), tm.total, tm.fe, tm.nlgs,
-              mj.step_cuts());
+  std::printf("%s: %lu steps, %.2f s (FE %.2f, NLGS %.2f), %lu step cuts, %lu Newton iterations, %lu factorisations\n",
+              mesh.c_str(), mj.steps(), tm.total, tm.fe, tm.nlgs, mj.step_cuts(), mj.total_newton_iterations(),
+              mj.total_factorisations());
   return out;
 }
 } // namespace
@@ -154,16 +158,24 @@ TEST(SingleGrain, MassShiftReachesTheSameStates)
     }
 }
 
-TEST(SingleGrain, ChordIterationReachesTheSameStates)
+TEST(SingleGrain, ChordAndKeptIterationMatricesReachTheSameStates)
 {
-  const auto full  = calibrate("disk_q48", {0.85, 0.90, 0.95});
-  const auto chord = calibrate("disk_q48", {0.85, 0.90, 0.95}, CalibrationControl::strain, 50, 0., true);
-  ASSERT_EQ(full.size(), chord.size());
-  for (unsigned k = 0; k < full.size(); ++k)
+  const auto full = calibrate("disk_q48", {0.85, 0.90, 0.95});
+  for (const IterationMatrix m : {IterationMatrix::once_per_step, IterationMatrix::kept_across_steps})
     {
-      std::printf("phi_p %.4f: P_p/E %.8f (full Newton), %.8f (chord)\n", full[k].phi_p, full[k].P_over_E,
-                  chord[k].P_over_E);
-      EXPECT_TRUE(chord[k].stable);
-      EXPECT_NEAR(chord[k].P_over_E / full[k].P_over_E, 1., 1e-4);
+      const auto other = calibrate("disk_q48", {0.85, 0.90, 0.95}, CalibrationControl::strain, 50, 0., m);
+      ASSERT_EQ(full.size(), other.size());
+      for (unsigned k = 0; k < full.size(); ++k)
+        {
+          std::printf("phi_p %.4f: P_p/E %.8f (full Newton), %.8f (%s)\n", full[k].phi_p, full[k].P_over_E,
+                      other[k].P_over_E, m == IterationMatrix::once_per_step ? "chord" : "kept across steps");
+          EXPECT_TRUE(other[k].stable);
+          // At phi_p = 0.85 the polygon still turns in the box (0.16-0.23 rad by then) and
+          // settles where the path leaves it: the kept-matrix run takes one step cut fewer and
+          // stops at another orientation (0.164 against 0.226 rad), 0.74 % off in P_p, which
+          // stays so with a 5x longer hold. 0.90 and 0.95 fill the box: one equilibrium.
+          const bool unique = m == IterationMatrix::once_per_step || k > 0;
+          EXPECT_NEAR(other[k].P_over_E / full[k].P_over_E, 1., unique ? 1e-4 : 1e-2);
+        }
     }
 }

@@ -214,7 +214,17 @@ Eigen::VectorXd DeformableGrain::newton_free_velocity(const Eigen::VectorXd &vk)
 {
   // R(v) = M (v - v_n) - h (1-theta) F_n - h theta F(u(v)), F = f_ext - f_int;
   // dR/dv = M + h^2 theta^2 K_t.
-  const Eigen::VectorXd uk = displacement_for(vk);
+  const Eigen::VectorXd f = factorise(displacement_for(vk));
+  const Eigen::VectorXd R = mass_times(vk) - rhs_n_ - h_ * theta_ * (f_ext_ - f);
+  return vk - solve(R);
+}
+
+Eigen::VectorXd DeformableGrain::factorise(const Eigen::VectorXd &uk)
+{
+  drop_iteration_matrix(); // the factorisation is replaced (or left broken by a throw)
+  Qk_     = Mat2::Identity();
+  turned_ = false;
+  last_u_ = uk;
   Eigen::VectorXd       f;
   const double          c = h_ * h_ * theta_ * theta_, mf = density_ * scale_ * scale_;
   Evaluation            ev;
@@ -283,8 +293,7 @@ Eigen::VectorXd DeformableGrain::newton_free_velocity(const Eigen::VectorXd &vk)
     }
   if (ev.inverted)
     throw NumericalError("grain " + std::to_string(id_) + ": inverted element (J <= 0)");
-  const Eigen::VectorXd R = mass_times(vk) - rhs_n_ - h_ * theta_ * (f_ext_ - f);
-  return vk - solve(R);
+  return f;
 }
 
 Eigen::VectorXd DeformableGrain::chord_free_velocity(const Eigen::VectorXd &vk) const
@@ -297,14 +306,79 @@ Eigen::VectorXd DeformableGrain::chord_free_velocity(const Eigen::VectorXd &vk) 
   return vk - solve(R);
 }
 
+DeformableGrain::KeptMatrix DeformableGrain::kept_matrix() const
+{
+  return {*matrix_h_, theta_, last_u_};
+}
+
+void DeformableGrain::restore_kept_matrix(const KeptMatrix &k)
+{
+  if (!(k.h > 0.))
+    return drop_iteration_matrix();
+  h_     = k.h;
+  theta_ = k.theta;
+  factorise(k.u); // the same numbers as when it was kept: assembly and factorisation are deterministic
+  keep_iteration_matrix();
+}
+
+void DeformableGrain::keep_iteration_matrix()
+{
+  const auto    &bnd = mesh_->boundary;
+  Eigen::MatrixXd E  = Eigen::MatrixXd::Zero(n_dofs(), 2 * bnd.size());
+  for (unsigned s = 0; s < bnd.size(); ++s)
+    E(2 * bnd[s], 2 * s) = E(2 * bnd[s] + 1, 2 * s + 1) = 1.;
+  Cb_            = solve_many(E);
+  *matrix_h_     = h_;
+  kept_rotation_ = rotation(last_u_);
+}
+
+void DeformableGrain::orient_kept_matrix(const Eigen::VectorXd &uu)
+{
+  const double a = rotation(uu) - kept_rotation_;
+  Qk_ << std::cos(a), -std::sin(a), std::sin(a), std::cos(a);
+  turned_ = a != 0.;
+}
+
+Eigen::MatrixXd DeformableGrain::turn(const Eigen::MatrixXd &x, const Mat2 &A)
+{
+  Eigen::MatrixXd y(x.rows(), x.cols());
+  for (Eigen::Index a = 0; a < x.rows(); a += 2)
+    y.middleRows<2>(a).noalias() = A * x.middleRows<2>(a);
+  return y;
+}
+
+double DeformableGrain::rotation(const Eigen::VectorXd &uu) const
+{
+  Vec2 X0 = Vec2::Zero(), x0 = Vec2::Zero();
+  for (unsigned a : mesh_->boundary)
+    X0 += reference(a), x0 += reference(a) + uu.segment<2>(2 * a);
+  X0 /= mesh_->boundary.size(), x0 /= mesh_->boundary.size();
+  double c = 0., s = 0.;
+  for (unsigned a : mesh_->boundary)
+    {
+      const Vec2 X = reference(a) - X0, x = reference(a) + uu.segment<2>(2 * a) - x0;
+      c += X.dot(x), s += cross(X, x);
+    }
+  return std::atan2(s, c);
+}
+
 Eigen::VectorXd DeformableGrain::solve(const Eigen::VectorXd &x) const
 {
-  if (factorisation_ == Factorisation::sparse)
-    return sparse_ldlt_->solve(x);
-  return llt_.solve(x);
+  // (Q~ K^ Q~^T)^-1 x = Q~ K^-1 Q~^T x
+  const Eigen::VectorXd y = turned_ ? Eigen::VectorXd(turn(x, Qk_.transpose())) : x;
+  Eigen::VectorXd z = factorisation_ == Factorisation::sparse ? Eigen::VectorXd(sparse_ldlt_->solve(y)) :
+                                                               Eigen::VectorXd(llt_.solve(y));
+  return turned_ ? Eigen::VectorXd(turn(z, Qk_)) : z;
 }
 
 Eigen::MatrixXd DeformableGrain::solve_many(const Eigen::MatrixXd &X) const
+{
+  if (turned_)
+    return turn(raw_solve(turn(X, Qk_.transpose())), Qk_);
+  return raw_solve(X);
+}
+
+Eigen::MatrixXd DeformableGrain::raw_solve(const Eigen::MatrixXd &X) const
 {
   if (factorisation_ == Factorisation::sparse)
     return sparse_ldlt_->solve(X);

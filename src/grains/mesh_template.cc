@@ -149,6 +149,9 @@ std::shared_ptr<const MeshTemplate> MeshTemplate::load(const std::string &msh_fi
   while (p != start);
   if (t->boundary.size() != next.size())
     throw InputError("mesh template '" + msh_file + "': the boundary is not one closed curve (holes?)");
+  t->boundary_slot.assign(t->n_nodes(), -1);
+  for (unsigned s = 0; s < t->boundary.size(); ++s)
+    t->boundary_slot[t->boundary[s]] = s;
   t->area_scale = std::sqrt(M_PI / t->area);
   return t;
 }

@@ -1,6 +1,7 @@
 #include <softgrains/io/atomic_file.h>
 #include <softgrains/io/binary_stream.h>
 #include <softgrains/io/checkpoint.h>
+#include <softgrains/io/parameters.h>
 
 #include <csignal>
 #include <fstream>
@@ -19,7 +20,7 @@ extern "C" void on_signal(int sig)
 }
 
 constexpr char     magic[8] = {'S', 'G', 'C', 'K', 'P', 'T', '\0', '\0'};
-constexpr unsigned version  = 2; // 2: total Newton iterations
+constexpr unsigned version  = 3; // 2: total Newton iterations; 3: total factorisations
 
 /// Every field of a StableState, once, for both directions (f is put or get).
 template <class State, class F>
@@ -111,7 +112,7 @@ CompactionProgress read_checkpoint(const std::string &path, const std::string &f
   if (in.version < 1 || in.version > version)
     throw InputError(in.source() + ": format version " + std::to_string(in.version) + ", this build reads versions 1 to " +
                      std::to_string(version));
-  const auto stored = in.get<std::string>();
+  const auto stored = canonical_fingerprint(in.get<std::string>()); // older ones list every parameter
   if (stored != fingerprint)
     throw InputError(in.source() + " was written for other parameters (first difference: " +
                      first_difference(stored, fingerprint) +

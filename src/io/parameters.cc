@@ -8,6 +8,7 @@
 #include <cctype>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <sstream>
 
 namespace softgrains
@@ -17,6 +18,34 @@ namespace Patterns = dealii::Patterns;
 
 namespace
 {
+/// Calls f(path, value) for every "set Name = value" line of a .prm listing, path =
+/// "Subsection/.../Name" (lines may already carry a path: the result is the same).
+void for_each_setting(const std::string &listing, const std::function<void(const std::string &, const std::string &)> &f)
+{
+  auto trim = [](std::string x) {
+    const auto a = x.find_first_not_of(" \t"), b = x.find_last_not_of(" \t");
+    return a == std::string::npos ? std::string() : x.substr(a, b - a + 1);
+  };
+  std::vector<std::string> path;
+  std::istringstream       in(listing);
+  for (std::string line; std::getline(in, line);)
+    {
+      const std::string word = trim(line);
+      if (word.rfind("subsection ", 0) == 0)
+        path.push_back(trim(word.substr(11)));
+      else if (word == "end" && !path.empty())
+        path.pop_back();
+      else if (word.rfind("set ", 0) == 0 && word.find('=') != std::string::npos)
+        {
+          const auto  eq  = word.find('=');
+          std::string key;
+          for (const std::string &s : path)
+            key += s + "/";
+          f(key + trim(word.substr(4, eq - 4)), trim(word.substr(eq + 1)));
+        }
+    }
+}
+
 void declare(ParameterHandler &prm)
 {
   prm.declare_entry("Driver", "compaction", Patterns::Selection("compaction|calibration"),
@@ -49,11 +78,14 @@ void declare(ParameterHandler &prm)
                     "K^ + alpha M, alpha = 1, 4, 16, ... up to this value [-], and cuts the step only if that fails. "
                     "0 = cut at once. Converges to the same state (docs/design.md); faster under sudden pressure steps, "
                     "slower on slow ramps (docs/accuracy_vs_cost.md).");
-  prm.declare_entry("Iteration matrix", "every iteration", Patterns::Selection("every iteration|once per step"),
+  prm.declare_entry("Iteration matrix", "every iteration",
+                    Patterns::Selection("every iteration|once per step|kept across steps"),
                     "every iteration: full Newton (tangent, factorisation and condensed contact blocks refreshed at "
                     "each iteration). once per step: those of the step's first iteration are kept (chord method; "
-                    "each later iteration assembles the internal force only); the same tolerance decides "
-                    "convergence (docs/accuracy_vs_cost.md).");
+                    "each later iteration assembles the internal force only). kept across steps: each grain keeps "
+                    "its factorisation from step to step and refreshes it only when its Newton iterates stop "
+                    "contracting (by 4x per iteration), when the step size changes, or at a checkpoint. The same "
+                    "tolerance decides convergence in all three (docs/accuracy_vs_cost.md).");
   prm.leave_subsection();
 
   prm.enter_subsection("Calibration");
@@ -237,6 +269,29 @@ void check_increasing(const std::string &file, const std::string &where, const s
 }
 } // namespace
 
+std::string canonical_fingerprint(const std::string &listing)
+{
+  // Defaults, by "Subsection/.../Name".
+  static const std::map<std::string, std::string> defaults = [] {
+    ParameterHandler prm;
+    declare(prm);
+    std::ostringstream all;
+    prm.print_parameters(all, ParameterHandler::ShortPRM);
+    std::map<std::string, std::string> d;
+    for_each_setting(all.str(), [&](const std::string &key, const std::string &value) { d[key] = value; });
+    return d;
+  }();
+  std::string out;
+  for_each_setting(listing, [&](const std::string &key, const std::string &value) {
+    if (key.rfind("Output/", 0) == 0)
+      return;
+    const auto d = defaults.find(key);
+    if (d == defaults.end() || d->second != value)
+      out += "set " + key + " = " + value + "\n";
+  });
+  return out;
+}
+
 void print_parameters(std::ostream &out)
 {
   ParameterHandler prm;
@@ -335,7 +390,12 @@ RunParameters read_parameters(const std::string &file, const std::vector<std::st
   p.newton.max_iterations = prm.get_integer("Newton maximum iterations");
   p.newton.max_cuts       = prm.get_integer("Maximum step cuts");
   p.newton.max_shift      = prm.get_double("Maximum mass shift");
-  p.newton.chord          = prm.get("Iteration matrix") == "once per step";
+  {
+    const std::string m = prm.get("Iteration matrix");
+    p.newton.matrix       = m == "once per step"       ? IterationMatrix::once_per_step :
+                            m == "kept across steps" ? IterationMatrix::kept_across_steps :
+                                                         IterationMatrix::every_iteration;
+  }
   prm.leave_subsection();
   prm.enter_subsection("Calibration");
   p.calibration.control = prm.get("Control") == "pressure" ? CalibrationControl::pressure : CalibrationControl::strain;
@@ -493,33 +553,13 @@ RunParameters read_parameters(const std::string &file, const std::vector<std::st
   p.calibration.progress_every = p.compaction.progress_every;
   p.compaction.checkpoint_seconds = 60. * prm.get_double("Checkpoint interval");
   prm.leave_subsection();
-  // Every value that shapes the run (all but subsection Output), as deal.II prints them: a
-  // checkpoint only resumes the case that wrote it.
+  // Every value that shapes the run (all but subsection Output) and differs from its default:
+  // a checkpoint only resumes the case that wrote it, and a parameter added later at its
+  // default (which keeps the old behaviour) does not invalidate older checkpoints.
   {
     std::ostringstream all;
     prm.print_parameters(all, ParameterHandler::ShortPRM);
-    std::istringstream in(all.str());
-    int                skip_depth = 0, depth = 0;
-    for (std::string line; std::getline(in, line);)
-      {
-        const auto first = line.find_first_not_of(' ');
-        const std::string word = first == std::string::npos ? "" : line.substr(first);
-        if (word.rfind("subsection ", 0) == 0)
-          {
-            ++depth;
-            if (!skip_depth && word == "subsection Output")
-              skip_depth = depth;
-          }
-        const bool skipped = skip_depth > 0;
-        if (word == "end")
-          {
-            if (skip_depth == depth)
-              skip_depth = 0;
-            --depth;
-          }
-        if (!skipped && !word.empty() && word[0] != '#')
-          p.fingerprint += line + "\n";
-      }
+    p.fingerprint = canonical_fingerprint(all.str());
   }
   if (p.output_directory.empty())
     invalid(file, "subsection Output, parameter 'Directory'", "must not be empty");

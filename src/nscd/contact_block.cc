@@ -1,16 +1,18 @@
 #include <softgrains/grains/deformable_grain.h>
 #include <softgrains/nscd/contact_block.h>
 
+#include <stdexcept>
+
 namespace softgrains
 {
 void ContactBlock::condense(const DeformableGrain &grain, const Eigen::VectorXd &v_free)
 {
   const unsigned k = rows.size(), n = grain.n_dofs();
   r = Eigen::VectorXd::Zero(2 * k);
-  u = Eigen::VectorXd::Zero(2 * k);
+  u = project(v_free);
   if (k == 0)
     return;
-  Ht = Eigen::MatrixXd::Zero(n, 2 * k);
+  Eigen::MatrixXd Ht = Eigen::MatrixXd::Zero(n, 2 * k);
   for (unsigned j = 0; j < k; ++j)
     for (unsigned m = 0; m < rows[j].n_nodes; ++m)
       {
@@ -21,6 +23,53 @@ void ContactBlock::condense(const DeformableGrain &grain, const Eigen::VectorXd 
   G = grain.solve_many(Ht); // all 2k columns in one blocked solve
   W = Ht.transpose() * G;
   W = 0.5 * (W + W.transpose()).eval(); // symmetric up to the solver's round-off
-  u = Ht.transpose() * v_free;
+}
+
+void ContactBlock::condense_boundary(const DeformableGrain &grain, const Eigen::VectorXd &v_free)
+{
+  const unsigned k = rows.size(), n = grain.n_dofs();
+  r = Eigen::VectorXd::Zero(2 * k);
+  u = project(v_free);
+  if (k == 0)
+    return;
+  const Eigen::MatrixXd  &C    = grain.boundary_compliance();
+  const std::vector<int> &slot = grain.mesh().boundary_slot;
+  // Column j of G = K^-1 H^T is K^-1 applied to row j of H, which has a (weighted) unit
+  // direction at one or two boundary nodes: a combination of 2 or 4 columns of C_b. With the
+  // kept matrix turned by Q, K^-1 = Q~ C Q~^T: the directions turn by Q^T, the result by Q.
+  const Mat2 &Q      = grain.kept_orientation();
+  const bool  turned = Q != Mat2::Identity();
+  G.setZero(n, 2 * k);
+  for (unsigned j = 0; j < k; ++j)
+    {
+      const Vec2 nj = Q.transpose() * rows[j].n, tj = Q.transpose() * rows[j].t;
+      for (unsigned m = 0; m < rows[j].n_nodes; ++m)
+        {
+          const int s = slot[rows[j].node[m]];
+          if (s < 0)
+            throw std::logic_error("ContactBlock::condense_boundary: a contact row on an interior node");
+          const double w = rows[j].weight[m];
+          G.col(2 * j) += (w * nj.x()) * C.col(2 * s) + (w * nj.y()) * C.col(2 * s + 1);
+          G.col(2 * j + 1) += (w * tj.x()) * C.col(2 * s) + (w * tj.y()) * C.col(2 * s + 1);
+        }
+    }
+  if (turned)
+    for (unsigned a = 0; a < n; a += 2)
+      G.middleRows<2>(a) = (Q * G.middleRows<2>(a)).eval();
+  // W = H G: row pair j of H picks the rows of G at its nodes.
+  W.resize(2 * k, 2 * k);
+  for (unsigned j = 0; j < k; ++j)
+    {
+      W.row(2 * j).setZero();
+      W.row(2 * j + 1).setZero();
+      for (unsigned m = 0; m < rows[j].n_nodes; ++m)
+        {
+          const unsigned d = 2 * rows[j].node[m];
+          const double   w = rows[j].weight[m];
+          W.row(2 * j) += (w * rows[j].n.x()) * G.row(d) + (w * rows[j].n.y()) * G.row(d + 1);
+          W.row(2 * j + 1) += (w * rows[j].t.x()) * G.row(d) + (w * rows[j].t.y()) * G.row(d + 1);
+        }
+    }
+  W = 0.5 * (W + W.transpose()).eval();
 }
 } // namespace softgrains

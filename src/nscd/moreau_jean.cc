@@ -87,6 +87,10 @@ MoreauJean::MoreauJean(Scene &scene, const TimeSettings &time, const NlgsSetting
 
 namespace
 {
+/// IterationMatrix::kept_across_steps: a grain's kept K^ is refreshed when one Newton iteration
+/// reduces its velocity change by less than this factor (measured in docs/accuracy_vs_cost.md).
+constexpr double kStaleRate = 0.25;
+
 /// The gap term g~/(h theta), g~ = g_n + h (1 - theta) u_n(v_n). With theta < 1 a contact
 /// predicted closed (g~ <= 0) gets the plain velocity Signorini condition u_n >= 0 (perfectly
 /// inelastic impact, Moreau 1988): a negative g~ there comes from the approach velocity, and
@@ -247,23 +251,56 @@ NlgsReport MoreauJean::attempt(double h)
   newton_its_     = 0;
   newton_history_.clear();
   bool converged  = G == 0;
+  const bool kept = newton_.matrix == IterationMatrix::kept_across_steps;
+  // kept_across_steps: grains whose K^ is to be refreshed at the next iteration, and each
+  // grain's velocity change of the previous iteration (to see whether it contracts).
+  std::vector<char>   stale(G, 0);
+  std::vector<double> last_change(G, 0.);
+  std::vector<char>   fresh(G, 0); // refreshed at this iteration
+  if (kept)
+    for (unsigned g = 0; g < G; ++g)
+      stale[g] = !scene_.deformable[g].has_iteration_matrix(h);
   for (unsigned it = 0; it < std::max(1u, newton_.max_iterations); ++it)
     {
       ++newton_its_;
       ++total_newton_its_;
       const auto tf = Clock::now();
-      const bool refresh = it == 0 || !newton_.chord;
       for (unsigned g = 0; g < G; ++g)
-        if (refresh)
-          {
-            v_free[g] = scene_.deformable[g].newton_free_velocity(v_k[g]);
-            blocks_[g].condense(scene_.deformable[g], v_free[g]);
-          }
-        else
-          {
-            v_free[g] = scene_.deformable[g].chord_free_velocity(v_k[g]);
-            blocks_[g].update_free(v_free[g]);
-          }
+        {
+          DeformableGrain &grain = scene_.deformable[g];
+          if (kept)
+            {
+              if (stale[g])
+                {
+                  v_free[g] = grain.newton_free_velocity(v_k[g]);
+                  grain.keep_iteration_matrix();
+                  ++total_factorisations_;
+                }
+              else
+                {
+                  if (it == 0) // turned with the grain to its predicted position (u at v_n)
+                    grain.orient_kept_matrix(grain.displacement_for(v_n[g]));
+                  v_free[g] = grain.chord_free_velocity(v_k[g]);
+                }
+              if (it == 0 || stale[g]) // new rows (a new step) or a new matrix
+                blocks_[g].condense_boundary(grain, v_free[g]);
+              else
+                blocks_[g].update_free(v_free[g]);
+              fresh[g] = stale[g];
+              stale[g] = 0;
+            }
+          else if (it == 0 || newton_.matrix == IterationMatrix::every_iteration)
+            {
+              v_free[g] = grain.newton_free_velocity(v_k[g]);
+              blocks_[g].condense(grain, v_free[g]);
+              ++total_factorisations_;
+            }
+          else
+            {
+              v_free[g] = grain.chord_free_velocity(v_k[g]);
+              blocks_[g].update_free(v_free[g]);
+            }
+        }
       for (NodeContact &c : node_contacts_)
         {
           const ContactBlock &A = blocks_[c.ga];
@@ -310,9 +347,22 @@ NlgsReport MoreauJean::attempt(double h)
           std::vector<Eigen::VectorXd> v_fe(G);
           for (unsigned g = 0; g < G; ++g)
             {
-              v_fe[g]  = blocks_[g].velocity(v_free[g]);
-              residual = std::max(residual, h * theta * (v_fe[g] - v_k[g]).cwiseAbs().maxCoeff() /
-                                                (2. * scene_.deformable[g].radius()));
+              v_fe[g]          = blocks_[g].velocity(v_free[g]);
+              const double r_g = h * theta * (v_fe[g] - v_k[g]).cwiseAbs().maxCoeff() / (2. * scene_.deformable[g].radius());
+              residual         = std::max(residual, r_g);
+              // r_g is the correction the grain's dynamics asks for at fixed impulses: the
+              // linearisation error left by the previous iteration's update (of size
+              // last_change). A kept K^ that leaves more than kStaleRate of it is refreshed at
+              // this iterate (full Newton leaves far less; more means the grain's tangent moved
+              // away from the kept one). The contact impulses' own changes between NLGS calls
+              // do not count here, unlike in the change of the whole iteration.
+              if (kept && !fresh[g] && r_g > newton_.tolerance && r_g > kStaleRate * last_change[g])
+                {
+                  stale[g] = 1;
+                  if (std::getenv("SOFTGRAINS_DEBUG_STALE"))
+                    std::fprintf(stderr, "stale t %.5e it %u grain %u rows %zu residual %.3e last change %.3e\n", t_, it, g,
+                                 blocks_[g].rows.size(), r_g, last_change[g]);
+                }
             }
           if (residual <= newton_.tolerance && rep.converged)
             {
@@ -335,8 +385,10 @@ NlgsReport MoreauJean::attempt(double h)
       for (unsigned g = 0; g < G; ++g)
         {
           const Eigen::VectorXd v_new = blocks_[g].velocity(v_free[g]);
-          change = std::max(change, h * theta * (v_new - v_k[g]).cwiseAbs().maxCoeff() / (2. * scene_.deformable[g].radius()));
+          const double c_g = h * theta * (v_new - v_k[g]).cwiseAbs().maxCoeff() / (2. * scene_.deformable[g].radius());
+          change = std::max(change, c_g);
           v_k[g] = v_new;
+          last_change[g] = c_g;
         }
       if (!std::isfinite(change))
         throw NumericalError("Newton: non-finite velocity");
@@ -413,9 +465,15 @@ void MoreauJean::save_state(BinaryOut &out) const
   out.put(std::uint32_t(scene_.n_bodies())), out.put(std::uint32_t(scene_.deformable.size()));
   out.put(scene_.q), out.put(scene_.v);
   for (const DeformableGrain &g : scene_.deformable)
-    out.put(g.reference(0)), out.put(g.u), out.put(g.v);
+    {
+      out.put(g.reference(0)), out.put(g.u), out.put(g.v);
+      // Format 3: the kept iteration matrix (kept_across_steps), rebuilt on load.
+      const DeformableGrain::KeptMatrix k = g.kept_matrix();
+      out.put(k.h), out.put(k.theta), out.put(k.h > 0. ? k.u : Eigen::VectorXd());
+    }
   out.put(t_), out.put(n_steps_), out.put(level_), out.put(clean_steps_), out.put(cuts_), out.put(capped_);
-  out.put(total_sweeps_), out.put(total_updates_), out.put(total_newton_its_), out.put(timings_);
+  out.put(total_sweeps_), out.put(total_updates_), out.put(total_newton_its_), out.put(total_factorisations_),
+    out.put(timings_);
   // The warm start of the next step needs the keys and impulses of this step's contacts only.
   out.put(std::uint64_t(contacts_.size()));
   for (const Contact &c : contacts_)
@@ -443,6 +501,14 @@ void MoreauJean::load_state(BinaryIn &in)
       in.get(g.u), in.get(g.v);
       if (g.u.size() != g.n_dofs() || g.v.size() != g.n_dofs())
         throw InputError(in.source() + ": a grain's DOF count differs from the case's mesh");
+      if (in.version >= 3)
+        {
+          DeformableGrain::KeptMatrix k;
+          in.get(k.h), in.get(k.theta), in.get(k.u);
+          if (k.h > 0. && k.u.size() != g.n_dofs())
+            throw InputError(in.source() + ": corrupt kept iteration matrix");
+          g.restore_kept_matrix(k);
+        }
     }
   if (scene_.q.size() != n_bodies || scene_.v.size() != n_bodies)
     throw InputError(in.source() + ": corrupt body state");
@@ -450,6 +516,8 @@ void MoreauJean::load_state(BinaryIn &in)
   in.get(total_sweeps_), in.get(total_updates_);
   if (in.version >= 2)
     in.get(total_newton_its_);
+  if (in.version >= 3)
+    in.get(total_factorisations_);
   in.get(timings_);
   contacts_.resize(in.count(8));
   for (Contact &c : contacts_)

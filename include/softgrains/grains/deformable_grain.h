@@ -102,6 +102,40 @@ public:
   /// The same with the iteration matrix of the last newton_free_velocity() (chord
   /// iteration): assembles the internal force only, no tangent, no factorisation.
   Eigen::VectorXd chord_free_velocity(const Eigen::VectorXd &vk) const;
+  /// Iteration matrix kept across steps (modified Newton, `Iteration matrix = kept across
+  /// steps`): after newton_free_velocity(), stores the boundary compliance
+  /// C_b = K^-1 E_b (n_dofs x 2 n_b; column 2s + i is the response to a unit force on component
+  /// i of boundary node s, mesh().boundary[s]) and marks the factorisation as one for the
+  /// current step size. Contact rows act on boundary nodes only, so C_b condenses any contact
+  /// set of a later step without a triangular solve (ContactBlock::condense_boundary).
+  void                   keep_iteration_matrix();
+  const Eigen::MatrixXd &boundary_compliance() const { return Cb_; }
+  /// True when keep_iteration_matrix() was called for step size h and no factorisation
+  /// happened since (false after a copy of the grain).
+  bool                   has_iteration_matrix(double h) const { return *matrix_h_ == h; }
+  void                   drop_iteration_matrix() { *matrix_h_ = 0.; }
+  /// What a checkpoint needs to rebuild the kept matrix exactly: the step size (0: none),
+  /// theta and the displacement it was assembled at.
+  struct KeptMatrix
+  {
+    double          h = 0., theta = 1.;
+    Eigen::VectorXd u;
+  };
+  KeptMatrix kept_matrix() const;
+  /// Reassembles and refactorises the kept matrix of a checkpoint (bit for bit the same).
+  void       restore_kept_matrix(const KeptMatrix &k);
+  /// Turns the kept matrix with the grain. The iteration matrix of a configuration turned
+  /// rigidly by Q is Q~ K^ Q~^T (Q~: Q on every node; M does not change), so the kept
+  /// factorisation serves the grain at displacement uu as K^ of the kept configuration turned
+  /// by the grain's rotation since (solve(), solve_many() and kept_orientation() apply it).
+  /// Without it a kept K^ fails on a turning grain: near incompressibility, a rigid rotation
+  /// seen from a frame turned by 5e-4 rad has a dilatational part, and the bulk stiffness
+  /// (1667 E) makes the chord iterates stall (docs/accuracy_vs_cost.md).
+  void                   orient_kept_matrix(const Eigen::VectorXd &uu);
+  const Mat2            &kept_orientation() const { return Qk_; }
+  /// Mean rotation [rad] of the grain from its reference configuration at displacement uu
+  /// (least-squares rotation of the boundary nodes about their centroid).
+  double                 rotation(const Eigen::VectorXd &uu) const;
   /// K^-1 x with the current factorisation.
   Eigen::VectorXd solve(const Eigen::VectorXd &x) const;
   /// K^-1 X for many right-hand sides at once (blocked triangular solves).
@@ -138,5 +172,19 @@ private:
   Eigen::SparseMatrix<double>                    K_sparse_;
   FreshOnCopy<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>> sparse_ldlt_;
   FreshOnCopy<bool>                                               pattern_done_; ///< false until analysed
+  Eigen::MatrixXd                                                 Cb_;           ///< boundary compliance
+  FreshOnCopy<double> matrix_h_; ///< step size of the kept iteration matrix, 0: none
+  double              kept_rotation_ = 0.; ///< rotation() where the kept matrix was assembled
+  Mat2                Qk_ = Mat2::Identity(); ///< orientation of the kept matrix (orient_kept_matrix)
+  bool                turned_ = false;         ///< Qk_ is not the identity
+  Eigen::VectorXd     last_u_;             ///< displacement of the last newton_free_velocity()
+  /// Assembles K^ at displacement uk, factorises it (with the mass shift if allowed) and
+  /// returns the internal force there; throws NumericalError if an element is inverted or K^
+  /// is not positive definite.
+  Eigen::VectorXd factorise(const Eigen::VectorXd &uk);
+  /// K^-1 X with the factorisation as it was computed (without Qk_).
+  Eigen::MatrixXd raw_solve(const Eigen::MatrixXd &X) const;
+  /// x with every node's pair multiplied by A.
+  static Eigen::MatrixXd turn(const Eigen::MatrixXd &x, const Mat2 &A);
 };
 } // namespace softgrains

@@ -25,6 +25,7 @@ struct MeshTemplate
   std::vector<std::array<double, n_q>> JxW;   ///< quadrature weights, unit radius
   std::vector<double>                  cell_area; ///< unit radius
   std::vector<unsigned>                boundary;  ///< boundary nodes, counter-clockwise, closed
+  std::vector<int> boundary_slot; ///< per node: its index in `boundary`, -1 for interior nodes
   Eigen::SparseMatrix<double>          mass;      ///< scalar consistent mass, n x n, unit rho and R
   double                               area = 0.; ///< of the polygonal mesh, unit radius
   /// Sparsity pattern of the 2n x 2n stiffness (nodes sharing a cell), values zero; the

@@ -48,10 +48,16 @@ struct RunParameters
   std::string output_directory;
   bool        snapshots = true;
   bool        plots     = true;
-  /// Every parameter outside subsection Output, one "set Name = value" line each, in
-  /// deal.II's order: what a checkpoint must match to be resumed.
+  /// Every parameter outside subsection Output that differs from its default, one
+  /// "set Subsection/Name = value" line each, in deal.II's order: what a checkpoint must match
+  /// to be resumed (canonical_fingerprint()).
   std::string fingerprint;
 };
+
+/// The fingerprint of a parameter listing (deal.II ShortPRM, or a fingerprint itself, e.g.
+/// one stored in an older checkpoint): the lines outside subsection Output whose values differ
+/// from the defaults, with their subsection paths.
+std::string canonical_fingerprint(const std::string &listing);
 
 /// Prints every parameter with its default, allowed values and documentation (units included).
 void print_parameters(std::ostream &out);

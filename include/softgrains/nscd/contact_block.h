@@ -24,7 +24,6 @@ struct ContactBlock
     Vec2     n, t;
   };
   std::vector<Row> rows;
-  Eigen::MatrixXd  Ht; ///< H^T (n_dofs x 2k), kept for update_free()
   Eigen::MatrixXd  G, W;
   Eigen::VectorXd  u, r;
 
@@ -34,13 +33,31 @@ struct ContactBlock
     rows.push_back(row);
     return rows.size() - 1;
   }
-  /// G, W and u = H v_free from the grain's current factorisation; r = 0.
+  /// G, W and u = H v_free from the grain's current factorisation (2k triangular solves);
+  /// r = 0.
   void condense(const DeformableGrain &grain, const Eigen::VectorXd &v_free);
+  /// The same from the grain's boundary compliance (DeformableGrain::keep_iteration_matrix):
+  /// G = C_b H_b^T and W = H G are sums of C_b's columns, no solve.
+  void condense_boundary(const DeformableGrain &grain, const Eigen::VectorXd &v_free);
   /// Chord iterations: G and W kept (same factorisation, same rows); u = H v_free; r = 0.
   void update_free(const Eigen::VectorXd &v_free)
   {
     r = Eigen::VectorXd::Zero(2 * rows.size());
-    u = rows.empty() ? Eigen::VectorXd::Zero(0) : Eigen::VectorXd(Ht.transpose() * v_free);
+    u = project(v_free);
+  }
+  /// H x: the rows' (normal, tangent) components of a nodal field x.
+  Eigen::VectorXd project(const Eigen::VectorXd &x) const
+  {
+    Eigen::VectorXd out(2 * rows.size());
+    for (unsigned j = 0; j < rows.size(); ++j)
+      {
+        Vec2 s = Vec2::Zero();
+        for (unsigned m = 0; m < rows[j].n_nodes; ++m)
+          s += rows[j].weight[m] * x.segment<2>(2 * rows[j].node[m]);
+        out(2 * j)     = rows[j].n.dot(s);
+        out(2 * j + 1) = rows[j].t.dot(s);
+      }
+    return out;
   }
   /// u += W(:, rows of k) dr for a change of impulse (dn, dt) on row k.
   void apply(unsigned k, double dn, double dt)

@@ -21,6 +21,17 @@ struct TimeSettings
   double alert = 0.;   ///< alert distance of the detection, m
 };
 
+/// Which iteration matrix K^ = M + h^2 theta^2 K_t the Newton loop of a step uses. Every
+/// choice converges to the same state (the residual is always the exact one); they differ in
+/// how often K^ is assembled and factorised (docs/accuracy_vs_cost.md).
+enum class IterationMatrix
+{
+  every_iteration, ///< full Newton: tangent, factorisation and condensed blocks at every iteration
+  once_per_step,   ///< chord: those of the step's first iteration, kept for its later iterations
+  kept_across_steps ///< modified Newton: a grain's K^ is kept from step to step and refreshed only
+                    ///< when its iterates stop contracting, when h changes, or at a checkpoint
+};
+
 /// Newton loop of a step with deformable grains (DESIGN.md "Time stepping").
 struct NewtonSettings
 {
@@ -34,9 +45,7 @@ struct NewtonSettings
   /// When K^ = M + h^2 theta^2 K_t is not positive definite, iterate with K^ + alpha M,
   /// alpha = 1, 4, 16, ... up to this bound, before cutting the step (0: cut at once).
   double max_shift = 0.;
-  /// true: the iteration matrix and the condensed blocks of the first iteration of a step are
-  /// kept for its later iterations (chord method); false: refreshed at every iteration.
-  bool chord = false;
+  IterationMatrix matrix = IterationMatrix::every_iteration;
 };
 
 struct StepTimings
@@ -104,6 +113,8 @@ public:
   /// Newton iterations over all steps and substeps (each one assembles, factorises and
   /// condenses every deformable grain).
   unsigned long               total_newton_iterations() const { return total_newton_its_; }
+  /// Assemblies and factorisations of a grain's iteration matrix, summed over the grains.
+  unsigned long               total_factorisations() const { return total_factorisations_; }
 
   /// Checkpoint: the scene's state (bodies, deformable grains' u and v), the clock, the step
   /// subdivision, the counters and timings, and the last step's impulses (the next step's warm
@@ -139,6 +150,7 @@ private:
   unsigned long        cuts_       = 0;
   double               t_ = 0.;
   unsigned long        n_steps_ = 0, capped_ = 0, total_sweeps_ = 0, total_updates_ = 0, total_newton_its_ = 0;
+  unsigned long        total_factorisations_ = 0;
   StepTimings          timings_;
 };
 } // namespace softgrains
