@@ -17,13 +17,19 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 # CGAL (header-only; libcgal-dev comes with libdeal.ii-dev): the radical Voronoi cells, in
 # src/observables/voronoi.cc only.
 find_package(CGAL CONFIG REQUIRED)
+# OpenMP (GCC's libgomp): the per-grain FE work of a step runs on several threads. Each grain's
+# arithmetic is the same on any thread, so results do not depend on the thread count (tested).
+find_package(OpenMP REQUIRED)
 
 # The library: everything but main(). deal.II headers are used only where they are needed
 # (parameter handling), so most translation units compile in seconds.
 file(GLOB_RECURSE SOFTGRAINS_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cc)
 add_library(softgrains_lib ${SOFTGRAINS_SOURCES})
 target_include_directories(softgrains_lib PUBLIC ${CMAKE_SOURCE_DIR}/include)
-target_link_libraries(softgrains_lib Eigen3::Eigen CGAL::CGAL)
+target_link_libraries(softgrains_lib Eigen3::Eigen CGAL::CGAL OpenMP::OpenMP_CXX)
+# Eigen's own OpenMP products would split small matrices across threads: off (the threads are
+# over grains).
+target_compile_definitions(softgrains_lib PUBLIC EIGEN_DONT_PARALLELIZE)
 target_compile_definitions(softgrains_lib PUBLIC SOFTGRAINS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 deal_ii_setup_target(softgrains_lib)
 if(SOFTGRAINS_NATIVE)

@@ -21,7 +21,7 @@ run_one() {
   fi
   echo "cantor2020: running mu = $mu -> $out"
   if build/softgrains "cases/cantor2020/$size.prm" --set "Materials/Grain friction=$mu" --set "Output/Directory=$out" \
-    --resume > /dev/null; then
+    --set "Threads=$threads" --resume > /dev/null; then
     echo "cantor2020: mu = $mu done"
   else
     echo "cantor2020: mu = $mu FAILED (exit code $?; see $out/log)"
@@ -29,7 +29,10 @@ run_one() {
   fi
 }
 export -f run_one
-export size
+# The cores are shared between the concurrent runs (FE threads of each run).
+cores="$(nproc 2>/dev/null || echo 1)"
+threads=$(( cores / jobs > 0 ? cores / jobs : 1 ))
+export size threads
 # Fig. 5: the single grain of the study's mesh template between four walls (seconds).
 mesh="$(sed -n 's/^ *set Mesh *= *//p' "cases/cantor2020/$size.prm")"
 single="results/cantor2020/${size}_single_grain"

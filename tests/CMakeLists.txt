@@ -27,7 +27,9 @@ foreach(t ${SOFTGRAINS_TESTS})
   target_link_libraries(test_${t} softgrains_lib GTest::gtest GTest::gtest_main)
   deal_ii_setup_target(test_${t})
   add_test(NAME ${t} COMMAND test_${t})
-  set_tests_properties(${t} PROPERTIES LABELS "unit")
+  # One OpenMP thread each: ctest runs tests side by side (-j), and threads of several tests on
+  # the same cores only wait for each other. The thread test sets its own count.
+  set_tests_properties(${t} PROPERTIES LABELS "unit" ENVIRONMENT "OMP_NUM_THREADS=1")
 endforeach()
 
 # Bad input: each case must exit with code 1 and a message naming the file and the parameter.

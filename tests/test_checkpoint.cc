@@ -14,6 +14,7 @@
 #include <softgrains/io/parameters.h>
 
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <filesystem>
 #include <fstream>
@@ -229,4 +230,22 @@ TEST(Checkpoint, FingerprintListsChangedParametersOnly)
                                            "set Grain model = deformable\n");
   EXPECT_NE(p.fingerprint.find(expected), std::string::npos) << p.fingerprint;
   EXPECT_EQ(p.fingerprint.find("Iteration matrix"), std::string::npos) << "a default value is listed";
+}
+
+TEST(Checkpoint, ResultsDoNotDependOnTheThreadCount)
+{
+  // The FE work of a step is spread over the grains (OpenMP); each grain's arithmetic is the
+  // same on any thread, so one thread and two give the same run bit for bit (which is also why
+  // the fingerprint of a checkpoint leaves out Threads).
+  const RunParameters p = parameters("threads", deformable_case, {"Deformable grains/Iteration matrix=kept across steps"});
+  Finished            run[2];
+  for (int k = 0; k < 2; ++k)
+    {
+      omp_set_num_threads(k + 1);
+      Scene            s = build_scene(p);
+      MoreauJean       mj(s, p.time, p.nlgs, p.newton);
+      CompactionDriver drv(s, mj, p.compaction, p.observables, std::cout);
+      run[k] = finish(s, mj, drv.run());
+    }
+  expect_same(run[0], run[1]);
 }

@@ -14,6 +14,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
 #include <random>
 
 using namespace softgrains;
@@ -153,4 +155,15 @@ TEST(DeformableGrain, NearIncompressibleVolumetricStiffness)
   const double ev = g.evaluate(affine(g, vol, Vec2::Zero()), nullptr, nullptr, nullptr).energy;
   const double ei = g.evaluate(affine(g, iso, Vec2::Zero()), nullptr, nullptr, nullptr).energy;
   EXPECT_GT(ev / ei, 1000.);
+}
+
+TEST(NeoHookean, InverseCubeRootIsExactToRoundOff)
+{
+  // inv_cbrt replaces 1 / std::cbrt(J) in the assembly: it must agree to round-off on the
+  // Newton branch (|J - 1| <= 0.25) and at its edges, and fall back outside.
+  double worst = 0.;
+  for (double J = 0.5; J <= 2.0; J += 1e-4)
+    worst = std::max(worst, std::abs(inv_cbrt(J) * std::cbrt(J) - 1.));
+  std::printf("worst relative error of inv_cbrt on [0.5, 2]: %.2e\n", worst);
+  EXPECT_LT(worst, 1e-15);
 }

@@ -5,6 +5,7 @@
 #include <softgrains/io/run_output.h>
 
 #include <algorithm>
+#include <omp.h>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -155,6 +156,8 @@ int run_calibration(const RunParameters &p)
 
 int run_case(const RunParameters &p, bool resume)
 {
+  if (p.threads > 0)
+    omp_set_num_threads(p.threads);
   if (p.driver == "calibration")
     {
       if (resume)

@@ -56,6 +56,10 @@ void declare(ParameterHandler &prm)
   prm.declare_entry("Grain model", "rigid", Patterns::Selection("rigid|deformable"),
                     "rigid: rigid disks (the limiting case). deformable: plane-strain neo-Hookean finite-element "
                     "grains on the mesh template 'Mesh' (subsection Deformable grains).");
+  prm.declare_entry("Threads", "0", Patterns::Integer(0),
+                    "Threads for the per-grain finite-element work of a step (OpenMP); 0: as many as the machine "
+                    "has cores (or OMP_NUM_THREADS). The results do not depend on it, and a checkpoint resumes "
+                    "with any value. Give 1 to each of several runs that share a machine.");
 
   prm.enter_subsection("Deformable grains");
   prm.declare_entry("Mesh", "meshes/disk_q192.msh", Patterns::Anything(),
@@ -283,7 +287,7 @@ std::string canonical_fingerprint(const std::string &listing)
   }();
   std::string out;
   for_each_setting(listing, [&](const std::string &key, const std::string &value) {
-    if (key.rfind("Output/", 0) == 0)
+    if (key.rfind("Output/", 0) == 0 || key == "Threads") // neither changes the results
       return;
     const auto d = defaults.find(key);
     if (d == defaults.end() || d->second != value)
@@ -382,6 +386,7 @@ RunParameters read_parameters(const std::string &file, const std::vector<std::st
   p.file   = file;
   p.driver      = prm.get("Driver");
   p.deformable  = prm.get("Grain model") == "deformable";
+  p.threads     = prm.get_integer("Threads");
   prm.enter_subsection("Deformable grains");
   p.mesh_file         = prm.get("Mesh");
   p.poisson_ratio     = prm.get_double("Poisson ratio");

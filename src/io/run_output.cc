@@ -3,6 +3,8 @@
 #include <softgrains/io/run_output.h>
 #include <softgrains/observables/compaction_fits.h>
 
+#include <omp.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -133,7 +135,7 @@ std::string RunOutput::json(const Scene &scene, const MoreauJean &stepper, doubl
     << ",\n  \"theta\": " << num(p_.time.theta) << ",\n  \"nlgs_tolerance\": " << num(p_.nlgs.tolerance)
     << ",\n  \"steps\": " << stepper.steps() << ",\n  \"steps_at_sweep_cap\": " << stepper.capped_steps()
     << ",\n  \"step_cuts\": " << stepper.step_cuts() << ",\n  \"newton_iterations\": " << stepper.total_newton_iterations()
-    << ",\n  \"factorisations\": " << stepper.total_factorisations()
+    << ",\n  \"factorisations\": " << stepper.total_factorisations() << ",\n  \"threads\": " << omp_get_max_threads()
     << ",\n  \"mean_sweeps_per_step\": " << num(double(stepper.total_sweeps()) / std::max(1ul, stepper.steps()))
     << ",\n  \"ns_per_contact_update\": "
     << num(stepper.total_contact_updates() ? 1e9 * t.nlgs / stepper.total_contact_updates() : 0.)

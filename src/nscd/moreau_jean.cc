@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <exception>
 #include <functional>
 #include <string>
 
@@ -87,6 +88,31 @@ MoreauJean::MoreauJean(Scene &scene, const TimeSettings &time, const NlgsSetting
 
 namespace
 {
+/// f(g) for g = 0 .. n-1, spread over the OpenMP threads (one grain per call, dynamic
+/// schedule: grains in contact cost more). An exception is rethrown after the loop, that of
+/// the lowest g, so that the message does not depend on the threads.
+template <class F>
+void for_each_grain(unsigned n, const F &f)
+{
+  std::vector<std::exception_ptr> errors(n);
+  bool                            failed = false;
+#pragma omp parallel for schedule(dynamic, 2) if (n >= 8) reduction(|| : failed)
+  for (int g = 0; g < int(n); ++g)
+    try
+      {
+        f(unsigned(g));
+      }
+    catch (...)
+      {
+        errors[g] = std::current_exception();
+        failed    = true;
+      }
+  if (failed)
+    for (const std::exception_ptr &e : errors)
+      if (e)
+        std::rethrow_exception(e);
+}
+
 /// IterationMatrix::kept_across_steps: a grain's kept K^ is refreshed when one Newton iteration
 /// reduces its velocity change by less than this factor (measured in docs/accuracy_vs_cost.md).
 constexpr double kStaleRate = 0.25;
@@ -265,8 +291,11 @@ NlgsReport MoreauJean::attempt(double h)
       ++newton_its_;
       ++total_newton_its_;
       const auto tf = Clock::now();
-      for (unsigned g = 0; g < G; ++g)
-        {
+      if (kept)
+        total_factorisations_ += std::count(stale.begin(), stale.end(), 1);
+      else if (it == 0 || newton_.matrix == IterationMatrix::every_iteration)
+        total_factorisations_ += G;
+      for_each_grain(G, [&](unsigned g) {
           DeformableGrain &grain = scene_.deformable[g];
           if (kept)
             {
@@ -274,7 +303,6 @@ NlgsReport MoreauJean::attempt(double h)
                 {
                   v_free[g] = grain.newton_free_velocity(v_k[g]);
                   grain.keep_iteration_matrix();
-                  ++total_factorisations_;
                 }
               else
                 {
@@ -293,14 +321,13 @@ NlgsReport MoreauJean::attempt(double h)
             {
               v_free[g] = grain.newton_free_velocity(v_k[g]);
               blocks_[g].condense(grain, v_free[g]);
-              ++total_factorisations_;
             }
           else
             {
               v_free[g] = grain.chord_free_velocity(v_k[g]);
               blocks_[g].update_free(v_free[g]);
             }
-        }
+        });
       for (NodeContact &c : node_contacts_)
         {
           const ContactBlock &A = blocks_[c.ga];

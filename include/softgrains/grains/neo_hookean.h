@@ -14,6 +14,21 @@ namespace softgrains
 using Mat2 = Eigen::Matrix2d;
 using Mat4 = Eigen::Matrix4d;
 
+/// J^(-1/3). Grains of nearly incompressible material keep J close to 1, where three Newton
+/// steps y <- y (4 - J y^3) / 3 from the second-order Taylor guess give it to round-off
+/// (relative error 2.7e-3, 1.5e-5, 4.5e-10, 4e-19 at |J - 1| = 0.25; the error squares and
+/// doubles at each step) at a fraction of std::cbrt's cost, which was 5 % of a compaction run.
+inline double inv_cbrt(double J)
+{
+  const double d = J - 1.;
+  if (!(std::abs(d) <= 0.25))
+    return 1. / std::cbrt(J);
+  double y = 1. + d * (-1. / 3. + 2. / 9. * d);
+  for (int k = 0; k < 3; ++k)
+    y *= (4. - J * y * y * y) * (1. / 3.);
+  return y;
+}
+
 struct NeoHookean
 {
   double mu = 0., kappa = 0.;
@@ -49,7 +64,7 @@ struct NeoHookean
   void evaluate(const Mat2 &F, double &psi, Mat2 &P, Mat4 *A) const
   {
     const double J   = F.determinant();
-    const double c   = 1. / std::cbrt(J);
+    const double c   = inv_cbrt(J);
     const double a   = c * c; // J^(-2/3)
     const double I   = F.squaredNorm() + 1.;
     Mat2         FiT;

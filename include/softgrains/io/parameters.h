@@ -20,6 +20,7 @@ struct RunParameters
   std::string file;   ///< the .prm it came from
   std::string driver; ///< "compaction" or "calibration"
   bool        deformable = false; ///< Grain model = deformable
+  unsigned    threads    = 0;     ///< Threads (0: OpenMP's default)
   std::string mesh_file;          ///< resolved path of the mesh template
   double      poisson_ratio = 0.4999;
   unsigned    dense_up_to   = 100;
