@@ -20,7 +20,8 @@ using namespace softgrains;
 
 namespace
 {
-std::vector<StableState> compact(double mu, unsigned n, std::vector<double> levels)
+std::vector<StableState> compact(double mu, unsigned n, std::vector<double> levels, double stress_tol = 0.,
+                                 unsigned hold = 500, unsigned ramp = 500)
 {
   SampleSpec spec;
   spec.n_grains       = n;
@@ -43,8 +44,9 @@ std::vector<StableState> compact(double mu, unsigned n, std::vector<double> leve
   CompactionSettings cs;
   cs.levels         = levels;
   cs.young_modulus  = 1e7;
-  cs.ramp_steps     = 500;
-  cs.hold_window    = 500;
+  cs.ramp_steps     = ramp;
+  cs.hold_window    = hold;
+  cs.stress_tol     = stress_tol;
   cs.progress_every = 2000;
   ObservableSettings os;
   os.mean_diameter = spec.mean_diameter;
@@ -83,4 +85,33 @@ TEST(RigidCompaction, FrictionlessAndFrictionalBidisperse)
   EXPECT_NEAR(a.Z_star_bulk, 4., 0.3);
   EXPECT_LT(b.phi_bulk, a.phi_bulk);
   EXPECT_LT(std::abs(b.Z_star_bulk - 3.), std::abs(a.Z_star_bulk - 3.));
+}
+
+TEST(RigidCompaction, StressBalanceCriterion)
+{
+  // With `Stress balance tolerance`, a state is stable only once the Love-Weber pressure of
+  // the contact forces matches the walls' within it. A fast ramp (20 steps) and a short hold
+  // window (20 steps) let phi alone pass states that are still relaxing; the criterion must
+  // hold them back.
+  const double tol = 2e-3;
+  double       worst_without = 0.;
+  for (const double stress_tol : {0., tol})
+    {
+      const auto states = compact(0.4, 150, {1e-4, 1e-3, 1e-2}, stress_tol, 20, 20);
+      for (const StableState &st : states)
+        {
+          const double off = std::abs(st.obs.P_sigma / st.P - 1.);
+          std::printf("stress tolerance %g: P/E %g, |P_sigma/P - 1| = %.2e after %lu steps of the level\n", stress_tol,
+                      st.P_over_E, off, st.level_steps);
+          if (stress_tol > 0.)
+            {
+              EXPECT_TRUE(st.stable);
+              EXPECT_LE(off, tol) << st.P_over_E;
+            }
+          else
+            worst_without = std::max(worst_without, off);
+        }
+    }
+  // The case is one where phi alone is not enough (measured: 1.6e-2 at the first level).
+  EXPECT_GT(worst_without, tol);
 }

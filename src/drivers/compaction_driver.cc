@@ -151,7 +151,16 @@ std::vector<StableState> CompactionDriver::run(const std::function<void(const St
               const bool quiet =
                 !(settings_.kinetic_tol > 0.) ||
                 scene_.translational_kinetic_energy() <= settings_.kinetic_tol * P_target * (hi - lo).prod();
-              if (std::abs(phi - pr.phi_ref) / phi < settings_.stability_tol && quiet)
+              auto balanced = [&] { // only asked when the cheaper tests have passed
+                if (!(settings_.stress_tol > 0.))
+                  return true;
+                ObservableSettings o = obs_;
+                o.voronoi            = false;
+                const StateObservables m = measure_state(scene_, stepper_.contacts(), stepper_.node_contacts(),
+                                                         stepper_.last_step_size(), lo, hi, P_target, o);
+                return std::abs(m.P_sigma / P_target - 1.) <= settings_.stress_tol;
+              };
+              if (std::abs(phi - pr.phi_ref) / phi < settings_.stability_tol && quiet && balanced())
                 {
                   stable = true;
                   break;

@@ -190,6 +190,9 @@ void declare(ParameterHandler &prm)
                     "With > 0, a level is stable only when also the translational kinetic energy of the grains "
                     "(centre-of-mass motion; spinning rattlers keep theirs for ever) is below this times P x box "
                     "area [-]. 0 = phi alone.");
+  prm.declare_entry("Stress balance tolerance", "0", Patterns::Double(0.),
+                    "With > 0, a level is stable only when also the granular (Love-Weber) pressure of the contact "
+                    "forces matches the applied one: |P_sigma / P - 1| below this [-]. 0 = not checked.");
   prm.declare_entry("Maximum steps per level", "200000", Patterns::Integer(1),
                     "A level that is not stable after this many steps is recorded as not stable.");
   prm.declare_entry("Wall mass", "0", Patterns::Double(0.),
@@ -536,6 +539,7 @@ RunParameters read_parameters(const std::string &file, const std::vector<std::st
   p.compaction.stability_tol   = prm.get_double("Stability tolerance");
   p.compaction.max_level_steps = prm.get_integer("Maximum steps per level");
   p.compaction.kinetic_tol     = prm.get_double("Kinetic energy tolerance");
+  p.compaction.stress_tol      = prm.get_double("Stress balance tolerance");
   p.compaction.wall_mass       = prm.get_double("Wall mass");
   p.rigid_preparation          = prm.get("Preparation") == "rigid";
   prm.leave_subsection();

@@ -22,6 +22,10 @@ struct CompactionSettings
   /// the grains) <= this x P V (V the box area): phi alone passes grains still sliding past
   /// each other slowly; spinning rattlers, which keep their energy, do not count (docs/design.md).
   double        kinetic_tol     = 0.;
+  /// With > 0, a level is stable only when also the granular stress balances the walls:
+  /// |P_sigma / P - 1| <= this. A slow stress relaxation changes phi too little to see at low
+  /// pressure (1500 grains: 1.2 % off at P/E = 2e-5 with phi and KE both passed).
+  double        stress_tol      = 0.;
   unsigned long max_level_steps = 200000;
   double        wall_mass       = 0.;   ///< kg/m; 0 = total grain mass / sqrt(N)
   unsigned      progress_every  = 2000; ///< steps between progress lines (0 = none)
