@@ -11,7 +11,9 @@ size="${1:-reduced}"
 jobs="${2:-1}"
 case "$size" in reduced|mid|full) ;; *) echo "usage: $0 [reduced|mid|full] [jobs]" >&2; exit 2 ;; esac
 [[ "$jobs" =~ ^[1-9][0-9]*$ ]] || { echo "$0: jobs must be a positive integer, got '$jobs'" >&2; exit 2; }
-[ -x "$here/build/softgrains" ] || "$here/scripts/setup.sh"
+# Builds what is missing or out of date (incremental; seconds when nothing changed): a stale
+# binary would not know the cases' newer parameters.
+"$here/scripts/setup.sh" > /dev/null
 cd "$here"
 run_one() {
   local mu="$1" out="results/cantor2020/${size}_mu$1"
