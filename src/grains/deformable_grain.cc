@@ -364,11 +364,14 @@ double DeformableGrain::rotation(const Eigen::VectorXd &uu) const
 
 Eigen::VectorXd DeformableGrain::solve(const Eigen::VectorXd &x) const
 {
-  // (Q~ K^ Q~^T)^-1 x = Q~ K^-1 Q~^T x
-  const Eigen::VectorXd y = turned_ ? Eigen::VectorXd(turn(x, Qk_.transpose())) : x;
-  Eigen::VectorXd z = factorisation_ == Factorisation::sparse ? Eigen::VectorXd(sparse_ldlt_->solve(y)) :
-                                                               Eigen::VectorXd(llt_.solve(y));
-  return turned_ ? Eigen::VectorXd(turn(z, Qk_)) : z;
+  auto raw = [&](const Eigen::VectorXd &y) -> Eigen::VectorXd {
+    if (factorisation_ == Factorisation::sparse)
+      return sparse_ldlt_->solve(y);
+    return llt_.solve(y);
+  };
+  if (!turned_)
+    return raw(x);
+  return turn(raw(turn(x, Qk_.transpose())), Qk_); // (Q~ K^ Q~^T)^-1 x = Q~ K^-1 Q~^T x
 }
 
 Eigen::MatrixXd DeformableGrain::solve_many(const Eigen::MatrixXd &X) const
