@@ -167,3 +167,33 @@ TEST(NeoHookean, InverseCubeRootIsExactToRoundOff)
   std::printf("worst relative error of inv_cbrt on [0.5, 2]: %.2e\n", worst);
   EXPECT_LT(worst, 1e-15);
 }
+
+TEST(DeformableGrain, PrestressedRotationModeLimitsTheStep)
+{
+  // Under a mean in-plane stress sigma_m < 0 the linearised rotation dU = theta e_z x (x - c)
+  // has no material stiffness and the geometric stiffness theta^2 tr(sigma) a, while its mass
+  // is theta^2 rho pi R^4 / 2. So M + h^2 K_t loses positive definiteness at
+  //   h* = R sqrt(rho / (4 |sigma_m|)) (a = A0 to 1e-4 here),
+  // the step limit behind the step cuts of the compaction runs at high pressure (docs/design.md).
+  // On this 16-sided polygon with its consistent mass the threshold is at 0.977 h* (bisection),
+  // hence the 10 % brackets.
+  DeformableGrain g   = make(0.4999);
+  const double    eps = 3e-5; // -> sigma_m about -0.1 E
+  const Mat2      F   = (1. - eps) * Mat2::Identity();
+  g.u                 = affine(g, F, Vec2::Zero());
+  const NeoHookean law = NeoHookean::from_young_poisson(1e7, 0.4999);
+  const double     J   = F.determinant();
+  const Mat2 P = law.P_iso(F) + law.kappa * NeoHookean::dU(J) * J * F.inverse().transpose();
+  const Mat2 sigma = P * F.transpose() / J;
+  const double sigma_m = 0.5 * sigma.trace();
+  ASSERT_LT(sigma_m, -0.05e7);
+  const double h_star = 1e-3 * std::sqrt(1000. / (4. * std::abs(sigma_m)));
+  std::printf("sigma_m / E = %.4f, h* = %.3e s\n", sigma_m / 1e7, h_star);
+  EXPECT_TRUE(g.iteration_matrix_positive_definite(0.9 * h_star, 1.));
+  EXPECT_FALSE(g.iteration_matrix_positive_definite(1.1 * h_star, 1.));
+  // The probe leaves the grain as it was.
+  EXPECT_EQ(g.u, affine(g, F, Vec2::Zero()));
+  // Unstressed, the same steps are fine.
+  g.u.setZero();
+  EXPECT_TRUE(g.iteration_matrix_positive_definite(10. * h_star, 1.));
+}

@@ -1,5 +1,10 @@
 #include <softgrains/grains/deformable_grain.h>
 
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+
 namespace softgrains
 {
 namespace
@@ -245,8 +250,10 @@ Eigen::VectorXd DeformableGrain::factorise(const Eigen::VectorXd &uk)
           for (double alpha = 1.; llt_.info() != Eigen::Success; alpha *= 4.)
             {
               if (alpha > max_shift_)
-                throw NumericalError("grain " + std::to_string(id_) +
-                                     ": M + h^2 theta^2 K_t is not positive definite");
+                throw IndefiniteIterationMatrix("grain " + std::to_string(id_) +
+                                                  ": M + h^2 theta^2 K_t is not positive definite" +
+                                                  (std::getenv("SOFTGRAINS_DEBUG_CUTS") ? " " + describe_indefinite(uk) : ""),
+                                                id_);
               // Modified iteration matrix K^ + alpha M (the added part is (alpha - previous) M).
               const double add = (alpha == 1. ? 1. : 0.75 * alpha) * mf;
               for (int k = 0; k < mesh_->mass.outerSize(); ++k)
@@ -281,8 +288,10 @@ Eigen::VectorXd DeformableGrain::factorise(const Eigen::VectorXd &uk)
           for (double alpha = 1.; !spd(); alpha *= 4.)
             {
               if (alpha > max_shift_)
-                throw NumericalError("grain " + std::to_string(id_) +
-                                     ": M + h^2 theta^2 K_t is not positive definite");
+                throw IndefiniteIterationMatrix("grain " + std::to_string(id_) +
+                                                  ": M + h^2 theta^2 K_t is not positive definite" +
+                                                  (std::getenv("SOFTGRAINS_DEBUG_CUTS") ? " " + describe_indefinite(uk) : ""),
+                                                id_);
               const double add = (alpha == 1. ? 1. : 0.75 * alpha) * mf;
               for (std::size_t k = 0; k < values.size(); ++k)
                 val[k] += add * mesh_->pattern_mass[k];
@@ -296,6 +305,58 @@ Eigen::VectorXd DeformableGrain::factorise(const Eigen::VectorXd &uk)
   return f;
 }
 
+std::string DeformableGrain::describe_indefinite(const Eigen::VectorXd &uk) const
+{
+  // Debug aid (SOFTGRAINS_DEBUG_CUTS): the most negative mode of K_t against M.
+  const MeshTemplate &m = *mesh_;
+  Eigen::MatrixXd K, Kiso, M = Eigen::MatrixXd::Zero(n_dofs(), n_dofs());
+  evaluate(uk, nullptr, &K, nullptr);
+  DeformableGrain iso(*this);
+  iso.law_.kappa = 0.;
+  iso.evaluate(uk, nullptr, &Kiso, nullptr);
+  const double mf = density_ * scale_ * scale_;
+  for (int k = 0; k < m.mass.outerSize(); ++k)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(m.mass, k); it; ++it)
+      for (unsigned i = 0; i < 2; ++i)
+        M(2 * it.row() + i, 2 * it.col() + i) += mf * it.value();
+  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(K, M);
+  const Eigen::VectorXd phi = es.eigenvectors().col(0).normalized();
+  const double          c   = h_ * h_ * theta_ * theta_;
+  char                  buf[512];
+  std::string           s;
+  std::snprintf(buf, sizeof buf, "h^2 lambda_min = %.3g (next %.3g %.3g), iso part %.3g, vol part %.3g;", c * es.eigenvalues()(0),
+                c * es.eigenvalues()(1), c * es.eigenvalues()(2), c * phi.dot(Kiso * phi), c * phi.dot((K - Kiso) * phi));
+  s += buf;
+  // cells by modal amplitude
+  std::vector<std::pair<double, unsigned>> amp;
+  for (unsigned cc = 0; cc < m.cells.size(); ++cc)
+    {
+      double a2 = 0.;
+      for (unsigned a : m.cells[cc])
+        a2 += phi.segment<2>(2 * a).squaredNorm();
+      amp.push_back({a2, cc});
+    }
+  std::sort(amp.rbegin(), amp.rend());
+  DeformableGrain at(*this);
+  at.u = uk;
+  const std::vector<double> Jt = at.cell_dilatation();
+  for (unsigned r = 0; r < 4; ++r)
+    {
+      const unsigned cc = amp[r].second;
+      const auto    &nd = m.cells[cc];
+      const double   hx = phi(2 * nd[0]) - phi(2 * nd[1]) - phi(2 * nd[2]) + phi(2 * nd[3]);
+      const double   hy = phi(2 * nd[0] + 1) - phi(2 * nd[1] + 1) - phi(2 * nd[2] + 1) + phi(2 * nd[3] + 1);
+      int            nb = 0;
+      for (unsigned a : nd)
+        nb += m.boundary_slot[a] >= 0;
+      std::snprintf(buf, sizeof buf, " cell %u: amp %.2f, hourglass %.2f, J~ %.5f, p/mu %.3f, %d boundary nodes;", cc,
+                    amp[r].first, (hx * hx + hy * hy) / (4. * amp[r].first), Jt[cc],
+                    law_.kappa * NeoHookean::dU(Jt[cc]) / law_.mu, nb);
+      s += buf;
+    }
+  return s;
+}
+
 Eigen::VectorXd DeformableGrain::chord_free_velocity(const Eigen::VectorXd &vk) const
 {
   Eigen::VectorXd  f;
@@ -304,6 +365,21 @@ Eigen::VectorXd DeformableGrain::chord_free_velocity(const Eigen::VectorXd &vk) 
     throw NumericalError("grain " + std::to_string(id_) + ": inverted element (J <= 0)");
   const Eigen::VectorXd R = mass_times(vk) - rhs_n_ - h_ * theta_ * (f_ext_ - f);
   return vk - solve(R);
+}
+
+bool DeformableGrain::iteration_matrix_positive_definite(double h, double theta) const
+{
+  DeformableGrain probe(*this); // the grain's own factorisation and kept matrix stay as they are
+  probe.begin_step(h, theta, Vec2::Zero());
+  try
+    {
+      probe.factorise(probe.displacement_for(probe.v));
+      return true;
+    }
+  catch (const NumericalError &)
+    {
+      return false;
+    }
 }
 
 DeformableGrain::KeptMatrix DeformableGrain::kept_matrix() const

@@ -20,7 +20,7 @@ extern "C" void on_signal(int sig)
 }
 
 constexpr char     magic[8] = {'S', 'G', 'C', 'K', 'P', 'T', '\0', '\0'};
-constexpr unsigned version  = 3; // 2: total Newton iterations; 3: total factorisations
+constexpr unsigned version  = 4; // 2: total Newton iterations; 3: total factorisations; 4: last step size
 
 /// Every field of a StableState, once, for both directions (f is put or get).
 template <class State, class F>

@@ -272,6 +272,20 @@ NlgsReport MoreauJean::attempt(double h)
   build_relations(h);
   build_node_relations(h, v_n);
   warm_start();
+  // The carried values are impulses (force x step): after a step cut or the return to the
+  // longer step they are scaled to this step's length. Unscaled, the first iterate of the step
+  // after a cut level is relaxed saw half the contact impulses it needs; the grains at the
+  // highest loads were pushed into strongly distorted iterates (a cell at J~ = 1.0076, i.e.
+  // a mean stress of 38 mu, K^ far from positive definite), and the step was cut again, every
+  // 20 steps (docs/design.md, "Step cuts").
+  if (last_h_ > 0. && h != last_h_)
+    {
+      const double s = h / last_h_;
+      for (Contact &c : contacts_)
+        c.rn *= s, c.rt *= s;
+      for (NodeContact &c : node_contacts_)
+        c.rn *= s, c.rt *= s;
+    }
 
   NlgsReport rep;
   newton_its_     = 0;
@@ -456,6 +470,10 @@ NlgsReport MoreauJean::step()
       }
     catch (const NumericalError &e)
       {
+        if (const auto *bad = dynamic_cast<const IndefiniteIterationMatrix *>(&e))
+          for (unsigned g = 0; g < scene_.deformable.size(); ++g)
+            if (scene_.deformable[g].id() == bad->grain)
+              blocker_ = int(g);
         if (scene_.deformable.empty() || depth >= newton_.max_cuts)
           throw NumericalError(std::string(e.what()) + " at t = " + std::to_string(t_) + " s after " +
                                std::to_string(depth) + " step cuts (h = " + std::to_string(h) + " s)");
@@ -480,8 +498,20 @@ NlgsReport MoreauJean::step()
     rep = advance(time_.h / n, level);
   if (level_ > 0 && ++clean_steps_ >= 20)
     {
-      --level_;
-      clean_steps_ = 0;
+      // Back to the longer step, unless the grain whose K^ was not positive definite at it
+      // still has an indefinite K^ there: the rotation mode of a grain under dead contact
+      // loads has the stiffness -sum_i F_i.x_i (about -2 P A), which beats I / h^2 when
+      // h > ~R sqrt(rho / (4 P)) (docs/design.md, "Step cuts"). Without the probe each
+      // return failed and cost every grain's factorisation twice, every 20 steps.
+      const double h_up = time_.h / double(1u << (level_ - 1));
+      clean_steps_      = 0;
+      if (blocker_ < 0 || scene_.deformable[blocker_].iteration_matrix_positive_definite(h_up, time_.theta))
+        {
+          --level_;
+          blocker_ = -1;
+        }
+      else if (std::getenv("SOFTGRAINS_DEBUG_CUTS"))
+        std::fprintf(stderr, "t = %.6e s: grain %d keeps h = %.3e\n", t_, blocker_, time_.h / double(1u << level_));
     }
   ++n_steps_;
   return rep;
@@ -501,6 +531,8 @@ void MoreauJean::save_state(BinaryOut &out) const
   out.put(t_), out.put(n_steps_), out.put(level_), out.put(clean_steps_), out.put(cuts_), out.put(capped_);
   out.put(total_sweeps_), out.put(total_updates_), out.put(total_newton_its_), out.put(total_factorisations_),
     out.put(timings_);
+  out.put(last_h_); // format 4: the warm start's impulses are of a step of this length
+  out.put(std::int32_t(blocker_));
   // The warm start of the next step needs the keys and impulses of this step's contacts only.
   out.put(std::uint64_t(contacts_.size()));
   for (const Contact &c : contacts_)
@@ -546,6 +578,15 @@ void MoreauJean::load_state(BinaryIn &in)
   if (in.version >= 3)
     in.get(total_factorisations_);
   in.get(timings_);
+  if (in.version >= 4)
+    {
+      in.get(last_h_);
+      blocker_ = in.get<std::int32_t>();
+      if (blocker_ < -1 || blocker_ >= int(scene_.deformable.size()))
+        throw InputError(in.source() + ": corrupt step state");
+    }
+  else // the substep the saved step ended with, unless its level was relaxed just after it
+    last_h_ = time_.h / double(1u << level_);
   contacts_.resize(in.count(8));
   for (Contact &c : contacts_)
     in.get(c.a), in.get(c.b), in.get(c.rn), in.get(c.rt), in.get(c.status);

@@ -28,4 +28,15 @@ class NumericalError : public std::runtime_error
 public:
   using std::runtime_error::runtime_error;
 };
+
+/// A grain's iteration matrix M + h^2 theta^2 K_t is not positive definite (the step is too
+/// long for the grain's stress state; the stepper cuts it and remembers the grain).
+class IndefiniteIterationMatrix : public NumericalError
+{
+public:
+  IndefiniteIterationMatrix(const std::string &what, std::uint64_t grain_id)
+    : NumericalError(what), grain(grain_id)
+  {}
+  std::uint64_t grain;
+};
 } // namespace softgrains

@@ -6,6 +6,7 @@
 #include <Eigen/Dense>
 #include <Eigen/Sparse>
 #include <memory>
+#include <string>
 
 namespace softgrains
 {
@@ -149,6 +150,11 @@ public:
   /// When K^ is not positive definite, Newton iterates with K^ + alpha M, alpha = 1, 4, 16, ...
   /// up to this bound (0: never; the step is cut instead). docs/design.md.
   void          set_max_shift(double alpha) { max_shift_ = alpha; }
+  /// Whether K^ for a step of length h from the current state, at the first iterate
+  /// u_n + h v_n, is positive definite (with the allowed mass shift); leaves the grain as it is.
+  /// The stepper asks this of the grain that made it cut the step before it returns to the
+  /// longer step.
+  bool          iteration_matrix_positive_definite(double h, double theta) const;
   /// Factorisations that needed the shift so far.
   unsigned long shifted_factorisations() const { return shifted_; }
 
@@ -182,6 +188,7 @@ private:
   /// returns the internal force there; throws NumericalError if an element is inverted or K^
   /// is not positive definite.
   Eigen::VectorXd factorise(const Eigen::VectorXd &uk);
+  std::string     describe_indefinite(const Eigen::VectorXd &uk) const;
   /// K^-1 X with the factorisation as it was computed (without Qk_).
   Eigen::MatrixXd raw_solve(const Eigen::MatrixXd &X) const;
   /// x with every node's pair multiplied by A.

@@ -147,6 +147,7 @@ private:
   double               last_h_     = 0.;
   unsigned             level_      = 0; ///< current step subdivision: 2^level substeps per step
   unsigned             clean_steps_ = 0;
+  int                  blocker_     = -1; ///< grain whose K^ made the last cut, -1: none
   unsigned long        cuts_       = 0;
   double               t_ = 0.;
   unsigned long        n_steps_ = 0, capped_ = 0, total_sweeps_ = 0, total_updates_ = 0, total_newton_its_ = 0;
