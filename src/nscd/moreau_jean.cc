@@ -250,12 +250,11 @@ NlgsReport MoreauJean::attempt(double h)
   const std::vector<Vec3> v_free_rigid = scene_.v;
   const unsigned          G            = scene_.deformable.size();
   std::vector<Eigen::VectorXd> v_n(G), v_k(G), v_free(G);
-  for (unsigned g = 0; g < G; ++g)
-    {
-      DeformableGrain &grain = scene_.deformable[g];
-      v_n[g] = v_k[g] = grain.v;
-      grain.begin_step(h, theta, effects_.gravity ? scene_.gravity : Vec2::Zero());
-    }
+  for_each_grain(G, [&](unsigned g) {
+    DeformableGrain &grain = scene_.deformable[g];
+    v_n[g] = v_k[g] = grain.v;
+    grain.begin_step(h, theta, effects_.gravity ? scene_.gravity : Vec2::Zero());
+  });
 
   const auto t1 = Clock::now();
   previous_.swap(contacts_);
@@ -386,10 +385,14 @@ NlgsReport MoreauJean::attempt(double h)
         {
           double residual = 0.;
           std::vector<Eigen::VectorXd> v_fe(G);
+          std::vector<double>          r(G);
+          for_each_grain(G, [&](unsigned g) {
+            v_fe[g] = blocks_[g].velocity(v_free[g]);
+            r[g]    = h * theta * (v_fe[g] - v_k[g]).cwiseAbs().maxCoeff() / (2. * scene_.deformable[g].radius());
+          });
           for (unsigned g = 0; g < G; ++g)
             {
-              v_fe[g]          = blocks_[g].velocity(v_free[g]);
-              const double r_g = h * theta * (v_fe[g] - v_k[g]).cwiseAbs().maxCoeff() / (2. * scene_.deformable[g].radius());
+              const double r_g = r[g];
               residual         = std::max(residual, r_g);
               // r_g is the correction the grain's dynamics asks for at fixed impulses: the
               // linearisation error left by the previous iteration's update (of size
@@ -422,15 +425,14 @@ NlgsReport MoreauJean::attempt(double h)
       if (G == 0)
         break;
 
+      for_each_grain(G, [&](unsigned g) {
+        const Eigen::VectorXd v_new = blocks_[g].velocity(v_free[g]);
+        last_change[g] = h * theta * (v_new - v_k[g]).cwiseAbs().maxCoeff() / (2. * scene_.deformable[g].radius());
+        v_k[g]         = v_new;
+      });
       double change = 0.;
-      for (unsigned g = 0; g < G; ++g)
-        {
-          const Eigen::VectorXd v_new = blocks_[g].velocity(v_free[g]);
-          const double c_g = h * theta * (v_new - v_k[g]).cwiseAbs().maxCoeff() / (2. * scene_.deformable[g].radius());
-          change = std::max(change, c_g);
-          v_k[g] = v_new;
-          last_change[g] = c_g;
-        }
+      for (const double c_g : last_change)
+        change = std::isnan(c_g) ? c_g : std::max(change, c_g); // a NaN must not be lost in the max
       if (!std::isfinite(change))
         throw NumericalError("Newton: non-finite velocity");
       newton_history_.push_back(change);
