@@ -129,12 +129,13 @@ std::vector<StableState> CompactionDriver::run(const std::function<void(const St
               char line[300];
               std::snprintf(line, sizeof line,
                             "level %u/%zu  P/E %.3e  step %lu  t %.4e s  phi %.5f  KE/PV %.2e (translation %.2e)  "
-                            "contacts %zu  sweeps %u%s\n",
+                            "contacts %zu  sweeps %u%s  h %.2e s  step cuts %lu  wall %.0f s\n",
                             k + 1, settings_.levels.size(), P / settings_.young_modulus, stepper_.steps(),
                             stepper_.time(), phi_now(), scene_.kinetic_energy() / (P * (hi - lo).prod()),
                             scene_.translational_kinetic_energy() / (P * (hi - lo).prod()),
                             stepper_.contacts().size() + stepper_.node_contacts().size(), pr.rep.sweeps,
-                            pr.rep.converged ? "" : " (sweep cap)");
+                            pr.rep.converged ? "" : " (sweep cap)", stepper_.last_step_size(), stepper_.step_cuts(),
+                            wall());
               log_ << line << std::flush;
             }
           if (n >= settings_.ramp_steps && (n - settings_.ramp_steps) % settings_.hold_window == 0 &&
