@@ -72,56 +72,70 @@ void detect_node_contacts(const Scene &scene, double alert, std::vector<NodeCont
       for (unsigned a : grain.mesh().boundary)
         lo[g] = lo[g].cwiseMin(grain.position(a)), hi[g] = hi[g].cwiseMax(grain.position(a));
     }
-  for (unsigned A = 0; A < G; ++A)
-    for (unsigned B = 0; B < G; ++B)
+  // Candidate pairs by sort and sweep along x (the list is sorted by key at the end, so the
+  // order in which pairs are visited does not matter): O(G log G + pairs) instead of G^2 box
+  // tests, which were most of the detection time at 1500 grains.
+  std::vector<unsigned> order(G);
+  for (unsigned g = 0; g < G; ++g)
+    order[g] = g;
+  std::sort(order.begin(), order.end(), [&](unsigned x, unsigned y) { return lo[x].x() < lo[y].x(); });
+  std::vector<std::pair<unsigned, unsigned>> pairs;
+  for (unsigned i = 0; i < G; ++i)
+    for (unsigned j = i + 1; j < G && lo[order[j]].x() <= hi[order[i]].x() + alert; ++j)
       {
-        if (A == B || (lo[A].array() > hi[B].array() + alert).any() || (lo[B].array() > hi[A].array() + alert).any())
+        const unsigned P = order[i], Q = order[j];
+        if (lo[P].y() > hi[Q].y() + alert || lo[Q].y() > hi[P].y() + alert)
           continue;
-        const DeformableGrain &ga = scene.deformable[A], &gb = scene.deformable[B];
-        const auto            &bb = gb.mesh().boundary;
-        const double           mu = scene.materials.mu(ga.material(), gb.material());
-        for (unsigned a : ga.mesh().boundary)
-          {
-            const Vec2 p = ga.position(a);
-            if ((p.array() < lo[B].array() - alert).any() || (p.array() > hi[B].array() + alert).any())
-              continue;
-            double   best = HUGE_VAL, best_gap = 0., best_xi = 0.;
-            unsigned best_k = 0;
-            for (unsigned k = 0; k < bb.size(); ++k)
-              {
-                const Vec2   q0 = gb.position(bb[k]), q1 = gb.position(bb[(k + 1) % bb.size()]);
-                const Vec2   e  = q1 - q0;
-                const double L2 = e.squaredNorm();
-                const double xi = (p - q0).dot(e) / L2;
-                if (xi < 0. || xi > 1.)
-                  continue;
-                const Vec2   n_out = Vec2(e.y(), -e.x()) / std::sqrt(L2); // boundary is counter-clockwise
-                const double gap   = (p - q0).dot(n_out);
-                if (std::abs(gap) < best)
-                  best = std::abs(gap), best_gap = gap, best_xi = xi, best_k = k;
-              }
-            // Penetrations deeper than a quarter of the grain are not this segment's business
-            // (the node is on the far side of B).
-            if (best == HUGE_VAL || best_gap >= alert || best_gap < -0.5 * gb.radius())
-              continue;
-            const Vec2 q0 = gb.position(bb[best_k]), q1 = gb.position(bb[(best_k + 1) % bb.size()]);
-            const Vec2 e  = (q1 - q0).normalized();
-            NodeContact c;
-            c.ga     = A;
-            c.node   = a;
-            c.target = NodeContact::Target::segment;
-            c.b      = B;
-            c.node0  = bb[best_k];
-            c.node1  = bb[(best_k + 1) % bb.size()];
-            c.xi     = best_xi;
-            c.n      = Vec2(e.y(), -e.x());
-            c.t      = Vec2(-c.n.y(), c.n.x());
-            c.point  = q0 + best_xi * (q1 - q0);
-            c.gap    = best_gap;
-            c.mu     = mu;
-            out.push_back(c);
-          }
+        pairs.emplace_back(P, Q);
+        pairs.emplace_back(Q, P);
       }
+  for (const auto &[A, B] : pairs)
+    {
+      const DeformableGrain &ga = scene.deformable[A], &gb = scene.deformable[B];
+      const auto            &bb = gb.mesh().boundary;
+      const double           mu = scene.materials.mu(ga.material(), gb.material());
+      for (unsigned a : ga.mesh().boundary)
+        {
+          const Vec2 p = ga.position(a);
+          if ((p.array() < lo[B].array() - alert).any() || (p.array() > hi[B].array() + alert).any())
+            continue;
+          double   best = HUGE_VAL, best_gap = 0., best_xi = 0.;
+          unsigned best_k = 0;
+          for (unsigned k = 0; k < bb.size(); ++k)
+            {
+              const Vec2   q0 = gb.position(bb[k]), q1 = gb.position(bb[(k + 1) % bb.size()]);
+              const Vec2   e  = q1 - q0;
+              const double L2 = e.squaredNorm();
+              const double xi = (p - q0).dot(e) / L2;
+              if (xi < 0. || xi > 1.)
+                continue;
+              const Vec2   n_out = Vec2(e.y(), -e.x()) / std::sqrt(L2); // boundary is counter-clockwise
+              const double gap   = (p - q0).dot(n_out);
+              if (std::abs(gap) < best)
+                best = std::abs(gap), best_gap = gap, best_xi = xi, best_k = k;
+            }
+          // Penetrations deeper than a quarter of the grain are not this segment's business
+          // (the node is on the far side of B).
+          if (best == HUGE_VAL || best_gap >= alert || best_gap < -0.5 * gb.radius())
+            continue;
+          const Vec2 q0 = gb.position(bb[best_k]), q1 = gb.position(bb[(best_k + 1) % bb.size()]);
+          const Vec2 e  = (q1 - q0).normalized();
+          NodeContact c;
+          c.ga     = A;
+          c.node   = a;
+          c.target = NodeContact::Target::segment;
+          c.b      = B;
+          c.node0  = bb[best_k];
+          c.node1  = bb[(best_k + 1) % bb.size()];
+          c.xi     = best_xi;
+          c.n      = Vec2(e.y(), -e.x());
+          c.t      = Vec2(-c.n.y(), c.n.x());
+          c.point  = q0 + best_xi * (q1 - q0);
+          c.gap    = best_gap;
+          c.mu     = mu;
+          out.push_back(c);
+        }
+    }
   std::sort(out.begin(), out.end(), [](const NodeContact &x, const NodeContact &y) { return x.key() < y.key(); });
 }
 } // namespace softgrains
