@@ -272,11 +272,9 @@ NlgsReport MoreauJean::attempt(double h)
   build_node_relations(h, v_n);
   warm_start();
   // The carried values are impulses (force x step): after a step cut or the return to the
-  // longer step they are scaled to this step's length. Unscaled, the first iterate of the step
-  // after a cut level is relaxed saw half the contact impulses it needs; the grains at the
-  // highest loads were pushed into strongly distorted iterates (a cell at J~ = 1.0076, i.e.
-  // a mean stress of 38 mu, K^ far from positive definite), and the step was cut again, every
-  // 20 steps (docs/design.md, "Step cuts").
+  // longer step they are scaled to this step's length, so that the warm start has the right
+  // size (unscaled, the first contact solve after a return to h started from half the
+  // impulses). It changed little on its own (docs/design.md, "Step cuts").
   if (last_h_ > 0. && h != last_h_)
     {
       const double s = h / last_h_;
