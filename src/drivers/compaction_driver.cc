@@ -84,8 +84,12 @@ std::vector<StableState> CompactionDriver::run(const std::function<void(const St
     {
       pr = resume_;
       char line[200];
-      std::snprintf(line, sizeof line, "resumed at level %u/%zu, step %lu of the level (step %lu of the run)\n",
-                    pr.level + 1, settings_.levels.size(), pr.level_steps, stepper_.steps());
+      if (pr.level >= settings_.levels.size())
+        std::snprintf(line, sizeof line, "resumed a complete run (%lu steps): the analysis and the output are redone\n",
+                      stepper_.steps());
+      else
+        std::snprintf(line, sizeof line, "resumed at level %u/%zu, step %lu of the level (step %lu of the run)\n",
+                      pr.level + 1, settings_.levels.size(), pr.level_steps, stepper_.steps());
       log_ << line << std::flush;
     }
   else

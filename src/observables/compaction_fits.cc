@@ -94,25 +94,46 @@ ZPhiFit fit_z_phi(const std::vector<double> &phi, const std::vector<double> &Z)
   f.Z0   = Z.front();
   std::vector<double> x, y;
   for (std::size_t k = 1; k < phi.size(); ++k)
-    if (phi[k] > f.phi0 && Z[k] > f.Z0)
-      x.push_back(std::log(phi[k] - f.phi0)), y.push_back(std::log(Z[k] - f.Z0));
+    if (phi[k] > f.phi0)
+      x.push_back(phi[k] - f.phi0), y.push_back(Z[k] - f.Z0);
   if (x.size() < 2)
     return f;
-  double mx = 0., my = 0.;
-  for (std::size_t k = 0; k < x.size(); ++k)
-    mx += x[k] / x.size(), my += y[k] / x.size();
-  double sxy = 0., sxx = 0.;
-  for (std::size_t k = 0; k < x.size(); ++k)
-    sxy += (x[k] - mx) * (y[k] - my), sxx += (x[k] - mx) * (x[k] - mx);
-  if (!(sxx > 0.))
-    return f;
-  f.alpha    = sxy / sxx;
-  f.k        = std::exp(my - f.alpha * mx);
-  double sse = 0.;
-  for (std::size_t k = 0; k < x.size(); ++k)
-    sse += std::pow(y[k] - (my + f.alpha * (x[k] - mx)), 2);
-  f.r2 = r_squared(y, sse);
-  f.n  = x.size();
+  // For a fixed alpha: k = sum g y / sum g g with g = x^alpha.
+  auto fit = [&](double alpha, double &k) {
+    double gy = 0., gg = 0.;
+    for (std::size_t i = 0; i < x.size(); ++i)
+      {
+        const double g = std::pow(x[i], alpha);
+        gy += g * y[i], gg += g * g;
+      }
+    k          = gy / gg;
+    double sse = 0.;
+    for (std::size_t i = 0; i < x.size(); ++i)
+      sse += std::pow(y[i] - k * std::pow(x[i], alpha), 2);
+    return sse;
+  };
+  const double lo = 0.05, hi = 3.;
+  const int    n  = 295;
+  double       best = lo, best_sse = HUGE_VAL, k;
+  for (int i = 0; i <= n; ++i)
+    {
+      const double a = lo + (hi - lo) * i / n, s = fit(a, k);
+      if (s < best_sse)
+        best_sse = s, best = a;
+    }
+  double       a = std::max(lo, best - (hi - lo) / n), c = std::min(hi, best + (hi - lo) / n);
+  const double g = 0.5 * (std::sqrt(5.) - 1.);
+  for (int it = 0; it < 200; ++it)
+    {
+      const double x1 = c - g * (c - a), x2 = a + g * (c - a);
+      if (fit(x1, k) < fit(x2, k))
+        c = x2;
+      else
+        a = x1;
+    }
+  f.alpha = 0.5 * (a + c);
+  f.r2    = r_squared(y, fit(f.alpha, f.k));
+  f.n     = x.size();
   return f;
 }
 

@@ -18,9 +18,14 @@ struct Eq5Fit
 Eq5Fit fit_eq5(const std::vector<double> &phi, const std::vector<double> &P_over_E, double phi0);
 
 /// Z-phi law (Cantor 2020, Fig. 3): Z - Z0 = k (phi - phi0)^alpha. The jammed reference
-/// (phi0, Z0) is the first, lowest-pressure stable state; k and alpha come from linear least
-/// squares of ln(Z - Z0) on ln(phi - phi0) over the later states with phi > phi0 and Z > Z0
-/// (r2 on the logarithms). n = 0 when fewer than two such states exist.
+/// (phi0, Z0) is the first, lowest-pressure stable state; k and alpha come from least squares
+/// on Z itself over the later states with phi > phi0: for a fixed alpha the model is linear in
+/// k (closed form), so it is a one-dimensional minimisation over alpha in [0.05, 3] (grid, then
+/// golden section); r2 = 1 - SSE / SST on Z - Z0. Not a regression of ln(Z - Z0) on
+/// ln(phi - phi0): near the reference Z - Z0 is a few hundredths, contact-count noise of the
+/// same size, and the logarithm gave those states the most weight. On the reduced curves
+/// (200 grains) the log fit put alpha at 0.44-0.63 for one friction across solver settings,
+/// this one at 0.52-0.56 (docs/validation.md). n = 0 when fewer than two such states exist.
 struct ZPhiFit
 {
   double   phi0 = 0., Z0 = 0., k = 0., alpha = 0., r2 = 0.;
