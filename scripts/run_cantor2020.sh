@@ -22,11 +22,16 @@ run_one() {
     return 0
   fi
   echo "cantor2020: running mu = $mu -> $out"
-  if build/softgrains "cases/cantor2020/$size.prm" --set "Materials/Grain friction=$mu" --set "Output/Directory=$out" \
-    --set "Threads=$threads" --resume > /dev/null; then
+  local rc=0
+  build/softgrains "cases/cantor2020/$size.prm" --set "Materials/Grain friction=$mu" --set "Output/Directory=$out" \
+    --set "Threads=$threads" --resume > /dev/null || rc=$?
+  if [ "$rc" -eq 0 ]; then
     echo "cantor2020: mu = $mu done"
+  elif [ "$rc" -eq 130 ]; then # SIGINT/SIGTERM: the checkpoint was written
+    echo "cantor2020: mu = $mu interrupted; the same command resumes it"
+    return 1
   else
-    echo "cantor2020: mu = $mu FAILED (exit code $?; see $out/log)"
+    echo "cantor2020: mu = $mu FAILED (exit code $rc; see $out/log)"
     return 1
   fi
 }
