@@ -250,10 +250,7 @@ Eigen::VectorXd DeformableGrain::factorise(const Eigen::VectorXd &uk)
           for (double alpha = 1.; llt_.info() != Eigen::Success; alpha *= 4.)
             {
               if (alpha > max_shift_)
-                throw IndefiniteIterationMatrix("grain " + std::to_string(id_) +
-                                                  ": M + h^2 theta^2 K_t is not positive definite" +
-                                                  (std::getenv("SOFTGRAINS_DEBUG_CUTS") ? " " + describe_indefinite(uk) : ""),
-                                                id_);
+                throw_indefinite(uk);
               // Modified iteration matrix K^ + alpha M (the added part is (alpha - previous) M).
               const double add = (alpha == 1. ? 1. : 0.75 * alpha) * mf;
               for (int k = 0; k < mesh_->mass.outerSize(); ++k)
@@ -288,10 +285,7 @@ Eigen::VectorXd DeformableGrain::factorise(const Eigen::VectorXd &uk)
           for (double alpha = 1.; !spd(); alpha *= 4.)
             {
               if (alpha > max_shift_)
-                throw IndefiniteIterationMatrix("grain " + std::to_string(id_) +
-                                                  ": M + h^2 theta^2 K_t is not positive definite" +
-                                                  (std::getenv("SOFTGRAINS_DEBUG_CUTS") ? " " + describe_indefinite(uk) : ""),
-                                                id_);
+                throw_indefinite(uk);
               const double add = (alpha == 1. ? 1. : 0.75 * alpha) * mf;
               for (std::size_t k = 0; k < values.size(); ++k)
                 val[k] += add * mesh_->pattern_mass[k];
@@ -303,6 +297,13 @@ Eigen::VectorXd DeformableGrain::factorise(const Eigen::VectorXd &uk)
   if (ev.inverted)
     throw NumericalError("grain " + std::to_string(id_) + ": inverted element (J <= 0)");
   return f;
+}
+
+void DeformableGrain::throw_indefinite(const Eigen::VectorXd &uk) const
+{
+  throw IndefiniteIterationMatrix("grain " + std::to_string(id_) + ": M + h^2 theta^2 K_t is not positive definite" +
+                                    (std::getenv("SOFTGRAINS_DEBUG_CUTS") ? " " + describe_indefinite(uk) : ""),
+                                  id_);
 }
 
 std::string DeformableGrain::describe_indefinite(const Eigen::VectorXd &uk) const

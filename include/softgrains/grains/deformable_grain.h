@@ -188,7 +188,11 @@ private:
   /// returns the internal force there; throws NumericalError if an element is inverted or K^
   /// is not positive definite.
   Eigen::VectorXd factorise(const Eigen::VectorXd &uk);
-  std::string     describe_indefinite(const Eigen::VectorXd &uk) const;
+  /// Throws IndefiniteIterationMatrix for K^ at uk (with describe_indefinite() under
+  /// SOFTGRAINS_DEBUG_CUTS).
+  [[noreturn]] void throw_indefinite(const Eigen::VectorXd &uk) const;
+  /// Debug aid: the most negative mode of K_t against M at uk and the cells it lives in.
+  std::string       describe_indefinite(const Eigen::VectorXd &uk) const;
   /// K^-1 X with the factorisation as it was computed (without Qk_).
   Eigen::MatrixXd raw_solve(const Eigen::MatrixXd &X) const;
   /// x with every node's pair multiplied by A.
