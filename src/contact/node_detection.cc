@@ -137,5 +137,31 @@ void detect_node_contacts(const Scene &scene, double alert, std::vector<NodeCont
         }
     }
   std::sort(out.begin(), out.end(), [](const NodeContact &x, const NodeContact &y) { return x.key() < y.key(); });
+  link_mutual_pairs(out);
+}
+
+void link_mutual_pairs(std::vector<NodeContact> &contacts)
+{
+  auto nearest = [](const NodeContact &c) { return c.xi < 0.5 ? c.node0 : c.node1; }; // nearer end of the segment
+  for (NodeContact &c : contacts)
+    c.mate = 0;
+  for (std::size_t i = 0; i < contacts.size(); ++i)
+    {
+      NodeContact &c = contacts[i];
+      if (c.target != NodeContact::Target::segment || c.ga > c.b)
+        continue;
+      // The partner: B's nearer node on a segment of A (keys are unique, the list is sorted).
+      NodeContact probe;
+      probe.ga     = c.b;
+      probe.node   = nearest(c);
+      probe.target = NodeContact::Target::segment;
+      probe.b      = c.ga;
+      const auto it = std::lower_bound(contacts.begin(), contacts.end(), probe.key(),
+                                       [](const NodeContact &x, std::uint64_t k) { return x.key() < k; });
+      if (it == contacts.end() || it->key() != probe.key() || nearest(*it) != c.node)
+        continue;
+      c.mate   = std::uint32_t(it - contacts.begin()) + 1;
+      it->mate = std::uint32_t(i + 1);
+    }
 }
 } // namespace softgrains

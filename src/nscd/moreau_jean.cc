@@ -353,6 +353,11 @@ NlgsReport MoreauJean::attempt(double h)
               const ContactBlock &B = blocks_[c.b];
               const unsigned      j = 2 * c.row_b;
               c.w_nn += B.W(j, j), c.w_nt += B.W(j, j + 1), c.w_tt += B.W(j + 1, j + 1);
+              if (c.mate != 0) // the mate is B's node on A's segment
+                {
+                  const NodeContact &m = node_contacts_[c.mate - 1];
+                  c.w_pair             = A.W(i, 2 * m.row_b) + B.W(j, 2 * m.row_a);
+                }
             }
         }
       timings_.fe += seconds_since(tf);
@@ -435,8 +440,11 @@ NlgsReport MoreauJean::attempt(double h)
         throw NumericalError("Newton: non-finite velocity");
       newton_history_.push_back(change);
       if (std::getenv("SOFTGRAINS_DEBUG_NEWTON"))
-        std::fprintf(stderr, "t %.4e it %u change %.3e sweeps %u node contacts %zu quad %.2e\n", t_, it, change, rep.sweeps,
-                     node_contacts_.size(), rep.quad_norm);
+        std::fprintf(stderr, "t %.4e it %u change %.3e sweeps %u node contacts %zu (mutual pairs %zu) quad %.2e max %.2e\n",
+                     t_, it, change, rep.sweeps, node_contacts_.size(),
+                     std::size_t(std::count_if(node_contacts_.begin(), node_contacts_.end(),
+                                               [](const NodeContact &c) { return c.mate != 0; })) / 2,
+                     rep.quad_norm, rep.max_norm);
       if (change <= newton_.tolerance)
         {
           converged = true;

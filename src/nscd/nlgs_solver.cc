@@ -74,11 +74,42 @@ void sweep(std::vector<Contact> &contacts, std::vector<Vec3> &v, SweepNorms &s)
     }
 }
 
-template <bool Friction>
-void sweep(std::vector<NodeContact> &contacts, std::vector<Vec3> &v, std::vector<ContactBlock> &blocks, SweepNorms &s)
+/// A frictionless mutual pair (c, m) solved as one 2x2 problem (solve_signorini_pair), so that
+/// Gauss-Seidel does not have to find the split of two nearly identical rows one contact at a
+/// time (docs/design.md, "Mutual node-to-segment pairs").
+void solve_pair(NodeContact &c, NodeContact &m, std::vector<ContactBlock> &blocks, SweepNorms &s)
 {
-  for (NodeContact &c : contacts)
+  ContactBlock &A = blocks[c.ga], &B = blocks[c.b]; // m is B's node on A's segment
+  const double  q1 = A.u(2 * c.row_a) + B.u(2 * c.row_b) + c.gap_term - c.w_nn * c.rn - c.w_pair * m.rn;
+  const double  q2 = B.u(2 * m.row_a) + A.u(2 * m.row_b) + m.gap_term - c.w_pair * c.rn - m.w_nn * m.rn;
+  double        r1, r2;
+  solve_signorini_pair(q1, q2, c.w_nn, c.w_pair, m.w_nn, r1, r2);
+  const double d1 = r1 - c.rn, d2 = r2 - m.rn;
+  if (d1 != 0.)
+    A.apply(c.row_a, d1, 0.), B.apply(c.row_b, d1, 0.);
+  if (d2 != 0.)
+    B.apply(m.row_a, d2, 0.), A.apply(m.row_b, d2, 0.);
+  c.rn = r1, m.rn = r2;
+  c.status = r1 > 0. ? ContactStatus::stick : ContactStatus::open;
+  m.status = r2 > 0. ? ContactStatus::stick : ContactStatus::open;
+  s.add_normal(d1, r1);
+  s.add_normal(d2, r2);
+}
+
+template <bool Friction>
+void sweep(std::vector<NodeContact> &contacts, std::vector<Vec3> &v, std::vector<ContactBlock> &blocks, SweepNorms &s,
+           bool mutual_pairs)
+{
+  for (std::size_t i = 0; i < contacts.size(); ++i)
     {
+      NodeContact &c = contacts[i];
+      if constexpr (!Friction)
+        if (mutual_pairs && c.mate != 0)
+          {
+            if (c.mate - 1 > i) // the second of the pair is solved with the first
+              solve_pair(c, contacts[c.mate - 1], blocks, s);
+            continue;
+          }
       ContactBlock &A  = blocks[c.ga];
       const bool    rb = c.target == NodeContact::Target::rigid;
       double        un = A.u(2 * c.row_a) + c.gap_term - (c.w_nn * c.rn + c.w_nt * c.rt);
@@ -137,12 +168,12 @@ NlgsReport NlgsSolver::solve(std::vector<Contact> &contacts, std::vector<NodeCon
       if (friction)
         {
           sweep<true>(contacts, v, s);
-          sweep<true>(node_contacts, v, blocks, s);
+          sweep<true>(node_contacts, v, blocks, s, settings_.mutual_pairs);
         }
       else
         {
           sweep<false>(contacts, v, s);
-          sweep<false>(node_contacts, v, blocks, s);
+          sweep<false>(node_contacts, v, blocks, s, settings_.mutual_pairs);
         }
       s.max_dr = std::sqrt(s.max_dr);
       if (s.sum_r2 == 0.)

@@ -28,6 +28,11 @@ struct NodeContact
   double        w_nn = 0., w_nt = 0., w_tt = 0., gap_term = 0.;
   double        rn = 0., rt = 0.;
   ContactStatus status = ContactStatus::open;
+  /// 1 + index in the detection list of this contact's mutual partner (link_mutual_pairs), 0 if
+  /// none; w_pair: the normal-normal Delassus coupling of the two (the NLGS solves a
+  /// frictionless pair as one 2x2 problem).
+  std::uint32_t mate   = 0;
+  double        w_pair = 0.;
 
   /// Identifies the contact across steps for the warm start.
   std::uint64_t key() const

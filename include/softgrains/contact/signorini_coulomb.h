@@ -19,6 +19,37 @@ inline double solve_signorini(double un_free, double w_nn)
   return un_free >= 0. ? 0. : -un_free / w_nn;
 }
 
+/// Two frictionless contacts solved together (a mutual node-to-segment pair): the 2x2 linear
+/// complementarity problem  y = q + W r, y >= 0, r >= 0, y . r = 0  with W = [w11 w12; w12 w22]
+/// symmetric positive definite, q the two normal velocities without the pair's impulses. Its
+/// solution is unique; the four cases are tried in order: both open, only the first closed,
+/// only the second closed, both closed. Where the two rows are the same row to round-off
+/// (det W <= 1e-12 w11 w22), only the sum of the impulses is determined and it is split evenly.
+inline void solve_signorini_pair(double q1, double q2, double w11, double w12, double w22, double &r1, double &r2)
+{
+  r1 = r2 = 0.;
+  if (q1 >= 0. && q2 >= 0.)
+    return;
+  if (q1 < 0. && q2 - w12 * q1 / w11 >= 0.)
+    {
+      r1 = -q1 / w11;
+      return;
+    }
+  if (q2 < 0. && q1 - w12 * q2 / w22 >= 0.)
+    {
+      r2 = -q2 / w22;
+      return;
+    }
+  const double det = w11 * w22 - w12 * w12;
+  if (det <= 1e-12 * w11 * w22)
+    {
+      r1 = r2 = std::max(0., -(q1 + q2) / (w11 + w22 + 2. * w12));
+      return;
+    }
+  r1 = std::max(0., (w12 * q2 - w22 * q1) / det); // >= 0 but for round-off
+  r2 = std::max(0., (w12 * q1 - w11 * q2) / det);
+}
+
 /// Frictional: writes rn, rt and returns the status. Requires W symmetric positive definite.
 inline ContactStatus solve_signorini_coulomb(double un, double ut, double w_nn, double w_nt,
                                              double w_tt, double mu, double &rn, double &rt)

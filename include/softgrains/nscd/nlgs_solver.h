@@ -14,11 +14,14 @@ namespace softgrains
 /// The sweep loop stops when e_quad <= tolerance and e_max <= max_tolerance. The maximum norm
 /// measures each contact against the mean impulse rather than its own, so a contact that has
 /// just closed (r went from 0 to a finite value) keeps the loop going until it has settled.
+/// Without friction, a mutual node-to-segment pair (NodeContact::mate) is solved as one 2x2
+/// problem (docs/design.md, "Mutual node-to-segment pairs").
 struct NlgsSettings
 {
   double   tolerance     = 1e-5;
   double   max_tolerance = 1e-4;
   unsigned max_sweeps    = 2000;
+  bool     mutual_pairs  = true; ///< false: every contact on its own (for comparisons)
 };
 
 struct NlgsReport
