@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 using namespace softgrains;
@@ -41,4 +42,41 @@ TEST(LocalSolver, FrictionlessMatchesProjection)
 {
   EXPECT_DOUBLE_EQ(solve_signorini(-2., 4.), 0.5);
   EXPECT_DOUBLE_EQ(solve_signorini(1., 4.), 0.);
+}
+
+// The 2x2 frictionless problem of a mutual node-to-segment pair (solve_signorini_pair), checked
+// against the complementarity conditions themselves for random SPD W, from well conditioned to
+// nearly singular (the two rows of a mutual pair differ by O(offset)): r >= 0, y = q + W r >= 0,
+// y_i r_i = 0, to round-off relative to the data's scale.
+TEST(LocalSolver, PairSatisfiesSignorini)
+{
+  std::mt19937                           rng(7);
+  std::uniform_real_distribution<double> U(-1., 1.);
+  int cases[4] = {0, 0, 0, 0}; // open, first closed, second closed, both closed
+  for (int k = 0; k < 20000; ++k)
+    {
+      const double w11 = 0.1 + std::abs(U(rng)), w22 = 0.1 + std::abs(U(rng));
+      // correlation of the two rows: up to 1 - 1e-8 (nearly the same row)
+      const double c   = (k % 2 ? 1. - std::pow(10., -8. * std::abs(U(rng))) : U(rng)) * (U(rng) > 0 ? 1. : -1.);
+      const double w12 = c * std::sqrt(w11 * w22);
+      const double q1 = U(rng), q2 = U(rng);
+      double       r1, r2;
+      solve_signorini_pair(q1, q2, w11, w12, w22, r1, r2);
+      const double y1 = q1 + w11 * r1 + w12 * r2, y2 = q2 + w12 * r1 + w22 * r2;
+      // Round-off grows with the impulses, which grow like 1/det for nearly singular W.
+      const double tol = 1e-10 * (1. + std::abs(r1) + std::abs(r2));
+      EXPECT_GE(r1, 0.);
+      EXPECT_GE(r2, 0.);
+      EXPECT_GE(y1, -tol) << "k " << k << " c " << c;
+      EXPECT_GE(y2, -tol) << "k " << k << " c " << c;
+      EXPECT_NEAR(y1 * r1, 0., tol * (1. + r1));
+      EXPECT_NEAR(y2 * r2, 0., tol * (1. + r2));
+      ++cases[(r1 > 0.) + 2 * (r2 > 0.) == 3 ? 3 : (r1 > 0. ? 1 : (r2 > 0. ? 2 : 0))];
+    }
+  for (int s = 0; s < 4; ++s)
+    EXPECT_GT(cases[s], 100) << "every case exercised";
+  // Two copies of one row: only the sum is determined (any split solves it); it closes the gap.
+  double r1, r2;
+  solve_signorini_pair(-1., -1., 2., 2., 2., r1, r2);
+  EXPECT_NEAR(r1 + r2, 0.5, 1e-15);
 }

@@ -23,8 +23,9 @@ inline double solve_signorini(double un_free, double w_nn)
 /// complementarity problem  y = q + W r, y >= 0, r >= 0, y . r = 0  with W = [w11 w12; w12 w22]
 /// symmetric positive definite, q the two normal velocities without the pair's impulses. Its
 /// solution is unique; the four cases are tried in order: both open, only the first closed,
-/// only the second closed, both closed. Where the two rows are the same row to round-off
-/// (det W <= 1e-12 w11 w22), only the sum of the impulses is determined and it is split evenly.
+/// only the second closed, both closed. Where the two rows are the same row, one contact alone
+/// solves it (the first that does takes the whole impulse). If round-off defeats that too
+/// (det W <= 1e-12 w11 w22), the sum that closes the mean gap is split evenly.
 inline void solve_signorini_pair(double q1, double q2, double w11, double w12, double w22, double &r1, double &r2)
 {
   r1 = r2 = 0.;
