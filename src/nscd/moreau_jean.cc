@@ -353,7 +353,9 @@ NlgsReport MoreauJean::attempt(double h)
               const ContactBlock &B = blocks_[c.b];
               const unsigned      j = 2 * c.row_b;
               c.w_nn += B.W(j, j), c.w_nt += B.W(j, j + 1), c.w_tt += B.W(j + 1, j + 1);
-              if (c.mate != 0) // the mate is B's node on A's segment
+              // The first of a mutual pair holds the coupling (the NLGS solves the pair there);
+              // the mate is B's node on A's segment.
+              if (c.mate != 0 && &c < &node_contacts_[c.mate - 1])
                 {
                   const NodeContact &m = node_contacts_[c.mate - 1];
                   c.w_pair             = A.W(i, 2 * m.row_b) + B.W(j, 2 * m.row_a);

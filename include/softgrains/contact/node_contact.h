@@ -29,8 +29,8 @@ struct NodeContact
   double        rn = 0., rt = 0.;
   ContactStatus status = ContactStatus::open;
   /// 1 + index in the detection list of this contact's mutual partner (link_mutual_pairs), 0 if
-  /// none; w_pair: the normal-normal Delassus coupling of the two (the NLGS solves a
-  /// frictionless pair as one 2x2 problem).
+  /// none; w_pair: the normal-normal Delassus coupling of the two, set on the first of the pair
+  /// only (the NLGS solves a frictionless pair as one 2x2 problem there).
   std::uint32_t mate   = 0;
   double        w_pair = 0.;
 
