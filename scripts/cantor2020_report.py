@@ -1,8 +1,11 @@
 #!/usr/bin/python3
-"""Regenerates docs/cantor2020.md and docs/cantor2020/*.png from Cantor 2020 study run folders
-(compaction runs with 'Voronoi cells' on and 'Single-grain b' set), next to the paper's values.
-Usage: /usr/bin/python3 scripts/cantor2020_report.py [--single-grain CALIBRATION_DIR] RUN_DIR [RUN_DIR ...]
-(the calibration run of the study's mesh template gives Fig. 5: scripts/run_cantor2020.sh makes it)."""
+"""Regenerates docs/NAME.md and docs/NAME/*.png from Cantor 2020 study run folders (compaction runs
+with 'Voronoi cells' on and 'Single-grain b' set), next to the paper's values.
+Usage: /usr/bin/python3 scripts/cantor2020_report.py [--name NAME] [--single-grain CALIBRATION_DIR] RUN_DIR [RUN_DIR ...]
+NAME defaults to cantor2020 (the full study); scripts/run_cantor2020.sh uses cantor2020_reduced and
+cantor2020_mid for the smaller studies. A run folder needs summary.json and compaction.csv only (the
+copies the sweep keeps in data/cantor2020/ are enough). The calibration run of the study's mesh
+template gives Fig. 5: scripts/run_cantor2020.sh makes it."""
 import csv
 import json
 import os
@@ -66,9 +69,12 @@ def eq2(phi, Z, phi0, Z0):
 
 
 def main(args):
-    single = None
-    if len(args) >= 2 and args[0] == "--single-grain":
-        single = load_single(args[1])
+    single, name = None, "cantor2020"
+    while len(args) >= 2 and args[0] in ("--single-grain", "--name"):
+        if args[0] == "--name":
+            name = args[1]
+        else:
+            single = load_single(args[1])
         args = args[2:]
     runs = args
     missing = [r for r in runs if not os.path.exists(os.path.join(r, "summary.json"))]
@@ -78,7 +84,7 @@ def main(args):
     if not data:
         print("no runs given")
         return 1
-    out_dir = os.path.join(DOCS, "cantor2020")
+    out_dir = os.path.join(DOCS, name)
     os.makedirs(out_dir, exist_ok=True)
     figs = []
 
@@ -163,8 +169,8 @@ def main(args):
     figure("fig6_voronoi.png", "Fig. 6: Voronoi strain against the macroscopic strain", "eps_v = -ln(phi0/phi)",
            "mean Voronoi strain <eps_c,l>", fig6)
 
-    for name, fig in figs:
-        save(fig, os.path.join(out_dir, name))
+    for fig_name, fig in figs:
+        save(fig, os.path.join(out_dir, fig_name))
 
     sizes = sorted({d["summary"]["n_grains"] for d in data})
     lines = ["# Cantor et al. 2020 compaction study", "",
@@ -218,9 +224,9 @@ def main(args):
                            "%d of %d states; median ratio %.2f" % (inside, len(r), np.median(r)), inside == len(r)))
     mus = [d["mu"] for d in done]
     if len(done) >= 3:
-        for key, name in (("phi0", "phi0"), ("Z0", "Z0")):
+        for key, label in (("phi0", "phi0"), ("Z0", "Z0")):
             v = [d["summary"]["analysis"]["z_phi"][key] for d in done]
-            checks.append(("%s falls with mu (paper's trend)" % name, ", ".join("%.3f" % x for x in v),
+            checks.append(("%s falls with mu (paper's trend)" % label, ", ".join("%.3f" % x for x in v),
                            all(b <= a for a, b in zip(v, v[1:]))))
         v = [pm[round(m, 3)] for m in mus]
         checks.append(("phi_max falls with mu (paper's trend)", ", ".join("%.4f" % x for x in v),
@@ -233,8 +239,8 @@ def main(args):
     lines += ["| %s | %s | %s |" % (c, m, "yes" if ok else "**no**") for c, m, ok in checks]
 
     lines += ["", "## Figures", ""]
-    for name, _ in figs:
-        lines.append("![%s](cantor2020/%s)" % (name, name))
+    for fig_name, _ in figs:
+        lines.append("![%s](%s/%s)" % (fig_name, name, fig_name))
         lines.append("")
 
     lines += ["## Strains: Voronoi cells and branch lengths", "",
@@ -269,7 +275,7 @@ def main(args):
                     st["K_eq2_over_E"], "%.3f" % (K3 / st["K_over_E"]) if K3 > 0 else "-",
                     "%.3f" % (P4 / st["P_over_E"]) if P4 > 0 else "-"))
     text = "\n".join(lines) + "\n"
-    path = os.path.join(DOCS, "cantor2020.md")
+    path = os.path.join(DOCS, name + ".md")
     tmp = path + ".tmp"
     with open(tmp, "w") as f:
         f.write(text)

@@ -1,32 +1,63 @@
 #!/usr/bin/env bash
 # The Cantor et al. 2020 study (issue #4): the five grain frictions of one study size as
 # independent runs, then the report.
-#   scripts/run_cantor2020.sh [reduced|mid|full] [parallel jobs, default 1]
+#   scripts/run_cantor2020.sh [reduced|mid|full] [parallel jobs, default 1] [frictions, default "0 0.2 0.4 0.6 0.8"]
+# (a subset of the frictions runs only those, e.g. "0.6 0.8"; the report still shows all done so far)
 # Runs whose summary.json is complete are skipped; an interrupted run continues from its
-# checkpoint (--resume), so an interrupted sweep loses at most a few minutes. Output: results/cantor2020/<size>_mu<mu>/, docs/cantor2020.md and
-# docs/cantor2020/*.png.
+# checkpoint (--resume), so an interrupted sweep loses at most a few minutes. Output:
+# results/cantor2020/<size>_mu<mu>/ (everything: log, snapshots, checkpoint; not in git), and the
+# report docs/cantor2020.md (full) or docs/cantor2020_<size>.md with its figures.
+# A complete run's summary.json and compaction.csv (all the report reads, a few kB) are copied to
+# data/cantor2020/<size>_mu<mu>/, which is in git: a sweep longer than one machine's life is
+# finished piecewise, and the report always has every friction completed so far.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 size="${1:-reduced}"
 jobs="${2:-1}"
+frictions="${3:-0 0.2 0.4 0.6 0.8}"
 case "$size" in reduced|mid|full) ;; *) echo "usage: $0 [reduced|mid|full] [jobs]" >&2; exit 2 ;; esac
 [[ "$jobs" =~ ^[1-9][0-9]*$ ]] || { echo "$0: jobs must be a positive integer, got '$jobs'" >&2; exit 2; }
+for mu in $frictions; do
+  case "$mu" in 0|0.2|0.4|0.6|0.8) ;; *) echo "$0: frictions are among 0 0.2 0.4 0.6 0.8 (the study's), got '$mu'" >&2; exit 2 ;; esac
+done
 # Builds what is missing or out of date (incremental; seconds when nothing changed): a stale
 # binary would not know the cases' newer parameters.
 "$here/scripts/setup.sh" > /dev/null
 cd "$here"
+complete() { [ -f "$1/summary.json" ] && grep -q '"complete": true' "$1/summary.json"; }
+# Copies a complete run's report inputs ($2...) from results/ to data/ (temporary names, then
+# renamed: an interrupted copy leaves no half file under the real name).
+archive() {
+  local from="$1" to="data/cantor2020/$(basename "$1")" f
+  shift
+  mkdir -p "$to"
+  for f in "$@" summary.json; do # summary.json last: it marks the copy complete
+    [ -f "$from/$f" ] || [ "$f" != provenance.txt ] || continue # older runs have none
+    cp "$from/$f" "$to/.$f.tmp" && mv "$to/.$f.tmp" "$to/$f"
+  done
+  echo "cantor2020: $from archived in $to"
+}
+export -f complete archive
 run_one() {
   local mu="$1" out="results/cantor2020/${size}_mu$1"
-  if [ -f "$out/summary.json" ] && grep -q '"complete": true' "$out/summary.json"; then
-    echo "cantor2020: $out is complete, skipped"
+  if complete "data/cantor2020/${size}_mu$1"; then
+    echo "cantor2020: data/cantor2020/${size}_mu$1 is complete, skipped"
+    return 0
+  fi
+  if complete "$out"; then
+    archive "$out" compaction.csv provenance.txt
     return 0
   fi
   echo "cantor2020: running mu = $mu -> $out"
+  mkdir -p "$out"
+  # Provenance: the code each start or resume ran (the binary was just built from this tree).
+  echo "$(date -u +%FT%TZ) $(git rev-parse --short HEAD 2>/dev/null || echo unknown)$(git diff --quiet HEAD 2>/dev/null || echo ' (uncommitted changes)') $(nproc) cores" >> "$out/provenance.txt"
   local rc=0
   build/softgrains "cases/cantor2020/$size.prm" --set "Materials/Grain friction=$mu" --set "Output/Directory=$out" \
     --set "Threads=$threads" --resume > /dev/null || rc=$?
   if [ "$rc" -eq 0 ]; then
     echo "cantor2020: mu = $mu done"
+    archive "$out" compaction.csv provenance.txt
   elif [ "$rc" -eq 130 ]; then # SIGINT/SIGTERM: the checkpoint was written
     echo "cantor2020: mu = $mu interrupted; the same command resumes it"
     return 1
@@ -43,12 +74,24 @@ export size threads
 # Fig. 5: the single grain of the study's mesh template between four walls (seconds).
 mesh="$(sed -n 's/^ *set Mesh *= *//p' "cases/cantor2020/$size.prm")"
 single="results/cantor2020/${size}_single_grain"
-if ! { [ -f "$single/summary.json" ] && grep -q '"complete": true' "$single/summary.json"; }; then
-  echo "cantor2020: single-grain calibration of $mesh -> $single"
-  build/softgrains cases/single_grain_calibration.prm --set "Deformable grains/Mesh=$mesh" \
-    --set "Output/Directory=$single" > /dev/null
+if ! complete "data/cantor2020/${size}_single_grain"; then
+  if ! complete "$single"; then
+    echo "cantor2020: single-grain calibration of $mesh -> $single"
+    build/softgrains cases/single_grain_calibration.prm --set "Deformable grains/Mesh=$mesh" \
+      --set "Output/Directory=$single" > /dev/null
+  fi
+  archive "$single" calibration.csv
 fi
 status=0
-printf '%s\n' 0 0.2 0.4 0.6 0.8 | xargs -P "$jobs" -I{} bash -c 'run_one {}' || status=$?
-/usr/bin/python3 scripts/cantor2020_report.py --single-grain "$single" results/cantor2020/"${size}"_mu*
+printf '%s\n' $frictions | xargs -P "$jobs" -I{} bash -c 'run_one {}' || status=$?
+# The report: the archived complete runs, and the partial ones still in results/.
+runs=()
+for mu in 0 0.2 0.4 0.6 0.8; do
+  if complete "data/cantor2020/${size}_mu$mu"; then runs+=("data/cantor2020/${size}_mu$mu")
+  elif [ -f "results/cantor2020/${size}_mu$mu/summary.json" ]; then runs+=("results/cantor2020/${size}_mu$mu")
+  fi
+done
+name=cantor2020
+[ "$size" = full ] || name="cantor2020_$size"
+/usr/bin/python3 scripts/cantor2020_report.py --name "$name" --single-grain "data/cantor2020/${size}_single_grain" "${runs[@]}"
 exit "$status"
