@@ -86,9 +86,9 @@ void solve_pair(NodeContact &c, NodeContact &m, std::vector<ContactBlock> &block
   solve_signorini_pair(q1, q2, c.w_nn, c.w_pair, m.w_nn, r1, r2);
   const double d1 = r1 - c.rn, d2 = r2 - m.rn;
   if (d1 != 0.)
-    A.apply(c.row_a, d1, 0.), B.apply(c.row_b, d1, 0.);
+    A.apply_normal(c.row_a, d1), B.apply_normal(c.row_b, d1);
   if (d2 != 0.)
-    B.apply(m.row_a, d2, 0.), A.apply(m.row_b, d2, 0.);
+    B.apply_normal(m.row_a, d2), A.apply_normal(m.row_b, d2);
   c.rn = r1, m.rn = r2;
   c.status = r1 > 0. ? ContactStatus::stick : ContactStatus::open;
   m.status = r2 > 0. ? ContactStatus::stick : ContactStatus::open;
@@ -135,11 +135,16 @@ void sweep(std::vector<NodeContact> &contacts, std::vector<Vec3> &v, std::vector
       const double dn = rn - c.rn, dt = rt - c.rt;
       if (dn != 0. || dt != 0.)
         {
-          A.apply(c.row_a, dn, dt);
+          if constexpr (Friction)
+            A.apply(c.row_a, dn, dt);
+          else
+            A.apply_normal(c.row_a, dn);
           if (rb)
             v[c.b] += c.gn_b * dn + c.gt_b * dt;
-          else
+          else if constexpr (Friction)
             blocks[c.b].apply(c.row_b, dn, dt);
+          else
+            blocks[c.b].apply_normal(c.row_b, dn);
         }
       c.rn = rn;
       c.rt = rt;

@@ -66,6 +66,12 @@ struct ContactBlock
     r(2 * k) += dn;
     r(2 * k + 1) += dt;
   }
+  /// The same for a normal impulse only (frictionless scenes): one column instead of two.
+  void apply_normal(unsigned k, double dn)
+  {
+    u += W.col(2 * k) * dn;
+    r(2 * k) += dn;
+  }
   /// v_free + G r.
   Eigen::VectorXd velocity(const Eigen::VectorXd &v_free) const { return rows.empty() ? v_free : Eigen::VectorXd(v_free + G * r); }
 };
