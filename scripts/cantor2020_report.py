@@ -64,6 +64,28 @@ def eq7(phi, b, z, phi_max):
     return b * phi ** 2 * Z / (2 * np.pi * (phi_max - phi))
 
 
+def difference_quotient_bias(d):
+    """The measured K is a difference quotient, (P_k+1 - P_k-1) / (eps_k+1 - eps_k-1) (one-sided at
+    the ends; compaction_driver.cc), over levels a factor 2 apart in P. Its own error, estimated on
+    the run's fitted Eq. 6: the same quotient of Eq. 6 at the measured phi and eps_v, over Eq. 6's
+    exact dP/d eps_v = phi dP/dphi. 1 where the spacing resolves the curve; far from 1 next to
+    phi_max, where Eq. 6 and Eq. 7 diverge."""
+    a = d["summary"]["analysis"]
+    if a["eq6"]["phi_max"] <= 0:
+        return np.full(len(d["phi"]), np.nan)
+    b, z, pm = a["eq6"]["b"], a["z_phi"], a["eq6"]["phi_max"]
+    phi, e = d["phi"], d["eps_v"]
+    P6 = eq6(phi, b, z, pm)
+    n, out = len(phi), np.full(len(phi), np.nan)
+    for k in range(n):
+        i, j = max(k - 1, 0), min(k + 1, n - 1)
+        dphi = 1e-7 * (pm - phi[k])
+        exact = phi[k] * (eq6(phi[k] + dphi, b, z, pm) - eq6(phi[k] - dphi, b, z, pm)) / (2 * dphi)
+        if j > i and e[j] != e[i] and exact > 0 and phi[k] > z["phi0"]:
+            out[k] = (P6[j] - P6[i]) / (e[j] - e[i]) / exact
+    return out
+
+
 def eq2(phi, Z, phi0, Z0):
     return (Z * phi / np.pi) * (1.25 - phi0 / (2 * phi)) - Z0 * phi / (4 * np.pi)
 
@@ -204,7 +226,7 @@ def main(args):
     # Acceptance against the paper (issue #4), on the complete runs only (a partial curve has no
     # top to fit phi_max on, and no K).
     done = [d for d in data if d["summary"].get("complete")]
-    checks = []
+    checks, info = [], []
     for d in done:
         z = d["summary"]["analysis"]["z_phi"]
         checks.append(("alpha within 25 %% of 0.5, mu = %g" % d["mu"], "%.3f" % z["alpha"],
@@ -222,6 +244,16 @@ def main(args):
             inside = sum(abs(x - 1) <= TOL["eq7"] for x in r)
             checks.append(("Eq. 7 within 20 %% of the measured K, mu = %g" % d["mu"],
                            "%d of %d states; median ratio %.2f" % (inside, len(r), np.median(r)), inside == len(r)))
+            # The same where the difference quotient resolves the curve (its bias on Eq. 6
+            # within 10 %), as information: the check above stays the issue's.
+            bias = difference_quotient_bias(d)
+            r2 = [st["K_eq7_over_E"] / st["K_over_E"] for st, q in zip(d["summary"]["states"][1:], bias[1:])
+                  if st["K_over_E"] > 0 and st["K_eq7_over_E"] > 0 and abs(q - 1) <= 0.10]
+            if r2:
+                inside2 = sum(abs(x - 1) <= TOL["eq7"] for x in r2)
+                info.append("mu = %g: Eq. 7 within 20 %% of the measured K at %d of the %d states where the "
+                            "difference quotient is within 10 %% on Eq. 6 (median ratio %.2f)." % (
+                                d["mu"], inside2, len(r2), np.median(r2)))
     mus = [d["mu"] for d in done]
     if len(done) >= 3:
         for key, label in (("phi0", "phi0"), ("Z0", "Z0")):
@@ -237,6 +269,11 @@ def main(args):
                   "mu = " + ", ".join("%g" % d["mu"] for d in done) if done else "none yet"), "",
               "| check | measured | holds |", "|---|---|---|"]
     lines += ["| %s | %s | %s |" % (c, m, "yes" if ok else "**no**") for c, m, ok in checks]
+    if info:
+        lines += ["", "The measured K is a difference quotient over levels a factor 2 apart in P; on the fitted "
+                  "Eq. 6 the same quotient is off its exact derivative by the factor in the last column of "
+                  "the K table below (up to 10-20 % near the top, far more at the last state). Where it is "
+                  "within 10 %:", ""] + ["- " + x for x in info]
 
     lines += ["", "## Figures", ""]
     for fig_name, _ in figs:
@@ -263,17 +300,19 @@ def main(args):
     lines += ["", "## Eq. 2, 3, 4 and 7 against the measured bulk modulus and pressure", "",
               "Eq. 3 and Eq. 4: the single grain at the same volumetric strain (b and phi_p,max of the "
               "calibration of the same template), times Z phi / (2 pi).", "",
-              "| mu | phi | K/E measured | Eq. 7 | Eq. 7 / measured | Eq. 2 | Eq. 3 / measured | Eq. 4 P / P |",
-              "|---|---|---|---|---|---|---|---|"]
+              "| mu | phi | K/E measured | Eq. 7 | Eq. 7 / measured | Eq. 2 | Eq. 3 / measured | Eq. 4 P / P | "
+              "difference quotient / dP/d eps_v, on Eq. 6 |",
+              "|---|---|---|---|---|---|---|---|---|"]
     for d in data:
-        for st in d["summary"]["states"]:
+        bias = difference_quotient_bias(d)
+        for st, q in zip(d["summary"]["states"], bias):
             if st["K_over_E"] > 0:
                 K3, P4 = st.get("K_eq3_over_E", 0.), st.get("P_eq4_over_E", 0.)
-                lines.append("| %g | %.4f | %.4g | %.4g | %s | %.4g | %s | %s |" % (
+                lines.append("| %g | %.4f | %.4g | %.4g | %s | %.4g | %s | %s | %s |" % (
                     d["mu"], st["phi"], st["K_over_E"], st["K_eq7_over_E"],
                     "%.3f" % (st["K_eq7_over_E"] / st["K_over_E"]) if st["K_eq7_over_E"] > 0 else "-",
                     st["K_eq2_over_E"], "%.3f" % (K3 / st["K_over_E"]) if K3 > 0 else "-",
-                    "%.3f" % (P4 / st["P_over_E"]) if P4 > 0 else "-"))
+                    "%.3f" % (P4 / st["P_over_E"]) if P4 > 0 else "-", "%.3f" % q if np.isfinite(q) else "-"))
     text = "\n".join(lines) + "\n"
     path = os.path.join(DOCS, name + ".md")
     tmp = path + ".tmp"

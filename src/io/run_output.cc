@@ -180,6 +180,7 @@ std::string RunOutput::json(const Scene &scene, const MoreauJean &stepper, doubl
 void RunOutput::record(const StableState &state, const Scene &scene, const MoreauJean &stepper)
 {
   states_.push_back(state);
+  fill_bulk_modulus(states_); // K of the states so far (the last one one-sided until the next)
   write_state("compaction.csv", csv(), json(scene, stepper, state.wall_time, false), scene, stepper);
 }
 

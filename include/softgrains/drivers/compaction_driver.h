@@ -53,9 +53,12 @@ struct StableState
   /// voronoi_strain_weighted the mean weighted by V_l,0 (equal to eps_v to first order),
   /// voronoi_strain_sd the spread. Bulk
   /// modulus K = dP/d eps_v by centred differences over neighbouring states (one-sided at the
-  /// ends), filled after the run.
+  /// ends; fill_bulk_modulus), filled when the state is recorded and again after the run.
   double           eps_v = 0., voronoi_strain = 0., voronoi_strain_weighted = 0., voronoi_strain_sd = 0., K_over_E = 0.;
 };
+
+/// K = dP/d eps_v of each state: (P_k+1 - P_k-1) / (eps_k+1 - eps_k-1), one-sided at the ends.
+void fill_bulk_modulus(std::vector<StableState> &states);
 
 /// Where a compaction run stands: with the stepper's state (MoreauJean::save_state), enough to
 /// resume it exactly.
