@@ -249,3 +249,45 @@ TEST(Checkpoint, ResultsDoNotDependOnTheThreadCount)
     }
   expect_same(run[0], run[1]);
 }
+
+TEST(Checkpoint, ResumedRunReadsTheRigidPreparation)
+{
+  // A resumed run with Preparation = rigid reads the prepared disks from <dir>/preparation
+  // instead of repeating the preparation (minutes at 1500 grains), and ends as the first run.
+  const auto dir = std::filesystem::temp_directory_path() / "softgrains_test_preparation";
+  std::filesystem::remove_all(dir);
+  const RunParameters p = parameters("prep", deformable_case,
+                                     {"Compaction/Preparation=rigid", "Compaction/Pressure levels=1e-3", "Output/Directory=" + dir.string(),
+                                      "Output/Snapshots=false", "Output/Plots=false"});
+  ASSERT_EQ(run_case(p), 0);
+  const std::string prep = preparation_path(dir.string());
+  ASSERT_TRUE(std::filesystem::exists(prep));
+  const auto read = [](const std::filesystem::path &f) {
+    std::ifstream     in(f, std::ios::binary);
+    std::stringstream b;
+    b << in.rdbuf();
+    return b.str();
+  };
+  const std::string first_csv = read(dir / "compaction.csv");
+
+  DiskSample sample = initial_sample(p), prepared = sample;
+  ASSERT_TRUE(read_preparation(prep, p.fingerprint, prepared));
+  double moved = 0.;
+  for (std::size_t i = 0; i < sample.centres.size(); ++i)
+    moved = std::max(moved, (prepared.centres[i] - sample.centres[i]).norm());
+  EXPECT_GT(moved, 0.); // the compacted disks, not the deposit
+  const RunParameters other = parameters("prep", deformable_case, {"Materials/Grain friction=0.2"});
+  EXPECT_FALSE(read_preparation(prep, other.fingerprint, prepared)); // then the preparation is repeated
+
+  // Resuming the finished run from its last checkpoint: the preparation is read, not repeated.
+  ASSERT_EQ(run_case(p, true), 0);
+  const std::string log = read(dir / "log");
+  EXPECT_NE(log.find("rigid preparation read from " + prep), std::string::npos) << log;
+  EXPECT_EQ(log.find("repeating the rigid preparation"), std::string::npos);
+  EXPECT_EQ(read(dir / "compaction.csv"), first_csv);
+
+  const std::string bytes = read(prep);
+  std::ofstream(prep, std::ios::binary | std::ios::trunc) << bytes.substr(0, bytes.size() - 5);
+  EXPECT_THROW(read_preparation(prep, p.fingerprint, prepared), InputError);
+  std::filesystem::remove_all(dir);
+}

@@ -172,11 +172,24 @@ int run_case(const RunParameters &p, bool resume)
   RunOutput         out(p, resuming);
   if (p.deformable && p.rigid_preparation)
     {
-      // Deterministic: a resumed run repeats it to rebuild the grains' reference positions
-      // (the checkpoint checks them).
-      if (resuming)
-        out.log() << "repeating the rigid preparation to rebuild the grains\n";
-      scene = prepared_scene(p, sample, out.log());
+      // A resumed run reads the prepared disks back (the checkpoint checks the grains'
+      // reference positions against them); without the file it repeats the preparation, which
+      // is deterministic.
+      const std::string prep     = preparation_path(out.directory());
+      DiskSample        prepared = sample;
+      if (resuming && read_preparation(prep, p.fingerprint, prepared))
+        {
+          out.log() << "rigid preparation read from " << prep << "\n";
+          scene = build_scene(p, prepared);
+        }
+      else
+        {
+          if (resuming)
+            out.log() << "repeating the rigid preparation to rebuild the grains\n";
+          prepared = prepare_rigid(p, sample, out.log());
+          write_preparation(prep, p.fingerprint, prepared);
+          scene = build_scene(p, prepared);
+        }
     }
   MoreauJean        stepper(scene, p.time, p.nlgs, p.newton);
   CompactionDriver  driver(scene, stepper, p.compaction, p.observables, out.log());

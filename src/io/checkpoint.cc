@@ -2,6 +2,7 @@
 #include <softgrains/io/binary_stream.h>
 #include <softgrains/io/checkpoint.h>
 #include <softgrains/io/parameters.h>
+#include <softgrains/scene/sample_generation.h>
 
 #include <csignal>
 #include <fstream>
@@ -21,6 +22,7 @@ extern "C" void on_signal(int sig)
 
 constexpr char     magic[8] = {'S', 'G', 'C', 'K', 'P', 'T', '\0', '\0'};
 constexpr unsigned version  = 4; // 2: total Newton iterations; 3: total factorisations; 4: last step size
+constexpr char     prep_magic[8] = {'S', 'G', 'P', 'R', 'E', 'P', '\0', '\0'};
 
 /// Every field of a StableState, once, for both directions (f is put or get).
 template <class State, class F>
@@ -130,5 +132,38 @@ CompactionProgress read_checkpoint(const std::string &path, const std::string &f
   if (!in.at_end())
     throw InputError(in.source() + ": unexpected bytes after the end");
   return p;
+}
+
+std::string preparation_path(const std::string &run_directory) { return run_directory + "/preparation"; }
+
+void write_preparation(const std::string &path, const std::string &fingerprint, const DiskSample &prepared)
+{
+  BinaryOut out;
+  for (char c : prep_magic)
+    out.put(c);
+  out.put(fingerprint);
+  out.put(prepared.centres), out.put(prepared.radii), out.put(prepared.width), out.put(prepared.height);
+  write_file_atomically(path, out.bytes());
+}
+
+bool read_preparation(const std::string &path, const std::string &fingerprint, DiskSample &prepared)
+{
+  std::ifstream file(path, std::ios::binary);
+  if (!file)
+    return false;
+  std::ostringstream bytes;
+  bytes << file.rdbuf();
+  BinaryIn in(bytes.str(), "preparation '" + path + "'");
+  for (char c : prep_magic)
+    if (in.get<char>() != c)
+      throw InputError(in.source() + ": not a softgrains preparation file");
+  if (in.get<std::string>() != fingerprint)
+    return false;
+  DiskSample s;
+  in.get(s.centres), in.get(s.radii), in.get(s.width), in.get(s.height);
+  if (!in.at_end() || s.centres.size() != s.radii.size() || s.centres.size() != prepared.centres.size())
+    throw InputError(in.source() + ": corrupt (not the case's number of grains, or bytes after the end)");
+  prepared = s;
+  return true;
 }
 } // namespace softgrains

@@ -12,6 +12,7 @@ namespace softgrains
 {
 class BinaryOut;
 class BinaryIn;
+struct DiskSample;
 
 /// SIGINT and SIGTERM (Ctrl-C, a batch system's time limit) set a flag instead of killing the
 /// process; the compaction driver checks it after every step, writes a checkpoint and stops.
@@ -32,4 +33,14 @@ void write_checkpoint(const std::string &path, const std::string &fingerprint, c
 /// is not a checkpoint of this case (with the first parameter line that differs).
 CompactionProgress read_checkpoint(const std::string &path, const std::string &fingerprint, MoreauJean &stepper,
                                    const std::function<void(BinaryIn &)> &output_state = {});
+
+/// <run folder>/preparation: the disks as the rigid preparation left them (the deformable
+/// grains' reference positions), written once after the preparation, atomically, with the
+/// parameters' fingerprint. A resumed run reads it instead of repeating the preparation (10-15
+/// minutes at 1500 grains).
+std::string preparation_path(const std::string &run_directory);
+void        write_preparation(const std::string &path, const std::string &fingerprint, const DiskSample &prepared);
+/// False when there is no such file or it was written for other parameters (then the
+/// preparation is repeated); throws InputError naming the file when it is corrupt.
+bool read_preparation(const std::string &path, const std::string &fingerprint, DiskSample &prepared);
 } // namespace softgrains
