@@ -9,7 +9,10 @@
 # report docs/cantor2020.md (full) or docs/cantor2020_<size>.md with its figures.
 # A complete run's summary.json and compaction.csv (all the report reads, a few kB) are copied to
 # data/cantor2020/<size>_mu<mu>/, which is in git: a sweep longer than one machine's life is
-# finished piecewise, and the report always has every friction completed so far.
+# finished piecewise, and the report always has every friction completed so far. A run that is
+# stopped part-way can be carried to another machine the same way: pack its checkpoint with
+#   tar -cJf data/cantor2020/checkpoints/<size>_mu<mu>.tar.xz -C results/cantor2020/<size>_mu<mu> checkpoint preparation log provenance.txt
+# (about 5 MB at full size); a run with no checkpoint of its own is resumed from that pack.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 size="${1:-reduced}"
@@ -22,7 +25,8 @@ for mu in $frictions; do
 done
 # Builds what is missing or out of date (incremental; seconds when nothing changed): a stale
 # binary would not know the cases' newer parameters.
-"$here/scripts/setup.sh" > /dev/null
+mkdir -p "$here/results"
+"$here/scripts/setup.sh" > "$here/results/setup.log" 2>&1 || { cat "$here/results/setup.log"; exit 1; }
 cd "$here"
 complete() { [ -f "$1/summary.json" ] && grep -q '"complete": true' "$1/summary.json"; }
 # Copies a complete run's report inputs ($2...) from results/ to data/ (temporary names, then
@@ -39,17 +43,21 @@ archive() {
 }
 export -f complete archive
 run_one() {
-  local mu="$1" out="results/cantor2020/${size}_mu$1"
+  local mu="$1" out="results/cantor2020/${size}_mu$1" pack="data/cantor2020/checkpoints/${size}_mu$1.tar.xz"
   if complete "data/cantor2020/${size}_mu$1"; then
     echo "cantor2020: data/cantor2020/${size}_mu$1 is complete, skipped"
     return 0
   fi
   if complete "$out"; then
     archive "$out" compaction.csv provenance.txt
+    rm -f "$pack"
     return 0
   fi
   echo "cantor2020: running mu = $mu -> $out"
   mkdir -p "$out"
+  if [ ! -f "$out/checkpoint" ] && [ -f "$pack" ]; then
+    tar -xJf "$pack" -C "$out" && echo "cantor2020: $out resumes from $pack"
+  fi
   # Provenance: the code each start or resume ran (the binary was just built from this tree).
   echo "$(date -u +%FT%TZ) $(git rev-parse --short HEAD 2>/dev/null || echo unknown)$(git diff --quiet HEAD 2>/dev/null || echo ' (uncommitted changes)') $(nproc) cores" >> "$out/provenance.txt"
   local rc=0
@@ -58,6 +66,7 @@ run_one() {
   if [ "$rc" -eq 0 ]; then
     echo "cantor2020: mu = $mu done"
     archive "$out" compaction.csv provenance.txt
+    if [ -f "$pack" ]; then rm -f "$pack" && echo "cantor2020: $pack removed (the run is complete)"; fi
   elif [ "$rc" -eq 130 ]; then # SIGINT/SIGTERM: the checkpoint was written
     echo "cantor2020: mu = $mu interrupted; the same command resumes it"
     return 1
