@@ -6,6 +6,7 @@
 
 #include <csignal>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 namespace softgrains
@@ -23,6 +24,27 @@ extern "C" void on_signal(int sig)
 constexpr char     magic[8] = {'S', 'G', 'C', 'K', 'P', 'T', '\0', '\0'};
 constexpr unsigned version  = 4; // 2: total Newton iterations; 3: total factorisations; 4: last step size
 constexpr char     prep_magic[8] = {'S', 'G', 'P', 'R', 'E', 'P', '\0', '\0'};
+
+void put_stamp(BinaryOut &out, const char (&stamp)[8])
+{
+  for (char c : stamp)
+    out.put(c);
+}
+
+/// The file's bytes after its 8-byte stamp (checked), or nothing when it cannot be opened.
+std::optional<BinaryIn> open_stamped(const std::string &path, const char (&stamp)[8], const std::string &what)
+{
+  std::ifstream file(path, std::ios::binary);
+  if (!file)
+    return std::nullopt;
+  std::ostringstream bytes;
+  bytes << file.rdbuf();
+  BinaryIn in(bytes.str(), what + " '" + path + "'");
+  for (char c : stamp)
+    if (in.get<char>() != c)
+      throw InputError(in.source() + ": not a softgrains " + what);
+  return in;
+}
 
 /// Every field of a StableState, once, for both directions (f is put or get).
 template <class State, class F>
@@ -81,8 +103,7 @@ void write_checkpoint(const std::string &path, const std::string &fingerprint, c
                       const CompactionProgress &progress, const std::function<void(BinaryOut &)> &output_state)
 {
   BinaryOut out;
-  for (char c : magic)
-    out.put(c);
+  put_stamp(out, magic);
   out.put(version);
   out.put(fingerprint);
   stepper.save_state(out);
@@ -101,15 +122,10 @@ void write_checkpoint(const std::string &path, const std::string &fingerprint, c
 CompactionProgress read_checkpoint(const std::string &path, const std::string &fingerprint, MoreauJean &stepper,
                                    const std::function<void(BinaryIn &)> &output_state)
 {
-  std::ifstream file(path, std::ios::binary);
-  if (!file)
+  std::optional<BinaryIn> opened = open_stamped(path, magic, "checkpoint");
+  if (!opened)
     throw InputError("checkpoint '" + path + "' cannot be read");
-  std::ostringstream bytes;
-  bytes << file.rdbuf();
-  BinaryIn in(bytes.str(), "checkpoint '" + path + "'");
-  for (char c : magic)
-    if (in.get<char>() != c)
-      throw InputError(in.source() + ": not a softgrains checkpoint");
+  BinaryIn &in = *opened;
   in.version = in.get<unsigned>();
   if (in.version < 1 || in.version > version)
     throw InputError(in.source() + ": format version " + std::to_string(in.version) + ", this build reads versions 1 to " +
@@ -139,8 +155,7 @@ std::string preparation_path(const std::string &run_directory) { return run_dire
 void write_preparation(const std::string &path, const std::string &fingerprint, const DiskSample &prepared)
 {
   BinaryOut out;
-  for (char c : prep_magic)
-    out.put(c);
+  put_stamp(out, prep_magic);
   out.put(fingerprint);
   out.put(prepared.centres), out.put(prepared.radii), out.put(prepared.width), out.put(prepared.height);
   write_file_atomically(path, out.bytes());
@@ -148,15 +163,10 @@ void write_preparation(const std::string &path, const std::string &fingerprint, 
 
 bool read_preparation(const std::string &path, const std::string &fingerprint, DiskSample &prepared)
 {
-  std::ifstream file(path, std::ios::binary);
-  if (!file)
+  std::optional<BinaryIn> opened = open_stamped(path, prep_magic, "preparation file");
+  if (!opened)
     return false;
-  std::ostringstream bytes;
-  bytes << file.rdbuf();
-  BinaryIn in(bytes.str(), "preparation '" + path + "'");
-  for (char c : prep_magic)
-    if (in.get<char>() != c)
-      throw InputError(in.source() + ": not a softgrains preparation file");
+  BinaryIn &in = *opened;
   if (in.get<std::string>() != fingerprint)
     return false;
   DiskSample s;
