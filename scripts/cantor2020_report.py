@@ -123,8 +123,8 @@ def main(args):
     def fig2(ax):
         for d in data:
             a = d["summary"]["analysis"]
-            ax.semilogx(d["P"], d["phi"], "o", label="mu = %g" % d["mu"])
-            if a["eq6"]["phi_max"] > 0:
+            ax.semilogx(d["P"], d["phi"], "o", label="mu = %g%s" % (d["mu"], "" if d["summary"].get("complete") else " (partial)"))
+            if a["eq6"]["phi_max"] > 0 and d["summary"].get("complete"):
                 x = np.linspace(d["phi"][0], min(a["eq6"]["phi_max"] - 1e-4, d["phi"].max() + 0.01), 200)
                 ax.semilogx(eq6(x, a["eq6"]["b"], a["z_phi"], a["eq6"]["phi_max"]), x, "-",
                             color=ax.lines[-1].get_color())
@@ -207,11 +207,14 @@ def main(args):
         s, a = d["summary"], d["summary"]["analysis"]
         z, e6 = a["z_phi"], a["eq6"]
         paper = PAPER["phi_max"].get(round(d["mu"], 3))
-        lines.append("| %g | `%s` | %s | %d (%d) | %.4f–%.4f | %.3f | %.2f | %.3f | %.3f | %.4f%s | %.3f | %.1e | %.1e | %.0f | %s |" % (
+        # phi_max of a partial curve is an extrapolation from its low states: not shown.
+        pm_text = ("%.4f%s" % (e6["phi_max"], " (%.3f)" % paper if paper else "")) if s.get("complete") else \
+            "- (partial curve)"
+        lines.append("| %g | `%s` | %s | %d (%d) | %.4f–%.4f | %.3f | %.2f | %.3f | %.3f | %s | %.3f | %.1e | %.1e | %.0f | %s |" % (
             d["mu"], os.path.relpath(d["run"], os.path.join(HERE, "..")), "yes" if s.get("complete") else "**no** (running or stopped)",
             len(d["P"]), int(d["stable"].sum()),
-            d["phi"].min(), d["phi"].max(), z["Z0"], z["k"], z["alpha"], z["r2"], e6["phi_max"],
-            " (%.3f)" % paper if paper else "", e6["r2"], np.abs(d["P_sigma"] - 1).max(),
+            d["phi"].min(), d["phi"].max(), z["Z0"], z["k"], z["alpha"], z["r2"], pm_text,
+            e6["r2"], np.abs(d["P_sigma"] - 1).max(),
             np.abs(d["vor_total"] - 1).max(), s["wall_time"]["total"], s["machine"]))
     lines += ["", "Each run's wall time split by stage (s): FE (assembly, factorisation, condensation), contact "
               "detection, NLGS, analysis (observables, Voronoi cells), output (CSV, JSON, snapshots).", "",
