@@ -18,7 +18,7 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 size="${1:-reduced}"
 jobs="${2:-1}"
 frictions="${3:-0 0.2 0.4 0.6 0.8}"
-case "$size" in reduced|mid|full) ;; *) echo "usage: $0 [reduced|mid|full] [jobs]" >&2; exit 2 ;; esac
+case "$size" in reduced|mid|full) ;; *) echo "usage: $0 [reduced|mid|full] [jobs] [frictions]" >&2; exit 2 ;; esac
 [[ "$jobs" =~ ^[1-9][0-9]*$ ]] || { echo "$0: jobs must be a positive integer, got '$jobs'" >&2; exit 2; }
 for mu in $frictions; do
   case "$mu" in 0|0.2|0.4|0.6|0.8) ;; *) echo "$0: frictions are among 0 0.2 0.4 0.6 0.8 (the study's), got '$mu'" >&2; exit 2 ;; esac
@@ -41,7 +41,12 @@ archive() {
   done
   echo "cantor2020: $from archived in $to"
 }
-export -f complete archive
+# A complete run: its report inputs into data/, and its checkpoint pack (if any) is no longer needed.
+keep_result() {
+  archive "$1" compaction.csv provenance.txt
+  if [ -f "$2" ]; then rm -f "$2" && echo "cantor2020: $2 removed (the run is complete)"; fi
+}
+export -f complete archive keep_result
 run_one() {
   local mu="$1" out="results/cantor2020/${size}_mu$1" pack="data/cantor2020/checkpoints/${size}_mu$1.tar.xz"
   if complete "data/cantor2020/${size}_mu$1"; then
@@ -49,8 +54,7 @@ run_one() {
     return 0
   fi
   if complete "$out"; then
-    archive "$out" compaction.csv provenance.txt
-    rm -f "$pack"
+    keep_result "$out" "$pack"
     return 0
   fi
   echo "cantor2020: running mu = $mu -> $out"
@@ -65,8 +69,7 @@ run_one() {
     --set "Threads=$threads" --resume > /dev/null || rc=$?
   if [ "$rc" -eq 0 ]; then
     echo "cantor2020: mu = $mu done"
-    archive "$out" compaction.csv provenance.txt
-    if [ -f "$pack" ]; then rm -f "$pack" && echo "cantor2020: $pack removed (the run is complete)"; fi
+    keep_result "$out" "$pack"
   elif [ "$rc" -eq 130 ]; then # SIGINT/SIGTERM: the checkpoint was written
     echo "cantor2020: mu = $mu interrupted; the same command resumes it"
     return 1
