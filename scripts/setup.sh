@@ -17,6 +17,9 @@ if [ ${#missing[@]} -gt 0 ]; then
   echo "setup: installing missing Debian packages: ${missing[*]}"
   sudo=""
   [ "$(id -u)" -eq 0 ] || sudo="sudo"
+  # An earlier install that was interrupted (Ctrl-C, a killed job) leaves dpkg half-configured,
+  # and apt-get then refuses to install anything; finishing it first is harmless otherwise.
+  $sudo dpkg --configure -a
   $sudo apt-get update -q
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q --no-install-recommends "${missing[@]}"
 fi
