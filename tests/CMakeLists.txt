@@ -50,6 +50,16 @@ add_test(NAME bad_input_missing_prm
   COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:softgrains> -DPRM=/nonexistent/case.prm
           "-DREGEX=/nonexistent/case.prm' does not exist" -P ${CMAKE_CURRENT_SOURCE_DIR}/check_bad_input.cmake)
 set_tests_properties(bad_input_missing_prm PROPERTIES LABELS "unit")
+# A bad --set override: the message says whether the name is unknown or the value out of range,
+# and then what is allowed.
+function(bad_set name set regex)
+  add_test(NAME bad_set_${name}
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:softgrains> -DPRM=${CMAKE_SOURCE_DIR}/cases/single_grain_calibration.prm
+            "-DSET=${set}" "-DREGEX=${regex}" -P ${CMAKE_CURRENT_SOURCE_DIR}/check_bad_input.cmake)
+  set_tests_properties(bad_set_${name} PROPERTIES LABELS "unit")
+endfunction()
+bad_set(value "Calibration/Packing fractions=0.5, 0.8" "--set 'Calibration/Packing fractions=0.5, 0.8'.*Double 0.786")
+bad_set(name "Sample/Numbr of grains=3" "--set 'Sample/Numbr of grains=3'.*Numbr of grains.*declared")
 
 # The reduced Cantor 2020 study: opt-in (scripts/test.sh -L study), about 10 minutes per friction.
 add_executable(test_cantor2020_reduced test_cantor2020_reduced.cc)

@@ -331,6 +331,25 @@ void print_parameters(std::ostream &out)
   walk(tree, "");
 }
 
+namespace
+{
+// deal.II spreads an exception's message over indented lines: one line reads better.
+std::string one_line(const dealii::ExceptionBase &e)
+{
+  std::ostringstream msg;
+  e.print_info(msg);
+  std::string m;
+  for (char c : msg.str())
+    if (!std::isspace(static_cast<unsigned char>(c)))
+      m += c;
+    else if (!m.empty() && m.back() != ' ')
+      m += ' ';
+  while (!m.empty() && m.back() == ' ')
+    m.pop_back();
+  return m;
+}
+} // namespace
+
 RunParameters read_parameters(const std::string &file, const std::vector<std::string> &overrides)
 {
   if (!std::filesystem::exists(file))
@@ -343,18 +362,7 @@ RunParameters read_parameters(const std::string &file, const std::vector<std::st
     }
   catch (const dealii::ExceptionBase &e)
     {
-      std::ostringstream msg;
-      e.print_info(msg);
-      // deal.II spreads its message over indented lines: one line reads better.
-      std::string m;
-      for (char c : msg.str())
-        if (!std::isspace(static_cast<unsigned char>(c)))
-          m += c;
-        else if (!m.empty() && m.back() != ' ')
-          m += ' ';
-      while (!m.empty() && m.back() == ' ')
-        m.pop_back();
-      throw InputError(file + ": " + m + " (softgrains --print-parameters lists every parameter)");
+      throw InputError(file + ": " + one_line(e) + " (softgrains --print-parameters lists every parameter)");
     }
   // Command-line overrides "Subsection/.../Name=value", applied after the file.
   for (const std::string &o : overrides)
@@ -378,8 +386,9 @@ RunParameters read_parameters(const std::string &file, const std::vector<std::st
         }
       catch (const dealii::ExceptionBase &e)
         {
-          throw InputError("--set '" + o + "': no such parameter, or a value it does not allow "
-                           "(softgrains --print-parameters lists every parameter)");
+          // deal.II says which: the entry is not declared, or the value does not match its
+          // pattern (and then what the pattern allows).
+          throw InputError("--set '" + o + "': " + one_line(e) + " (softgrains --print-parameters lists every parameter)");
         }
       for (std::size_t k = 0; k + 1 < path.size(); ++k)
         prm.leave_subsection();
