@@ -32,6 +32,13 @@ target_link_libraries(softgrains_lib Eigen3::Eigen CGAL::CGAL OpenMP::OpenMP_CXX
 target_compile_definitions(softgrains_lib PUBLIC EIGEN_DONT_PARALLELIZE)
 target_compile_definitions(softgrains_lib PUBLIC SOFTGRAINS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 deal_ii_setup_target(softgrains_lib)
+# The commit the binary is built from, regenerated at every build (cmake/source_version.cmake).
+add_custom_target(softgrains_source_version ALL
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${CMAKE_BINARY_DIR}/generated/softgrains_source_version.h
+          -P ${CMAKE_SOURCE_DIR}/cmake/source_version.cmake
+  BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/softgrains_source_version.h)
+add_dependencies(softgrains_lib softgrains_source_version)
+target_include_directories(softgrains_lib PRIVATE ${CMAKE_BINARY_DIR}/generated)
 if(SOFTGRAINS_NATIVE)
   target_compile_options(softgrains_lib PUBLIC -march=native)
 endif()

@@ -2,7 +2,9 @@
 //   softgrains case.prm [--set Subsection/Name=value ...] [--resume]   run it (with overrides;
 //                              --resume continues an interrupted compaction from its checkpoint)
 //   softgrains --print-parameters  every parameter with default, allowed values, documentation
+//   softgrains --version           the git commit the binary was built from
 #include <softgrains/drivers/case_runner.h>
+#include <softgrains/io/atomic_file.h>
 #include <softgrains/drivers/compaction_driver.h>
 #include <softgrains/io/parameters.h>
 
@@ -14,6 +16,11 @@
 int main(int argc, char **argv)
 {
   using namespace softgrains;
+  if (argc == 2 && std::strcmp(argv[1], "--version") == 0)
+    {
+      std::cout << "softgrains " << source_version() << "\n";
+      return 0;
+    }
   if (argc == 2 && std::strcmp(argv[1], "--print-parameters") == 0)
     {
       print_parameters(std::cout);
@@ -31,7 +38,8 @@ int main(int argc, char **argv)
   if (usage)
     {
       std::cerr << "usage: softgrains <case.prm> [--set Subsection/Name=value ...] [--resume]\n"
-                   "       softgrains --print-parameters\n";
+                   "       softgrains --print-parameters\n"
+                   "       softgrains --version\n";
       return 2;
     }
   try

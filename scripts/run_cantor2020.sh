@@ -62,8 +62,9 @@ run_one() {
   if [ ! -f "$out/checkpoint" ] && [ -f "$pack" ]; then
     tar -xJf "$pack" -C "$out" && echo "cantor2020: $out resumes from $pack"
   fi
-  # Provenance: the code each start or resume ran (the binary was just built from this tree).
-  echo "$(date -u +%FT%TZ) $(git rev-parse --short HEAD 2>/dev/null || echo unknown)$(git diff --quiet HEAD 2>/dev/null || echo ' (uncommitted changes)') $(nproc) cores" >> "$out/provenance.txt"
+  # Provenance: the code each start or resume ran, as the binary says (the tree may have moved on
+  # since setup built it).
+  echo "$(date -u +%FT%TZ) $(build/softgrains --version | cut -d' ' -f2-), $(nproc) cores" >> "$out/provenance.txt"
   local rc=0
   build/softgrains "cases/cantor2020/$size.prm" --set "Materials/Grain friction=$mu" --set "Output/Directory=$out" \
     --set "Threads=$threads" --resume > /dev/null || rc=$?

@@ -1,6 +1,7 @@
 #include <softgrains/drivers/case_runner.h>
 #include <softgrains/drivers/calibration_driver.h>
 #include <softgrains/drivers/compaction_driver.h>
+#include <softgrains/io/atomic_file.h>
 #include <softgrains/io/checkpoint.h>
 #include <softgrains/io/run_output.h>
 
@@ -143,7 +144,7 @@ int run_calibration(const RunParameters &p)
   add_box_walls(scene, 2. * R, 2. * R, WallMode::velocity, 0.);
   scene.finalize();
   RunOutput out(p);
-  out.log() << "softgrains: " << p.file << "\n  calibration: one deformable grain, mesh " << mesh->name << " ("
+  out.log() << "softgrains " << source_version() << ": " << p.file << "\n  calibration: one deformable grain, mesh " << mesh->name << " ("
             << mesh->cells.size() << " cells, " << mesh->n_dofs() << " DOFs), nu = " << p.poisson_ratio
             << "\n  output: " << out.directory() << "\n";
   MoreauJean        stepper(scene, p.time, p.nlgs, p.newton);
@@ -205,7 +206,7 @@ int run_case(const RunParameters &p, bool resume)
   else
     std::filesystem::remove(checkpoint); // a stale one from an earlier run must not be resumed later
   const Effects e = scene.effects();
-  out.log() << "softgrains: " << p.file << (resuming ? " (resumed from " + checkpoint + ")" : std::string()) << "\n  "
+  out.log() << "softgrains " << source_version() << ": " << p.file << (resuming ? " (resumed from " + checkpoint + ")" : std::string()) << "\n  "
             << scene.n_grains() << " rigid grains, " << scene.deformable.size() << " deformable grains, effects: "
             << (e.friction ? "friction" : "frictionless") << (e.gravity ? ", gravity" : "")
             << (p.snapshots ? ", snapshots" : "") << (p.plots ? ", plots" : "") << "\n  output: " << out.directory()

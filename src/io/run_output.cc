@@ -128,7 +128,7 @@ std::string RunOutput::json(const Scene &scene, const MoreauJean &stepper, doubl
     analysis += s.analysis_time;
   o << "{\n  \"parameter_file\": " << json_string(p_.file) << ",\n  \"driver\": " << json_string(p_.driver)
     << ",\n  \"grain_model\": \"" << (p_.deformable ? "deformable" : "rigid") << "\",\n  \"complete\": " << (final ? "true" : "false")
-    << ",\n  \"machine\": " << json_string(machine_description()) << ",\n  \"n_grains\": " << scene.n_grains() + scene.deformable.size()
+    << ",\n  \"machine\": " << json_string(machine_description()) << ",\n  \"source\": " << json_string(source_version()) << ",\n  \"n_grains\": " << scene.n_grains() + scene.deformable.size()
     << ",\n  \"mean_diameter\": " << num(p_.sample.mean_diameter) << ",\n  \"young_modulus\": " << num(p_.young_modulus)
     << ",\n  \"friction\": " << (scene.effects().friction ? "true" : "false")
     << ",\n  \"grain_friction\": " << num(p_.materials.empty() ? 0. : p_.materials.front().friction) << ",\n  \"time_step\": " << num(p_.time.h)
@@ -247,7 +247,7 @@ std::string RunOutput::calibration_json(const Scene &scene, const MoreauJean &st
   std::ostringstream o;
   const DeformableGrain &g = scene.deformable.front();
   o << "{\n  \"parameter_file\": " << json_string(p_.file) << ",\n  \"driver\": \"calibration\",\n  \"complete\": "
-    << (final ? "true" : "false") << ",\n  \"machine\": " << json_string(machine_description())
+    << (final ? "true" : "false") << ",\n  \"machine\": " << json_string(machine_description()) << ",\n  \"source\": " << json_string(source_version())
     << ",\n  \"mesh\": " << json_string(g.mesh().name) << ",\n  \"cells\": " << g.mesh().cells.size()
     << ",\n  \"dofs\": " << g.n_dofs() << ",\n  \"poisson_ratio\": " << num(p_.poisson_ratio)
     << ",\n  \"time_step\": " << num(p_.time.h) << ",\n  \"steps\": " << stepper.steps()

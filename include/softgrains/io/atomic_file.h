@@ -13,4 +13,7 @@ std::string temporary_name(const std::string &path);
 void        commit_file(const std::string &path);
 /// "hostname, CPU model, N cores" of this machine, for the records of timed runs.
 std::string machine_description();
+/// The git commit of the source this binary was built from ("abc1234", or "abc1234 with
+/// uncommitted changes"), for the records of runs.
+std::string source_version();
 } // namespace softgrains
