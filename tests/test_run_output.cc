@@ -4,7 +4,9 @@
 // sizes of the scene (grains) and the XDMF index naming them, PNG plots, and no temporary file
 // left behind (atomic writes).
 #include <softgrains/drivers/case_runner.h>
+#include <softgrains/io/binary_stream.h>
 #include <softgrains/io/parameters.h>
+#include <softgrains/io/snapshot_writer.h>
 
 #include <gtest/gtest.h>
 #include <hdf5.h>
@@ -80,5 +82,38 @@ TEST(RunOutput, FolderIsCompleteAndConsistent)
     }
   const std::string xdmf = slurp((run / "snapshots.xdmf").string());
   EXPECT_NE(xdmf.find("snapshots/snapshot_0001.h5:/grains/centres"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+// A checkpoint carried to another machine without its snapshots (data/cantor2020/checkpoints)
+// resumes with the list of every snapshot so far; the index names only the files present.
+TEST(RunOutput, SnapshotIndexNamesOnlyTheFilesPresent)
+{
+  const fs::path dir = fs::temp_directory_path() / "softgrains_test_snapshot_index";
+  fs::remove_all(dir);
+  Scene s;
+  s.materials = MaterialTable({Material{1000., 0.}}, FrictionRule::geometric, 0.);
+  s.add_grain(0, Vec2(0., 0.), 1e-3, 0);
+  s.add_grain(1, Vec2(3e-3, 0.), 1e-3, 0);
+  s.finalize();
+  BinaryOut state;
+  {
+    SnapshotWriter w(dir.string());
+    w.write(s, {}, 1e-5, 0.);
+    w.write(s, {}, 1e-5, 1e-5);
+    w.save_state(state);
+  }
+  const std::string both = slurp((dir / "snapshots.xdmf").string());
+  EXPECT_NE(both.find("snapshots/snapshot_0000.h5:/grains/centres"), std::string::npos);
+  EXPECT_NE(both.find("snapshots/snapshot_0001.h5:/grains/centres"), std::string::npos);
+  fs::remove(dir / "snapshots/snapshot_0000.h5"); // as after a carried checkpoint
+  SnapshotWriter resumed(dir.string());
+  BinaryIn       in(state.bytes(), "test");
+  resumed.load_state(in);
+  resumed.write(s, {}, 1e-5, 2e-5);
+  const std::string index = slurp((dir / "snapshots.xdmf").string());
+  EXPECT_EQ(index.find("snapshot_0000.h5"), std::string::npos);
+  EXPECT_NE(index.find("snapshots/snapshot_0001.h5:/grains/centres"), std::string::npos);
+  EXPECT_NE(index.find("snapshots/snapshot_0002.h5:/grains/centres"), std::string::npos);
   fs::remove_all(dir);
 }

@@ -187,6 +187,10 @@ void SnapshotWriter::write_xdmf() const
     x << "<Grid Name=\"" << block << "\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
     for (const Entry &e : entries_)
       {
+        // A run resumed in another folder (a checkpoint carried to another machine) has its
+        // earlier snapshots in the list but not on disk: ParaView would stop at the first one.
+        if (!std::filesystem::exists(directory_ + "/" + e.file))
+          continue;
         x << " <Grid Name=\"" << block << "\" GridType=\"Uniform\"><Time Value=\"" << e.time << "\"/>\n";
         const std::string N = std::to_string(e.n_grains), M = std::to_string(e.n_contacts), W = std::to_string(e.n_walls);
         if (std::string(block) == "deformable")
