@@ -46,6 +46,7 @@ bad_input(overlapping_walls "overlapping_walls.prm.*Box width.*walls would overl
 bad_input(disk_outside_box "disk_outside_box.prm: subsection Sample: .*two_disks.txt:3: disk overlaps a wall")
 bad_input(missing_file "missing_file.prm.*Positions file.*no_such_file.txt.*does not exist")
 bad_input(decreasing_levels "decreasing_levels.prm.*Pressure levels.*must increase")
+bad_input(mass_scaling_rigid "mass_scaling_rigid.prm: subsection Compaction, parameter .Mass scaling.: applies to deformable grains only")
 add_test(NAME bad_input_missing_prm
   COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:softgrains> -DPRM=/nonexistent/case.prm
           "-DREGEX=/nonexistent/case.prm' does not exist" -P ${CMAKE_CURRENT_SOURCE_DIR}/check_bad_input.cmake)

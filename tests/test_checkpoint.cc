@@ -152,6 +152,19 @@ TEST(Checkpoint, DeformableRunWithKeptIterationMatricesResumesExactly)
                        150);
 }
 
+TEST(Checkpoint, MassScaledRunResumesExactly)
+{
+  // Compaction/Mass scaling = 10 scales the masses by 1.6 at level 1 and by 16 at level 2:
+  // the interrupt falls inside level 1, so the checkpoint must carry the scale (and the kept
+  // matrices, which hold M, be rebuilt with it), and the resumed run then scales for level 2.
+  const RunParameters p = parameters("deformable_mass_scaled", deformable_case,
+                                     {"Deformable grains/Iteration matrix=kept across steps", "Compaction/Mass scaling=10"});
+  ASSERT_EQ(p.compaction.mass_scale.size(), 2u);
+  EXPECT_NEAR(p.compaction.mass_scale[0], 1.6, 1e-12);
+  EXPECT_NEAR(p.compaction.mass_scale[1], 16., 1e-12);
+  interrupt_and_resume(p, 150);
+}
+
 TEST(Checkpoint, RigidRunResumesExactly)
 {
   interrupt_and_resume(parameters("rigid", "subsection Sample\n set Number of grains = 60\n set Seed = 2\n end\n"

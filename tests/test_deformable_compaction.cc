@@ -30,18 +30,25 @@ using namespace softgrains;
 
 namespace
 {
-/// Runs the compaction described by `body` (the .prm text) and checks every stable state.
-void compact_and_check(const std::string &name, const std::string &body, unsigned n_grains)
+struct Outcome
 {
+  double        phi = 0.; ///< of the last stable state
+  unsigned long steps = 0, step_cuts = 0;
+};
+
+/// Runs the compaction described by `body` (the .prm text) and checks every stable state.
+Outcome compact_and_check(const std::string &name, const std::string &body, unsigned n_grains)
+{
+  Outcome out;
   const auto prm = std::filesystem::temp_directory_path() / ("softgrains_" + name + ".prm");
   std::ofstream(prm) << "set Grain model = deformable\n" << body;
   const RunParameters p = read_parameters(prm.string());
   Scene               s = prepared_scene(p, initial_sample(p), std::cout);
-  ASSERT_EQ(s.deformable.size(), n_grains);
+  EXPECT_EQ(s.deformable.size(), n_grains);
   MoreauJean       mj(s, p.time, p.nlgs, p.newton);
   CompactionDriver drv(s, mj, p.compaction, p.observables, std::cout);
   const auto       states = drv.run();
-  ASSERT_EQ(states.size(), p.compaction.levels.size());
+  EXPECT_EQ(states.size(), p.compaction.levels.size());
   const double d = p.sample.mean_diameter;
   double       phi_prev = 0.;
   for (const StableState &st : states)
@@ -71,8 +78,8 @@ void compact_and_check(const std::string &name, const std::string &body, unsigne
   for (const DeformableGrain &g : s.deformable)
     {
       const auto ev = g.state();
-      ASSERT_FALSE(ev.inverted);
-      ASSERT_TRUE(g.u.allFinite() && g.v.allFinite());
+      EXPECT_FALSE(ev.inverted);
+      EXPECT_TRUE(g.u.allFinite() && g.v.allFinite());
       J_min = std::min(J_min, ev.J_min);
       dA    = std::max(dA, std::abs(ev.area / (M_PI * g.radius() * g.radius()) - 1.));
     }
@@ -81,6 +88,10 @@ void compact_and_check(const std::string &name, const std::string &body, unsigne
   EXPECT_GT(J_min, 0.);
   EXPECT_LT(dA, 1e-3);
   std::filesystem::remove(prm);
+  out.phi       = states.empty() ? 0. : states.back().obs.phi;
+  out.steps     = mj.steps();
+  out.step_cuts = mj.step_cuts();
+  return out;
 }
 } // namespace
 
@@ -109,16 +120,29 @@ TEST(DeformableCompaction, RigidPreparationStartsWithoutOverlaps)
                     12);
 }
 
+const std::string hard_case = "subsection Sample\n set Number of grains = 50\n set Seed = 5\n end\n"
+                              "subsection Materials\n set Grain friction = 0.8\n end\n"
+                              "subsection Deformable grains\n set Mesh = meshes/disk_q20.msh\n end\n"
+                              "subsection Time stepping\n set Time step = 1e-5\n set Alert distance = 0.02\n end\n"
+                              "subsection Contact solver\n set Tolerance = 1e-5\n set Maximum norm tolerance = 1e-4\n end\n"
+                              "subsection Observables\n set Voronoi cells = true\n end\n";
+
+const std::string hard_levels = "subsection Compaction\n set Pressure levels = 1e-2, 5e-1\n set Ramp steps = 50\n"
+                                " set Hold window = 100\n";
+
 TEST(DeformableCompaction, FrictionalSampleToHalfEStaysPhysical)
 {
-  compact_and_check("deformable_hard_case",
-                    "subsection Sample\n set Number of grains = 50\n set Seed = 5\n end\n"
-                    "subsection Materials\n set Grain friction = 0.8\n end\n"
-                    "subsection Deformable grains\n set Mesh = meshes/disk_q20.msh\n end\n"
-                    "subsection Time stepping\n set Time step = 1e-5\n set Alert distance = 0.02\n end\n"
-                    "subsection Contact solver\n set Tolerance = 1e-5\n set Maximum norm tolerance = 1e-4\n end\n"
-                    "subsection Compaction\n set Pressure levels = 1e-2, 5e-1\n set Ramp steps = 50\n"
-                    " set Hold window = 100\n end\n"
-                    "subsection Observables\n set Voronoi cells = true\n end\n",
-                    50);
+  compact_and_check("deformable_hard_case", hard_case + hard_levels + "end\n", 50);
+}
+
+// The same jump with quasi-static mass scaling (Compaction/Mass scaling = 1.5: masses x 18 at
+// P/E = 0.5, set at the start of the level): the same checks must hold. The state it ends in is
+// another static state of this sudden 50-fold jump (phi 0.980 against 0.9715 unscaled, on
+// 2026-12-15), so it is not compared here; the quasi-static curves are, in
+// docs/accuracy_vs_cost.md ("Mass scaling").
+TEST(DeformableCompaction, MassScaledSampleToHalfEStaysPhysical)
+{
+  const Outcome o = compact_and_check("deformable_hard_case_mass_scaled",
+                                      hard_case + hard_levels + " set Mass scaling = 1.5\nend\n", 50);
+  std::printf("mass-scaled: phi %.5f at P/E 0.5, %lu steps, %lu step cuts\n", o.phi, o.steps, o.step_cuts);
 }

@@ -35,6 +35,7 @@ DiskSample prepare_rigid(const RunParameters &p, const DiskSample &sample, std::
   RunParameters r = p;
   r.deformable    = false;
   r.compaction.levels.resize(1);
+  r.compaction.mass_scale.clear(); // rigid disks: no stress-limited step
   // Rigid steps are cheap: the preparation gets at least the default cap, whatever the
   // deformable levels are allowed.
   r.compaction.max_level_steps = std::max(p.compaction.max_level_steps, 200000ul);

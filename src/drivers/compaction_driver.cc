@@ -114,6 +114,15 @@ std::vector<StableState> CompactionDriver::run(const std::function<void(const St
     {
       const unsigned k        = pr.level;
       const double   P_target = settings_.levels[k] * settings_.young_modulus;
+      // A resumed level has its scale from the checkpoint already: nothing changes then.
+      if (k < settings_.mass_scale.size() && settings_.mass_scale[k] != scene_.mass_scale())
+        {
+          scene_.set_mass_scale(settings_.mass_scale[k]);
+          char line[120];
+          std::snprintf(line, sizeof line, "level %u/%zu: masses scaled by %.2f (Mass scaling)\n", k + 1,
+                        settings_.levels.size(), settings_.mass_scale[k]);
+          log_ << line << std::flush;
+        }
       const double   P_prev   = pr.P_prev;
       unsigned long &n        = pr.level_steps;
       bool           stable   = false;

@@ -30,7 +30,18 @@ DeformableGrain::DeformableGrain(std::shared_ptr<const MeshTemplate> mesh, std::
   Q_ << std::cos(orientation), -std::sin(orientation), std::sin(orientation), std::cos(orientation);
   u = Eigen::VectorXd::Zero(n_dofs());
   v = Eigen::VectorXd::Zero(n_dofs());
+  mass_total_   = density * scale_ * scale_ * mesh_->area;
+  base_density_ = density;
+}
+
+void DeformableGrain::set_mass_scale(double s)
+{
+  const double density = base_density_ * s;
+  if (density == density_)
+    return;
+  density_    = density;
   mass_total_ = density * scale_ * scale_ * mesh_->area;
+  drop_iteration_matrix();
 }
 
 DeformableGrain::Evaluation DeformableGrain::evaluate(const Eigen::VectorXd &uu, Eigen::VectorXd *f_int,

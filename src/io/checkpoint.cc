@@ -22,7 +22,7 @@ extern "C" void on_signal(int sig)
 }
 
 constexpr char     magic[8] = {'S', 'G', 'C', 'K', 'P', 'T', '\0', '\0'};
-constexpr unsigned version  = 4; // 2: total Newton iterations; 3: total factorisations; 4: last step size
+constexpr unsigned version  = 5; // 2: total Newton iterations; 3: total factorisations; 4: last step size; 5: mass scale
 constexpr char     prep_magic[8] = {'S', 'G', 'P', 'R', 'E', 'P', '\0', '\0'};
 
 void put_stamp(BinaryOut &out, const char (&stamp)[8])

@@ -5,7 +5,9 @@
 #include <boost/property_tree/json_parser.hpp>
 #include <boost/property_tree/ptree.hpp>
 
+#include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <filesystem>
 #include <functional>
 #include <map>
@@ -197,6 +199,13 @@ void declare(ParameterHandler &prm)
                     "A level that is not stable after this many steps is recorded as not stable.");
   prm.declare_entry("Wall mass", "0", Patterns::Double(0.),
                     "Mass of each force-driven wall [kg/m]; 0: total grain mass / sqrt(N_p).");
+  prm.declare_entry("Mass scaling", "0", Patterns::Double(0.),
+                    "Deformable grains only. 0: off. c > 0: at each pressure level P, the masses of the grains and "
+                    "walls are the materials' times s = max(1, 4 c^2 P h^2 / (rho R^2)) (R the mean radius, rho "
+                    "the lowest density, h the time step), so that the step limit of a pre-stressed grain, "
+                    "R sqrt(s rho / (4 P)), is c times the time step: no step cuts for it at high pressure. The "
+                    "stable states are static and do not depend on the masses (docs/accuracy_vs_cost.md, "
+                    "'Mass scaling'); the dynamics towards them does.");
   prm.declare_entry("Preparation", "none", Patterns::Selection("none|rigid"),
                     "Deformable grains only. rigid: the deposited sample is first compacted as rigid disks (same "
                     "radii, friction, walls, stability criteria; at least 200000 steps) to the first pressure level; the deformable grains "
@@ -551,8 +560,25 @@ RunParameters read_parameters(const std::string &file, const std::vector<std::st
   p.compaction.stress_tol      = prm.get_double("Stress balance tolerance");
   p.compaction.wall_mass       = prm.get_double("Wall mass");
   p.rigid_preparation          = prm.get("Preparation") == "rigid";
+  const double mass_scaling    = prm.get_double("Mass scaling");
   prm.leave_subsection();
   check_increasing(file, "subsection Compaction, parameter 'Pressure levels'", p.compaction.levels, true);
+  if (mass_scaling > 0.)
+    {
+      if (!p.deformable)
+        invalid(file, "subsection Compaction, parameter 'Mass scaling'",
+                "applies to deformable grains only (Grain model = deformable); rigid disks have no step limit "
+                "from their stress: set it to 0");
+      // The pre-stressed rotation mode of a grain under mean stress P limits the implicit step to
+      // h* = R sqrt(rho / (4 P)) (docs/design.md, "Step cuts"); s makes h* = c h.
+      double rho = HUGE_VAL;
+      for (const Material &m : p.materials)
+        rho = std::min(rho, m.density);
+      const double R = 0.5 * p.sample.mean_diameter;
+      for (double level : p.compaction.levels)
+        p.compaction.mass_scale.push_back(
+          std::max(1., 4. * mass_scaling * mass_scaling * level * p.young_modulus * p.time.h * p.time.h / (rho * R * R)));
+    }
 
   prm.enter_subsection("Observables");
   p.observables.bulk_margin     = prm.get_double("Bulk margin");

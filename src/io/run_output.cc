@@ -64,7 +64,7 @@ const char *csv_header =
   "level,P_over_E,P,stable,step,level_steps,time,phi,phi_bulk,Z,Z_star,Z_star_bulk,rattler_fraction,"
   "sigma_xx,sigma_yy,sigma_xy,sigma1,sigma2,P_sigma,P_sigma_over_P,mean_f,mean_l,sigma_l,eq1_ratio,"
   "sliding_fraction,kinetic_energy,max_penetration_over_d,max_cone_excess,nlgs_sweeps,nlgs_quad_norm,"
-  "nlgs_max_norm,nlgs_converged,mean_sweeps,wall_time,eps_v,voronoi_strain,voronoi_strain_weighted,voronoi_strain_sd,voronoi_total_over_box,K_over_E";
+  "nlgs_max_norm,nlgs_converged,mean_sweeps,wall_time,eps_v,voronoi_strain,voronoi_strain_weighted,voronoi_strain_sd,voronoi_total_over_box,K_over_E,mass_scale";
 } // namespace
 
 RunOutput::RunOutput(const RunParameters &p, bool resume) : p_(p), dir_(p.output_directory)
@@ -114,7 +114,8 @@ std::string RunOutput::csv() const
                      b.eq1_ratio, b.sliding_fraction, b.kinetic_energy, b.max_penetration / p_.sample.mean_diameter,
                      b.max_cone_excess, double(s.nlgs.sweeps), s.nlgs.quad_norm, s.nlgs.max_norm,
                      double(s.nlgs.converged), s.mean_sweeps, s.wall_time, s.eps_v, s.voronoi_strain, s.voronoi_strain_weighted,
-                     s.voronoi_strain_sd, b.voronoi_total / (b.box_hi - b.box_lo).prod(), s.K_over_E});
+                     s.voronoi_strain_sd, b.voronoi_total / (b.box_hi - b.box_lo).prod(), s.K_over_E,
+                     s.level < p_.compaction.mass_scale.size() ? p_.compaction.mass_scale[s.level] : 1.});
     }
   return o.str();
 }

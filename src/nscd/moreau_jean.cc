@@ -42,7 +42,7 @@ void RigidBodyGroup::free_velocity(double h, double /*theta*/)
             s.v[b].head<2>() = wall.speed * wall.normal;
             break;
           case WallMode::force:
-            s.v[b].head<2>() += h * wall.force / wall.mass * wall.normal;
+            s.v[b].head<2>() += h * wall.force / s.mass[b] * wall.normal; // mass[b]: with the mass scale
             break;
         }
     }
@@ -531,6 +531,7 @@ void MoreauJean::save_state(BinaryOut &out) const
 {
   out.put(std::uint32_t(scene_.n_bodies())), out.put(std::uint32_t(scene_.deformable.size()));
   out.put(scene_.q), out.put(scene_.v);
+  out.put(scene_.mass_scale()); // format 5: before the grains, whose kept matrices hold M
   for (const DeformableGrain &g : scene_.deformable)
     {
       out.put(g.reference(0)), out.put(g.u), out.put(g.v);
@@ -560,6 +561,13 @@ void MoreauJean::load_state(BinaryIn &in)
                      std::to_string(n_deformable) + " deformable), the case " + std::to_string(scene_.n_bodies()) +
                      " (" + std::to_string(scene_.deformable.size()) + ")");
   in.get(scene_.q), in.get(scene_.v);
+  if (in.version >= 5)
+    {
+      const double s = in.get<double>();
+      if (!(s >= 1.) || !std::isfinite(s))
+        throw InputError(in.source() + ": corrupt mass scale");
+      scene_.set_mass_scale(s); // before the kept matrices are rebuilt with it
+    }
   for (DeformableGrain &g : scene_.deformable)
     {
       // u is measured from the reference configuration: it must be the one the checkpoint's

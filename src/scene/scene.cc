@@ -1,6 +1,7 @@
 #include <softgrains/scene/scene.h>
 
 #include <cmath>
+#include <stdexcept>
 
 namespace softgrains
 {
@@ -34,7 +35,7 @@ void Scene::finalize()
   for (unsigned i = 0; i < grains.size(); ++i)
     {
       const double r = grains[i].radius;
-      const double m = materials[grains[i].material].density * M_PI * r * r;
+      const double m = mass_scale_ * materials[grains[i].material].density * M_PI * r * r;
       mass[i]        = m;
       // Disk: M = diag(m, m, m R^2 / 2).
       inv_mass[i].diagonal() = Vec3(1. / m, 1. / m, 2. / (m * r * r));
@@ -44,11 +45,23 @@ void Scene::finalize()
       const unsigned b = wall_body(w);
       if (walls[w].mode == WallMode::force)
         {
-          mass[b]                          = walls[w].mass;
+          mass[b]                          = mass_scale_ * walls[w].mass;
           const Vec2 &n                    = walls[w].normal;
-          inv_mass[b].topLeftCorner<2, 2>() = (n * n.transpose()) / walls[w].mass;
+          inv_mass[b].topLeftCorner<2, 2>() = (n * n.transpose()) / mass[b];
         }
     }
+}
+
+void Scene::set_mass_scale(double s)
+{
+  if (!(s >= 1.) || !std::isfinite(s))
+    throw std::invalid_argument("Scene::set_mass_scale: the scale must be finite and >= 1");
+  if (s == mass_scale_)
+    return;
+  mass_scale_ = s;
+  finalize();
+  for (DeformableGrain &g : deformable)
+    g.set_mass_scale(s);
 }
 
 Effects Scene::effects() const

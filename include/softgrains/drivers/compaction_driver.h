@@ -28,6 +28,9 @@ struct CompactionSettings
   double        stress_tol      = 0.;
   unsigned long max_level_steps = 200000;
   double        wall_mass       = 0.;   ///< kg/m; 0 = total grain mass / sqrt(N)
+  /// Quasi-static mass scaling, one factor per level (Scene::set_mass_scale at the level's
+  /// start); empty: none. From 'Mass scaling' (io/parameters.cc).
+  std::vector<double> mass_scale;
   unsigned      progress_every  = 2000; ///< steps between progress lines (0 = none)
   /// Wall seconds between two checkpoints inside a level (a checkpoint is also taken at every
   /// stable state and on SIGINT/SIGTERM); 0 = no checkpoints.

@@ -65,6 +65,9 @@ public:
   double              radius() const { return radius_; }
   unsigned            n_dofs() const { return mesh_->n_dofs(); }
   double              mass() const { return mass_total_; }
+  /// The density times s (Scene::set_mass_scale); a kept iteration matrix is dropped, since
+  /// K^ = M + h^2 theta^2 K_t changes with M.
+  void                set_mass_scale(double s);
   Vec2                reference(unsigned a) const { return centre0_ + scale_ * (Q_ * mesh_->X[a]); }
   Vec2                position(unsigned a) const { return reference(a) + u.segment<2>(2 * a); }
   Vec2                velocity(unsigned a) const { return v.segment<2>(2 * a); }
@@ -163,6 +166,7 @@ private:
   std::uint64_t                       id_;
   unsigned                            material_;
   double                              radius_, scale_, density_, mass_total_;
+  double                              base_density_; ///< the material's, before mass scaling
   Vec2                                centre0_;
   Mat2                                Q_; ///< reference orientation of the template
   NeoHookean                          law_;

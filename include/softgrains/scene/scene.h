@@ -66,6 +66,11 @@ public:
   unsigned add_wall(const Wall &wall, const Vec2 &point);
   /// Computes masses and inverse masses; call after the last add_*.
   void finalize();
+  /// Quasi-static mass scaling: every grain's and force-driven wall's mass is the materials' (or
+  /// the wall's own) times s >= 1. Static equilibria do not depend on it; the stable step of a
+  /// pre-stressed deformable grain grows as sqrt(s) (docs/design.md, "Mass scaling").
+  void   set_mass_scale(double s);
+  double mass_scale() const { return mass_scale_; }
 
   unsigned n_grains() const { return grains.size(); }
   unsigned n_bodies() const { return q.size(); }
@@ -86,5 +91,8 @@ public:
   double  kinetic_energy() const;
   /// The part of it in the grains' centre-of-mass motion: no rotation, no vibration.
   double  translational_kinetic_energy() const;
+
+private:
+  double mass_scale_ = 1.;
 };
 } // namespace softgrains
