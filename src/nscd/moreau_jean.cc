@@ -485,8 +485,13 @@ NlgsReport MoreauJean::step()
             if (scene_.deformable[g].id() == bad->grain)
               blocker_ = int(g);
         if (scene_.deformable.empty() || depth >= newton_.max_cuts)
-          throw NumericalError(std::string(e.what()) + " at t = " + std::to_string(t_) + " s after " +
-                               std::to_string(depth) + " step cuts (h = " + std::to_string(h) + " s)");
+          {
+            // std::to_string prints 6 decimals: h/256 of 10 us would read "h = 0.000000 s".
+            char where[160];
+            std::snprintf(where, sizeof where, " at t = %.6e s after %u step cuts (h = %.3e s; 'Maximum step cuts' = %u)",
+                          t_, depth, h, newton_.max_cuts);
+            throw NumericalError(std::string(e.what()) + where);
+          }
         if (std::getenv("SOFTGRAINS_DEBUG_CUTS"))
           std::fprintf(stderr, "step cut at t = %.6e s, h = %.3e: %s\n", t_, h, e.what());
         scene_.q = q0;
