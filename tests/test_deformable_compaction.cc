@@ -139,7 +139,7 @@ TEST(DeformableCompaction, FrictionalSampleToHalfEStaysPhysical)
 // P/E = 0.5, set at the start of the level): the same checks must hold. The state it ends in is
 // another static state of this sudden 50-fold jump (phi 0.980 against 0.9715 unscaled, on
 // 2026-12-15), so it is not compared here; the quasi-static curves are, in
-// docs/accuracy_vs_cost.md ("Mass scaling").
+// docs/accuracy_vs_cost.md ("Quasi-static mass scaling").
 TEST(DeformableCompaction, MassScaledSampleToHalfEStaysPhysical)
 {
   const Outcome o = compact_and_check("deformable_hard_case_mass_scaled",

@@ -203,9 +203,10 @@ void declare(ParameterHandler &prm)
                     "Deformable grains only. 0: off. c > 0: at each pressure level P, the masses of the grains and "
                     "walls are the materials' times s = max(1, 4 c^2 P h^2 / (rho R^2)) (R the mean radius, rho "
                     "the lowest density, h the time step), so that the step limit of a pre-stressed grain, "
-                    "R sqrt(s rho / (4 P)), is c times the time step: no step cuts for it at high pressure. The "
-                    "stable states are static and do not depend on the masses (docs/accuracy_vs_cost.md, "
-                    "'Mass scaling'); the dynamics towards them does.");
+                    "R sqrt(s rho / (4 P)), is c times the time step. The stable states are static and do not "
+                    "depend on the masses; the dynamics towards them does. Measured (docs/accuracy_vs_cost.md, "
+                    "'Quasi-static mass scaling'): reduced Cantor curve, mu = 0.4, c = 1.5: phi within 3e-5, a "
+                    "third cheaper; frictionless: stopped at P/E = 0.5 with an inverted element.");
   prm.declare_entry("Preparation", "none", Patterns::Selection("none|rigid"),
                     "Deformable grains only. rigid: the deposited sample is first compacted as rigid disks (same "
                     "radii, friction, walls, stability criteria; at least 200000 steps) to the first pressure level; the deformable grains "

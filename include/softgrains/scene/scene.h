@@ -68,7 +68,7 @@ public:
   void finalize();
   /// Quasi-static mass scaling: every grain's and force-driven wall's mass is the materials' (or
   /// the wall's own) times s >= 1. Static equilibria do not depend on it; the stable step of a
-  /// pre-stressed deformable grain grows as sqrt(s) (docs/design.md, "Mass scaling").
+  /// pre-stressed deformable grain grows as sqrt(s) (docs/design.md, "Quasi-static mass scaling").
   void   set_mass_scale(double s);
   double mass_scale() const { return mass_scale_; }
 
