@@ -206,7 +206,7 @@ void declare(ParameterHandler &prm)
                     "R sqrt(s rho / (4 P)), is c times the time step. The stable states are static and do not "
                     "depend on the masses; the dynamics towards them does. Measured (docs/accuracy_vs_cost.md, "
                     "'Quasi-static mass scaling'): reduced Cantor curve, mu = 0.4, c = 1.5: phi within 3e-5, a "
-                    "third cheaper; frictionless: stopped at P/E = 0.5 with an inverted element.");
+                    "third cheaper; frictionless: as unscaled to 1e-4 up to P/E 0.118, and no fewer step cuts.");
   prm.declare_entry("Preparation", "none", Patterns::Selection("none|rigid"),
                     "Deformable grains only. rigid: the deposited sample is first compacted as rigid disks (same "
                     "radii, friction, walls, stability criteria; at least 200000 steps) to the first pressure level; the deformable grains "
