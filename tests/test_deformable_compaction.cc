@@ -30,25 +30,18 @@ using namespace softgrains;
 
 namespace
 {
-struct Outcome
-{
-  double        phi = 0.; ///< of the last stable state
-  unsigned long steps = 0, step_cuts = 0;
-};
-
 /// Runs the compaction described by `body` (the .prm text) and checks every stable state.
-Outcome compact_and_check(const std::string &name, const std::string &body, unsigned n_grains)
+void compact_and_check(const std::string &name, const std::string &body, unsigned n_grains)
 {
-  Outcome out;
   const auto prm = std::filesystem::temp_directory_path() / ("softgrains_" + name + ".prm");
   std::ofstream(prm) << "set Grain model = deformable\n" << body;
   const RunParameters p = read_parameters(prm.string());
   Scene               s = prepared_scene(p, initial_sample(p), std::cout);
-  EXPECT_EQ(s.deformable.size(), n_grains);
+  ASSERT_EQ(s.deformable.size(), n_grains);
   MoreauJean       mj(s, p.time, p.nlgs, p.newton);
   CompactionDriver drv(s, mj, p.compaction, p.observables, std::cout);
   const auto       states = drv.run();
-  EXPECT_EQ(states.size(), p.compaction.levels.size());
+  ASSERT_EQ(states.size(), p.compaction.levels.size());
   const double d = p.sample.mean_diameter;
   double       phi_prev = 0.;
   for (const StableState &st : states)
@@ -78,8 +71,8 @@ Outcome compact_and_check(const std::string &name, const std::string &body, unsi
   for (const DeformableGrain &g : s.deformable)
     {
       const auto ev = g.state();
-      EXPECT_FALSE(ev.inverted);
-      EXPECT_TRUE(g.u.allFinite() && g.v.allFinite());
+      ASSERT_FALSE(ev.inverted);
+      ASSERT_TRUE(g.u.allFinite() && g.v.allFinite());
       J_min = std::min(J_min, ev.J_min);
       dA    = std::max(dA, std::abs(ev.area / (M_PI * g.radius() * g.radius()) - 1.));
     }
@@ -88,10 +81,6 @@ Outcome compact_and_check(const std::string &name, const std::string &body, unsi
   EXPECT_GT(J_min, 0.);
   EXPECT_LT(dA, 1e-3);
   std::filesystem::remove(prm);
-  out.phi       = states.empty() ? 0. : states.back().obs.phi;
-  out.steps     = mj.steps();
-  out.step_cuts = mj.step_cuts();
-  return out;
 }
 } // namespace
 
@@ -142,7 +131,5 @@ TEST(DeformableCompaction, FrictionalSampleToHalfEStaysPhysical)
 // docs/accuracy_vs_cost.md ("Quasi-static mass scaling").
 TEST(DeformableCompaction, MassScaledSampleToHalfEStaysPhysical)
 {
-  const Outcome o = compact_and_check("deformable_hard_case_mass_scaled",
-                                      hard_case + hard_levels + " set Mass scaling = 1.5\nend\n", 50);
-  std::printf("mass-scaled: phi %.5f at P/E 0.5, %lu steps, %lu step cuts\n", o.phi, o.steps, o.step_cuts);
+  compact_and_check("deformable_hard_case_mass_scaled", hard_case + hard_levels + " set Mass scaling = 1.5\nend\n", 50);
 }
