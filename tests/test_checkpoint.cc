@@ -292,6 +292,29 @@ TEST(Checkpoint, ResumedRunReadsTheRigidPreparation)
   const RunParameters other = parameters("prep", deformable_case, {"Materials/Grain friction=0.2"});
   EXPECT_FALSE(read_preparation(prep, other.fingerprint, prepared)); // then the preparation is repeated
 
+  // The rigid preparation reads neither the Poisson ratio nor the mass scaling: a case that
+  // differs only there starts from the same disks, and --resume without a checkpoint reads
+  // them. Another mesh sizes the disks differently (they circumscribe its polygon).
+  const std::vector<std::string> base = {"Compaction/Preparation=rigid", "Compaction/Pressure levels=1e-3",
+                                         "Output/Snapshots=false", "Output/Plots=false"};
+  const auto with = [&](std::vector<std::string> extra) {
+    extra.insert(extra.end(), base.begin(), base.end());
+    return parameters("prep_variant", deformable_case, extra);
+  };
+  const auto dir2 = std::filesystem::temp_directory_path() / "softgrains_test_preparation_nu";
+  std::filesystem::remove_all(dir2);
+  const RunParameters softer = with({"Deformable grains/Poisson ratio=0.49", "Compaction/Mass scaling=1.5",
+                                     "Output/Directory=" + dir2.string()});
+  EXPECT_TRUE(read_preparation(prep, softer.fingerprint, prepared));
+  EXPECT_FALSE(read_preparation(prep, with({"Deformable grains/Mesh=meshes/disk_q48.msh"}).fingerprint, prepared));
+  std::filesystem::create_directories(dir2);
+  std::filesystem::copy_file(prep, preparation_path(dir2.string()));
+  ASSERT_EQ(run_case(softer, true), 0);
+  const std::string log2 = read(dir2 / "log");
+  EXPECT_NE(log2.find("rigid preparation read from"), std::string::npos) << log2;
+  EXPECT_EQ(log2.find("rigid preparation:"), std::string::npos) << log2; // not repeated
+  std::filesystem::remove_all(dir2);
+
   // Resuming the finished run from its last checkpoint: the preparation is read, not repeated.
   ASSERT_EQ(run_case(p, true), 0);
   const std::string log = read(dir / "log");

@@ -176,10 +176,11 @@ int run_case(const RunParameters &p, bool resume)
     {
       // A resumed run reads the prepared disks back (the checkpoint checks the grains'
       // reference positions against them); without the file it repeats the preparation, which
-      // is deterministic.
+      // is deterministic. --resume without a checkpoint also reads a preparation stored by a
+      // case with the same preparation_fingerprint() (e.g. another Poisson ratio).
       const std::string prep     = preparation_path(out.directory());
       DiskSample        prepared = sample;
-      if (resuming && read_preparation(prep, p.fingerprint, prepared))
+      if (resume && read_preparation(prep, p.fingerprint, prepared))
         {
           out.log() << "rigid preparation read from " << prep << "\n";
           scene = build_scene(p, prepared);

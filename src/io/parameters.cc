@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <set>
 #include <sstream>
 
 namespace softgrains
@@ -304,6 +305,27 @@ std::string canonical_fingerprint(const std::string &listing)
       return;
     const auto d = defaults.find(key);
     if (d == defaults.end() || d->second != value)
+      out += "set " + key + " = " + value + "\n";
+  });
+  return out;
+}
+
+std::string preparation_fingerprint(const std::string &fingerprint)
+{
+  // What prepare_rigid() does not read: the deformable grains' material and Newton settings
+  // (it keeps only the Mesh, whose polygon sizes the disks), the deformable levels' mass
+  // scaling, and the analysis it switches off or never runs. Two cases that differ only in
+  // these start their deformable levels from the same prepared disks.
+  static const std::set<std::string> unused = {
+    "Deformable grains/Poisson ratio",         "Deformable grains/Dense factorisation up to",
+    "Deformable grains/Newton tolerance",      "Deformable grains/Newton maximum iterations",
+    "Deformable grains/Maximum step cuts",     "Deformable grains/Maximum mass shift",
+    "Deformable grains/Iteration matrix",      "Compaction/Mass scaling",
+    "Observables/Voronoi cells",               "Observables/Single-grain b",
+    "Observables/Single-grain phi_max"};
+  std::string out;
+  for_each_setting(canonical_fingerprint(fingerprint), [&](const std::string &key, const std::string &value) {
+    if (!unused.count(key))
       out += "set " + key + " = " + value + "\n";
   });
   return out;

@@ -60,6 +60,10 @@ struct RunParameters
 /// from the defaults, with their subsection paths.
 std::string canonical_fingerprint(const std::string &listing);
 
+/// The part of a fingerprint that the rigid preparation depends on: a stored preparation is
+/// read back by any case whose preparation fingerprint is the same (e.g. another Poisson ratio).
+std::string preparation_fingerprint(const std::string &fingerprint);
+
 /// Prints every parameter with its default, allowed values and documentation (units included).
 void print_parameters(std::ostream &out);
 
