@@ -84,14 +84,15 @@ export -f run_one
 cores="$(nproc 2>/dev/null || echo 1)"
 threads=$(( cores / jobs > 0 ? cores / jobs : 1 ))
 export size threads
-# Fig. 5: the single grain of the study's mesh template between four walls (seconds).
+# Fig. 5: the single grain of the study's mesh template and Poisson ratio between four walls (seconds).
 mesh="$(sed -n 's/^ *set Mesh *= *//p' "cases/cantor2020/$size.prm")"
+nu="$(sed -n 's/^ *set Poisson ratio *= *//p' "cases/cantor2020/$size.prm")"
 single="results/cantor2020/${size}_single_grain"
 if ! complete "data/cantor2020/${size}_single_grain"; then
   if ! complete "$single"; then
     echo "cantor2020: single-grain calibration of $mesh -> $single"
     build/softgrains cases/single_grain_calibration.prm --set "Deformable grains/Mesh=$mesh" \
-      --set "Output/Directory=$single" > /dev/null
+      --set "Deformable grains/Poisson ratio=$nu" --set "Output/Directory=$single" > /dev/null
   fi
   archive "$single" calibration.csv
 fi
