@@ -8,9 +8,12 @@
 #include <softgrains/io/parameters.h>
 #include <softgrains/io/snapshot_writer.h>
 
+#include <boost/property_tree/json_parser.hpp>
+#include <boost/property_tree/ptree.hpp>
 #include <gtest/gtest.h>
 #include <hdf5.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -73,6 +76,16 @@ TEST(RunOutput, FolderIsCompleteAndConsistent)
   const std::string json = slurp((run / "summary.json").string());
   EXPECT_NE(json.find("\"complete\": true"), std::string::npos);
   EXPECT_NE(json.find("\"n_grains\": 80"), std::string::npos);
+  // It is valid JSON, and "settings" lists the case's non-default parameters (how it was made).
+  boost::property_tree::ptree tree;
+  std::istringstream          in(json);
+  ASSERT_NO_THROW(boost::property_tree::read_json(in, tree)) << json;
+  std::vector<std::string> settings;
+  for (const auto &s : tree.get_child("settings"))
+    settings.push_back(s.second.data());
+  EXPECT_NE(std::find(settings.begin(), settings.end(), "Materials/Grain friction = 0.3"), settings.end()) << json;
+  EXPECT_NE(std::find(settings.begin(), settings.end(), "Sample/Number of grains = 80"), settings.end()) << json;
+  EXPECT_EQ(tree.get<bool>("complete"), true);
 
   for (const char *snap : {"snapshots/snapshot_0000.h5", "snapshots/snapshot_0001.h5"})
     {

@@ -47,7 +47,16 @@ std::string json_string(const std::string &s)
 {
   std::string o = "\"";
   for (char c : s)
-    o += (c == '"' || c == '\\') ? std::string("\\") + c : std::string(1, c);
+    if (c == '"' || c == '\\')
+      o += std::string("\\") + c;
+    else if (static_cast<unsigned char>(c) < 0x20) // control characters (a path with a newline)
+      {
+        char u[8];
+        std::snprintf(u, sizeof u, "\\u%04x", static_cast<unsigned>(c));
+        o += u;
+      }
+    else
+      o += c;
   return o + "\"";
 }
 
@@ -130,7 +139,20 @@ std::string RunOutput::json(const Scene &scene, const MoreauJean &stepper, doubl
   o << "{\n  \"parameter_file\": " << json_string(p_.file) << ",\n  \"driver\": " << json_string(p_.driver)
     << ",\n  \"grain_model\": \"" << (p_.deformable ? "deformable" : "rigid") << "\",\n  \"complete\": " << (final ? "true" : "false")
     << ",\n  \"machine\": " << json_string(machine_description()) << ",\n  \"source\": " << json_string(source_version()) << ",\n  \"n_grains\": " << scene.n_grains() + scene.deformable.size()
-    << ",\n  \"mean_diameter\": " << num(p_.sample.mean_diameter) << ",\n  \"young_modulus\": " << num(p_.young_modulus)
+    << ",\n  \"mean_diameter\": " << num(p_.sample.mean_diameter) << ",\n  \"young_modulus\": " << num(p_.young_modulus);
+  if (p_.deformable && !scene.deformable.empty())
+    o << ",\n  \"mesh\": " << json_string(scene.deformable.front().mesh().name) << ",\n  \"poisson_ratio\": " << num(p_.poisson_ratio);
+  // Every parameter that shapes the run and differs from its default (the checkpoint
+  // fingerprint), so that a summary says how it was made (e.g. Compaction/Mass scaling).
+  o << ",\n  \"settings\": [";
+  {
+    std::istringstream lines(p_.fingerprint);
+    bool               first = true;
+    for (std::string line; std::getline(lines, line);)
+      if (line.rfind("set ", 0) == 0)
+        o << (first ? "" : ", ") << json_string(line.substr(4)), first = false;
+  }
+  o << "]"
     << ",\n  \"friction\": " << (scene.effects().friction ? "true" : "false")
     << ",\n  \"grain_friction\": " << num(p_.materials.empty() ? 0. : p_.materials.front().friction) << ",\n  \"time_step\": " << num(p_.time.h)
     << ",\n  \"theta\": " << num(p_.time.theta) << ",\n  \"nlgs_tolerance\": " << num(p_.nlgs.tolerance)
