@@ -90,6 +90,14 @@ def eq2(phi, Z, phi0, Z0):
     return (Z * phi / np.pi) * (1.25 - phi0 / (2 * phi)) - Z0 * phi / (4 * np.pi)
 
 
+def material_text(summary):
+    """nu and Compaction/Mass scaling as the summary records them (runs before 7176cd5 did not)."""
+    if "settings" not in summary:
+        return "not recorded"
+    c = [x.split("=", 1)[1].strip() for x in summary["settings"] if x.startswith("Compaction/Mass scaling")]
+    return "%s, %s" % ("%g" % summary["poisson_ratio"] if "poisson_ratio" in summary else "-", c[0] if c else "off")
+
+
 def main(args):
     single, name = None, "cantor2020"
     while len(args) >= 2 and args[0] in ("--single-grain", "--name"):
@@ -201,8 +209,8 @@ def main(args):
              % (", ".join(str(n) for n in sizes), ", ".join("%g" % d["mu"] for d in data)),
              "Paper values: `../shared/reference/README.md` (Cantor et al. 2020).", "",
              "| mu | run | complete | states (stable) | phi range | Z0 | k (paper 5.1) | alpha (paper 0.5) | R^2 Z-phi | "
-             "phi_max Eq. 6 (paper) | R^2 Eq. 6 | max abs(P_sigma/P - 1) | Voronoi sum / box - 1 | wall time, s | machine |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "phi_max Eq. 6 (paper) | R^2 Eq. 6 | max abs(P_sigma/P - 1) | Voronoi sum / box - 1 | nu, mass scaling | wall time, s | machine |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for d in data:
         s, a = d["summary"], d["summary"]["analysis"]
         z, e6 = a["z_phi"], a["eq6"]
@@ -210,12 +218,12 @@ def main(args):
         # phi_max of a partial curve is an extrapolation from its low states: not shown.
         pm_text = ("%.4f%s" % (e6["phi_max"], " (%.3f)" % paper if paper else "")) if s.get("complete") else \
             "- (partial curve)"
-        lines.append("| %g | `%s` | %s | %d (%d) | %.4f–%.4f | %.3f | %.2f | %.3f | %.3f | %s | %.3f | %.1e | %.1e | %.0f | %s |" % (
+        lines.append("| %g | `%s` | %s | %d (%d) | %.4f–%.4f | %.3f | %.2f | %.3f | %.3f | %s | %.3f | %.1e | %.1e | %s | %.0f | %s |" % (
             d["mu"], os.path.relpath(d["run"], os.path.join(HERE, "..")), "yes" if s.get("complete") else "**no** (running or stopped)",
             len(d["P"]), int(d["stable"].sum()),
             d["phi"].min(), d["phi"].max(), z["Z0"], z["k"], z["alpha"], z["r2"], pm_text,
             e6["r2"], np.abs(d["P_sigma"] - 1).max(),
-            np.abs(d["vor_total"] - 1).max(), s["wall_time"]["total"], s["machine"]))
+            np.abs(d["vor_total"] - 1).max(), material_text(s), s["wall_time"]["total"], s["machine"]))
     lines += ["", "Each run's wall time split by stage (s): FE (assembly, factorisation, condensation), contact "
               "detection, NLGS, analysis (observables, Voronoi cells), output (CSV, JSON, snapshots).", "",
               "| mu | total | FE | detection | NLGS | analysis | output | steps |", "|---|---|---|---|---|---|---|---|"]
