@@ -38,6 +38,8 @@ def load(run):
             # as voronoi_strain and the unweighted one as voronoi_strain_plain)
             "eps_c_weighted": col("voronoi_strain_weighted") if "voronoi_strain_weighted" in rows[0] else
             col("voronoi_strain") if "voronoi_strain_plain" in rows[0] else col("voronoi_strain") * np.nan,
+            # The grains' own volumetric strain -ln(S/S_0) (runs since 2026-12-15; 0 for incompressible grains)
+            "solid": col("solid_strain") if "solid_strain" in rows[0] else np.full(len(rows), np.nan),
             "mean_l": col("mean_l")}
 
 
@@ -296,16 +298,22 @@ def main(args):
               "grains (the paper's average), and the same weighted by V_l,0 (equal to eps_v to first order; it "
               "exceeds eps_v by half the variance of the cell strains). "
               "eps_v,l = -2 ln(<l>/<l>_0) from the mean branch length (the paper writes 2 ln(<l>/d); here "
-              "relative to the first state, as eps_v is); the paper observes eps_v = 2 eps_v,l.", "",
-              "| mu | P/E | eps_v | <eps_c,l> / eps_v | V0-weighted / eps_v | eps_v / (2 eps_v,l) |",
-              "|---|---|---|---|---|---|"]
+              "relative to the first state, as eps_v is); the paper observes eps_v = 2 eps_v,l. "
+              "eps_s = -ln(S/S_0), the grains' own volumetric strain (S the solid area): the cells tile the "
+              "box, whose strain is eps_v + eps_s, so for grains that are not quite incompressible "
+              "<eps_c,l> - eps_s is what follows eps_v (at nu = 0.499, eps_s reaches 3e-3 at P/E = 0.5).", "",
+              "| mu | P/E | eps_v | eps_s | <eps_c,l> / eps_v | (<eps_c,l> - eps_s) / eps_v | V0-weighted / eps_v | eps_v / (2 eps_v,l) |",
+              "|---|---|---|---|---|---|---|---|"]
     for d in data:
         l0 = d["mean_l"][0]
         for k in range(1, len(d["P"])):
             ev = d["eps_v"][k]
             evl = -2 * np.log(d["mean_l"][k] / l0) if d["mean_l"][k] > 0 and l0 > 0 else float("nan")
-            lines.append("| %g | %.3g | %.4f | %.4f | %.4f | %s |" % (
-                d["mu"], d["P"][k], ev, d["eps_c"][k] / ev if ev else float("nan"),
+            es = d["solid"][k]
+            lines.append("| %g | %.3g | %.4f | %s | %.4f | %s | %.4f | %s |" % (
+                d["mu"], d["P"][k], ev, "not recorded" if np.isnan(es) else "%.1e" % es,
+                d["eps_c"][k] / ev if ev else float("nan"),
+                "-" if np.isnan(es) or not ev else "%.4f" % ((d["eps_c"][k] - es) / ev),
                 d["eps_c_weighted"][k] / ev if ev else float("nan"), "%.3f" % (ev / (2 * evl)) if evl > 0 else "-"))
 
     lines += ["", "## Eq. 2, 3, 4 and 7 against the measured bulk modulus and pressure", "",

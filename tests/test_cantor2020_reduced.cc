@@ -6,7 +6,10 @@
 //  * Eq. 6 (b of disk_q48's calibration) fits phi(P) with R^2 > 0.98;
 //  * statics: P_sigma = P within 1 % at every stable state;
 //  * the radical Voronoi cells tile the box: areas sum to the box area within 1e-6;
-//  * the mean Voronoi strain <eps_c,l> follows eps_v within 1 % where eps_v > 0.01.
+//  * the mean Voronoi strain <eps_c,l> follows eps_v within 1 % where eps_v > 0.01, once the
+//    grains' own volume change is taken out (the cells tile the box, whose strain is eps_v plus
+//    solid_strain: 0 for the paper's incompressible grains, up to 3e-3 at nu = 0.499; without
+//    it the top state is 1.0-1.4 % off, with it 0.3 %).
 #include <softgrains/drivers/case_runner.h>
 #include <softgrains/drivers/compaction_driver.h>
 #include <softgrains/io/parameters.h>
@@ -29,6 +32,7 @@ TEST(Cantor2020Reduced, CompactionLawAndObservables)
   MoreauJean         mj(s, p.time, p.nlgs, p.newton);
   CompactionDriver   drv(s, mj, p.compaction, p.observables, std::cout);
   const auto         states = drv.run();
+  ASSERT_FALSE(states.empty());
   std::vector<double> phi, Z, P;
   double              phi_prev = 0.;
   for (const StableState &st : states)
@@ -42,7 +46,7 @@ TEST(Cantor2020Reduced, CompactionLawAndObservables)
       EXPECT_NEAR(st.obs.voronoi_total / (st.obs.box_hi - st.obs.box_lo).prod(), 1., 1e-6);
       if (st.eps_v > 0.01)
         {
-          EXPECT_NEAR(st.voronoi_strain / st.eps_v, 1., 0.01) << st.P_over_E;
+          EXPECT_NEAR((st.voronoi_strain - solid_strain(st, states.front())) / st.eps_v, 1., 0.01) << st.P_over_E;
         }
       phi_prev = st.obs.phi;
       phi.push_back(st.obs.phi), Z.push_back(st.obs.Z_star), P.push_back(st.P_over_E);

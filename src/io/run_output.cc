@@ -73,7 +73,7 @@ const char *csv_header =
   "level,P_over_E,P,stable,step,level_steps,time,phi,phi_bulk,Z,Z_star,Z_star_bulk,rattler_fraction,"
   "sigma_xx,sigma_yy,sigma_xy,sigma1,sigma2,P_sigma,P_sigma_over_P,mean_f,mean_l,sigma_l,eq1_ratio,"
   "sliding_fraction,kinetic_energy,max_penetration_over_d,max_cone_excess,nlgs_sweeps,nlgs_quad_norm,"
-  "nlgs_max_norm,nlgs_converged,mean_sweeps,wall_time,eps_v,voronoi_strain,voronoi_strain_weighted,voronoi_strain_sd,voronoi_total_over_box,K_over_E,mass_scale";
+  "nlgs_max_norm,nlgs_converged,mean_sweeps,wall_time,eps_v,voronoi_strain,voronoi_strain_weighted,voronoi_strain_sd,voronoi_total_over_box,K_over_E,mass_scale,solid_strain";
 } // namespace
 
 RunOutput::RunOutput(const RunParameters &p, bool resume) : p_(p), dir_(p.output_directory)
@@ -124,7 +124,8 @@ std::string RunOutput::csv() const
                      b.max_cone_excess, double(s.nlgs.sweeps), s.nlgs.quad_norm, s.nlgs.max_norm,
                      double(s.nlgs.converged), s.mean_sweeps, s.wall_time, s.eps_v, s.voronoi_strain, s.voronoi_strain_weighted,
                      s.voronoi_strain_sd, b.voronoi_total / (b.box_hi - b.box_lo).prod(), s.K_over_E,
-                     s.level < p_.compaction.mass_scale.size() ? p_.compaction.mass_scale[s.level] : 1.});
+                     s.level < p_.compaction.mass_scale.size() ? p_.compaction.mass_scale[s.level] : 1.,
+                     solid_strain(s, states_.front())});
     }
   return o.str();
 }
@@ -187,6 +188,7 @@ std::string RunOutput::json(const Scene &scene, const MoreauJean &stepper, doubl
         << ", \"Z_star\": " << num(s.obs.Z_star) << ", \"Z_star_bulk\": " << num(s.obs.Z_star_bulk)
         << ", \"P_sigma_over_P\": " << num(s.obs.P_sigma / s.P) << ", \"eq1_ratio\": " << num(s.obs.eq1_ratio)
         << ", \"eps_v\": " << num(s.eps_v) << ", \"voronoi_strain\": " << num(s.voronoi_strain)
+        << ", \"solid_strain\": " << num(solid_strain(s, states_.front()))
         << ", \"voronoi_strain_weighted\": " << num(s.voronoi_strain_weighted) << ", \"voronoi_strain_sd\": " << num(s.voronoi_strain_sd)
         << ", \"K_over_E\": " << num(s.K_over_E) << ", \"K_eq2_over_E\": " << num(eq2_K(s.obs.phi, s.obs.Z_star, z.phi0, z.Z0))
         << ", \"K_eq7_over_E\": " << num(K2)

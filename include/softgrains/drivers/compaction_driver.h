@@ -4,6 +4,7 @@
 #include <softgrains/observables/state_observables.h>
 #include <softgrains/scene/sample_generation.h>
 
+#include <cmath>
 #include <functional>
 #include <stdexcept>
 #include <ostream>
@@ -59,6 +60,17 @@ struct StableState
   /// ends; fill_bulk_modulus), filled when the state is recorded and again after the run.
   double           eps_v = 0., voronoi_strain = 0., voronoi_strain_weighted = 0., voronoi_strain_sd = 0., K_over_E = 0.;
 };
+
+/// The grains' own volumetric strain from the reference state ref to s, -ln(S / S_ref) with S =
+/// phi times the box area (the solid area). The Voronoi cells tile the box, whose strain is
+/// eps_v + solid_strain, so <eps_c,l> follows eps_v + solid_strain; for the paper's
+/// incompressible grains solid_strain is 0. At nu = 0.499 it is P / ((lambda + mu) phi),
+/// 3e-3 at P/E = 0.5 (docs/validation.md, "Poisson ratio").
+inline double solid_strain(const StableState &s, const StableState &ref)
+{
+  const double S = s.obs.phi * (s.obs.box_hi - s.obs.box_lo).prod(), S_ref = ref.obs.phi * (ref.obs.box_hi - ref.obs.box_lo).prod();
+  return S > 0. && S_ref > 0. ? -std::log(S / S_ref) : 0.;
+}
 
 /// K = dP/d eps_v of each state: (P_k+1 - P_k-1) / (eps_k+1 - eps_k-1), one-sided at the ends.
 void fill_bulk_modulus(std::vector<StableState> &states);
