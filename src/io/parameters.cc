@@ -207,7 +207,7 @@ void declare(ParameterHandler &prm)
                     "R sqrt(s rho / (4 P)), is c times the time step. The stable states are static and do not "
                     "depend on the masses; the dynamics towards them does. Measured (docs/accuracy_vs_cost.md, "
                     "'Quasi-static mass scaling'): reduced Cantor curves at nu = 0.499, c = 1.5: mu = 0.4 phi within "
-                    "6e-5 and 41 % less CPU time, mu = 0 phi within 3.1e-4 and 48 % less.");
+                    "4.3e-5 and 41 % less CPU time, mu = 0 phi within 3.1e-4 and 48 % less.");
   prm.declare_entry("Preparation", "none", Patterns::Selection("none|rigid"),
                     "Deformable grains only. rigid: the deposited sample is first compacted as rigid disks (same "
                     "radii, friction, walls, stability criteria; at least 200000 steps) to the first pressure level; the deformable grains "
