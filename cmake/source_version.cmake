@@ -6,7 +6,10 @@ execute_process(COMMAND git -C "${SRC}" rev-parse --short=7 HEAD OUTPUT_VARIABLE
 if(NOT rc EQUAL 0 OR commit STREQUAL "")
   set(version "unknown (not built from a git checkout)")
 else()
-  execute_process(COMMAND git -C "${SRC}" diff --quiet HEAD -- RESULT_VARIABLE dirty ERROR_QUIET)
+  # Only what is compiled into the binary: an edit of docs/, cases/ or data/ while a long sweep
+  # builds does not make its runs' provenance say "uncommitted changes".
+  execute_process(COMMAND git -C "${SRC}" diff --quiet HEAD -- src include tests CMakeLists.txt cmake
+                  RESULT_VARIABLE dirty ERROR_QUIET)
   set(version "${commit}")
   if(NOT dirty EQUAL 0)
     set(version "${commit} with uncommitted changes")
