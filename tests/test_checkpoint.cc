@@ -245,6 +245,19 @@ TEST(Checkpoint, FingerprintListsChangedParametersOnly)
   EXPECT_EQ(p.fingerprint.find("Iteration matrix"), std::string::npos) << "a default value is listed";
 }
 
+TEST(Checkpoint, MutualPairsSwitchReachesTheSolverAndTheFingerprint)
+{
+  // Contact solver/Mutual pairs (default true) selects the frictionless 2x2 pair solve; off, the
+  // NLGS takes other iterates to the same fixed point, so a checkpoint of one must not resume
+  // as the other.
+  const std::string body = "set Grain model = deformable\n";
+  const RunParameters on = parameters("pairs_on", body), off = parameters("pairs_off", body, {"Contact solver/Mutual pairs=false"});
+  EXPECT_TRUE(on.nlgs.mutual_pairs);
+  EXPECT_FALSE(off.nlgs.mutual_pairs);
+  EXPECT_EQ(on.fingerprint.find("Mutual pairs"), std::string::npos) << on.fingerprint;
+  EXPECT_NE(off.fingerprint.find("set Contact solver/Mutual pairs = false"), std::string::npos) << off.fingerprint;
+}
+
 TEST(Checkpoint, ResultsDoNotDependOnTheThreadCount)
 {
   // The FE work of a step is spread over the grains (OpenMP); each grain's arithmetic is the

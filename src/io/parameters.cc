@@ -179,6 +179,10 @@ void declare(ParameterHandler &prm)
                     "... and max_c |dr_c| / mean |r| (maximum norm, catches newly closed contacts) below this [-].");
   prm.declare_entry("Maximum sweeps", "3000", Patterns::Integer(1),
                     "NLGS sweep cap per step; steps that hit it are counted and reported.");
+  prm.declare_entry("Mutual pairs", "true", Patterns::Bool(),
+                    "Without friction, solve each mutual node-to-segment pair of two deformable grains as one "
+                    "2x2 problem (true) or each contact on its own (false: same solution, many more sweeps; "
+                    "for comparisons). No effect with friction (docs/design.md, \"Mutual node-to-segment pairs\").");
   prm.leave_subsection();
 
   prm.enter_subsection("Compaction");
@@ -567,6 +571,7 @@ RunParameters read_parameters(const std::string &file, const std::vector<std::st
   p.nlgs.tolerance     = prm.get_double("Tolerance");
   p.nlgs.max_tolerance = prm.get_double("Maximum norm tolerance");
   p.nlgs.max_sweeps    = prm.get_integer("Maximum sweeps");
+  p.nlgs.mutual_pairs  = prm.get_bool("Mutual pairs");
   prm.leave_subsection();
   if (!(p.nlgs.tolerance > 0.) || !(p.nlgs.max_tolerance > 0.))
     invalid(file, "subsection Contact solver, parameters 'Tolerance' and 'Maximum norm tolerance'", "must be > 0");
