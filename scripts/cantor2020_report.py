@@ -32,7 +32,12 @@ def load(run):
     if mu is None:  # older summaries: from the folder name ..._mu0.4
         mu = float(run.rstrip("/").rsplit("_mu", 1)[-1]) if "_mu" in run else float("nan")
     col = lambda name: np.array([float(r[name]) for r in rows])
-    return {"run": run, "mu": mu, "summary": summary, "P": col("P_over_E"), "phi": col("phi"),
+    # provenance.txt has one line per start or resume of the run (run_cantor2020.sh); None when absent.
+    starts = None
+    if os.path.exists(os.path.join(run, "provenance.txt")):
+        with open(os.path.join(run, "provenance.txt")) as f:
+            starts = sum(1 for line in f if line.strip())
+    return {"run": run, "mu": mu, "summary": summary, "starts": starts, "P": col("P_over_E"), "phi": col("phi"),
             "Z": col("Z_star"), "K": col("K_over_E"), "eps_v": col("eps_v"), "eps_c": col("voronoi_strain_plain") if "voronoi_strain_plain" in rows[0] else col("voronoi_strain"),
             "vor_total": col("voronoi_total_over_box"), "P_sigma": col("P_sigma_over_P"), "stable": col("stable"),
             # <eps_c,l> unweighted and weighted by V_l,0 (runs of 2026-12-13 wrote the weighted one
@@ -268,7 +273,7 @@ def main(args):
              % (", ".join(str(n) for n in sizes), ", ".join("%g" % d["mu"] for d in data)),
              "Paper values: `../shared/reference/README.md` (Cantor et al. 2020).", "",
              "| mu | run | complete | states (stable) | phi range | Z0 | k (paper 5.1) | alpha (paper 0.5) | R^2 Z-phi | "
-             "phi_max Eq. 6 (paper) | R^2 Eq. 6 | max abs(P_sigma/P - 1) | Voronoi sum / box - 1 | nu, mass scaling | wall time, s | machine |",
+             "phi_max Eq. 6 (paper) | R^2 Eq. 6 | max abs(P_sigma/P - 1) | Voronoi sum / box - 1 | nu, mass scaling | wall time, s (starts) | machine (of the last start) |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for d in data:
         s, a = d["summary"], d["summary"]["analysis"]
@@ -277,13 +282,17 @@ def main(args):
         # phi_max of a partial curve is an extrapolation from its low states: not shown.
         pm_text = ("%.4f%s" % (e6["phi_max"], " (%.3f)" % paper if paper else "")) if s.get("complete") else \
             "- (partial curve)"
-        lines.append("| %g | `%s` | %s | %d (%d) | %.4f–%.4f | %.3f | %.2f | %.3f | %.3f | %s | %.3f | %.1e | %.1e | %s | %.0f | %s |" % (
+        lines.append("| %g | `%s` | %s | %d (%d) | %.4f–%.4f | %.3f | %.2f | %.3f | %.3f | %s | %.3f | %.1e | %.1e | %s | %.0f%s | %s |" % (
             d["mu"], os.path.relpath(d["run"], os.path.join(HERE, "..")), "yes" if s.get("complete") else "**no** (running or stopped)",
             len(d["P"]), int(d["stable"].sum()),
             d["phi"].min(), d["phi"].max(), z["Z0"], z["k"], z["alpha"], z["r2"], pm_text,
             e6["r2"], np.abs(d["P_sigma"] - 1).max(),
-            np.abs(d["vor_total"] - 1).max(), material_text(s), s["wall_time"]["total"], s["machine"]))
-    lines += ["", "Each run's wall time split by stage (s): the rigid preparation (rigid steps to the first level), "
+            np.abs(d["vor_total"] - 1).max(), material_text(s), s["wall_time"]["total"],
+            " (%d)" % d["starts"] if d["starts"] else "", s["machine"]))
+    lines += ["", "Starts: the run's start and its resumes from a checkpoint (`provenance.txt`). A run of more than "
+              "one start may have run on other hosts and beside other jobs in between, so its wall time is a record, "
+              "not a timing; docs/performance.md has the timed runs.", "",
+              "Each run's wall time split by stage (s): the rigid preparation (rigid steps to the first level), "
               "then in the deformable step loop FE (assembly, factorisation, condensation), contact "
               "detection, NLGS, and outside it analysis (observables, Voronoi cells) and output (CSV, JSON, "
               "snapshots). \"-\": not recorded (runs before 2026-12-16 record no preparation time; an uninterrupted "
