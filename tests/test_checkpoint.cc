@@ -256,6 +256,8 @@ TEST(Checkpoint, MutualPairsSwitchReachesTheSolverAndTheFingerprint)
   EXPECT_FALSE(off.nlgs.mutual_pairs);
   EXPECT_EQ(on.fingerprint.find("Mutual pairs"), std::string::npos) << on.fingerprint;
   EXPECT_NE(off.fingerprint.find("set Contact solver/Mutual pairs = false"), std::string::npos) << off.fingerprint;
+  // The rigid preparation has no node contacts: both start from the same prepared disks.
+  EXPECT_EQ(preparation_fingerprint(on.fingerprint), preparation_fingerprint(off.fingerprint));
 }
 
 TEST(Checkpoint, ResultsDoNotDependOnTheThreadCount)

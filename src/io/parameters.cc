@@ -318,7 +318,8 @@ std::string preparation_fingerprint(const std::string &fingerprint)
 {
   // What prepare_rigid() does not read: the deformable grains' material and Newton settings
   // (it keeps only the Mesh, whose polygon sizes the disks), the deformable levels' mass
-  // scaling, and the analysis it switches off or never runs. Two cases that differ only in
+  // scaling, the NLGS's pair solve of node contacts (rigid disks have none), and the analysis
+  // it switches off or never runs. Two cases that differ only in
   // these start their deformable levels from the same prepared disks.
   static const std::set<std::string> unused = {
     "Deformable grains/Poisson ratio",         "Deformable grains/Dense factorisation up to",
@@ -326,7 +327,7 @@ std::string preparation_fingerprint(const std::string &fingerprint)
     "Deformable grains/Maximum step cuts",     "Deformable grains/Maximum mass shift",
     "Deformable grains/Iteration matrix",      "Compaction/Mass scaling",
     "Observables/Voronoi cells",               "Observables/Single-grain b",
-    "Observables/Single-grain phi_max"};
+    "Observables/Single-grain phi_max",        "Contact solver/Mutual pairs"};
   std::string out;
   for_each_setting(canonical_fingerprint(fingerprint), [&](const std::string &key, const std::string &value) {
     if (!unused.count(key))
