@@ -1,8 +1,11 @@
 #!/usr/bin/python3
 """Regenerates docs/NAME.md and docs/NAME/*.png from Cantor 2020 study run folders (compaction runs
 with 'Voronoi cells' on and 'Single-grain b' set), next to the paper's values.
-Usage: /usr/bin/python3 scripts/cantor2020_report.py [--name NAME] [--single-grain CALIBRATION_DIR] [--docs DIR] RUN_DIR [RUN_DIR ...]
-(--docs: write DIR/NAME.md and DIR/NAME/ instead of docs/)
+Usage: /usr/bin/python3 scripts/cantor2020_report.py [--name NAME] [--single-grain CALIBRATION_DIR] [--snapshots RUN]
+       [--docs DIR] RUN_DIR [RUN_DIR ...]
+(--docs: write DIR/NAME.md and DIR/NAME/ instead of docs/; --snapshots: a run folder with its
+snapshots/, the frictionless one, for Fig. 1; the run folders in data/ carry no snapshots, so a
+regeneration without it keeps the Fig. 1 drawn before, if there is one)
 NAME defaults to cantor2020 (the full study); scripts/run_cantor2020.sh uses cantor2020_reduced and
 cantor2020_mid for the smaller studies. A run folder needs summary.json and compaction.csv only (the
 copies the sweep keeps in data/cantor2020/ are enough). The calibration run of the study's mesh
@@ -98,6 +101,49 @@ def eq2(phi, Z, phi0, Z0):
     return (Z * phi / np.pi) * (1.25 - phi0 / (2 * phi)) - Z0 * phi / (4 * np.pi)
 
 
+FIG1 = "fig1_snapshots.png"
+FIG1_P = (5e-4, 0.5)  # the paper's Fig. 1 (a) and (b)
+
+
+def fig1_snapshots(run, out_dir):
+    """The paper's Fig. 1 from a run folder's snapshots: the states nearest P/E = 5e-4 and 0.5
+    (in log P), about 150 grains around the box centre. Returns the caption's source note, or
+    None (with a message) when the run has no snapshots or h5py is missing."""
+    import plot_snapshot
+    try:
+        import h5py  # noqa: F401
+    except ImportError:
+        print("cantor2020_report: Fig. 1 needs python3-h5py (scripts/setup.sh installs it), left out")
+        return None
+    files, rows = plot_snapshot.snapshot_files(run), plot_snapshot.state_rows(run)
+    levels = [k for k in sorted(files) if k - 1 < len(rows)]
+    if not levels:
+        print("cantor2020_report: %s has no snapshots of its stable states, Fig. 1 left out" % run)
+        return None
+    P = {k: float(rows[k - 1]["P_over_E"]) for k in levels}
+    chosen = []
+    for target in FIG1_P:
+        k = min(levels, key=lambda k: abs(np.log(P[k] / target)))
+        if k not in chosen:
+            chosen.append(k)
+    with open(os.path.join(run, "summary.json")) as f:
+        summary = json.load(f)
+    n, mu = summary.get("n_grains", 150), summary.get("grain_friction")
+    zoom = min(1.0, np.sqrt(150.0 / max(n, 1)))
+    fig, axes = plt.subplots(1, len(chosen), figsize=(6 * len(chosen), 5.5), squeeze=False)
+    for ax, k, tag in zip(axes[0], chosen, "ab"):
+        plot_snapshot.draw_state(fig, ax, files[k], zoom)
+        ax.set_title("(%s) state %d%s" % (tag, k, plot_snapshot.state_label(run, k)), fontsize=10)
+    fig.suptitle("Fig. 1: %s%s" % (os.path.basename(os.path.normpath(run)),
+                                    "" if zoom >= 1 else ", central %.0f %% of the box" % (100 * zoom)))
+    save(fig, os.path.join(out_dir, FIG1))
+    off = any(abs(np.log(P[k] / t)) > np.log(2) for k, t in zip(chosen, FIG1_P)) or len(chosen) < 2
+    return "drawn from the snapshots of `%s`%s (states %s%s)" % (
+        os.path.relpath(run, os.path.join(HERE, "..")), "" if mu is None else ", mu = %g" % mu,
+        ", ".join("%d at P/E = %.3g" % (k, P[k]) for k in chosen),
+        "; the nearest of the snapshots the folder holds" if off else "")
+
+
 def material_text(summary):
     """nu and Compaction/Mass scaling as the summary records them (runs before 7176cd5 did not)."""
     if "settings" not in summary:
@@ -108,10 +154,12 @@ def material_text(summary):
 
 def main(args):
     global DOCS
-    single, name = None, "cantor2020"
-    while len(args) >= 2 and args[0] in ("--single-grain", "--name", "--docs"):
+    single, name, snapshots = None, "cantor2020", None
+    while len(args) >= 2 and args[0] in ("--single-grain", "--name", "--docs", "--snapshots"):
         if args[0] == "--name":
             name = args[1]
+        elif args[0] == "--snapshots":
+            snapshots = args[1]
         elif args[0] == "--docs":  # another folder than docs/ (the test writes into the build folder)
             DOCS = args[1]
         else:
@@ -265,6 +313,9 @@ def main(args):
 
     for fig_name, fig in figs:
         save(fig, os.path.join(out_dir, fig_name))
+    fig1 = fig1_snapshots(snapshots, out_dir) if snapshots else None
+    if fig1 is None and os.path.exists(os.path.join(out_dir, FIG1)):
+        fig1 = "drawn at an earlier regeneration (its panel titles name the run and the states)"
 
     sizes = sorted({d["summary"]["n_grains"] for d in data})
     lines = ["# Cantor et al. 2020 compaction study", "",
@@ -365,6 +416,10 @@ def main(args):
               "Eq. 7 for every run (the paper: Eq. 2 for mu = 0, Eq. 7 for mu = 0 and 0.8). Fig. 5 shows the study's "
               "template with the packings; the paper compares mesh resolutions there (docs/validation.md has ours). "
               "Then Eq. 4 against the measured pressure, and the mean Voronoi strain against eps_v." % heckel_run["mu"], ""]
+    if fig1:
+        lines += ["Fig. 1: stable states nearest the paper's (P/E = 5e-4 and 0.5, frictionless sample), "
+                  "the central part of the box, each cell shaded by its volumetric strain -ln J; %s." % fig1, "",
+                  "![%s](%s/%s)" % (FIG1, name, FIG1), ""]
     for fig_name, _ in figs:
         lines.append("![%s](%s/%s)" % (fig_name, name, fig_name))
         lines.append("")

@@ -107,5 +107,8 @@ for mu in 0 0.2 0.4 0.6 0.8; do
 done
 name=cantor2020
 [ "$size" = full ] || name="cantor2020_$size"
-/usr/bin/python3 scripts/cantor2020_report.py --name "$name" --single-grain "data/cantor2020/${size}_single_grain" "${runs[@]}"
+# Fig. 1 from the frictionless run's snapshots (results/ only: data/ keeps no snapshots).
+fig1=()
+[ -d "results/cantor2020/${size}_mu0/snapshots" ] && fig1=(--snapshots "results/cantor2020/${size}_mu0")
+/usr/bin/python3 scripts/cantor2020_report.py --name "$name" --single-grain "data/cantor2020/${size}_single_grain" "${fig1[@]}" "${runs[@]}"
 exit "$status"

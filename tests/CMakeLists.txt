@@ -64,7 +64,7 @@ bad_set(name "Sample/Numbr of grains=3" "--set 'Sample/Numbr of grains=3'.*Numbr
 
 # The study report from the archived reduced runs (seconds; needs Debian's python3-matplotlib).
 add_test(NAME cantor2020_report
-         COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${CMAKE_BINARY_DIR}/report_test
+         COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${CMAKE_BINARY_DIR}/report_test -DEXE=$<TARGET_FILE:softgrains>
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_report.cmake)
 set_tests_properties(cantor2020_report PROPERTIES LABELS "unit")
 
