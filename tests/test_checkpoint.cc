@@ -404,3 +404,46 @@ TEST(Checkpoint, ResumedRunReadsTheRigidPreparation)
   EXPECT_THROW(read_preparation(prep, p.fingerprint, prepared), InputError);
   std::filesystem::remove_all(dir);
 }
+
+TEST(Checkpoint, PreparationKineticEnergyFactorReachesThePreparationAndItsFingerprint)
+{
+  // Compaction/Preparation kinetic energy factor loosens the kinetic energy criterion of the
+  // rigid preparation alone. On 60 frictional disks at P/E 1e-3 with a tolerance of 1e-7, where
+  // that criterion is the last to pass (700 steps with the factor 1, one hold window more than
+  // with 100), a factor of 100 ends the preparation earlier. Both end in stable states (phi to 'Stability tolerance' = 5e-4 over a
+  // hold window, and the stress balance as the levels), so their packing fractions may differ
+  // by about that much. A stored preparation of one is not read by the other.
+  const std::string body = "set Grain model = deformable\n"
+                           "subsection Sample\n set Number of grains = 60\n set Seed = 3\n end\n"
+                           "subsection Materials\n set Grain friction = 0.4\n end\n"
+                           "subsection Deformable grains\n set Mesh = meshes/disk_q20.msh\n end\n"
+                           "subsection Compaction\n set Pressure levels = 1e-3\n set Ramp steps = 100\n"
+                           " set Hold window = 100\n set Preparation = rigid\n set Kinetic energy tolerance = 1e-7\n"
+                           " set Stress balance tolerance = 5e-3\n end\n";
+  const auto prepare = [&](const std::string &factor, double &phi) {
+    const RunParameters p = parameters("prep_factor", body, {"Compaction/Preparation kinetic energy factor=" + factor});
+    std::ostringstream  log;
+    prepare_rigid(p, initial_sample(p), log);
+    const std::string text = log.str();
+    const auto        at   = text.find("rigid preparation done: phi ");
+    EXPECT_NE(at, std::string::npos) << text;
+    phi = std::stod(text.substr(at + 28));
+    const auto steps_at = text.find(" steps, ", at);
+    return std::stoul(text.substr(text.rfind(", ", steps_at - 1) + 2));
+  };
+  double            phi_strict = 0., phi_loose = 0.;
+  const unsigned long strict = prepare("1", phi_strict), loose = prepare("100", phi_loose);
+  EXPECT_LT(loose, strict) << "steps of the preparation";
+  std::cout << "preparation: " << strict << " steps (factor 1, phi " << phi_strict << "), " << loose << " (factor 100, phi " << phi_loose << ")\n";
+  EXPECT_NEAR(phi_loose, phi_strict, 5e-4 * phi_strict);
+  const RunParameters one = parameters("prep_factor", body), hundred =
+                                                              parameters("prep_factor", body, {"Compaction/Preparation kinetic energy factor=100"});
+  EXPECT_EQ(one.fingerprint.find("kinetic energy factor"), std::string::npos) << one.fingerprint;
+  EXPECT_NE(preparation_fingerprint(one.fingerprint), preparation_fingerprint(hundred.fingerprint));
+  // Without a rigid preparation or without the criterion it has nothing to loosen: refused.
+  EXPECT_THROW(parameters("prep_factor", body, {"Compaction/Preparation=none", "Compaction/Preparation kinetic energy factor=10"}),
+               InputError);
+  EXPECT_THROW(parameters("prep_factor", body, {"Compaction/Kinetic energy tolerance=0", "Compaction/Preparation kinetic energy factor=10"}),
+               InputError);
+  EXPECT_THROW(parameters("prep_factor", body, {"Compaction/Preparation kinetic energy factor=0.5"}), InputError);
+}

@@ -37,6 +37,8 @@ DiskSample prepare_rigid(const RunParameters &p, const DiskSample &sample, std::
   r.deformable    = false;
   r.compaction.levels.resize(1);
   r.compaction.mass_scale.clear(); // rigid disks: no stress-limited step
+  // The disks need not be as still as the grains: those start at rest, and level 1 settles them.
+  r.compaction.kinetic_tol *= p.preparation_kinetic_factor;
   // Rigid steps are cheap: the preparation gets at least the default cap, whatever the
   // deformable levels are allowed.
   r.compaction.max_level_steps = std::max(p.compaction.max_level_steps, 200000ul);

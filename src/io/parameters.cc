@@ -218,6 +218,12 @@ void declare(ParameterHandler &prm)
                     "start from those positions at rest. It replaces thousands of FE steps of the collapse of the "
                     "loose deposit, which also sets frictionless polygons spinning (docs/design.md). none: the "
                     "deformable grains compact the deposit themselves.");
+  prm.declare_entry("Preparation kinetic energy factor", "1", Patterns::Double(1.),
+                    "With Preparation = rigid and 'Kinetic energy tolerance' > 0: the rigid disks are stable at "
+                    "the first level when their translational kinetic energy is below this times 'Kinetic energy "
+                    "tolerance' x P x box area (phi and the stress balance as the levels) [-], >= 1. 1: as the "
+                    "levels. The deformable grains start at rest either way and their level 1 settles the "
+                    "rest (docs/accuracy_vs_cost.md, 'Rigid preparation criterion').");
   prm.leave_subsection();
 
   prm.enter_subsection("Observables");
@@ -589,9 +595,14 @@ RunParameters read_parameters(const std::string &file, const std::vector<std::st
   p.compaction.stress_tol      = prm.get_double("Stress balance tolerance");
   p.compaction.wall_mass       = prm.get_double("Wall mass");
   p.rigid_preparation          = prm.get("Preparation") == "rigid";
+  p.preparation_kinetic_factor = prm.get_double("Preparation kinetic energy factor");
   const double mass_scaling    = prm.get_double("Mass scaling");
   prm.leave_subsection();
   check_increasing(file, "subsection Compaction, parameter 'Pressure levels'", p.compaction.levels, true);
+  if (p.preparation_kinetic_factor != 1. && !(p.deformable && p.rigid_preparation && p.compaction.kinetic_tol > 0.))
+    invalid(file, "subsection Compaction, parameter 'Preparation kinetic energy factor'",
+            "applies only to a rigid preparation with a kinetic energy criterion (Grain model = deformable, "
+            "Preparation = rigid, 'Kinetic energy tolerance' > 0): leave it at 1");
   if (mass_scaling > 0.)
     {
       if (!p.deformable)

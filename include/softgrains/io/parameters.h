@@ -44,6 +44,7 @@ struct RunParameters
   NlgsSettings       nlgs;
   CompactionSettings compaction;
   bool               rigid_preparation = false; ///< Compaction/Preparation = rigid
+  double             preparation_kinetic_factor = 1.; ///< Compaction/Preparation kinetic energy factor
   ObservableSettings observables;
 
   std::string output_directory;
