@@ -410,9 +410,10 @@ TEST(Checkpoint, PreparationKineticEnergyFactorReachesThePreparationAndItsFinger
   // Compaction/Preparation kinetic energy factor loosens the kinetic energy criterion of the
   // rigid preparation alone. On 60 frictional disks at P/E 1e-3 with a tolerance of 1e-7, where
   // that criterion is the last to pass (700 steps with the factor 1, one hold window more than
-  // with 100), a factor of 100 ends the preparation earlier. Both end in stable states (phi to 'Stability tolerance' = 5e-4 over a
-  // hold window, and the stress balance as the levels), so their packing fractions may differ
-  // by about that much. A stored preparation of one is not read by the other.
+  // with 100), a factor of 100 ends the preparation earlier. Both end in stable states (phi to
+  // 'Stability tolerance' = 5e-4 over a hold window, the stress balance as the levels), so
+  // their packing fractions may differ by about that much. A stored preparation of one is not
+  // read by the other.
   const std::string body = "set Grain model = deformable\n"
                            "subsection Sample\n set Number of grains = 60\n set Seed = 3\n end\n"
                            "subsection Materials\n set Grain friction = 0.4\n end\n"
@@ -420,9 +421,12 @@ TEST(Checkpoint, PreparationKineticEnergyFactorReachesThePreparationAndItsFinger
                            "subsection Compaction\n set Pressure levels = 1e-3\n set Ramp steps = 100\n"
                            " set Hold window = 100\n set Preparation = rigid\n set Kinetic energy tolerance = 1e-7\n"
                            " set Stress balance tolerance = 5e-3\n end\n";
-  const auto prepare = [&](const std::string &factor, double &phi) {
-    const RunParameters p = parameters("prep_factor", body, {"Compaction/Preparation kinetic energy factor=" + factor});
-    std::ostringstream  log;
+  const auto with_factor = [&](const std::string &factor) {
+    return parameters("prep_factor", body, {"Compaction/Preparation kinetic energy factor=" + factor});
+  };
+  // The preparation's steps and phi, from its last log line ("... phi P, Z* Z, N steps, T s").
+  const auto prepare = [](const RunParameters &p, double &phi) {
+    std::ostringstream log;
     prepare_rigid(p, initial_sample(p), log);
     const std::string text = log.str();
     const auto        at   = text.find("rigid preparation done: phi ");
@@ -431,13 +435,13 @@ TEST(Checkpoint, PreparationKineticEnergyFactorReachesThePreparationAndItsFinger
     const auto steps_at = text.find(" steps, ", at);
     return std::stoul(text.substr(text.rfind(", ", steps_at - 1) + 2));
   };
-  double            phi_strict = 0., phi_loose = 0.;
-  const unsigned long strict = prepare("1", phi_strict), loose = prepare("100", phi_loose);
+  const RunParameters one = with_factor("1"), hundred = with_factor("100");
+  double              phi_strict = 0., phi_loose = 0.;
+  const unsigned long strict = prepare(one, phi_strict), loose = prepare(hundred, phi_loose);
+  std::cout << "preparation: " << strict << " steps (factor 1, phi " << phi_strict << "), " << loose
+            << " (factor 100, phi " << phi_loose << ")\n";
   EXPECT_LT(loose, strict) << "steps of the preparation";
-  std::cout << "preparation: " << strict << " steps (factor 1, phi " << phi_strict << "), " << loose << " (factor 100, phi " << phi_loose << ")\n";
   EXPECT_NEAR(phi_loose, phi_strict, 5e-4 * phi_strict);
-  const RunParameters one = parameters("prep_factor", body), hundred =
-                                                              parameters("prep_factor", body, {"Compaction/Preparation kinetic energy factor=100"});
   EXPECT_EQ(one.fingerprint.find("kinetic energy factor"), std::string::npos) << one.fingerprint;
   EXPECT_NE(preparation_fingerprint(one.fingerprint), preparation_fingerprint(hundred.fingerprint));
   // Without a rigid preparation or without the criterion it has nothing to loosen: refused.
@@ -445,5 +449,5 @@ TEST(Checkpoint, PreparationKineticEnergyFactorReachesThePreparationAndItsFinger
                InputError);
   EXPECT_THROW(parameters("prep_factor", body, {"Compaction/Kinetic energy tolerance=0", "Compaction/Preparation kinetic energy factor=10"}),
                InputError);
-  EXPECT_THROW(parameters("prep_factor", body, {"Compaction/Preparation kinetic energy factor=0.5"}), InputError);
+  EXPECT_THROW(with_factor("0.5"), InputError);
 }

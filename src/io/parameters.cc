@@ -214,7 +214,8 @@ void declare(ParameterHandler &prm)
                     "4.3e-5 and 41 % less CPU time, mu = 0 phi within 3.1e-4 and 48 % less.");
   prm.declare_entry("Preparation", "none", Patterns::Selection("none|rigid"),
                     "Deformable grains only. rigid: the deposited sample is first compacted as rigid disks (same "
-                    "radii, friction, walls, stability criteria; at least 200000 steps) to the first pressure level; the deformable grains "
+                    "radii, friction, walls, stability criteria, the kinetic energy one times 'Preparation kinetic energy factor'; at "
+                    "least 200000 steps) to the first pressure level; the deformable grains "
                     "start from those positions at rest. It replaces thousands of FE steps of the collapse of the "
                     "loose deposit, which also sets frictionless polygons spinning (docs/design.md). none: the "
                     "deformable grains compact the deposit themselves.");
