@@ -7,6 +7,7 @@
 //  3. a small multi-grain sample (20 grains, mu = 0.4, P/E 1e-3 and 1e-2): phi, Z* and
 //     P_sigma/P against the tightest NLGS and Newton tolerances, with the wall time;
 //  4. the same sample rigid and deformable on three templates at small P/E.
+// Section 1 is followed by the cost of a chord iteration, one grain against 1500 round-robin.
 // SAMPLE_ONLY=1 runs sections 3 and 4 only.
 #include <softgrains/drivers/calibration_driver.h>
 #include <softgrains/drivers/case_runner.h>
@@ -57,6 +58,61 @@ double newton_iteration_us(const std::string &name, Factorisation f)
     }
   std::sort(t.begin(), t.end());
   return 1e6 * t[3];
+}
+
+/// Cost of one chord iteration (force assembly and a solve with the kept factorisation, as in
+/// `Iteration matrix = kept across steps`) per grain, on `copies` grains visited round-robin,
+/// each with its own factorisation and boundary compliance as in a compaction step. With one
+/// copy the grain's data stay in cache; with 1500 (the full study) they do not. Median of 7.
+struct ChordCost
+{
+  double evaluate_us, solve_us, total_us;
+};
+ChordCost chord_iteration_us(const std::string &name, unsigned copies)
+{
+  const auto                   t = mesh(name);
+  std::vector<DeformableGrain> g;
+  g.reserve(copies);
+  for (unsigned c = 0; c < copies; ++c)
+    {
+      g.emplace_back(t, c, Vec2::Zero(), 0.5e-3, 0, NeoHookean::from_young_poisson(1e7, 0.499), 1000.,
+                     choose_factorisation(t->n_dofs()));
+      DeformableGrain &d = g.back();
+      const double     s = 1e-3 * (c % 17); // states differ a little from grain to grain
+      for (unsigned a = 0; a < d.mesh().n_nodes(); ++a)
+        {
+          const Vec2 X = d.reference(a);
+          d.u.segment<2>(2 * a) = Vec2((1. / (1.05 + s) - 1.) * X.x(), (0.05 + s) * X.y());
+          d.v.segment<2>(2 * a) = Vec2(0.01 * X.y(), -0.01 * X.x()) * 1e3;
+        }
+      d.begin_step(1e-5, 1., Vec2::Zero());
+      d.newton_free_velocity(d.v);
+      d.keep_iteration_matrix();
+      d.orient_kept_matrix(d.displacement_for(d.v));
+    }
+  const unsigned reps = std::max(1u, 3000u / copies);
+  auto           median = [&](auto &&work) {
+    std::vector<double> s;
+    for (int r = 0; r < 7; ++r)
+      {
+        const auto t0 = Clock::now();
+        for (unsigned k = 0; k < reps; ++k)
+          for (DeformableGrain &d : g)
+            work(d);
+        s.push_back(std::chrono::duration<double>(Clock::now() - t0).count() / (reps * copies));
+      }
+    std::sort(s.begin(), s.end());
+    return 1e6 * s[3];
+  };
+  double sink = 0.;
+  ChordCost c;
+  Eigen::VectorXd f;
+  c.evaluate_us = median([&](DeformableGrain &d) { sink += d.evaluate(d.displacement_for(d.v), &f, nullptr).energy; });
+  c.solve_us    = median([&](DeformableGrain &d) { sink += d.solve(d.v)(0); });
+  c.total_us    = median([&](DeformableGrain &d) { sink += d.chord_free_velocity(d.v)(0); });
+  if (!std::isfinite(sink))
+    std::cerr << "non-finite chord iterate\n";
+  return c;
 }
 
 struct Curve
@@ -205,6 +261,19 @@ int main(int argc, char **argv)
       o << row;
       std::cerr << row;
     }
+  o << "\n### Chord iteration per grain (force assembly + kept-factor solve), one grain against 1500 "
+       "round-robin, median of 7\n\n"
+    << "| template | grains | evaluate f, us | solve, us | chord iteration, us |\n|---|---|---|---|---|\n";
+  for (const std::string m : {"disk_q48", "disk_q80"})
+    for (unsigned n : {1u, 1500u})
+      {
+        const ChordCost c = chord_iteration_us(m, n);
+        char            row[200];
+        std::snprintf(row, sizeof row, "| %s | %u | %.1f | %.1f | %.1f |\n", m.c_str(), n, c.evaluate_us, c.solve_us,
+                      c.total_us);
+        o << row;
+        std::cerr << row;
+      }
   if (std::getenv("FE_ONLY"))
     {
       std::cout << o.str();
