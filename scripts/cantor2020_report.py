@@ -6,6 +6,9 @@ Usage: /usr/bin/python3 scripts/cantor2020_report.py [--name NAME] [--single-gra
 (--docs: write DIR/NAME.md and DIR/NAME/ instead of docs/; --snapshots: a run folder with its
 snapshots/, the frictionless one, for Fig. 1; the run folders in data/ carry no snapshots, so a
 regeneration without it keeps the Fig. 1 drawn before, if there is one)
+       /usr/bin/python3 scripts/cantor2020_report.py --fig1-crop RUN
+(crops the snapshots Fig. 1 draws from RUN into RUN/fig1/, a few per cent of their size, for
+scripts/pack_cantor2020.sh to carry to the next machine; prints their paths relative to RUN)
 NAME defaults to cantor2020 (the full study); scripts/run_cantor2020.sh uses cantor2020_reduced and
 cantor2020_mid for the smaller studies. A run folder needs summary.json and compaction.csv only (the
 copies the sweep keeps in data/cantor2020/ are enough). The calibration run of the study's mesh
@@ -105,10 +108,10 @@ FIG1 = "fig1_snapshots.png"
 FIG1_P = (5e-4, 0.5)  # the paper's Fig. 1 (a) and (b)
 
 
-def fig1_snapshots(run, out_dir):
-    """The paper's Fig. 1 from a run folder's snapshots: the states nearest P/E = 5e-4 and 0.5
-    (in log P), about 150 grains around the box centre. Returns the caption's source note, or
-    None (with a message) when the run has no snapshots or h5py is missing."""
+def fig1_choice(run):
+    """(files, P/E by state, the states Fig. 1 draws, zoom) of a run folder: the stable states
+    nearest P/E = 5e-4 and 0.5 (in log P) among its snapshots, and the zoom that shows about 150
+    grains. None (with a message) when the run has no snapshots or h5py is missing."""
     import plot_snapshot
     try:
         import h5py  # noqa: F401
@@ -127,9 +130,42 @@ def fig1_snapshots(run, out_dir):
         if k not in chosen:
             chosen.append(k)
     with open(os.path.join(run, "summary.json")) as f:
-        summary = json.load(f)
-    n, mu = summary.get("n_grains", 150), summary.get("grain_friction")
-    zoom = min(1.0, np.sqrt(150.0 / max(n, 1)))
+        n = json.load(f).get("n_grains", 150)
+    return files, P, chosen, min(1.0, np.sqrt(150.0 / max(n, 1)))
+
+
+def fig1_crop(run):
+    """Crops the snapshots that Fig. 1 would draw from run into run/fig1/ (plot_snapshot.
+    crop_snapshot), so that a checkpoint pack carries them to the next machine: the packs carry
+    no snapshots (13 MB each at 1500 grains), and a run resumed elsewhere would otherwise draw
+    its Fig. 1 (a) from the first state it reaches there. Prints the crops, one path per line
+    relative to run; returns 0, or 1 without snapshots or h5py."""
+    import plot_snapshot
+    choice = fig1_choice(run)
+    if choice is None:
+        return 1
+    files, _, chosen, zoom = choice
+    os.makedirs(os.path.join(run, "fig1"), exist_ok=True)
+    for k in chosen:
+        name = os.path.basename(files[k])
+        if os.path.basename(os.path.dirname(files[k])) == "fig1":
+            print(os.path.join("fig1", name))  # already a crop: carried as it is
+            continue
+        plot_snapshot.crop_snapshot(files[k], os.path.join(run, "fig1", name), zoom)
+        print(os.path.join("fig1", name))
+    return 0
+
+
+def fig1_snapshots(run, out_dir):
+    """The paper's Fig. 1 from a run folder's snapshots (fig1_choice): about 150 grains around
+    the box centre. Returns the caption's source note, or None."""
+    import plot_snapshot
+    choice = fig1_choice(run)
+    if choice is None:
+        return None
+    files, P, chosen, zoom = choice
+    with open(os.path.join(run, "summary.json")) as f:
+        mu = json.load(f).get("grain_friction")
     fig, axes = plt.subplots(1, len(chosen), figsize=(6 * len(chosen), 5.5), squeeze=False)
     for ax, k, tag in zip(axes[0], chosen, "ab"):
         plot_snapshot.draw_state(fig, ax, files[k], zoom)
@@ -154,6 +190,8 @@ def material_text(summary):
 
 def main(args):
     global DOCS
+    if len(args) == 2 and args[0] == "--fig1-crop":
+        return fig1_crop(args[1])
     single, name, snapshots = None, "cantor2020", None
     while len(args) >= 2 and args[0] in ("--single-grain", "--name", "--docs", "--snapshots"):
         if args[0] == "--name":

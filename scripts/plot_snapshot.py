@@ -26,9 +26,58 @@ from matplotlib.patches import Circle  # noqa: E402
 
 
 def snapshot_files(run):
-    """The run's snapshots, by state: {level (from 1): path}."""
-    files = glob.glob(os.path.join(run, "snapshots", "snapshot_*.h5"))
-    return {int(re.search(r"(\d+)\.h5$", f).group(1)) + 1: f for f in files}
+    """The run's snapshots, by state: {level (from 1): path}. States missing from snapshots/ are
+    taken from fig1/, the Fig. 1 crops a checkpoint pack carries to the next machine
+    (crop_snapshot; scripts/pack_cantor2020.sh)."""
+    found = {}
+    for sub in ("fig1", "snapshots"):  # the full snapshot wins over a crop of it
+        for f in glob.glob(os.path.join(run, sub, "snapshot_*.h5")):
+            found[int(re.search(r"(\d+)\.h5$", f).group(1)) + 1] = f
+    return found
+
+
+def view_box(pts, zoom):
+    """(lo, hi) of the view: the points' extent, or its central fraction zoom."""
+    lo, hi = pts.min(axis=0), pts.max(axis=0)
+    if zoom < 1:
+        mid, half = 0.5 * (lo + hi), 0.5 * zoom * (hi - lo)
+        lo, hi = mid - half, mid + half
+    return lo, hi
+
+
+def crop_snapshot(src, dst, zoom):
+    """Writes to dst the deformable cells of snapshot src that reach into the central fraction
+    zoom of the box, with what draw_state needs to draw them exactly as from src at that zoom
+    (the full extent and the strain range as attributes) and the walls. About zoom^2 of the
+    file: a 1500-grain state at Fig. 1's zoom is 0.5 MB instead of 13 MB. Written to a
+    temporary name, then renamed."""
+    import h5py
+    with h5py.File(src, "r") as h5:
+        pts = h5["deformable/points"][:, :2]
+        cells = h5["deformable/cells"][:]
+        eps = h5["deformable/volumetric_strain"][:]
+        lo, hi = view_box(pts, zoom)
+        xy = pts[cells]  # (cells, 4, 2)
+        keep = np.all((xy.max(axis=1) >= lo) & (xy.min(axis=1) <= hi), axis=1)
+        used, local = np.unique(cells[keep], return_inverse=True)
+        walls = {k: h5["walls/" + k][:] for k in ("points", "lines")} if "walls" in h5 else None
+        full_lo, full_hi = pts.min(axis=0), pts.max(axis=0)
+        limit = max(np.abs(eps).max(), 1e-12)
+    tmp = dst + ".tmp"
+    with h5py.File(tmp, "w") as out:
+        g = out.create_group("deformable")
+        g.create_dataset("points", data=pts[used], compression="gzip")
+        g.create_dataset("cells", data=local.reshape(-1, 4).astype(np.int32), compression="gzip")
+        g.create_dataset("volumetric_strain", data=eps[keep], compression="gzip")
+        g.attrs["extent_lo"], g.attrs["extent_hi"] = full_lo, full_hi
+        g.attrs["strain_limit"] = limit
+        g.attrs["cropped_from"] = os.path.basename(src)
+        g.attrs["zoom"] = zoom
+        if walls:
+            w = out.create_group("walls")
+            for k, v in walls.items():
+                w.create_dataset(k, data=v)
+    os.replace(tmp, dst)
 
 
 def state_rows(run):
@@ -59,29 +108,27 @@ def draw_state(fig, ax, path, zoom=1.0, colorbar=True):
             pts = h5["deformable/points"][:, :2]
             cells = h5["deformable/cells"][:]
             eps = h5["deformable/volumetric_strain"][:]
-            lim = max(np.abs(eps).max(), 1e-12)
+            # A crop (crop_snapshot) keeps the full state's strain range and extent.
+            lim = h5["deformable"].attrs.get("strain_limit", max(np.abs(eps).max(), 1e-12))
             col = PolyCollection(pts[cells], array=eps, cmap="RdBu_r", edgecolors="none")
             col.set_clim(-lim, lim)
             ax.add_collection(col)
             if colorbar:
                 fig.colorbar(col, ax=ax, shrink=0.8, label="volumetric strain -ln J (per cell)")
-            lo, hi = pts.min(axis=0), pts.max(axis=0)
+            extent = np.array([h5["deformable"].attrs.get("extent_lo", pts.min(axis=0)),
+                               h5["deformable"].attrs.get("extent_hi", pts.max(axis=0))])
         else:
             c = h5["grains/centres"][:, :2]
             r = h5["grains/radius"][:]
             ax.add_collection(PatchCollection([Circle(x, R) for x, R in zip(c, r)], facecolor="0.75",
                                               edgecolor="0.3", lw=0.3))
-            lo, hi = (c - r[:, None]).min(axis=0), (c + r[:, None]).max(axis=0)
+            extent = np.array([(c - r[:, None]).min(axis=0), (c + r[:, None]).max(axis=0)])
         if "walls" in h5:
             wp = h5["walls/points"][:, :2]
             for a, b in h5["walls/lines"][:]:
                 ax.plot(wp[[a, b], 0], wp[[a, b], 1], "k-", lw=1)
-    if zoom < 1:
-        mid, half = 0.5 * (lo + hi), 0.5 * zoom * (hi - lo)
-        lo, hi = mid - half, mid + half
-        pad = 0.
-    else:
-        pad = 0.02 * (hi - lo).max()
+    lo, hi = view_box(extent, zoom)
+    pad = 0. if zoom < 1 else 0.02 * (hi - lo).max()
     ax.set_xlim(lo[0] - pad, hi[0] + pad)
     ax.set_ylim(lo[1] - pad, hi[1] + pad)
     ax.set_aspect("equal")
