@@ -109,6 +109,10 @@ def draw_state(fig, ax, path, zoom=1.0, colorbar=True):
             cells = h5["deformable/cells"][:]
             eps = h5["deformable/volumetric_strain"][:]
             # A crop (crop_snapshot) keeps the full state's strain range and extent.
+            cz = h5["deformable"].attrs.get("zoom", 1.0)
+            if zoom > cz + 1e-12:
+                print("plot_snapshot: %s is a crop to the central %.0f %% of the box; drawn at zoom %g, its "
+                      "outer part is empty" % (path, 100 * cz, zoom), file=sys.stderr)
             lim = h5["deformable"].attrs.get("strain_limit", max(np.abs(eps).max(), 1e-12))
             col = PolyCollection(pts[cells], array=eps, cmap="RdBu_r", edgecolors="none")
             col.set_clim(-lim, lim)
