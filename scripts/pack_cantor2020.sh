@@ -33,7 +33,7 @@ for run in results/cantor2020/"${size}"_mu*/; do
     if crops="$(/usr/bin/python3 scripts/cantor2020_report.py --fig1-crop "$run")"; then
       for f in $crops; do files+=("$f"); done
     else
-      echo "pack: $run: no Fig. 1 crops (above); the pack carries none" >&2
+      echo "pack: $run: no Fig. 1 crops (${crops:-no message}); the pack carries none" >&2
     fi
   fi
   pack="data/cantor2020/checkpoints/$(basename "$run").tar.xz"
