@@ -49,7 +49,7 @@ def crop_snapshot(src, dst, zoom):
     """Writes to dst the deformable cells of snapshot src that reach into the central fraction
     zoom of the box, with what draw_state needs to draw them exactly as from src at that zoom
     (the full extent and the strain range as attributes) and the walls. About zoom^2 of the
-    file: a 1500-grain state at Fig. 1's zoom is 0.5 MB instead of 13 MB. Written to a
+    file: a 1500-grain state at Fig. 1's zoom is 0.4 MB instead of 13 MB. Written to a
     temporary name, then renamed."""
     import h5py
     with h5py.File(src, "r") as h5:
