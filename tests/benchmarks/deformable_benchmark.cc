@@ -36,16 +36,22 @@ std::shared_ptr<const MeshTemplate> mesh(const std::string &name)
   return MeshTemplate::load(std::string(SOFTGRAINS_SOURCE_DIR) + "/meshes/" + name + ".msh");
 }
 
-double newton_iteration_us(const std::string &name, Factorisation f)
+/// A deformed state, as inside a compaction step: an affine squeeze (isochoric for s = 0) plus
+/// a velocity field.
+void squeeze(DeformableGrain &g, double s)
 {
-  DeformableGrain g(mesh(name), 0, Vec2::Zero(), 0.5e-3, 0, NeoHookean::from_young_poisson(1e7, 0.4999), 1000., f);
-  // A deformed state: affine squeeze plus a velocity field, as inside a compaction step.
   for (unsigned a = 0; a < g.mesh().n_nodes(); ++a)
     {
       const Vec2 X = g.reference(a);
-      g.u.segment<2>(2 * a) = Vec2((1. / 1.05 - 1.) * X.x(), 0.05 * X.y()); // isochoric squeeze
+      g.u.segment<2>(2 * a) = Vec2((1. / (1.05 + s) - 1.) * X.x(), (0.05 + s) * X.y());
       g.v.segment<2>(2 * a) = Vec2(0.01 * X.y(), -0.01 * X.x()) * 1e3;
     }
+}
+
+double newton_iteration_us(const std::string &name, Factorisation f)
+{
+  DeformableGrain g(mesh(name), 0, Vec2::Zero(), 0.5e-3, 0, NeoHookean::from_young_poisson(1e7, 0.4999), 1000., f);
+  squeeze(g, 0.);
   g.begin_step(1e-5, 1., Vec2::Zero());
   std::vector<double> t;
   const int           reps = std::getenv("FE_REPS") ? std::max(1, std::atoi(std::getenv("FE_REPS"))) : 20;
@@ -78,13 +84,7 @@ ChordCost chord_iteration_us(const std::string &name, unsigned copies)
       g.emplace_back(t, c, Vec2::Zero(), 0.5e-3, 0, NeoHookean::from_young_poisson(1e7, 0.499), 1000.,
                      choose_factorisation(t->n_dofs()));
       DeformableGrain &d = g.back();
-      const double     s = 1e-3 * (c % 17); // states differ a little from grain to grain
-      for (unsigned a = 0; a < d.mesh().n_nodes(); ++a)
-        {
-          const Vec2 X = d.reference(a);
-          d.u.segment<2>(2 * a) = Vec2((1. / (1.05 + s) - 1.) * X.x(), (0.05 + s) * X.y());
-          d.v.segment<2>(2 * a) = Vec2(0.01 * X.y(), -0.01 * X.x()) * 1e3;
-        }
+      squeeze(d, 1e-3 * (c % 17)); // states differ a little from grain to grain
       d.begin_step(1e-5, 1., Vec2::Zero());
       d.newton_free_velocity(d.v);
       d.keep_iteration_matrix();
