@@ -408,9 +408,12 @@ TEST(Checkpoint, ResumedRunReadsTheRigidPreparation)
 TEST(Checkpoint, PreparationKineticEnergyFactorReachesThePreparationAndItsFingerprint)
 {
   // Compaction/Preparation kinetic energy factor loosens the kinetic energy criterion of the
-  // rigid preparation alone. On 60 frictional disks at P/E 1e-3 with a tolerance of 1e-7, where
-  // that criterion is the last to pass (700 steps with the factor 1, one hold window more than
-  // with 100), a factor of 100 ends the preparation earlier. Both end in stable states (phi to
+  // rigid preparation alone. On 60 frictional disks at P/E 1e-3 with a tolerance of 1e-8, where
+  // that criterion is the last to pass (600 steps with the factor 1, one hold window more than
+  // with 100, on the AMD EPYC vm; 1e-9 never passes), a factor of 100 ends the preparation
+  // earlier. At 1e-7 it was 700 against 600 on the Intel Xeon vm but 500 against 500 on the
+  // AMD one: round-off differences between the hosts move the step at which the kinetic energy
+  // passes. 1e-8 is tighter for both runs (not yet measured on the Intel host). Both end in stable states (phi to
   // 'Stability tolerance' = 5e-4 over a hold window, the stress balance as the levels), so
   // their packing fractions may differ by about that much. A stored preparation of one is not
   // read by the other.
@@ -419,7 +422,7 @@ TEST(Checkpoint, PreparationKineticEnergyFactorReachesThePreparationAndItsFinger
                            "subsection Materials\n set Grain friction = 0.4\n end\n"
                            "subsection Deformable grains\n set Mesh = meshes/disk_q20.msh\n end\n"
                            "subsection Compaction\n set Pressure levels = 1e-3\n set Ramp steps = 100\n"
-                           " set Hold window = 100\n set Preparation = rigid\n set Kinetic energy tolerance = 1e-7\n"
+                           " set Hold window = 100\n set Preparation = rigid\n set Kinetic energy tolerance = 1e-8\n"
                            " set Stress balance tolerance = 5e-3\n end\n";
   const auto with_factor = [&](const std::string &factor) {
     return parameters("prep_factor", body, {"Compaction/Preparation kinetic energy factor=" + factor});

@@ -5,6 +5,7 @@
 //    force on the right wall are equal (a chain of two bodies), within 1 %;
 //  * the contact law: no node of one grain inside the other beyond 1e-3 d, no inverted
 //    element, the area of each grain kept within 0.1 % (incompressible).
+#include <softgrains/contact/node_detection.h>
 #include <softgrains/drivers/compaction_driver.h>
 
 #include <gtest/gtest.h>
@@ -147,4 +148,82 @@ TEST(TwoGrains, MutualPairsSolvedTogether)
   EXPECT_LT(linked.sweeps, separate.sweeps / 2);
   // The same statics to well below the NLGS tolerances' effect (1e-6 max norm).
   EXPECT_NEAR(linked.f_right / separate.f_right, 1., 1e-5);
+}
+
+// Two grains squashed into squares of the same area, side by side in a box that they fill:
+// their bottom (and top) sides lie on the wall's line and meet at a point, A's corner node on
+// B's corner node. A's corner lies on the line of B's bottom side too (gap 0), but there the
+// surfaces do not face each other: that contact's normal is the wall's, the same as its mirror
+// contact's, so the two have opposite rows, and in the 1500-grain frictionless run at P/E 0.5
+// the NLGS drove such pairs' impulses to 1e5 times the mean impulse at its sweep cap, every
+// Newton iteration (docs/design.md, "Facing test"). The detection must take the side instead.
+TEST(TwoGrains, FlattenedCornersOnAWall)
+{
+  const double a = R * std::sqrt(M_PI) / 2.; // half side of the square of area pi R^2
+  Scene        s;
+  s.materials = MaterialTable({Material{1000., 0.}}, FrictionRule::geometric, 0.);
+  const auto t = MeshTemplate::load(std::string(SOFTGRAINS_SOURCE_DIR) + "/meshes/disk_q20.msh"); // 8 boundary nodes
+  for (unsigned g = 0; g < 2; ++g)
+    {
+      const Vec2 c((2 * g + 1) * a, a);
+      s.deformable.emplace_back(t, g, c, R, 0, NeoHookean::from_young_poisson(E, 0.49), 1000.,
+                                choose_factorisation(t->n_dofs()));
+      DeformableGrain &grain = s.deformable.back();
+      double           r_max = 0.;
+      for (unsigned n = 0; n < t->n_nodes(); ++n)
+        r_max = std::max(r_max, (grain.reference(n) - c).norm());
+      // Each circle of radius r about the centre onto the square of half side r (a / r_max).
+      for (unsigned n = 0; n < t->n_nodes(); ++n)
+        {
+          const Vec2   X = (grain.reference(n) - c) / r_max;
+          const double m = X.cwiseAbs().maxCoeff();
+          const Vec2   target = m > 0. ? Vec2(c + a * X * (X.norm() / m)) : c;
+          grain.u.segment<2>(2 * n) = target - grain.reference(n);
+        }
+    }
+  add_box_walls(s, 4. * a, 2. * a, WallMode::velocity, 0.);
+  s.finalize();
+
+  std::vector<NodeContact> nc;
+  detect_node_contacts(s, 0.02 * R, nc);
+  unsigned corners = 0;
+  for (const NodeContact &c : nc)
+    {
+      if (c.target != NodeContact::Target::segment)
+        continue;
+      const DeformableGrain &A = s.deformable[c.ga];
+      const Vec2             p = A.position(c.node);
+      // Every segment contact faces: the node's outward normal (chord of its neighbours) opposes n.
+      const auto &bd = A.mesh().boundary;
+      const auto  i  = std::find(bd.begin(), bd.end(), c.node) - bd.begin();
+      const Vec2  chord = A.position(bd[(i + 1) % bd.size()]) - A.position(bd[(i + bd.size() - 1) % bd.size()]);
+      EXPECT_LT(Vec2(chord.y(), -chord.x()).dot(c.n), 0.) << "grain " << c.ga << " node " << c.node;
+      if (std::abs(p.x() - 2. * a) < 1e-9 * R && (std::abs(p.y()) < 1e-9 * R || std::abs(p.y() - 2. * a) < 1e-9 * R))
+        {
+          ++corners; // the corner nodes on the walls' lines: the contact across the grains' sides
+          EXPECT_NEAR(std::abs(c.n.x()), 1., 1e-12) << "grain " << c.ga << " node " << c.node << " n " << c.n.transpose();
+        }
+      if (c.mate != 0)
+        EXPECT_LT(c.n.dot(nc[c.mate - 1].n), 0.);
+    }
+  EXPECT_EQ(corners, 4u); // bottom and top corner of each grain, on the other's side
+
+  // The contact problem of a step from this (prestressed) state converges, with no impulse far
+  // beyond the others: the flattened squares push on the walls and each other, nothing more.
+  MoreauJean mj(s, TimeSettings{h, 1., 0.02 * R}, NlgsSettings{1e-6, 1e-4, 3000}, NewtonSettings{1e-8, 30, 8});
+  for (int k = 0; k < 3; ++k)
+    mj.step();
+  EXPECT_EQ(mj.capped_steps(), 0u);
+  // Measured when written: 188 sweeps for the three steps; 27844 without the facing test, whose
+  // corner contacts took the walls' normal (the assertions above fail then too).
+  EXPECT_LT(mj.total_sweeps(), 3000u);
+  double sum = 0., most = 0.;
+  unsigned active = 0;
+  for (const NodeContact &c : mj.node_contacts())
+    if (c.rn > 0.)
+      sum += c.rn, most = std::max(most, c.rn), ++active;
+  ASSERT_GT(active, 0u);
+  std::printf("flattened corners: %u active node contacts, largest impulse %.3g times the mean, %lu NLGS sweeps\n", active,
+              most / (sum / active), mj.total_sweeps());
+  EXPECT_LT(most / (sum / active), 20.);
 }

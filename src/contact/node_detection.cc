@@ -94,11 +94,17 @@ void detect_node_contacts(const Scene &scene, double alert, std::vector<NodeCont
       const DeformableGrain &ga = scene.deformable[A], &gb = scene.deformable[B];
       const auto            &bb = gb.mesh().boundary;
       const double           mu = scene.materials.mu(ga.material(), gb.material());
-      for (unsigned a : ga.mesh().boundary)
+      const auto &ab = ga.mesh().boundary;
+      for (std::size_t i = 0; i < ab.size(); ++i)
         {
-          const Vec2 p = ga.position(a);
+          const unsigned a = ab[i];
+          const Vec2     p = ga.position(a);
           if ((p.array() < lo[B].array() - alert).any() || (p.array() > hi[B].array() + alert).any())
             continue;
+          // A's outward normal at the node, from the chord of its two boundary neighbours
+          // (counter-clockwise boundary), for the facing test below.
+          const Vec2 chord = ga.position(ab[(i + 1) % ab.size()]) - ga.position(ab[(i + ab.size() - 1) % ab.size()]);
+          const Vec2 n_a(chord.y(), -chord.x());
           double   best = HUGE_VAL, best_gap = 0., best_xi = 0.;
           unsigned best_k = 0;
           for (unsigned k = 0; k < bb.size(); ++k)
@@ -106,10 +112,19 @@ void detect_node_contacts(const Scene &scene, double alert, std::vector<NodeCont
               const Vec2   q0 = gb.position(bb[k]), q1 = gb.position(bb[(k + 1) % bb.size()]);
               const Vec2   e  = q1 - q0;
               const double L2 = e.squaredNorm();
-              const double xi = (p - q0).dot(e) / L2;
-              if (xi < 0. || xi > 1.)
+              // A node on B's vertex (to round-off) belongs to both of its segments, not to neither.
+              const double xi_raw = (p - q0).dot(e) / L2;
+              if (xi_raw < -1e-12 || xi_raw > 1. + 1e-12)
                 continue;
+              const double xi = std::clamp(xi_raw, 0., 1.);
               const Vec2   n_out = Vec2(e.y(), -e.x()) / std::sqrt(L2); // boundary is counter-clockwise
+              // Facing test: only a segment whose outward normal opposes the node's can touch it.
+              // Two grains both flattened on a wall meet at a point of the wall's line, where A's
+              // corner node lies on the line of B's segment along the wall (gap 0, normal into the
+              // wall); that contact and its mirror have opposite rows, and the NLGS drove their
+              // impulses up without bound along the null direction (docs/design.md, "Facing test").
+              if (n_a.dot(n_out) >= 0.)
+                continue;
               const double gap   = (p - q0).dot(n_out);
               if (std::abs(gap) < best)
                 best = std::abs(gap), best_gap = gap, best_xi = xi, best_k = k;
@@ -158,7 +173,10 @@ void link_mutual_pairs(std::vector<NodeContact> &contacts)
       probe.b      = c.ga;
       const auto it = std::lower_bound(contacts.begin(), contacts.end(), probe.key(),
                                        [](const NodeContact &x, std::uint64_t k) { return x.key() < k; });
-      if (it == contacts.end() || it->key() != probe.key() || nearest(*it) != c.node)
+      // A mutual pair has opposed normals (nearly the same row); with equal normals the two rows
+      // are opposite and the 2x2 problem is singular along r1 = r2 (the facing test in the
+      // detection keeps such contacts out; this keeps them out of the pair solver regardless).
+      if (it == contacts.end() || it->key() != probe.key() || nearest(*it) != c.node || c.n.dot(it->n) >= 0.)
         continue;
       c.mate   = std::uint32_t(it - contacts.begin()) + 1;
       it->mate = std::uint32_t(i + 1);

@@ -3,6 +3,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <iostream>
+#include <numeric>
 
 namespace softgrains
 {
@@ -167,8 +170,19 @@ NlgsReport NlgsSolver::solve(std::vector<Contact> &contacts, std::vector<NodeCon
   if (contacts.empty() && node_contacts.empty())
     return rep;
   rep.converged = false;
+  // Debug aid (SOFTGRAINS_DEBUG_NLGS): a call that reaches the sweep cap prints its worst node
+  // contacts, from their impulses over the last three sweeps (snapshots only then: no cost otherwise).
+  static const bool debug = std::getenv("SOFTGRAINS_DEBUG_NLGS") != nullptr;
+  std::vector<double> r2, r1; // rn two sweeps and one sweep before the last
   for (rep.sweeps = 1; rep.sweeps <= settings_.max_sweeps; ++rep.sweeps)
     {
+      if (debug && rep.sweeps + 2 >= settings_.max_sweeps)
+        {
+          r2.swap(r1);
+          r1.resize(node_contacts.size());
+          for (std::size_t i = 0; i < node_contacts.size(); ++i)
+            r1[i] = node_contacts[i].rn;
+        }
       SweepNorms s;
       if (friction)
         {
@@ -203,6 +217,34 @@ NlgsReport NlgsSolver::solve(std::vector<Contact> &contacts, std::vector<NodeCon
         }
     }
   rep.sweeps = std::min(rep.sweeps, settings_.max_sweeps);
+  if (debug && !rep.converged && r2.size() == node_contacts.size())
+    {
+      double mean = 0.;
+      unsigned active = 0;
+      for (const NodeContact &c : node_contacts)
+        mean += c.rn, active += (c.rn > 0.);
+      mean /= std::max(1u, active);
+      std::vector<std::size_t> idx(node_contacts.size());
+      std::iota(idx.begin(), idx.end(), 0);
+      auto d = [&](std::size_t i) { return std::abs(node_contacts[i].rn - r1[i]); };
+      std::sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return d(a) > d(b); });
+      unsigned over = 0;
+      for (std::size_t i : idx)
+        over += d(i) > settings_.max_tolerance * mean;
+      std::cerr << "NLGS cap: " << node_contacts.size() << " node contacts, " << active << " active, mean rn " << mean
+                << ", quad " << rep.quad_norm << ", max " << rep.max_norm << ", " << over
+                << " contacts above the max-norm tolerance\n";
+      for (std::size_t k = 0; k < std::min<std::size_t>(8, idx.size()); ++k)
+        {
+          const std::size_t i = idx[k];
+          const NodeContact &c = node_contacts[i];
+          std::cerr << "  #" << i << " grain " << c.ga << " node " << c.node
+                    << (c.target == NodeContact::Target::segment ? " on grain " : " on rigid ") << c.b << " seg "
+                    << c.node0 << "-" << c.node1 << " xi " << c.xi << " gap " << c.gap << " w_nn " << c.w_nn
+                    << " rn " << r2[i] << " -> " << r1[i] << " -> " << c.rn << " mate " << (c.mate ? long(c.mate) - 1 : -1)
+                    << " w_pair " << c.w_pair << "\n";
+        }
+    }
   return rep;
 }
 } // namespace softgrains
