@@ -154,6 +154,34 @@ void sweep(std::vector<NodeContact> &contacts, std::vector<Vec3> &v, std::vector
       s.add(dn, dt, rn, rt);
     }
 }
+/// SOFTGRAINS_DEBUG_NLGS: the node contacts of a call that reached the sweep cap whose impulses
+/// changed most in its last sweep, with their impulses over the last three sweeps (r2, r1, now).
+void print_capped_call(const std::vector<NodeContact> &contacts, const std::vector<double> &r2,
+                       const std::vector<double> &r1, const NlgsReport &rep, double max_tolerance)
+{
+  double   mean   = 0.;
+  unsigned active = 0;
+  for (const NodeContact &c : contacts)
+    mean += c.rn, active += (c.rn > 0.);
+  mean /= std::max(1u, active);
+  std::vector<std::size_t> idx(contacts.size());
+  std::iota(idx.begin(), idx.end(), 0);
+  auto d = [&](std::size_t i) { return std::abs(contacts[i].rn - r1[i]); };
+  std::sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return d(a) > d(b); });
+  const auto over = std::count_if(idx.begin(), idx.end(), [&](std::size_t i) { return d(i) > max_tolerance * mean; });
+  std::cerr << "NLGS cap: " << contacts.size() << " node contacts, " << active << " active, mean rn " << mean << ", quad "
+            << rep.quad_norm << ", max " << rep.max_norm << ", " << over << " contacts above the max-norm tolerance\n";
+  for (std::size_t k = 0; k < std::min<std::size_t>(8, idx.size()); ++k)
+    {
+      const std::size_t  i = idx[k];
+      const NodeContact &c = contacts[i];
+      std::cerr << "  #" << i << " grain " << c.ga << " node " << c.node
+                << (c.target == NodeContact::Target::segment ? " on grain " : " on rigid ") << c.b << " seg " << c.node0
+                << "-" << c.node1 << " xi " << c.xi << " gap " << c.gap << " w_nn " << c.w_nn << " rn " << r2[i]
+                << " -> " << r1[i] << " -> " << c.rn << " mate " << (c.mate ? long(c.mate) - 1 : -1) << " w_pair "
+                << c.w_pair << "\n";
+    }
+}
 } // namespace
 
 NlgsReport NlgsSolver::solve(std::vector<Contact> &contacts, std::vector<Vec3> &v, bool friction) const
@@ -217,34 +245,8 @@ NlgsReport NlgsSolver::solve(std::vector<Contact> &contacts, std::vector<NodeCon
         }
     }
   rep.sweeps = std::min(rep.sweeps, settings_.max_sweeps);
-  if (debug && !rep.converged && r2.size() == node_contacts.size())
-    {
-      double mean = 0.;
-      unsigned active = 0;
-      for (const NodeContact &c : node_contacts)
-        mean += c.rn, active += (c.rn > 0.);
-      mean /= std::max(1u, active);
-      std::vector<std::size_t> idx(node_contacts.size());
-      std::iota(idx.begin(), idx.end(), 0);
-      auto d = [&](std::size_t i) { return std::abs(node_contacts[i].rn - r1[i]); };
-      std::sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return d(a) > d(b); });
-      unsigned over = 0;
-      for (std::size_t i : idx)
-        over += d(i) > settings_.max_tolerance * mean;
-      std::cerr << "NLGS cap: " << node_contacts.size() << " node contacts, " << active << " active, mean rn " << mean
-                << ", quad " << rep.quad_norm << ", max " << rep.max_norm << ", " << over
-                << " contacts above the max-norm tolerance\n";
-      for (std::size_t k = 0; k < std::min<std::size_t>(8, idx.size()); ++k)
-        {
-          const std::size_t i = idx[k];
-          const NodeContact &c = node_contacts[i];
-          std::cerr << "  #" << i << " grain " << c.ga << " node " << c.node
-                    << (c.target == NodeContact::Target::segment ? " on grain " : " on rigid ") << c.b << " seg "
-                    << c.node0 << "-" << c.node1 << " xi " << c.xi << " gap " << c.gap << " w_nn " << c.w_nn
-                    << " rn " << r2[i] << " -> " << r1[i] << " -> " << c.rn << " mate " << (c.mate ? long(c.mate) - 1 : -1)
-                    << " w_pair " << c.w_pair << "\n";
-        }
-    }
+  if (debug && !rep.converged && !node_contacts.empty() && r2.size() == node_contacts.size())
+    print_capped_call(node_contacts, r2, r1, rep, settings_.max_tolerance);
   return rep;
 }
 } // namespace softgrains
