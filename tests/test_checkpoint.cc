@@ -413,10 +413,10 @@ TEST(Checkpoint, PreparationKineticEnergyFactorReachesThePreparationAndItsFinger
   // with 100, on the AMD EPYC vm; 1e-9 never passes), a factor of 100 ends the preparation
   // earlier. At 1e-7 it was 700 against 600 on the Intel Xeon vm but 500 against 500 on the
   // AMD one: round-off differences between the hosts move the step at which the kinetic energy
-  // passes. 1e-8 is tighter for both runs (not yet measured on the Intel host). Both end in stable states (phi to
-  // 'Stability tolerance' = 5e-4 over a hold window, the stress balance as the levels), so
-  // their packing fractions may differ by about that much. A stored preparation of one is not
-  // read by the other.
+  // passes. 1e-8 is tighter for both runs (not yet measured on the Intel host). Both end in
+  // stable states (phi to 'Stability tolerance' = 5e-4 over a hold window, the stress balance as
+  // the levels), so their packing fractions may differ by about that much. A stored preparation
+  // of one is not read by the other.
   const std::string body = "set Grain model = deformable\n"
                            "subsection Sample\n set Number of grains = 60\n set Seed = 3\n end\n"
                            "subsection Materials\n set Grain friction = 0.4\n end\n"

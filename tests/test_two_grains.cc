@@ -155,8 +155,8 @@ TEST(TwoGrains, MutualPairsSolvedTogether)
 // B's corner node. A's corner lies on the line of B's bottom side too (gap 0), but there the
 // surfaces do not face each other: that contact's normal is the wall's, the same as its mirror
 // contact's, so the two have opposite rows, and in the 1500-grain frictionless run at P/E 0.5
-// the NLGS drove such pairs' impulses to 1e5 times the mean impulse at its sweep cap, every
-// Newton iteration (docs/design.md, "Facing test"). The detection must take the side instead.
+// the NLGS drove such pairs' impulses to 150 and 1e4 times the mean impulse at its sweep cap,
+// every Newton iteration (docs/design.md, "Facing test"). The detection must take the side instead.
 TEST(TwoGrains, FlattenedCornersOnAWall)
 {
   const double a = R * std::sqrt(M_PI) / 2.; // half side of the square of area pi R^2
@@ -195,7 +195,7 @@ TEST(TwoGrains, FlattenedCornersOnAWall)
       const Vec2             p = A.position(c.node);
       // Every segment contact faces: the node's outward normal (chord of its neighbours) opposes n.
       const auto &bd = A.mesh().boundary;
-      const auto  i  = std::find(bd.begin(), bd.end(), c.node) - bd.begin();
+      const auto  i  = std::size_t(A.mesh().boundary_slot[c.node]);
       const Vec2  chord = A.position(bd[(i + 1) % bd.size()]) - A.position(bd[(i + bd.size() - 1) % bd.size()]);
       EXPECT_LT(Vec2(chord.y(), -chord.x()).dot(c.n), 0.) << "grain " << c.ga << " node " << c.node;
       if (std::abs(p.x() - 2. * a) < 1e-9 * R && (std::abs(p.y()) < 1e-9 * R || std::abs(p.y() - 2. * a) < 1e-9 * R))
