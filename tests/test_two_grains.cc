@@ -204,7 +204,9 @@ TEST(TwoGrains, FlattenedCornersOnAWall)
           EXPECT_NEAR(std::abs(c.n.x()), 1., 1e-12) << "grain " << c.ga << " node " << c.node << " n " << c.n.transpose();
         }
       if (c.mate != 0)
-        EXPECT_LT(c.n.dot(nc[c.mate - 1].n), 0.);
+        {
+          EXPECT_LT(c.n.dot(nc[c.mate - 1].n), 0.);
+        }
     }
   EXPECT_EQ(corners, 4u); // bottom and top corner of each grain, on the other's side
 
