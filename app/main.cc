@@ -3,19 +3,46 @@
 //                              --resume continues an interrupted compaction from its checkpoint)
 //   softgrains --print-parameters  every parameter with default, allowed values, documentation
 //   softgrains --version           the git commit the binary was built from
+//   softgrains --help              this usage
+// Exit codes: 0 done; 1 input error (the message names the file, the parameter and what is
+// valid); 2 bad command line; 3 the run stopped (numerical failure, out of memory, an output
+// that cannot be written); 130 interrupted (SIGINT/SIGTERM, after the checkpoint); 4 an
+// internal error (a bug: please report it with the message).
 #include <softgrains/drivers/case_runner.h>
 #include <softgrains/io/atomic_file.h>
+#include <softgrains/io/checkpoint.h>
 #include <softgrains/drivers/compaction_driver.h>
 #include <softgrains/io/parameters.h>
 
 #include <cstring>
+#include <filesystem>
 #include <iostream>
+#include <new>
 #include <string>
 #include <vector>
+
+namespace
+{
+const char *usage_text = "usage: softgrains <case.prm> [--set Subsection/Name=value ...] [--resume]\n"
+                         "       softgrains --print-parameters\n"
+                         "       softgrains --version\n"
+                         "       softgrains --help\n"
+                         "exit codes: 0 done, 1 input error, 2 bad command line, 3 run stopped (numerical failure, "
+                         "out of memory, output not writable), 130 interrupted, 4 internal error\n";
+} // namespace
 
 int main(int argc, char **argv)
 {
   using namespace softgrains;
+  // First of all: a SIGINT/SIGTERM while the case is read or the scene built is seen by the run
+  // (which then stops cleanly) instead of killing the process silently.
+  install_interrupt_handlers();
+  std::ios::sync_with_stdio(true);
+  if (argc == 2 && (std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0))
+    {
+      std::cout << usage_text;
+      return 0;
+    }
   if (argc == 2 && std::strcmp(argv[1], "--version") == 0)
     {
       std::cout << "softgrains " << source_version() << "\n";
@@ -37,9 +64,7 @@ int main(int argc, char **argv)
       overrides.emplace_back(argv[++k]);
   if (usage)
     {
-      std::cerr << "usage: softgrains <case.prm> [--set Subsection/Name=value ...] [--resume]\n"
-                   "       softgrains --print-parameters\n"
-                   "       softgrains --version\n";
+      std::cerr << usage_text;
       return 2;
     }
   try
@@ -48,8 +73,9 @@ int main(int argc, char **argv)
     }
   catch (const Interrupted &e)
     {
-      std::cerr << "softgrains: " << e.what() << "\n  to continue: softgrains " << argv[1]
-                << " [the same --set options] --resume\n";
+      std::cerr << "softgrains: " << e.what() << "\n";
+      if (e.resumable())
+        std::cerr << "  to continue: softgrains " << argv[1] << " [the same --set options] --resume\n";
       return 130;
     }
   catch (const InputError &e)
@@ -62,9 +88,25 @@ int main(int argc, char **argv)
       std::cerr << "softgrains: stopped: " << e.what() << "\n";
       return 3;
     }
+  catch (const OutputError &e)
+    {
+      std::cerr << "softgrains: stopped: " << e.what() << "\n";
+      return 3;
+    }
+  catch (const std::filesystem::filesystem_error &e)
+    {
+      std::cerr << "softgrains: stopped: " << e.what() << "\n";
+      return 3;
+    }
+  catch (const std::bad_alloc &)
+    {
+      std::cerr << "softgrains: stopped: out of memory (the case needs more memory than this machine gives it: fewer "
+                   "grains or a coarser mesh)\n";
+      return 3;
+    }
   catch (const std::exception &e)
     {
-      std::cerr << "softgrains: error: " << e.what() << "\n";
+      std::cerr << "softgrains: internal error (please report it with this message): " << e.what() << "\n";
       return 4;
     }
 }

@@ -39,7 +39,16 @@ function(bad_input name regex)
             "-DREGEX=${regex}" -P ${CMAKE_CURRENT_SOURCE_DIR}/check_bad_input.cmake)
   set_tests_properties(bad_input_${name} PROPERTIES LABELS "unit")
 endfunction()
-bad_input(unknown_parameter "unknown_parameter.prm.*Line <3>.*Numbr of grains")
+bad_input(unknown_parameter "unknown_parameter.prm:3: subsection Sample has no parameter 'Numbr of grains'; did you mean 'Number of grains'")
+bad_input(include_self "include_self.prm:2: include 'include_self.prm' makes a cycle")
+bad_input(include_cycle_a "include_cycle_b.prm:2: include 'include_cycle_a.prm' makes a cycle .*include_cycle_a.prm -> .*include_cycle_b.prm -> .*include_cycle_a.prm")
+bad_input(subnormal "subnormal.prm:3: subsection Time stepping, parameter 'Time step': '4.9e-324' is outside the range of normal doubles")
+bad_input(nul_byte "nul_byte.prm:3: byte .x00 is not text")
+bad_input(long_value "long_value.prm:3: subsection Sample, parameter 'Number of grains': '9+'... .5000 characters. is not valid; allowed: .Integer")
+bad_input(long_path "long_path.prm: subsection Sample, parameter 'Positions file': '.*x+'... .*File name too long")
+bad_input(huge_sample "huge_sample.prm: subsection Sample, parameter 'Number of grains': 1000000000 grains need about [0-9.e+]+ GB")
+bad_input(unwritable_output "unwritable_output.prm: subsection Output, parameter 'Directory': cannot write in '/proc'")
+bad_input(endless_ramp "endless_ramp.prm: subsection Calibration, parameter 'Ramp steps': 2147483647 leaves no step")
 bad_input(bad_value "bad_value.prm.*Number of grains.*Integer")
 bad_input(negative_radius "negative_radius.prm.*Mean diameter.*Double 0")
 bad_input(overlapping_walls "overlapping_walls.prm.*Box width.*walls would overlap")
@@ -60,7 +69,25 @@ function(bad_set name set regex)
   set_tests_properties(bad_set_${name} PROPERTIES LABELS "unit")
 endfunction()
 bad_set(value "Calibration/Packing fractions=0.5, 0.8" "--set 'Calibration/Packing fractions=0.5, 0.8'.*Double 0.786")
-bad_set(name "Sample/Numbr of grains=3" "--set 'Sample/Numbr of grains=3'.*Numbr of grains.*declared")
+bad_set(name "Sample/Numbr of grains=3" "--set 'Sample/Numbr of grains=3': subsection Sample has no parameter 'Numbr of grains'; did you mean 'Number of grains'")
+bad_set(subsection "Time step=3" "--set 'Time step=3': the top level has no parameter 'Time step'; it is a parameter of subsection Time stepping")
+
+# Runs that end without a valid result: exit code 3, never 0 with a state called stable that is
+# not (each was "stable" before: issue #22).
+function(false_result name prm set regex)
+  add_test(NAME false_result_${name}
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:softgrains> -DPRM=${CMAKE_SOURCE_DIR}/cases/${prm} -DRC=3 -DANY_STREAM=1
+            "-DSET=${set}@@Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/false_result/${name}@@Output/Plots=false"
+            "-DREGEX=${regex}" -P ${CMAKE_CURRENT_SOURCE_DIR}/check_bad_input.cmake)
+  set_tests_properties(false_result_${name} PROPERTIES LABELS "unit")
+endfunction()
+# A grain of 1e8 m under a 1e-5 s step never meets the walls: phi_p stays constant at P_p = 0
+# (it was "stable", K_p = -nan).
+false_result(huge_grain single_grain_pressure_step.prm "Sample/Mean diameter=1e8@@Calibration/Maximum steps per increment=400"
+             "NOT STABLE increment 1/2.*not stable: no contact force on the walls.*finished with 2 of 2 increments NOT STABLE")
+# A step 1/1000 of the case's: nothing moves in the step budget, phi stays constant at Z = 0.
+false_result(tiny_step quickstart.prm "Sample/Number of grains=300@@Time stepping/Time step=2e-8@@Compaction/Maximum steps per level=1500@@Compaction/Pressure levels=1e-5, 1e-4"
+             "NOT STABLE .step cap. level 1/2.*not stable: no force-carrying contacts .Z = 0.*finished with 2 of 2 pressure levels NOT STABLE")
 
 # The study report from the archived reduced runs (seconds; needs Debian's python3-matplotlib).
 add_test(NAME cantor2020_report

@@ -1,14 +1,29 @@
-# Runs softgrains on a bad input and checks that it fails cleanly: exit code non-zero (and not
-# a crash: 1 is the input-error code), and the message matches REGEX (file and parameter named).
-# SET, if given, is passed as one --set override.
+# Runs softgrains on a bad input and checks that it fails cleanly: the exit code is RC (default
+# 1, the input-error code; 3 for a run that ends without a valid result), never a crash, and the
+# message (stderr, or stdout + stderr with ANY_STREAM) matches REGEX (file and parameter named).
+# SET, if given, is passed as --set overrides; several are separated by '@@'.
+if(NOT DEFINED RC)
+  set(RC 1)
+endif()
+set(args ${PRM})
 if(DEFINED SET)
-  execute_process(COMMAND ${EXE} ${PRM} --set "${SET}" RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  string(REPLACE "@@" ";" sets "${SET}")
+  foreach(s IN LISTS sets)
+    list(APPEND args --set "${s}")
+  endforeach()
+endif()
+if(DEFINED WORKDIR)
+  file(MAKE_DIRECTORY ${WORKDIR})
+  execute_process(COMMAND ${EXE} ${args} WORKING_DIRECTORY ${WORKDIR} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 else()
-  execute_process(COMMAND ${EXE} ${PRM} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  execute_process(COMMAND ${EXE} ${args} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 endif()
 message(STATUS "exit code ${rc}; stderr: ${err}")
-if(NOT rc EQUAL 1)
-  message(FATAL_ERROR "expected exit code 1 (input error), got '${rc}'")
+if(NOT rc EQUAL RC)
+  message(FATAL_ERROR "expected exit code ${RC}, got '${rc}'")
+endif()
+if(ANY_STREAM)
+  set(err "${out}${err}")
 endif()
 if(NOT "${err}" MATCHES "${REGEX}")
   message(FATAL_ERROR "message does not match '${REGEX}'")

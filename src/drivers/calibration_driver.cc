@@ -1,4 +1,5 @@
 #include <softgrains/drivers/calibration_driver.h>
+#include <softgrains/io/checkpoint.h>
 
 #include <chrono>
 #include <cmath>
@@ -67,6 +68,23 @@ std::vector<CalibrationState> CalibrationDriver::run(const std::function<void(co
   const double     E     = settings_.young_modulus;
   double           P_prev = 0.;
   std::vector<CalibrationState> out;
+  // One step, with the checks every loop of the increments shares: a SIGINT/SIGTERM stops the
+  // run (calibrations take no checkpoints: they are minutes), and progress lines.
+  auto step = [&](unsigned k, unsigned long n) {
+    stepper_.step();
+    if (interrupt_requested())
+      throw Interrupted("calibration interrupted at step " + std::to_string(stepper_.steps()) + " (increment " +
+                          std::to_string(k + 1) + "); calibrations take no checkpoints: run it again",
+                        false);
+    if (settings_.progress_every && stepper_.steps() % settings_.progress_every == 0)
+      {
+        char line[200];
+        std::snprintf(line, sizeof line, "increment %u/%zu  step %lu (of the increment %lu)  phi_p %.5f  P_p/E %.4e  wall %.0f s\n",
+                      k + 1, targets.size(), stepper_.steps(), n, grain.state().area / box_area(), wall_pressure() / E,
+                      std::chrono::duration<double>(Clock::now() - t0).count());
+        log_ << line << std::flush;
+      }
+  };
   for (unsigned k = 0; k < targets.size(); ++k)
     {
       unsigned long n = 0;
@@ -78,7 +96,7 @@ std::vector<CalibrationState> CalibrationDriver::run(const std::function<void(co
           for (; n < settings_.ramp_steps; ++n)
             {
               apply_pressure(P_prev + (P_target - P_prev) * double(n + 1) / settings_.ramp_steps);
-              stepper_.step();
+              step(k, n);
             }
           P_prev = P_target;
         }
@@ -91,7 +109,7 @@ std::vector<CalibrationState> CalibrationDriver::run(const std::function<void(co
           for (Wall &w : scene_.walls)
             w.speed = speed;
           for (; n < settings_.ramp_steps; ++n)
-            stepper_.step();
+            step(k, n);
           for (Wall &w : scene_.walls)
             w.speed = 0.;
         }
@@ -103,26 +121,40 @@ std::vector<CalibrationState> CalibrationDriver::run(const std::function<void(co
         apply_pressure(P_prev);
         return grain.state().area / box_area();
       };
-      double ref    = watched();
-      bool   stable = false;
+      double      ref    = watched();
+      bool        stable = false;
+      std::string reason = "no hold window done within 'Maximum steps per increment'";
       while (n < settings_.max_level_steps)
         {
-          for (unsigned j = 0; j < settings_.hold_window; ++j, ++n)
+          for (unsigned j = 0; j < settings_.hold_window && n < settings_.max_level_steps; ++j, ++n)
             {
               if (pressure)
                 apply_pressure(P_prev);
-              stepper_.step();
+              step(k, n);
             }
           const double now = watched();
           if (!std::isfinite(now))
             throw NumericalError(std::string("calibration: ") + (pressure ? "phi_p" : "wall pressure") +
                                  " is not finite at step " + std::to_string(stepper_.steps()));
-          if (std::abs(now - ref) <= settings_.stability_tol * std::abs(now))
+          // Stable only when the box also carries the load: a grain the walls never reached (or a
+          // step too short for anything to move) keeps phi_p and P_p constant at no load.
+          const double P_p = wall_pressure();
+          char         why[200];
+          if (!(std::abs(now - ref) <= settings_.stability_tol * std::abs(now)))
+            std::snprintf(why, sizeof why, "%s still changing by %.2e (relative) over a hold window",
+                          pressure ? "phi_p" : "P_p", std::abs(now - ref) / std::abs(now));
+          else if (!(P_p > 0.))
+            std::snprintf(why, sizeof why, "no contact force on the walls (P_p = 0)");
+          else if (pressure && !(std::abs(P_p / P_prev - 1.) <= settings_.balance_tol))
+            std::snprintf(why, sizeof why, "measured P_p/E %.4e against the applied %.4e (|P_p/P - 1| = %.2e, above "
+                          "'Stress balance tolerance')", P_p / E, P_prev / E, std::abs(P_p / P_prev - 1.));
+          else
             {
               stable = true;
               break;
             }
-          ref = now;
+          reason = why;
+          ref    = now;
         }
       const auto       ev = grain.state();
       CalibrationState st;
@@ -142,6 +174,7 @@ std::vector<CalibrationState> CalibrationDriver::run(const std::function<void(co
         }
       st.steps             = stepper_.steps();
       st.stable            = stable;
+      st.reason            = stable ? std::string() : reason;
       st.newton_iterations = stepper_.newton_iterations();
       st.wall_time         = std::chrono::duration<double>(Clock::now() - t0).count();
       char line[340], applied[48] = "";
@@ -151,7 +184,10 @@ std::vector<CalibrationState> CalibrationDriver::run(const std::function<void(co
                     "%s increment %u/%zu  phi_p %.5f  P_p/E %.4e%s  J in [%.4f, %.4f]  dA/A0 %.1e  steps %lu  cuts %lu\n",
                     stable ? "stable" : "NOT STABLE", k + 1, targets.size(), st.phi_p, st.P_over_E, applied,
                     st.J_min, st.J_max, st.area_change, n, stepper_.step_cuts());
-      log_ << line << std::flush;
+      log_ << line;
+      if (!stable)
+        log_ << "  not stable: " << st.reason << "\n";
+      log_ << std::flush;
       out.push_back(st);
       if (on_state)
         on_state(st);
@@ -160,7 +196,7 @@ std::vector<CalibrationState> CalibrationDriver::run(const std::function<void(co
   for (unsigned k = 0; k < out.size(); ++k)
     {
       const unsigned a = k == 0 ? 0 : k - 1, b = k + 1 == out.size() ? k : k + 1;
-      if (b > a)
+      if (b > a && out[b].eps_v != out[a].eps_v)
         out[k].K_p_over_E = (out[b].P_over_E - out[a].P_over_E) / (out[b].eps_v - out[a].eps_v);
     }
   return out;

@@ -12,9 +12,33 @@
 #include <filesystem>
 #include <iostream>
 #include <random>
+#include <unistd.h>
 
 namespace softgrains
 {
+namespace
+{
+/// A case that cannot fit in this machine's memory stops before the sample is made (which
+/// alone would take minutes for 10^9 grains), not with std::bad_alloc after it. Measured peak
+/// resident memory on top of the ~150 MB of the libraries (2026-12-18, quickstart and
+/// deformable_compaction_small with disk_q192): 3.6 kB per rigid disk, 2.6 kB per FE degree
+/// of freedom of a deformable grain; the estimate takes 4 kB and 3 kB.
+void check_memory(const RunParameters &p)
+{
+  const double per_grain = 4096. + (p.deformable ? 3072. * MeshTemplate::load(p.mesh_file)->n_dofs() : 0.);
+  const double need      = 150e6 + per_grain * double(p.sample.n_grains);
+  const double have      = double(sysconf(_SC_PHYS_PAGES)) * double(sysconf(_SC_PAGE_SIZE));
+  if (have > 0. && need > have)
+    {
+      char msg[300];
+      std::snprintf(msg, sizeof msg,
+                    "%u grains need about %.3g GB of memory (%.3g kB each), this machine has %.3g GB: give fewer grains%s",
+                    p.sample.n_grains, need / 1e9, per_grain / 1e3, have / 1e9, p.deformable ? " or a coarser mesh" : "");
+      throw InputError(p.file + ": subsection Sample, parameter 'Number of grains': " + msg);
+    }
+}
+} // namespace
+
 DiskSample initial_sample(const RunParameters &p)
 {
   try
@@ -83,7 +107,7 @@ DiskSample prepare_rigid(const RunParameters &p, const DiskSample &sample, std::
     }
   catch (const Interrupted &e)
     {
-      throw Interrupted(std::string("rigid preparation ") + e.what());
+      throw Interrupted(std::string("rigid preparation ") + e.what(), e.resumable());
     }
   if (st.empty() || !st.back().stable)
     throw NumericalError("rigid preparation: the disks did not reach a stable state at the first pressure level "
@@ -163,6 +187,17 @@ Scene build_scene(const RunParameters &p, const DiskSample &sample)
 
 namespace
 {
+/// A run whose states are not all stable has written them (marked, with the reason), but it is
+/// not a success: exit code 3, not 0.
+template <class State>
+void fail_if_not_stable(const std::vector<State> &states, const char *what)
+{
+  const auto bad = std::count_if(states.begin(), states.end(), [](const State &s) { return !s.stable; });
+  if (bad > 0)
+    throw NumericalError("finished with " + std::to_string(bad) + " of " + std::to_string(states.size()) + " " + what +
+                         " NOT STABLE (the reasons are in the log and in summary.json): they are not static states");
+}
+
 int run_calibration(const RunParameters &p)
 {
   const auto   t0 = std::chrono::steady_clock::now();
@@ -185,6 +220,7 @@ int run_calibration(const RunParameters &p)
   CalibrationDriver driver(scene, stepper, p.calibration, out.log());
   const auto states = driver.run([&](const CalibrationState &st) { out.record(st, scene, stepper); });
   out.finish(states, scene, stepper, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  fail_if_not_stable(states, "increments");
   return 0;
 }
 } // namespace
@@ -200,6 +236,8 @@ int run_case(const RunParameters &p, bool resume)
       return run_calibration(p);
     }
   const auto        t0         = std::chrono::steady_clock::now();
+  if (p.positions_file.empty())
+    check_memory(p);
   const DiskSample  sample     = initial_sample(p);
   Scene             scene      = build_scene(p, sample); // before the run folder: bad input leaves nothing behind
   const std::string checkpoint = checkpoint_path(p.output_directory);
@@ -271,6 +309,7 @@ int run_case(const RunParameters &p, bool resume)
                                  });
   const double wall = wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   out.finish(states, scene, stepper, wall);
+  fail_if_not_stable(states, "pressure levels");
   return 0;
 }
 } // namespace softgrains

@@ -166,20 +166,35 @@ std::vector<StableState> CompactionDriver::run(const std::function<void(const St
               const bool quiet =
                 !(settings_.kinetic_tol > 0.) ||
                 scene_.translational_kinetic_energy() <= settings_.kinetic_tol * P_target * (hi - lo).prod();
-              auto balanced = [&] { // only asked when the cheaper tests have passed
-                if (!(settings_.stress_tol > 0.))
-                  return true;
-                ObservableSettings o = obs_;
-                o.voronoi            = false;
-                const StateObservables m = measure_state(scene_, stepper_.contacts(), stepper_.node_contacts(),
-                                                         stepper_.last_step_size(), lo, hi, P_target, o);
-                return std::abs(m.P_sigma / P_target - 1.) <= settings_.stress_tol;
-              };
-              if (std::abs(phi - pr.phi_ref) / phi < settings_.stability_tol && quiet && balanced())
+              // The criteria in order of cost; the first that fails is the reason a level that
+              // runs out of steps is NOT STABLE. A state without force-carrying contacts is
+              // never stable (a step so short that nothing moved keeps phi constant), nor one
+              // whose contact stress does not carry the applied pressure.
+              char why[200] = "";
+              if (!(std::abs(phi - pr.phi_ref) / phi < settings_.stability_tol))
+                std::snprintf(why, sizeof why, "phi still changing by %.2e (relative) over a hold window",
+                              std::abs(phi - pr.phi_ref) / phi);
+              else if (!quiet)
+                std::snprintf(why, sizeof why, "translational kinetic energy %.2e x P V, above 'Kinetic energy tolerance'",
+                              scene_.translational_kinetic_energy() / (P_target * (hi - lo).prod()));
+              else
+                {
+                  ObservableSettings o = obs_;
+                  o.voronoi            = false;
+                  const StateObservables m = measure_state(scene_, stepper_.contacts(), stepper_.node_contacts(),
+                                                           stepper_.last_step_size(), lo, hi, P_target, o);
+                  if (!(m.Z > 0.))
+                    std::snprintf(why, sizeof why, "no force-carrying contacts (Z = 0): the grains do not carry the load");
+                  else if (settings_.stress_tol > 0. && !(std::abs(m.P_sigma / P_target - 1.) <= settings_.stress_tol))
+                    std::snprintf(why, sizeof why, "contact stress P_sigma/P = %.4f outside 1 +- 'Stress balance tolerance' %.1e",
+                                  m.P_sigma / P_target, settings_.stress_tol);
+                }
+              if (why[0] == '\0')
                 {
                   stable = true;
                   break;
                 }
+              pr.reason = why;
               pr.phi_ref = phi;
             }
           else if (n == settings_.ramp_steps)
@@ -189,7 +204,8 @@ std::vector<StableState> CompactionDriver::run(const std::function<void(const St
               take_checkpoint();
               throw Interrupted("interrupted at step " + std::to_string(stepper_.steps()) + " (level " +
                                 std::to_string(k + 1) + ")" +
-                                (checkpoints ? "; the checkpoint resumes it" : "; no checkpoint (Checkpoint interval = 0)"));
+                                (checkpoints ? "; the checkpoint resumes it" : "; no checkpoint (Checkpoint interval = 0)"),
+                                checkpoints);
             }
           if (checkpoints && wall() - last_checkpoint >= settings_.checkpoint_seconds)
             take_checkpoint();
@@ -202,6 +218,7 @@ std::vector<StableState> CompactionDriver::run(const std::function<void(const St
       st.level_steps = n;
       st.time        = stepper_.time();
       st.stable      = stable;
+      st.reason      = stable ? std::string() : pr.reason.empty() ? "no hold window done within 'Maximum steps per level'" : pr.reason;
       st.nlgs        = pr.rep;
       st.mean_sweeps = double(pr.sweeps) / std::max(1ul, n);
       const auto t_analysis = Clock::now();
@@ -243,7 +260,10 @@ std::vector<StableState> CompactionDriver::run(const std::function<void(const St
                     "sweeps/step %.1f\n",
                     stable ? "stable" : "NOT STABLE (step cap)", k + 1, settings_.levels.size(), st.P_over_E,
                     st.obs.phi, st.obs.phi_bulk, st.obs.Z_star, st.obs.P_sigma / P_target, n, st.mean_sweeps);
-      log_ << line << std::flush;
+      log_ << line;
+      if (!stable)
+        log_ << "  not stable: " << st.reason << "\n";
+      log_ << std::flush;
       pr.states.push_back(st);
       if (on_state)
         on_state(st);
@@ -251,6 +271,7 @@ std::vector<StableState> CompactionDriver::run(const std::function<void(const St
       ++pr.level;
       pr.level_steps = pr.sweeps = 0;
       pr.rep                     = NlgsReport();
+      pr.reason.clear();
       pr.phi_ref                 = phi_now();
       take_checkpoint();
     }

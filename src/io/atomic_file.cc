@@ -3,6 +3,9 @@
 
 #include <filesystem>
 #include <fstream>
+#include <cerrno>
+#include <cstring>
+#include <fcntl.h>
 #include <thread>
 #include <unistd.h>
 
@@ -15,18 +18,48 @@ void commit_file(const std::string &path)
   std::error_code ec;
   std::filesystem::rename(temporary_name(path), path, ec);
   if (ec)
-    throw std::runtime_error("cannot rename '" + temporary_name(path) + "' to '" + path + "': " + ec.message());
+    {
+      discard_temporary(path);
+      throw OutputError("cannot rename '" + temporary_name(path) + "' to '" + path + "': " + ec.message());
+    }
+}
+
+void discard_temporary(const std::string &path)
+{
+  std::error_code ec;
+  std::filesystem::remove(temporary_name(path), ec);
 }
 
 void write_file_atomically(const std::string &path, const std::string &content)
 {
-  {
-    std::ofstream out(temporary_name(path), std::ios::binary | std::ios::trunc);
-    out << content;
-    out.flush();
-    if (!out)
-      throw std::runtime_error("cannot write '" + temporary_name(path) + "'");
-  }
+  // POSIX calls rather than a stream: a full disk shows as ENOSPC from write() or close(),
+  // and then the temporary is removed (the previous complete file stays under its name).
+  const std::string tmp = temporary_name(path);
+  const int         fd  = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (fd < 0)
+    throw OutputError("cannot write '" + tmp + "': " + std::strerror(errno));
+  std::size_t done = 0;
+  int         err  = 0;
+  while (done < content.size())
+    {
+      const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
+      if (n < 0 && errno == EINTR)
+        continue;
+      if (n <= 0)
+        {
+          err = n < 0 ? errno : ENOSPC;
+          break;
+        }
+      done += std::size_t(n);
+    }
+  if (::close(fd) != 0 && err == 0)
+    err = errno;
+  if (err != 0)
+    {
+      discard_temporary(path);
+      throw OutputError("cannot write '" + tmp + "': " + std::strerror(err) + " (the previous '" + path +
+                        "', if any, is kept)");
+    }
   commit_file(path);
 }
 

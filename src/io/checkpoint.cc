@@ -22,7 +22,8 @@ extern "C" void on_signal(int sig)
 }
 
 constexpr char     magic[8] = {'S', 'G', 'C', 'K', 'P', 'T', '\0', '\0'};
-constexpr unsigned version  = 5; // 2: total Newton iterations; 3: total factorisations; 4: last step size; 5: mass scale
+constexpr unsigned version  = 6; // 2: total Newton iterations; 3: total factorisations; 4: last step size; 5: mass scale;
+                                  // 6: the reason of a state that is not stable
 constexpr char     prep_magic[8] = {'S', 'G', 'P', 'R', 'E', 'P', '\0', '\0'};
 
 void put_stamp(BinaryOut &out, const char (&stamp)[8])
@@ -112,10 +113,10 @@ void write_checkpoint(const std::string &path, const std::string &fingerprint, c
   out.put(fingerprint);
   stepper.save_state(out);
   out.put(progress.level), out.put(progress.level_steps), out.put(progress.sweeps), out.put(progress.phi_ref),
-    out.put(progress.P_prev), out.put(progress.rep), out.put(progress.wall_time);
+    out.put(progress.P_prev), out.put(progress.rep), out.put(progress.wall_time), out.put(progress.reason);
   out.put(std::uint64_t(progress.states.size()));
   for (const StableState &s : progress.states)
-    visit(s, [&](const auto &x) { out.put(x); });
+    visit(s, [&](const auto &x) { out.put(x); }), out.put(s.reason);
   BinaryOut tail;
   if (output_state)
     output_state(tail);
@@ -143,9 +144,15 @@ CompactionProgress read_checkpoint(const std::string &path, const std::string &f
   CompactionProgress p;
   in.get(p.level), in.get(p.level_steps), in.get(p.sweeps), in.get(p.phi_ref), in.get(p.P_prev), in.get(p.rep),
     in.get(p.wall_time);
+  if (in.version >= 6)
+    in.get(p.reason);
   p.states.resize(in.count(8));
   for (StableState &s : p.states)
-    visit(s, [&](auto &x) { in.get(x); });
+    {
+      visit(s, [&](auto &x) { in.get(x); });
+      if (in.version >= 6)
+        in.get(s.reason);
+    }
   BinaryIn tail(in.get<std::string>(), in.source());
   if (output_state)
     output_state(tail);

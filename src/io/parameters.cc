@@ -1,4 +1,5 @@
 #include <softgrains/io/parameters.h>
+#include <softgrains/io/prm_reader.h>
 
 #include <deal.II/base/parameter_handler.h>
 
@@ -114,7 +115,12 @@ void declare(ParameterHandler &prm)
                     "(pressure control) changed by less than 'Stability tolerance' (relative) over one window.");
   prm.declare_entry("Stability tolerance", "1e-4", Patterns::Double(0.),
                     "Relative change of P_p (strain control) or phi_p (pressure control) over a hold window [-].");
-  prm.declare_entry("Maximum steps per increment", "20000", Patterns::Integer(1), "Then recorded as not stable.");
+  prm.declare_entry("Stress balance tolerance", "1e-3", Patterns::Double(0.),
+                    "Pressure control: an increment is stable only when also the measured wall pressure P_p (the "
+                    "contact forces on the walls) matches the applied one, |P_p / P - 1| below this [-]. Under both "
+                    "controls a state without contact force on the walls is never stable.");
+  prm.declare_entry("Maximum steps per increment", "20000", Patterns::Integer(1),
+                    "Steps of an increment, ramp included; then it is recorded as NOT STABLE with the reason.");
   prm.leave_subsection();
 
   prm.enter_subsection("Sample");
@@ -197,9 +203,11 @@ void declare(ParameterHandler &prm)
                     "With > 0, a level is stable only when also the translational kinetic energy of the grains "
                     "(centre-of-mass motion; spinning rattlers keep theirs for ever) is below this times P x box "
                     "area [-]. 0 = phi alone.");
-  prm.declare_entry("Stress balance tolerance", "0", Patterns::Double(0.),
-                    "With > 0, a level is stable only when also the granular (Love-Weber) pressure of the contact "
-                    "forces matches the applied one: |P_sigma / P - 1| below this [-]. 0 = not checked.");
+  prm.declare_entry("Stress balance tolerance", "1e-2", Patterns::Double(0.),
+                    "A level is stable only when also the granular (Love-Weber) pressure of the contact forces "
+                    "matches the applied one: |P_sigma / P - 1| below this [-]. 0 = not checked (not advised: "
+                    "phi can stay still while the load is not carried). Whatever it is, a state without "
+                    "force-carrying contacts is never stable.");
   prm.declare_entry("Maximum steps per level", "200000", Patterns::Integer(1),
                     "A level that is not stable after this many steps is recorded as not stable.");
   prm.declare_entry("Wall mass", "0", Patterns::Double(0.),
@@ -265,24 +273,20 @@ std::vector<double> doubles(const std::string &s)
   return out;
 }
 
-// deal.II stores names mangled: every character but [a-zA-Z0-9] becomes '_' + two hex digits.
-std::string demangle(const std::string &s)
-{
-  std::string out;
-  for (std::size_t i = 0; i < s.size(); ++i)
-    if (s[i] == '_' && i + 2 < s.size() + 0 && std::isxdigit(s[i + 1]) && std::isxdigit(s[i + 2]))
-      {
-        out += char(std::stoi(s.substr(i + 1, 2), nullptr, 16));
-        i += 2;
-      }
-    else
-      out += s[i];
-  return out;
-}
-
 [[noreturn]] void invalid(const std::string &file, const std::string &where, const std::string &what)
 {
   throw InputError(file + ": " + where + ": " + what);
+}
+
+/// Whether `path` exists. A path the system cannot even look up (a component over 255
+/// characters, a loop of links, no permission) is the user's error, named with its parameter.
+bool exists_or_invalid(const std::string &file, const std::string &where, const std::filesystem::path &path)
+{
+  std::error_code ec;
+  const bool      found = std::filesystem::exists(path, ec);
+  if (ec)
+    invalid(file, where, quote_value(path.string()) + ": " + ec.message());
+  return found;
 }
 
 /// The values of a list parameter: strictly increasing, and > 0 if `positive`.
@@ -359,7 +363,7 @@ void print_parameters(std::ostream &out)
     [&](const boost::property_tree::ptree &node, const std::string &indent) {
       for (const auto &[key, child] : node)
         {
-          const std::string name = demangle(key);
+          const std::string name = demangle_prm_name(key);
           if (child.count("default_value"))
             out << indent << "set " << name << " = " << child.get<std::string>("default_value") << "\n"
                 << indent << "    # allowed: " << child.get<std::string>("pattern_description") << "\n"
@@ -375,68 +379,19 @@ void print_parameters(std::ostream &out)
   walk(tree, "");
 }
 
-namespace
-{
-// deal.II spreads an exception's message over indented lines: one line reads better.
-std::string one_line(const dealii::ExceptionBase &e)
-{
-  std::ostringstream msg;
-  e.print_info(msg);
-  std::string m;
-  for (char c : msg.str())
-    if (!std::isspace(static_cast<unsigned char>(c)))
-      m += c;
-    else if (!m.empty() && m.back() != ' ')
-      m += ' ';
-  while (!m.empty() && m.back() == ' ')
-    m.pop_back();
-  return m;
-}
-} // namespace
-
 RunParameters read_parameters(const std::string &file, const std::vector<std::string> &overrides)
 {
-  if (!std::filesystem::exists(file))
-    throw InputError("parameter file '" + file + "' does not exist");
+  {
+    std::error_code ec;
+    if (!std::filesystem::exists(file, ec))
+      throw InputError("parameter file " + quote_value(file) + (ec ? ": " + ec.message() : std::string(" does not exist")));
+  }
   ParameterHandler prm;
   declare(prm);
-  try
-    {
-      prm.parse_input(file, "", false, true);
-    }
-  catch (const dealii::ExceptionBase &e)
-    {
-      throw InputError(file + ": " + one_line(e) + " (softgrains --print-parameters lists every parameter)");
-    }
+  read_prm_file(prm, file);
   // Command-line overrides "Subsection/.../Name=value", applied after the file.
   for (const std::string &o : overrides)
-    {
-      const auto eq = o.find('=');
-      if (eq == std::string::npos || eq == 0)
-        throw InputError("--set '" + o + "': expected Subsection/Name=value");
-      std::vector<std::string> path;
-      std::string              part;
-      for (char c : o.substr(0, eq))
-        if (c == '/')
-          path.push_back(part), part.clear();
-        else
-          part += c;
-      path.push_back(part);
-      for (std::size_t k = 0; k + 1 < path.size(); ++k)
-        prm.enter_subsection(path[k]);
-      try
-        {
-          prm.set(path.back(), o.substr(eq + 1));
-        }
-      catch (const dealii::ExceptionBase &e)
-        {
-          // deal.II says which: the entry is not declared, or the value does not match its
-          // pattern (and then what the pattern allows).
-          throw InputError("--set '" + o + "': " + one_line(e) + " (softgrains --print-parameters lists every parameter)");
-        }
-      for (std::size_t k = 0; k + 1 < path.size(); ++k)
-        prm.leave_subsection();
-    }
+    apply_prm_override(prm, o);
 
   RunParameters p;
   p.file   = file;
@@ -466,8 +421,13 @@ RunParameters read_parameters(const std::string &file, const std::vector<std::st
   p.calibration.ramp_steps      = prm.get_integer("Ramp steps");
   p.calibration.hold_window     = prm.get_integer("Hold window");
   p.calibration.stability_tol   = prm.get_double("Stability tolerance");
+  p.calibration.balance_tol     = prm.get_double("Stress balance tolerance");
   p.calibration.max_level_steps = prm.get_integer("Maximum steps per increment");
   prm.leave_subsection();
+  if (p.driver == "calibration" && p.calibration.ramp_steps >= p.calibration.max_level_steps)
+    invalid(file, "subsection Calibration, parameter 'Ramp steps'",
+            std::to_string(p.calibration.ramp_steps) + " leaves no step of 'Maximum steps per increment' (" +
+              std::to_string(p.calibration.max_level_steps) + ") for the hold windows: give fewer ramp steps");
   check_increasing(file, "subsection Calibration, parameter 'Packing fractions'", p.calibration.phi_targets, false);
   check_increasing(file, "subsection Calibration, parameter 'Pressure levels'", p.calibration.pressure_levels, true);
   if (p.deformable || p.driver == "calibration")
@@ -478,14 +438,14 @@ RunParameters read_parameters(const std::string &file, const std::vector<std::st
         tried = {std::filesystem::path(file).parent_path() / m, std::filesystem::path(SOFTGRAINS_SOURCE_DIR) / m};
       p.mesh_file.clear();
       for (const auto &t : tried)
-        if (std::filesystem::exists(t))
+        if (exists_or_invalid(file, "subsection Deformable grains, parameter 'Mesh'", t))
           {
             p.mesh_file = t.string();
             break;
           }
       if (p.mesh_file.empty())
         invalid(file, "subsection Deformable grains, parameter 'Mesh'",
-                "'" + m.string() + "' not found (relative paths: to the .prm file or the softgrains source folder)");
+                quote_value(m.string()) + " not found (relative paths: to the .prm file or the softgrains source folder)");
     }
   const std::filesystem::path dir = std::filesystem::path(file).parent_path();
 
@@ -508,8 +468,8 @@ RunParameters read_parameters(const std::string &file, const std::vector<std::st
     {
       if (std::filesystem::path(p.positions_file).is_relative())
         p.positions_file = (dir / p.positions_file).string();
-      if (!std::filesystem::exists(p.positions_file))
-        invalid(file, "subsection Sample, parameter 'Positions file'", "file '" + p.positions_file + "' does not exist");
+      if (!exists_or_invalid(file, "subsection Sample, parameter 'Positions file'", p.positions_file))
+        invalid(file, "subsection Sample, parameter 'Positions file'", "file " + quote_value(p.positions_file) + " does not exist");
       if (!(p.box_width > 0.) || !(p.box_height > 0.))
         invalid(file, "subsection Sample, parameters 'Box width' and 'Box height'",
                 "must both be > 0 with a positions file (the walls would overlap)");
@@ -557,7 +517,7 @@ RunParameters read_parameters(const std::string &file, const std::vector<std::st
       std::string        rest;
       if (!(is >> a >> b >> m) || (is >> rest) || a < 0 || b < 0 || a >= long(n_mat) || b >= long(n_mat) || m < 0.)
         invalid(file, "subsection Materials, parameter 'Friction table'",
-                "entry '" + entry + "' is not 'a b mu' with materials in [0, " + std::to_string(n_mat - 1) + "] and mu >= 0");
+                "entry " + quote_value(entry) + " is not 'a b mu' with materials in [0, " + std::to_string(n_mat - 1) + "] and mu >= 0");
       p.friction_table.emplace_back(a, b, m);
     }
 
@@ -600,6 +560,11 @@ RunParameters read_parameters(const std::string &file, const std::vector<std::st
   const double mass_scaling    = prm.get_double("Mass scaling");
   prm.leave_subsection();
   check_increasing(file, "subsection Compaction, parameter 'Pressure levels'", p.compaction.levels, true);
+  if (p.driver == "compaction" && p.compaction.ramp_steps + p.compaction.hold_window > p.compaction.max_level_steps)
+    invalid(file, "subsection Compaction, parameter 'Ramp steps'",
+            "with 'Hold window' " + std::to_string(p.compaction.hold_window) + ", " +
+              std::to_string(p.compaction.ramp_steps) + " ramp steps leave no hold window within 'Maximum steps per level' (" +
+              std::to_string(p.compaction.max_level_steps) + "): no level could become stable");
   if (p.preparation_kinetic_factor != 1. && !(p.deformable && p.rigid_preparation && p.compaction.kinetic_tol > 0.))
     invalid(file, "subsection Compaction, parameter 'Preparation kinetic energy factor'",
             "applies only to a rigid preparation with a kinetic energy criterion (Grain model = deformable, "

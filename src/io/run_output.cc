@@ -1,14 +1,18 @@
 #include <softgrains/io/atomic_file.h>
 #include <softgrains/io/binary_stream.h>
+#include <softgrains/io/prm_reader.h>
 #include <softgrains/io/run_output.h>
 #include <softgrains/observables/compaction_fits.h>
 
 #include <omp.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cerrno>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <sstream>
@@ -29,6 +33,8 @@ protected:
     if (c == EOF)
       return !EOF;
     const int r1 = a_->sputc(c), r2 = b_->sputc(c);
+    if (c == '\n') // line by line: a long run's log is readable while it runs
+      a_->pubsync(), b_->pubsync();
     return r1 == EOF || r2 == EOF ? EOF : c;
   }
   int sync() override { return a_->pubsync() | b_->pubsync(); }
@@ -37,12 +43,19 @@ private:
   std::streambuf *a_, *b_;
 };
 
-std::string num(double x)
+/// A number for CSV and JSON: no "-0"; a value that is not finite (an observable undefined for
+/// this state) is written as an empty CSV field / JSON null, never as "nan".
+std::string num(double x, const char *undefined = "")
 {
+  if (!std::isfinite(x))
+    return undefined;
+  if (x == 0.)
+    x = 0.; // -0 -> 0
   char b[32];
   std::snprintf(b, sizeof b, "%.10g", x);
   return b;
 }
+std::string jnum(double x) { return num(x, "null"); }
 std::string json_string(const std::string &s)
 {
   std::string o = "\"";
@@ -83,6 +96,9 @@ RunOutput::RunOutput(const RunParameters &p, bool resume) : p_(p), dir_(p.output
   if (ec)
     throw InputError(p.file + ": subsection Output, parameter 'Directory': cannot create '" + dir_ + "': " + ec.message());
   log_file_.open(dir_ + "/log", resume ? std::ios::app : std::ios::trunc);
+  if (!log_file_)
+    throw InputError(p.file + ": subsection Output, parameter 'Directory': cannot write in " + quote_value(dir_) + ": " +
+                     std::strerror(errno));
   tee_ = std::make_unique<TeeBuf>(std::cout.rdbuf(), log_file_.rdbuf());
   log_ = std::make_unique<std::ostream>(tee_.get());
   if (p.snapshots)
@@ -150,11 +166,13 @@ std::string RunOutput::json(const Scene &scene, const MoreauJean &stepper, doubl
   o << "{\n  \"parameter_file\": " << json_string(p_.file) << ",\n  \"driver\": " << json_string(p_.driver)
     << ",\n  \"grain_model\": \"" << (p_.deformable ? "deformable" : "rigid") << "\",\n  \"complete\": " << (final ? "true" : "false")
     << ",\n  \"machine\": " << json_string(machine_description()) << ",\n  \"source\": " << json_string(source_version()) << ",\n  \"n_grains\": " << scene.n_grains() + scene.deformable.size()
-    << ",\n  \"mean_diameter\": " << num(p_.sample.mean_diameter) << ",\n  \"young_modulus\": " << num(p_.young_modulus);
+    << ",\n  \"mean_diameter\": " << jnum(p_.sample.mean_diameter) << ",\n  \"young_modulus\": " << jnum(p_.young_modulus);
   if (p_.deformable && !scene.deformable.empty())
-    o << ",\n  \"mesh\": " << json_string(scene.deformable.front().mesh().name) << ",\n  \"poisson_ratio\": " << num(p_.poisson_ratio);
+    o << ",\n  \"mesh\": " << json_string(scene.deformable.front().mesh().name) << ",\n  \"poisson_ratio\": " << jnum(p_.poisson_ratio);
   // Every parameter that shapes the run and differs from its default (the checkpoint
   // fingerprint), so that a summary says how it was made (e.g. Compaction/Mass scaling).
+  o << ",\n  \"all_stable\": "
+    << (std::all_of(states_.begin(), states_.end(), [](const StableState &s) { return s.stable; }) ? "true" : "false");
   o << ",\n  \"settings\": [";
   {
     std::istringstream lines(p_.fingerprint);
@@ -165,19 +183,19 @@ std::string RunOutput::json(const Scene &scene, const MoreauJean &stepper, doubl
   }
   o << "]"
     << ",\n  \"friction\": " << (scene.effects().friction ? "true" : "false")
-    << ",\n  \"grain_friction\": " << num(p_.materials.empty() ? 0. : p_.materials.front().friction) << ",\n  \"time_step\": " << num(p_.time.h)
-    << ",\n  \"theta\": " << num(p_.time.theta) << ",\n  \"nlgs_tolerance\": " << num(p_.nlgs.tolerance)
+    << ",\n  \"grain_friction\": " << jnum(p_.materials.empty() ? 0. : p_.materials.front().friction) << ",\n  \"time_step\": " << jnum(p_.time.h)
+    << ",\n  \"theta\": " << jnum(p_.time.theta) << ",\n  \"nlgs_tolerance\": " << jnum(p_.nlgs.tolerance)
     << ",\n  \"steps\": " << stepper.steps() << ",\n  \"steps_at_sweep_cap\": " << stepper.capped_steps()
     << ",\n  \"step_cuts\": " << stepper.step_cuts() << ",\n  \"newton_iterations\": " << stepper.total_newton_iterations()
     << ",\n  \"factorisations\": " << stepper.total_factorisations() << ",\n  \"threads\": " << omp_get_max_threads()
-    << ",\n  \"mean_sweeps_per_step\": " << num(double(stepper.total_sweeps()) / std::max(1ul, stepper.steps()))
+    << ",\n  \"mean_sweeps_per_step\": " << jnum(double(stepper.total_sweeps()) / std::max(1ul, stepper.steps()))
     << ",\n  \"ns_per_contact_update\": "
-    << num(stepper.total_contact_updates() ? 1e9 * t.nlgs / stepper.total_contact_updates() : 0.)
-    << ",\n  \"wall_time\": {\"total\": " << num(wall_time) << ", \"step_loop\": " << num(t.total)
-    << ", \"fe\": " << num(t.fe) << ", \"detection\": " << num(t.detection) << ", \"nlgs\": " << num(t.nlgs)
-    << ", \"analysis\": " << num(analysis) << ", \"output\": " << num(output_seconds_);
+    << jnum(stepper.total_contact_updates() ? 1e9 * t.nlgs / stepper.total_contact_updates() : 0.)
+    << ",\n  \"wall_time\": {\"total\": " << jnum(wall_time) << ", \"step_loop\": " << jnum(t.total)
+    << ", \"fe\": " << jnum(t.fe) << ", \"detection\": " << jnum(t.detection) << ", \"nlgs\": " << jnum(t.nlgs)
+    << ", \"analysis\": " << jnum(analysis) << ", \"output\": " << jnum(output_seconds_);
   if (preparation_seconds_ >= 0.) // part of the total, outside the step loop
-    o << ", \"preparation\": " << num(preparation_seconds_);
+    o << ", \"preparation\": " << jnum(preparation_seconds_);
   o << "}";
   // Cantor 2020 analysis over the stable states so far: the Z-phi law on Z* (rattlers
   // excluded), Eq. 6 for phi_max with the single-grain b, and Eq. 2 / Eq. 7 against K.
@@ -188,28 +206,29 @@ std::string RunOutput::json(const Scene &scene, const MoreauJean &stepper, doubl
   const double  b   = p_.observables.single_grain_b;
   const Eq6Fit  eq6 = b > 0. ? fit_eq6(phi, P, b, z) : Eq6Fit();
   const double  phi_p_max = b > 0. ? p_.observables.single_grain_phi_max : 0.;
-  o << ",\n  \"analysis\": {\"z_phi\": {\"on\": \"Z_star\", \"phi0\": " << num(z.phi0) << ", \"Z0\": " << num(z.Z0)
-    << ", \"k\": " << num(z.k) << ", \"alpha\": " << num(z.alpha) << ", \"r2\": " << num(z.r2) << ", \"points\": " << z.n
-    << "}, \"eq6\": {\"b\": " << num(b) << ", \"phi_max\": " << num(eq6.phi_max) << ", \"r2\": " << num(eq6.r2)
-    << "}, \"eq3_eq4\": {\"b\": " << num(b) << ", \"phi_p_max\": " << num(phi_p_max) << "}},\n  \"states\": [";
+  o << ",\n  \"analysis\": {\"z_phi\": {\"on\": \"Z_star\", \"phi0\": " << jnum(z.phi0) << ", \"Z0\": " << jnum(z.Z0)
+    << ", \"k\": " << jnum(z.k) << ", \"alpha\": " << jnum(z.alpha) << ", \"r2\": " << jnum(z.r2) << ", \"points\": " << z.n
+    << "}, \"eq6\": {\"b\": " << jnum(b) << ", \"phi_max\": " << jnum(eq6.phi_max) << ", \"r2\": " << jnum(eq6.r2)
+    << "}, \"eq3_eq4\": {\"b\": " << jnum(b) << ", \"phi_p_max\": " << jnum(phi_p_max) << "}},\n  \"states\": [";
   for (unsigned k = 0; k < states_.size(); ++k)
     {
       const StableState &s = states_[k];
       const double       K2 = eq6.phi_max > 0. ? eq7_K(s.obs.phi, b, z, eq6.phi_max) : 0.;
-      o << (k ? ",\n" : "\n") << "    {\"P_over_E\": " << num(s.P_over_E) << ", \"stable\": " << (s.stable ? "true" : "false")
-        << ", \"phi\": " << num(s.obs.phi) << ", \"phi_bulk\": " << num(s.obs.phi_bulk) << ", \"Z\": " << num(s.obs.Z)
-        << ", \"Z_star\": " << num(s.obs.Z_star) << ", \"Z_star_bulk\": " << num(s.obs.Z_star_bulk)
-        << ", \"P_sigma_over_P\": " << num(s.obs.P_sigma / s.P) << ", \"eq1_ratio\": " << num(s.obs.eq1_ratio)
-        << ", \"eps_v\": " << num(s.eps_v) << ", \"voronoi_strain\": " << num(s.voronoi_strain)
-        << ", \"solid_strain\": " << num(solid_strain(s, states_.front()))
-        << ", \"voronoi_strain_weighted\": " << num(s.voronoi_strain_weighted) << ", \"voronoi_strain_sd\": " << num(s.voronoi_strain_sd)
-        << ", \"K_over_E\": " << num(s.K_over_E) << ", \"K_eq2_over_E\": " << num(eq2_K(s.obs.phi, s.obs.Z_star, z.phi0, z.Z0))
-        << ", \"K_eq7_over_E\": " << num(K2)
-        << ", \"P_eq4_over_E\": " << num(phi_p_max > 0. ? eq4_P(s.eps_v, s.obs.phi, s.obs.Z_star, b, phi_p_max) : 0.)
-        << ", \"K_eq3_over_E\": " << num(phi_p_max > 0. ? eq3_K(s.eps_v, s.obs.phi, s.obs.Z_star, b, phi_p_max) : 0.)
-        << ", \"eps_v_l\": " << num(s.obs.mean_l > 0. ? -2. * std::log(s.obs.mean_l / p_.sample.mean_diameter) : 0.)
-        << ", \"kinetic_energy\": " << num(s.obs.kinetic_energy)
-        << ", \"wall_time\": " << num(s.wall_time) << "}";
+      o << (k ? ",\n" : "\n") << "    {\"P_over_E\": " << jnum(s.P_over_E) << ", \"stable\": " << (s.stable ? "true" : "false")
+        << (s.stable ? std::string() : ", \"reason\": " + json_string(s.reason))
+        << ", \"phi\": " << jnum(s.obs.phi) << ", \"phi_bulk\": " << jnum(s.obs.phi_bulk) << ", \"Z\": " << jnum(s.obs.Z)
+        << ", \"Z_star\": " << jnum(s.obs.Z_star) << ", \"Z_star_bulk\": " << jnum(s.obs.Z_star_bulk)
+        << ", \"P_sigma_over_P\": " << jnum(s.obs.P_sigma / s.P) << ", \"eq1_ratio\": " << jnum(s.obs.eq1_ratio)
+        << ", \"eps_v\": " << jnum(s.eps_v) << ", \"voronoi_strain\": " << jnum(s.voronoi_strain)
+        << ", \"solid_strain\": " << jnum(solid_strain(s, states_.front()))
+        << ", \"voronoi_strain_weighted\": " << jnum(s.voronoi_strain_weighted) << ", \"voronoi_strain_sd\": " << jnum(s.voronoi_strain_sd)
+        << ", \"K_over_E\": " << jnum(s.K_over_E) << ", \"K_eq2_over_E\": " << jnum(eq2_K(s.obs.phi, s.obs.Z_star, z.phi0, z.Z0))
+        << ", \"K_eq7_over_E\": " << jnum(K2)
+        << ", \"P_eq4_over_E\": " << jnum(phi_p_max > 0. ? eq4_P(s.eps_v, s.obs.phi, s.obs.Z_star, b, phi_p_max) : 0.)
+        << ", \"K_eq3_over_E\": " << jnum(phi_p_max > 0. ? eq3_K(s.eps_v, s.obs.phi, s.obs.Z_star, b, phi_p_max) : 0.)
+        << ", \"eps_v_l\": " << jnum(s.obs.mean_l > 0. ? -2. * std::log(s.obs.mean_l / p_.sample.mean_diameter) : 0.)
+        << ", \"kinetic_energy\": " << jnum(s.obs.kinetic_energy)
+        << ", \"wall_time\": " << jnum(s.wall_time) << "}";
     }
   o << "\n  ]\n}\n";
   return o.str();
@@ -287,13 +306,23 @@ std::string RunOutput::calibration_json(const Scene &scene, const MoreauJean &st
   o << "{\n  \"parameter_file\": " << json_string(p_.file) << ",\n  \"driver\": \"calibration\",\n  \"complete\": "
     << (final ? "true" : "false") << ",\n  \"machine\": " << json_string(machine_description()) << ",\n  \"source\": " << json_string(source_version())
     << ",\n  \"mesh\": " << json_string(g.mesh().name) << ",\n  \"cells\": " << g.mesh().cells.size()
-    << ",\n  \"dofs\": " << g.n_dofs() << ",\n  \"poisson_ratio\": " << num(p_.poisson_ratio)
-    << ",\n  \"time_step\": " << num(p_.time.h) << ",\n  \"steps\": " << stepper.steps()
-    << ",\n  \"step_cuts\": " << stepper.step_cuts() << ",\n  \"eq5_fit\": {\"b\": " << num(f.b)
-    << ", \"phi_p_max\": " << num(f.phi_max) << ", \"r2\": " << num(f.r2) << ", \"phi_p_from\": " << num(f.phi_from)
-    << ", \"phi_p_to\": " << num(f.phi_to) << ", \"points\": " << f.n << "},\n  \"wall_time\": {\"total\": " << num(wall_time)
-    << ", \"step_loop\": " << num(t.total) << ", \"fe\": " << num(t.fe) << ", \"detection\": " << num(t.detection)
-    << ", \"nlgs\": " << num(t.nlgs) << "}\n}\n";
+    << ",\n  \"dofs\": " << g.n_dofs() << ",\n  \"poisson_ratio\": " << jnum(p_.poisson_ratio)
+    << ",\n  \"time_step\": " << jnum(p_.time.h) << ",\n  \"steps\": " << stepper.steps()
+    << ",\n  \"step_cuts\": " << stepper.step_cuts() << ",\n  \"eq5_fit\": {\"b\": " << jnum(f.b)
+    << ", \"phi_p_max\": " << jnum(f.phi_max) << ", \"r2\": " << jnum(f.r2) << ", \"phi_p_from\": " << jnum(f.phi_from)
+    << ", \"phi_p_to\": " << jnum(f.phi_to) << ", \"points\": " << f.n << "},\n  \"all_stable\": "
+    << (std::all_of(calibration_.begin(), calibration_.end(), [](const CalibrationState &s) { return s.stable; }) ? "true" : "false")
+    << ",\n  \"not_stable\": [";
+  {
+    bool first = true;
+    for (const CalibrationState &s : calibration_)
+      if (!s.stable)
+        o << (first ? "" : ", ") << "{\"increment\": " << s.increment << ", \"reason\": " << json_string(s.reason) << "}",
+          first = false;
+  }
+  o << "],\n  \"wall_time\": {\"total\": " << jnum(wall_time)
+    << ", \"step_loop\": " << jnum(t.total) << ", \"fe\": " << jnum(t.fe) << ", \"detection\": " << jnum(t.detection)
+    << ", \"nlgs\": " << jnum(t.nlgs) << "}\n}\n";
   return o.str();
 }
 

@@ -29,6 +29,26 @@ public:
   using std::runtime_error::runtime_error;
 };
 
+/// An output that cannot be written (disk full, a read-only folder): the run stops with the
+/// files it wrote before complete, nothing corrupt under a final name.
+class OutputError : public std::runtime_error
+{
+public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Thrown after the checkpoint that a SIGINT or SIGTERM asked for (resumable), or by a run that
+/// takes no checkpoints.
+class Interrupted : public std::runtime_error
+{
+public:
+  explicit Interrupted(const std::string &what, bool resumable = true) : std::runtime_error(what), resumable_(resumable) {}
+  bool resumable() const { return resumable_; }
+
+private:
+  bool resumable_;
+};
+
 /// A grain's iteration matrix M + h^2 theta^2 K_t is not positive definite (the step is too
 /// long for the grain's stress state; the stepper cuts it and remembers the grain).
 class IndefiniteIterationMatrix : public NumericalError

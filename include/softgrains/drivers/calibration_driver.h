@@ -4,6 +4,7 @@
 #include <softgrains/nscd/moreau_jean.h>
 
 #include <functional>
+#include <string>
 #include <ostream>
 #include <vector>
 
@@ -33,6 +34,10 @@ struct CalibrationSettings
   unsigned      hold_window     = 100;
   /// Relative change over a hold window of P_p (strain control) or of phi_p (pressure control).
   double        stability_tol   = 1e-4;
+  /// Pressure control: an increment is stable only when also the measured wall pressure P_p
+  /// matches the applied one, |P_p / P - 1| <= this: a box whose walls did not move (a time step
+  /// far below the case's time scale) keeps phi_p constant without carrying the load.
+  double        balance_tol     = 1e-3;
   unsigned long max_level_steps = 20000;
   unsigned      progress_every  = 0;
 };
@@ -47,6 +52,7 @@ struct CalibrationState
   double        max_penetration = 0.;      ///< m, node-to-wall
   unsigned long steps = 0;
   bool          stable = true;
+  std::string   reason;                    ///< why not stable (empty when stable)
   unsigned      newton_iterations = 0;     ///< of the last step
   double        wall_time = 0.;
 };

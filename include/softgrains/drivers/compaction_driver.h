@@ -7,6 +7,7 @@
 #include <cmath>
 #include <functional>
 #include <stdexcept>
+#include <string>
 #include <ostream>
 #include <vector>
 
@@ -24,9 +25,10 @@ struct CompactionSettings
   /// each other slowly; spinning rattlers, which keep their energy, do not count (docs/design.md).
   double        kinetic_tol     = 0.;
   /// With > 0, a level is stable only when also the granular stress balances the walls:
-  /// |P_sigma / P - 1| <= this. A slow stress relaxation changes phi too little to see at low
+  /// |P_sigma / P - 1| <= this (on by default: a state whose contacts do not carry the applied
+  /// load is not static, whatever phi does). A slow stress relaxation changes phi too little to see at low
   /// pressure (1500 grains: 1.2 % off at P/E = 2e-5 with phi and KE both passed).
-  double        stress_tol      = 0.;
+  double        stress_tol      = 1e-2;
   unsigned long max_level_steps = 200000;
   double        wall_mass       = 0.;   ///< kg/m; 0 = total grain mass / sqrt(N)
   /// Quasi-static mass scaling, one factor per level (Scene::set_mass_scale at the level's
@@ -46,6 +48,7 @@ struct StableState
   unsigned long    step = 0, level_steps = 0;
   double           time = 0.;
   bool             stable = true; ///< false if the level hit max_level_steps
+  std::string      reason;        ///< why it is not stable: the criterion that failed last
   StateObservables obs;
   NlgsReport       nlgs;           ///< of the last step
   double           mean_sweeps = 0.; ///< over the level
@@ -83,16 +86,10 @@ struct CompactionProgress
   unsigned long            level_steps = 0; ///< steps done in it
   unsigned long            sweeps      = 0; ///< NLGS sweeps in it
   double                   phi_ref = 0., P_prev = 0.;
+  std::string              reason; ///< the stability criterion that failed last in this level
   NlgsReport               rep;
   double                   wall_time = 0.; ///< s of the run so far, over all its sessions
   std::vector<StableState> states;         ///< recorded so far
-};
-
-/// Thrown after the checkpoint that a SIGINT or SIGTERM asked for.
-class Interrupted : public std::runtime_error
-{
-public:
-  using std::runtime_error::runtime_error;
 };
 
 /// Builds the scene of a sample in its box: grains, then walls bottom, right, top, left
