@@ -17,7 +17,8 @@ def main(run):
     if not rows:
         print("no stable state in", run)
         return 1
-    col = lambda k: [float(r[k]) for r in rows]
+    # An empty field is a value undefined for that state (e.g. no bulk window in a small box).
+    col = lambda k: [float(r[k]) if r[k] != "" else float("nan") for r in rows]
     P, phi, phib = col("P_over_E"), col("phi"), col("phi_bulk")
     Z, Zs, Zsb = col("Z"), col("Z_star"), col("Z_star_bulk")
     title = os.path.basename(os.path.normpath(run))

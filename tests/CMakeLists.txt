@@ -89,6 +89,19 @@ false_result(huge_grain single_grain_pressure_step.prm "Sample/Mean diameter=1e8
 false_result(tiny_step quickstart.prm "Sample/Number of grains=300@@Time stepping/Time step=2e-8@@Compaction/Maximum steps per level=1500@@Compaction/Pressure levels=1e-5, 1e-4"
              "NOT STABLE .step cap. level 1/2.*not stable: no force-carrying contacts .Z = 0.*finished with 2 of 2 pressure levels NOT STABLE")
 
+# Snapshots read by meshio (and ParaView's default reader when pvpython is installed), checked
+# against the HDF5 files of the same states (Debian's python3-meshio and python3-h5py).
+add_test(NAME snapshot_readers
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_snapshot_readers.py $<TARGET_FILE:softgrains> ${CMAKE_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/snapshot_readers)
+set_tests_properties(snapshot_readers PROPERTIES LABELS "unit" TIMEOUT 900)
+# A full output disk (a small tmpfs; skipped where mounting is not allowed): exit 3, nothing
+# corrupt under a final name, the checkpoint resumes.
+add_test(NAME disk_full
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_disk_full.py $<TARGET_FILE:softgrains>
+          ${CMAKE_SOURCE_DIR}/cases/quickstart.prm ${CMAKE_CURRENT_BINARY_DIR}/disk_full)
+set_tests_properties(disk_full PROPERTIES LABELS "unit" TIMEOUT 900 SKIP_RETURN_CODE 77)
+
 # The study report from the archived reduced runs (seconds; needs Debian's python3-matplotlib).
 add_test(NAME cantor2020_report
          COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${CMAKE_BINARY_DIR}/report_test -DEXE=$<TARGET_FILE:softgrains>

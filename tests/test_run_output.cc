@@ -1,8 +1,9 @@
 // End-to-end run of a small .prm through the executable's code path, checking the run folder
 // against what the run itself reports (the reference is the in-memory state): one CSV row per
 // pressure level, a complete JSON summary, one HDF5 snapshot per state whose datasets have the
-// sizes of the scene (grains) and the XDMF index naming them, PNG plots, and no temporary file
-// left behind (atomic writes).
+// sizes of the scene (grains) and the PVD index naming its VTU blocks, PNG plots, and no
+// temporary file left behind (atomic writes). The values written (HDF5 datasets, their units, the
+// CSV and summary.json) are compared with the in-memory state they come from.
 #include <softgrains/drivers/case_runner.h>
 #include <softgrains/io/binary_stream.h>
 #include <softgrains/io/parameters.h>
@@ -61,7 +62,7 @@ TEST(RunOutput, FolderIsCompleteAndConsistent)
   const RunParameters p = read_parameters(prm);
   ASSERT_EQ(run_case(p), 0);
   const fs::path run = dir / "run";
-  for (const char *f : {"log", "compaction.csv", "summary.json", "snapshots.xdmf", "phi_P.png", "Z_phi.png"})
+  for (const char *f : {"log", "compaction.csv", "summary.json", "snapshots.pvd", "phi_P.png", "Z_phi.png"})
     EXPECT_TRUE(fs::exists(run / f)) << f;
   for (const auto &e : fs::recursive_directory_iterator(run))
     EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos) << e.path();
@@ -93,8 +94,11 @@ TEST(RunOutput, FolderIsCompleteAndConsistent)
       EXPECT_EQ(rows((run / snap).string(), "/walls/lines"), 4u);
       EXPECT_GT(rows((run / snap).string(), "/contacts/lines"), 80u) << "a compacted sample has > N contacts";
     }
-  const std::string xdmf = slurp((run / "snapshots.xdmf").string());
-  EXPECT_NE(xdmf.find("snapshots/snapshot_0001.h5:/grains/centres"), std::string::npos);
+  const std::string pvd = slurp((run / "snapshots.pvd").string());
+  for (const char *block : {"grains", "contacts", "walls"})
+    EXPECT_NE(pvd.find(std::string("file=\"snapshots/snapshot_0001_") + block + ".vtu\""), std::string::npos) << block;
+  for (const char *f : {"snapshots/snapshot_0001_grains.vtu", "snapshots/snapshot_0001_contacts.vtu"})
+    EXPECT_TRUE(fs::exists(run / f)) << f;
   fs::remove_all(dir);
 }
 
@@ -112,21 +116,21 @@ TEST(RunOutput, SnapshotIndexNamesOnlyTheFilesPresent)
   BinaryOut state;
   {
     SnapshotWriter w(dir.string());
-    w.write(s, {}, 1e-5, 0.);
-    w.write(s, {}, 1e-5, 1e-5);
+    w.write(s, {}, {}, 1e-5, 0.);
+    w.write(s, {}, {}, 1e-5, 1e-5);
     w.save_state(state);
   }
-  const std::string both = slurp((dir / "snapshots.xdmf").string());
-  EXPECT_NE(both.find("snapshots/snapshot_0000.h5:/grains/centres"), std::string::npos);
-  EXPECT_NE(both.find("snapshots/snapshot_0001.h5:/grains/centres"), std::string::npos);
+  const std::string both = slurp((dir / "snapshots.pvd").string());
+  EXPECT_NE(both.find("snapshots/snapshot_0000_grains.vtu"), std::string::npos);
+  EXPECT_NE(both.find("snapshots/snapshot_0001_grains.vtu"), std::string::npos);
   fs::remove(dir / "snapshots/snapshot_0000.h5"); // as after a carried checkpoint
   SnapshotWriter resumed(dir.string());
   BinaryIn       in(state.bytes(), "test");
   resumed.load_state(in);
-  resumed.write(s, {}, 1e-5, 2e-5);
-  const std::string index = slurp((dir / "snapshots.xdmf").string());
-  EXPECT_EQ(index.find("snapshot_0000.h5"), std::string::npos);
-  EXPECT_NE(index.find("snapshots/snapshot_0001.h5:/grains/centres"), std::string::npos);
-  EXPECT_NE(index.find("snapshots/snapshot_0002.h5:/grains/centres"), std::string::npos);
+  resumed.write(s, {}, {}, 1e-5, 2e-5);
+  const std::string index = slurp((dir / "snapshots.pvd").string());
+  EXPECT_EQ(index.find("snapshot_0000_"), std::string::npos);
+  EXPECT_NE(index.find("snapshots/snapshot_0001_grains.vtu"), std::string::npos);
+  EXPECT_NE(index.find("snapshots/snapshot_0002_grains.vtu"), std::string::npos);
   fs::remove_all(dir);
 }

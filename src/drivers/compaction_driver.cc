@@ -254,12 +254,15 @@ std::vector<StableState> CompactionDriver::run(const std::function<void(const St
         }
       st.analysis_time = std::chrono::duration<double>(Clock::now() - t_analysis).count();
       st.wall_time     = wall();
-      char line[320];
+      char bulk[64] = "no bulk window: the box is under 2 x 'Bulk margin' + 4 d";
+      if (std::isfinite(st.obs.phi_bulk))
+        std::snprintf(bulk, sizeof bulk, "bulk %.5f", st.obs.phi_bulk);
+      char line[400];
       std::snprintf(line, sizeof line,
-                    "%s level %u/%zu  P/E %.3e  phi %.5f (bulk %.5f)  Z* %.3f  P_sigma/P %.5f  steps %lu  "
+                    "%s level %u/%zu  P/E %.3e  phi %.5f (%s)  Z* %.3f  P_sigma/P %.5f  steps %lu  "
                     "sweeps/step %.1f\n",
                     stable ? "stable" : "NOT STABLE (step cap)", k + 1, settings_.levels.size(), st.P_over_E,
-                    st.obs.phi, st.obs.phi_bulk, st.obs.Z_star, st.obs.P_sigma / P_target, n, st.mean_sweeps);
+                    st.obs.phi, bulk, st.obs.Z_star, st.obs.P_sigma / P_target, n, st.mean_sweeps);
       log_ << line;
       if (!stable)
         log_ << "  not stable: " << st.reason << "\n";

@@ -132,9 +132,10 @@ CompactionProgress read_checkpoint(const std::string &path, const std::string &f
     throw InputError("checkpoint '" + path + "' cannot be read");
   BinaryIn &in = *opened;
   in.version = in.get<unsigned>();
-  if (in.version < 1 || in.version > version)
-    throw InputError(in.source() + ": format version " + std::to_string(in.version) + ", this build reads versions 1 to " +
-                     std::to_string(version));
+  // Version 6 changed the snapshot list (VTU blocks); older checkpoints are not resumed.
+  if (in.version < 6 || in.version > version)
+    throw InputError(in.source() + ": format version " + std::to_string(in.version) + ", this build resumes version " +
+                     std::to_string(version) + " only: run without --resume to start over");
   const auto stored = canonical_fingerprint(in.get<std::string>()); // older ones list every parameter
   if (stored != fingerprint)
     throw InputError(in.source() + " was written for other parameters (first difference: " +

@@ -255,7 +255,9 @@ void declare(ParameterHandler &prm)
   prm.declare_entry("Directory", "results/run", Patterns::Anything(),
                     "Run folder (created); relative paths are relative to the working directory.");
   prm.declare_entry("Snapshots", "true", Patterns::Bool(),
-                    "Write an HDF5 snapshot of grains and contacts per stable state, with snapshots.xdmf for ParaView.");
+                    "Write a snapshot of grains, walls and contacts per stable state: snapshots/snapshot_NNNN.h5 (HDF5, "
+                    "units as attributes) and the same blocks as VTU files indexed by snapshots.pvd (ParaView, "
+                    "meshio); docs/outputs.md lists every field.");
   prm.declare_entry("Plots", "true", Patterns::Bool(), "Write PNG plots phi(P) and Z(phi) at the end (python3-matplotlib).");
   prm.declare_entry("Progress interval", "2000", Patterns::Integer(0), "Steps between progress lines (0: none).");
   prm.declare_entry("Checkpoint interval", "10", Patterns::Double(0.),

@@ -248,7 +248,7 @@ void RunOutput::write_state(const char *csv_name, const std::string &csv_text, c
   write_file_atomically(dir_ + "/" + csv_name, csv_text);
   write_file_atomically(dir_ + "/summary.json", json_text);
   if (snapshots_)
-    snapshots_->write(scene, stepper.contacts(), stepper.last_step_size(), stepper.time());
+    snapshots_->write(scene, stepper.contacts(), stepper.node_contacts(), stepper.last_step_size(), stepper.time());
   output_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
@@ -265,7 +265,7 @@ void RunOutput::finish(const std::vector<StableState> &states, const Scene &scen
                 wall_time, t.detection, t.nlgs, stepper.capped_steps());
   log() << line;
   plot("plot_compaction.py", "phi_P.png, Z_phi.png");
-  log() << "results: " << dir_ << "/compaction.csv, summary.json" << (p_.snapshots ? ", snapshots.xdmf (ParaView)" : "")
+  log() << "results: " << dir_ << "/compaction.csv, summary.json" << (p_.snapshots ? ", snapshots.pvd (ParaView)" : "")
         << "\n";
   log().flush();
 }
@@ -345,7 +345,7 @@ void RunOutput::finish(const std::vector<CalibrationState> &states, const Scene 
   log() << line;
   plot("plot_calibration.py", "calibration.png");
   log() << "results: " << dir_ << "/calibration.csv, summary.json (Eq. 5 fit)"
-        << (p_.snapshots ? ", snapshots.xdmf (ParaView)" : "") << "\n";
+        << (p_.snapshots ? ", snapshots.pvd (ParaView)" : "") << "\n";
   log().flush();
 }
 } // namespace softgrains

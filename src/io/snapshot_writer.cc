@@ -4,8 +4,11 @@
 
 #include <hdf5.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <sstream>
 
@@ -13,254 +16,441 @@ namespace softgrains
 {
 namespace
 {
-void dataset(hid_t group, const char *name, const std::vector<double> &data, hsize_t rows, hsize_t cols)
+void push3(std::vector<double> &v, const Vec2 &x) { v.insert(v.end(), {x.x(), x.y(), 0.}); }
+
+/// The segment of wall w that closes the box: between its intersections with the other walls'
+/// lines (the corners of a box), or, with none, across the bodies' extent.
+void wall_segment(const Scene &scene, unsigned w, Vec2 &a, Vec2 &b)
 {
-  const hsize_t dims[2] = {rows, cols};
-  const hid_t   space   = H5Screate_simple(cols > 1 ? 2 : 1, dims, nullptr);
-  const hid_t   set     = H5Dcreate2(group, name, H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  if (rows > 0)
-    H5Dwrite(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data());
-  H5Dclose(set);
-  H5Sclose(space);
+  const Vec2 p = scene.position(scene.wall_body(w)), n = scene.walls[w].normal, t(-n.y(), n.x());
+  double     lo = HUGE_VAL, hi = -HUGE_VAL;
+  for (unsigned v = 0; v < scene.walls.size(); ++v)
+    {
+      const Vec2   q = scene.position(scene.wall_body(v)), m = scene.walls[v].normal;
+      const double tm = t.dot(m);
+      if (v == w || std::abs(tm) < 1e-12)
+        continue;
+      const double s = m.dot(q - p) / tm; // p + s t on the line of wall v
+      lo = std::min(lo, s), hi = std::max(hi, s);
+    }
+  if (!(hi > lo))
+    {
+      lo = HUGE_VAL, hi = -HUGE_VAL;
+      for (unsigned i = 0; i < scene.n_grains(); ++i)
+        {
+          const double s = t.dot(scene.position(i) - p), r = scene.grains[i].radius;
+          lo = std::min(lo, s - r), hi = std::max(hi, s + r);
+        }
+      for (const DeformableGrain &g : scene.deformable)
+        for (unsigned k = 0; k < g.mesh().n_nodes(); ++k)
+          {
+            const double s = t.dot(g.position(k) - p);
+            lo = std::min(lo, s), hi = std::max(hi, s);
+          }
+      if (!(hi > lo))
+        lo = -1., hi = 1.;
+    }
+  a = p + lo * t, b = p + hi * t;
 }
 
-void dataset(hid_t group, const char *name, const std::vector<long long> &data, hsize_t rows, hsize_t cols)
+// ---- HDF5 -------------------------------------------------------------------------------------
+
+/// Writes datasets into one HDF5 file and remembers the first failure (disk full): the caller
+/// then removes the file instead of committing it.
+class H5Out
 {
-  const hsize_t dims[2] = {rows, cols};
-  const hid_t   space   = H5Screate_simple(cols > 1 ? 2 : 1, dims, nullptr);
-  const hid_t   set     = H5Dcreate2(group, name, H5T_STD_I64LE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  if (rows > 0)
-    H5Dwrite(set, H5T_NATIVE_LLONG, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data());
-  H5Dclose(set);
-  H5Sclose(space);
+public:
+  /// The file is built in memory (HDF5's core driver, no backing store) and its bytes are written
+  /// by write_file_atomically: HDF5 never touches the disk. Writing through HDF5 itself, a full
+  /// disk left a file HDF5 could not close, and the process crashed at exit (SIGSEGV, issue #22).
+  explicit H5Out(const std::string &name)
+  {
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); // our message instead of HDF5's error stack
+    const hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+    H5Pset_fapl_core(fapl, 1 << 20, 0);
+    file_ = H5Fcreate(name.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
+    H5Pclose(fapl);
+    ok_ = file_ >= 0;
+  }
+  /// The file's bytes (after everything is written); empty if anything failed.
+  std::string image()
+  {
+    if (!ok_ || H5Fflush(file_, H5F_SCOPE_GLOBAL) < 0)
+      return ok_ = false, std::string();
+    const ssize_t n = H5Fget_file_image(file_, nullptr, 0);
+    std::string   bytes(n > 0 ? std::size_t(n) : 0, '\0');
+    ok_ = n > 0 && H5Fget_file_image(file_, &bytes[0], bytes.size()) == n;
+    return ok_ ? bytes : std::string();
+  }
+  bool  ok() const { return ok_; }
+  hid_t file() const { return file_; }
+  hid_t group(const std::string &name)
+  {
+    const hid_t g = ok_ ? H5Gcreate2(file_, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT) : -1;
+    ok_ = ok_ && g >= 0;
+    return g;
+  }
+  void close_group(hid_t g)
+  {
+    if (g >= 0)
+      ok_ = H5Gclose(g) >= 0 && ok_;
+  }
+  template <class T>
+  void dataset(hid_t where, const std::string &name, const std::vector<T> &data, hsize_t cols, const std::string &units)
+  {
+    if (!ok_)
+      return;
+    const bool    real    = std::is_same<T, double>::value;
+    const hsize_t dims[2] = {cols ? data.size() / cols : 0, cols};
+    const hid_t   space   = H5Screate_simple(cols > 1 ? 2 : 1, dims, nullptr);
+    const hid_t   set     = H5Dcreate2(where, name.c_str(), real ? H5T_IEEE_F64LE : H5T_STD_I64LE, space, H5P_DEFAULT,
+                                       H5P_DEFAULT, H5P_DEFAULT);
+    ok_ = space >= 0 && set >= 0;
+    if (ok_ && !data.empty())
+      ok_ = H5Dwrite(set, real ? H5T_NATIVE_DOUBLE : H5T_NATIVE_LLONG, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()) >= 0;
+    if (ok_)
+      attribute(set, "units", units);
+    if (set >= 0)
+      ok_ = H5Dclose(set) >= 0 && ok_;
+    if (space >= 0)
+      H5Sclose(space);
+  }
+  void attribute(hid_t where, const char *name, const std::string &text)
+  {
+    if (!ok_)
+      return;
+    // A variable-length UTF-8 string: h5py reads it as str.
+    const hid_t type = H5Tcopy(H5T_C_S1);
+    H5Tset_size(type, H5T_VARIABLE);
+    H5Tset_cset(type, H5T_CSET_UTF8);
+    const hid_t space = H5Screate(H5S_SCALAR);
+    const hid_t a     = H5Acreate2(where, name, type, space, H5P_DEFAULT, H5P_DEFAULT);
+    const char *c     = text.c_str();
+    ok_               = a >= 0 && H5Awrite(a, type, &c) >= 0;
+    if (a >= 0)
+      H5Aclose(a);
+    H5Sclose(space);
+    H5Tclose(type);
+  }
+  void attribute(hid_t where, const char *name, double x)
+  {
+    if (!ok_)
+      return;
+    const hid_t space = H5Screate(H5S_SCALAR);
+    const hid_t a     = H5Acreate2(where, name, H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT);
+    ok_               = a >= 0 && H5Awrite(a, H5T_NATIVE_DOUBLE, &x) >= 0;
+    if (a >= 0)
+      H5Aclose(a);
+    H5Sclose(space);
+  }
+  /// Closes the file; false if anything failed (the data may not be on disk).
+  bool close()
+  {
+    if (file_ >= 0)
+      ok_ = H5Fclose(file_) >= 0 && ok_;
+    file_ = -1;
+    return ok_;
+  }
+  ~H5Out()
+  {
+    if (file_ >= 0)
+      H5Fclose(file_);
+  }
+
+private:
+  hid_t file_ = -1;
+  bool  ok_   = false;
+};
+
+void write_hdf5(const std::string &path, const std::vector<SnapshotBlock> &blocks, double time)
+{
+  H5Out h5(path);
+  h5.attribute(h5.file(), "time", time);
+  h5.attribute(h5.file(), "time_units", "s");
+  h5.attribute(h5.file(), "format", "softgrains snapshot 2 (docs/outputs.md)");
+  for (const SnapshotBlock &b : blocks)
+    {
+      const hid_t g = h5.group(b.name);
+      h5.dataset(g, b.geometry_name, b.points, 3, "m");
+      if (!b.topology_name.empty())
+        h5.dataset(g, b.topology_name, b.cells, b.nodes_per_cell, "point index");
+      for (const SnapshotBlock::Field &f : b.fields)
+        if (!f.is_integer)
+          h5.dataset(g, f.name, f.real, f.components, f.units);
+        else
+          h5.dataset(g, f.name, f.integer, f.components, f.units);
+      h5.close_group(g);
+    }
+  const std::string bytes = h5.image();
+  if (!h5.close() || bytes.empty())
+    throw OutputError("cannot build the snapshot '" + path + "' in memory (HDF5 failed)");
+  write_file_atomically(path, bytes); // a full disk: OutputError, the temporary removed
+}
+
+// ---- VTK XML (.vtu, base64 binary inline) -------------------------------------------------------
+
+std::string base64(const std::string &in)
+{
+  static const char *abc = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string        out;
+  out.reserve(4 * ((in.size() + 2) / 3));
+  std::size_t i = 0;
+  for (; i + 2 < in.size(); i += 3)
+    {
+      const unsigned v = (unsigned char)in[i] << 16 | (unsigned char)in[i + 1] << 8 | (unsigned char)in[i + 2];
+      out += abc[v >> 18 & 63], out += abc[v >> 12 & 63], out += abc[v >> 6 & 63], out += abc[v & 63];
+    }
+  if (i + 1 == in.size())
+    {
+      const unsigned v = (unsigned char)in[i] << 16;
+      out += abc[v >> 18 & 63], out += abc[v >> 12 & 63], out += "==";
+    }
+  else if (i + 2 == in.size())
+    {
+      const unsigned v = (unsigned char)in[i] << 16 | (unsigned char)in[i + 1] << 8;
+      out += abc[v >> 18 & 63], out += abc[v >> 12 & 63], out += abc[v >> 6 & 63], out += '=';
+    }
+  return out;
+}
+
+/// <DataArray> in VTK's inline binary form: base64 of a UInt64 byte count followed by the data,
+/// one stream (what VTK itself writes without compression, and what meshio reads).
+template <class T>
+void data_array(std::ostringstream &x, const char *type, const std::string &name, unsigned components,
+                const std::vector<T> &v)
+{
+  std::string         bytes(sizeof(std::uint64_t) + v.size() * sizeof(T), '\0');
+  const std::uint64_t n = v.size() * sizeof(T);
+  std::memcpy(&bytes[0], &n, sizeof n);
+  if (!v.empty())
+    std::memcpy(&bytes[sizeof n], v.data(), n);
+  x << "<DataArray type=\"" << type << "\" Name=\"" << name << "\" NumberOfComponents=\"" << components
+    << "\" format=\"binary\">" << base64(bytes) << "</DataArray>\n";
+}
+
+std::string vtu(const SnapshotBlock &b)
+{
+  std::ostringstream x;
+  const unsigned     np = b.n_points(), nc = b.n_cells();
+  x << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" "
+       "header_type=\"UInt64\">\n<UnstructuredGrid>\n<Piece NumberOfPoints=\""
+    << np << "\" NumberOfCells=\"" << nc << "\">\n<Points>\n";
+  data_array(x, "Float64", "Points", 3, b.points);
+  x << "</Points>\n<Cells>\n";
+  std::vector<long long> conn = b.cells, offsets(nc);
+  std::vector<unsigned char> types(nc, (unsigned char)b.vtk_type);
+  if (b.topology_name.empty())
+    for (unsigned i = 0; i < np; ++i)
+      conn.push_back(i);
+  for (unsigned c = 0; c < nc; ++c)
+    offsets[c] = (c + 1) * (long long)b.nodes_per_cell;
+  data_array(x, "Int64", "connectivity", 1, conn);
+  data_array(x, "Int64", "offsets", 1, offsets);
+  data_array(x, "UInt8", "types", 1, types);
+  x << "</Cells>\n";
+  for (const bool on_cells : {false, true})
+    {
+      x << (on_cells ? "<CellData>\n" : "<PointData>\n");
+      for (const SnapshotBlock::Field &f : b.fields)
+        if (f.on_cells == on_cells)
+          {
+            if (!f.is_integer)
+              data_array(x, "Float64", f.name, f.components, f.real);
+            else
+              data_array(x, "Int64", f.name, f.components, f.integer);
+          }
+      x << (on_cells ? "</CellData>\n" : "</PointData>\n");
+    }
+  x << "</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
+  return x.str();
 }
 } // namespace
 
-SnapshotWriter::SnapshotWriter(const std::string &run_directory) : directory_(run_directory)
+std::vector<SnapshotBlock> snapshot_blocks(const Scene &scene, const std::vector<Contact> &contacts,
+                                           const std::vector<NodeContact> &node_contacts, double h)
 {
-  std::filesystem::create_directories(directory_ + "/snapshots");
-}
-
-void SnapshotWriter::write(const Scene &scene, const std::vector<Contact> &contacts, double h, double time)
-{
-  char name[64];
-  std::snprintf(name, sizeof name, "snapshots/snapshot_%04zu.h5", entries_.size());
-  const std::string path = directory_ + "/" + name;
-  const unsigned    N    = scene.n_grains();
-
-  const hid_t file = H5Fcreate(temporary_name(path).c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  if (file < 0)
-    throw std::runtime_error("cannot create HDF5 file '" + temporary_name(path) + "'");
+  std::vector<SnapshotBlock> out;
+  const unsigned             N = scene.n_grains();
+  auto id_of = [&](unsigned body) { // a rigid body's id; wall w is -1 - w
+    return scene.is_wall(body) ? -1 - (long long)(body - N) : (long long)scene.grains[body].id;
+  };
+  if (N > 0)
+    {
+      SnapshotBlock b;
+      b.name = "grains", b.geometry_name = "centres";
+      std::vector<double>    vel, radius, rot, omega;
+      std::vector<long long> id;
+      for (unsigned i = 0; i < N; ++i)
+        {
+          push3(b.points, scene.position(i));
+          push3(vel, scene.v[i].head<2>());
+          radius.push_back(scene.grains[i].radius);
+          rot.push_back(scene.q[i].z());
+          omega.push_back(scene.v[i].z());
+          id.push_back(scene.grains[i].id);
+        }
+      b.add("velocity", "m/s", false, 3, vel);
+      b.add("radius", "m", false, 1, radius);
+      b.add("rotation", "rad", false, 1, rot);
+      b.add("angular_velocity", "rad/s", false, 1, omega);
+      b.add("id", "index", false, 1, id);
+      out.push_back(std::move(b));
+    }
   {
-    std::vector<double>    x(3 * N), vel(3 * N), radius(N), rot(N), omega(N);
-    std::vector<long long> id(N);
-    for (unsigned i = 0; i < N; ++i)
+    // Contacts as segments with their force per unit thickness (impulse / h). kind 0: rigid
+    // contact (centre to centre, or centre to the point on the wall); kind 1: node contact of a
+    // deformable grain (its node to the contact point on the other body).
+    SnapshotBlock b;
+    b.name = "contacts", b.geometry_name = "points", b.topology_name = "lines", b.nodes_per_cell = 2, b.vtk_type = 3;
+    std::vector<double>    fn, ft, force, gap;
+    std::vector<long long> pair, kind;
+    auto add = [&](const Vec2 &p0, const Vec2 &p1, double rn, double rt, const Vec2 &n, const Vec2 &t, double g, long long a,
+                   long long c, long long k) {
+      const long long base = b.n_points();
+      push3(b.points, p0), push3(b.points, p1);
+      b.cells.insert(b.cells.end(), {base, base + 1});
+      fn.push_back(rn / h), ft.push_back(rt / h), push3(force, (rn * n + rt * t) / h), gap.push_back(g);
+      pair.insert(pair.end(), {a, c}), kind.push_back(k);
+    };
+    for (const Contact &c : contacts)
+      add(scene.position(c.a), scene.is_wall(c.b) ? c.point : scene.position(c.b), c.rn, c.rt, c.n, c.t, c.gap, id_of(c.a),
+          id_of(c.b), 0);
+    for (const NodeContact &c : node_contacts)
       {
-        x[3 * i] = scene.q[i].x(), x[3 * i + 1] = scene.q[i].y(), x[3 * i + 2] = 0.;
-        vel[3 * i] = scene.v[i].x(), vel[3 * i + 1] = scene.v[i].y(), vel[3 * i + 2] = 0.;
-        radius[i] = scene.grains[i].radius;
-        rot[i]    = scene.q[i].z();
-        omega[i]  = scene.v[i].z();
-        id[i]     = scene.grains[i].id;
+        const DeformableGrain &g = scene.deformable[c.ga];
+        const long long other    = c.target == NodeContact::Target::segment ? (long long)scene.deformable[c.b].id() : id_of(c.b);
+        add(g.position(c.node), c.point, c.rn, c.rt, c.n, c.t, c.gap, (long long)g.id(), other, 1);
       }
-    const hid_t g = H5Gcreate2(file, "grains", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    dataset(g, "centres", x, N, 3);
-    dataset(g, "velocity", vel, N, 3);
-    dataset(g, "radius", radius, N, 1);
-    dataset(g, "rotation", rot, N, 1);
-    dataset(g, "angular_velocity", omega, N, 1);
-    dataset(g, "id", id, N, 1);
-    H5Gclose(g);
+    b.add("normal_force", "N/m", true, 1, fn);
+    b.add("tangential_force", "N/m", true, 1, ft);
+    b.add("force", "N/m", true, 3, force);
+    b.add("gap", "m", true, 1, gap);
+    b.add("grain_ids", "index", true, 2, pair);
+    b.add("kind", "0 rigid, 1 node", true, 1, kind);
+    out.push_back(std::move(b));
   }
   {
-    const unsigned         M = contacts.size();
-    std::vector<double>    pts(6 * M), fn(M), ft(M), force(3 * M), gap(M);
-    std::vector<long long> lines(2 * M), pair(2 * M);
-    for (unsigned k = 0; k < M; ++k)
+    SnapshotBlock b;
+    b.name = "walls", b.geometry_name = "points", b.topology_name = "lines", b.nodes_per_cell = 2, b.vtk_type = 3;
+    std::vector<double>    force;
+    std::vector<long long> id;
+    for (unsigned w = 0; w < scene.walls.size(); ++w)
       {
-        const Contact &c  = contacts[k];
-        const Vec2     p0 = scene.position(c.a);
-        const Vec2     p1 = scene.is_wall(c.b) ? c.point : scene.position(c.b);
-        pts[6 * k] = p0.x(), pts[6 * k + 1] = p0.y(), pts[6 * k + 2] = 0.;
-        pts[6 * k + 3] = p1.x(), pts[6 * k + 4] = p1.y(), pts[6 * k + 5] = 0.;
-        lines[2 * k] = 2 * k, lines[2 * k + 1] = 2 * k + 1;
-        fn[k] = c.rn / h;
-        ft[k] = c.rt / h;
-        const Vec2 f = (c.rn * c.n + c.rt * c.t) / h;
-        force[3 * k] = f.x(), force[3 * k + 1] = f.y(), force[3 * k + 2] = 0.;
-        gap[k]      = c.gap;
-        pair[2 * k] = scene.grains[c.a].id;
-        pair[2 * k + 1] = scene.is_wall(c.b) ? -1 - (long long)(c.b - N) : (long long)scene.grains[c.b].id;
+        Vec2 a, c;
+        wall_segment(scene, w, a, c);
+        push3(b.points, a), push3(b.points, c);
+        b.cells.insert(b.cells.end(), {2 * (long long)w, 2 * (long long)w + 1});
+        id.push_back(-1 - (long long)w);
+        force.push_back(scene.walls[w].force);
       }
-    const hid_t g = H5Gcreate2(file, "contacts", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    dataset(g, "points", pts, 2 * M, 3);
-    dataset(g, "lines", lines, M, 2);
-    dataset(g, "normal_force", fn, M, 1);
-    dataset(g, "tangential_force", ft, M, 1);
-    dataset(g, "force", force, M, 3);
-    dataset(g, "gap", gap, M, 1);
-    dataset(g, "grain_ids", pair, M, 2); // wall w is -1 - w
-    H5Gclose(g);
+    b.add("id", "index", true, 1, id);
+    b.add("applied_force", "N/m", true, 1, force);
+    out.push_back(std::move(b));
   }
-  {
-    // Each wall as a segment spanning the grains' extent along it.
-    const unsigned W = scene.walls.size();
-    Vec2 lo = scene.position(0), hi = lo;
-    for (unsigned i = 0; i < scene.n_bodies(); ++i)
-      lo = lo.cwiseMin(scene.position(i)), hi = hi.cwiseMax(scene.position(i));
-    const double           ext = (hi - lo).norm();
-    std::vector<double>    pts(6 * W);
-    std::vector<long long> lines(2 * W);
-    for (unsigned w = 0; w < W; ++w)
-      {
-        const Vec2 p = scene.position(scene.wall_body(w)), t(-scene.walls[w].normal.y(), scene.walls[w].normal.x());
-        const Vec2 a = p - 0.6 * ext * t, b = p + 0.6 * ext * t;
-        pts[6 * w] = a.x(), pts[6 * w + 1] = a.y(), pts[6 * w + 2] = 0.;
-        pts[6 * w + 3] = b.x(), pts[6 * w + 4] = b.y(), pts[6 * w + 5] = 0.;
-        lines[2 * w] = 2 * w, lines[2 * w + 1] = 2 * w + 1;
-      }
-    const hid_t g = H5Gcreate2(file, "walls", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    dataset(g, "points", pts, 2 * W, 3);
-    dataset(g, "lines", lines, W, 2);
-    H5Gclose(g);
-  }
-  unsigned n_nodes = 0, n_cells = 0;
   if (!scene.deformable.empty())
     {
-      // Deformable grains: their meshes in the current configuration, with the mean dilatation
-      // J of each cell and the volumetric strain -ln J (the colouring of Cantor's Fig. 1).
-      std::vector<double>    pts, disp, J, eps, gid;
-      std::vector<long long> quads;
+      // Deformable grains: their meshes in the current configuration, with the mean dilatation J
+      // of each cell and the volumetric strain -ln J (the colouring of Cantor's Fig. 1).
+      SnapshotBlock b;
+      b.name = "deformable", b.geometry_name = "points", b.topology_name = "cells", b.nodes_per_cell = 4, b.vtk_type = 9;
+      std::vector<double>    disp, J, eps;
+      std::vector<long long> gid;
       for (const DeformableGrain &g : scene.deformable)
         {
-          const unsigned base = n_nodes;
+          const long long base = b.n_points();
           for (unsigned a = 0; a < g.mesh().n_nodes(); ++a)
             {
-              const Vec2 x = g.position(a);
-              pts.insert(pts.end(), {x.x(), x.y(), 0.});
+              push3(b.points, g.position(a));
               disp.insert(disp.end(), {g.u(2 * a), g.u(2 * a + 1), 0.});
             }
           const std::vector<double> Jc = g.cell_dilatation();
           for (unsigned c = 0; c < g.mesh().cells.size(); ++c)
             {
               const auto &v = g.mesh().cells[c]; // deal.II order 0,1,2,3 -> counter-clockwise 0,1,3,2
-              quads.insert(quads.end(), {base + v[0], base + v[1], base + v[3], base + v[2]});
+              b.cells.insert(b.cells.end(), {base + v[0], base + v[1], base + v[3], base + v[2]});
               J.push_back(Jc[c]);
               eps.push_back(-std::log(Jc[c]));
-              gid.push_back(double(g.id()));
+              gid.push_back((long long)g.id());
             }
-          n_nodes += g.mesh().n_nodes();
-          n_cells += g.mesh().cells.size();
         }
-      const hid_t g = H5Gcreate2(file, "deformable", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-      dataset(g, "points", pts, n_nodes, 3);
-      dataset(g, "displacement", disp, n_nodes, 3);
-      dataset(g, "cells", quads, n_cells, 4);
-      dataset(g, "J", J, n_cells, 1);
-      dataset(g, "volumetric_strain", eps, n_cells, 1);
-      dataset(g, "grain_id", gid, n_cells, 1);
-      H5Gclose(g);
+      b.add("displacement", "m", false, 3, disp);
+      b.add("J", "1", true, 1, J);
+      b.add("volumetric_strain", "1", true, 1, eps);
+      b.add("grain_id", "index", true, 1, gid);
+      out.push_back(std::move(b));
     }
-  H5Fclose(file);
-  commit_file(path);
-  entries_.push_back({name, time, N, unsigned(contacts.size()), unsigned(scene.walls.size()), n_nodes, n_cells});
-  write_xdmf();
+  return out;
 }
 
-void SnapshotWriter::write_xdmf() const
+SnapshotWriter::SnapshotWriter(const std::string &run_directory) : directory_(run_directory)
 {
-  std::ostringstream x;
-  auto item = [&](const std::string &file, const std::string &set, const std::string &dims, const char *type) {
-    x << "<DataItem Dimensions=\"" << dims << "\" NumberType=\"" << type << "\" Precision=\"8\" Format=\"HDF\">" << file
-      << ":" << set << "</DataItem>";
-  };
-  // <Attribute> of one dataset: scalar if dims has one number, vector if it is "n 3".
-  auto attribute = [&](const std::string &file, const std::string &block, const char *name, const char *center,
-                       const std::string &dims, const char *type = "Float") {
-    const bool vector = dims.find(' ') != std::string::npos;
-    x << "  <Attribute Name=\"" << name << "\" AttributeType=\"" << (vector ? "Vector" : "Scalar") << "\" Center=\""
-      << center << "\">";
-    item(file, "/" + block + "/" + name, dims, type);
-    x << "</Attribute>\n";
-  };
-  auto collection = [&](const char *block) {
-    x << "<Grid Name=\"" << block << "\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
-    for (const Entry &e : entries_)
-      {
-        // A run resumed in another folder (a checkpoint carried to another machine) has its
-        // earlier snapshots in the list but not on disk: ParaView would stop at the first one.
-        if (!std::filesystem::exists(directory_ + "/" + e.file))
-          continue;
-        x << " <Grid Name=\"" << block << "\" GridType=\"Uniform\"><Time Value=\"" << e.time << "\"/>\n";
-        const std::string N = std::to_string(e.n_grains), M = std::to_string(e.n_contacts), W = std::to_string(e.n_walls);
-        if (std::string(block) == "deformable")
-          {
-            const std::string nn = std::to_string(e.n_nodes), nc = std::to_string(e.n_cells);
-            x << "  <Topology TopologyType=\"Quadrilateral\" NumberOfElements=\"" << nc << "\">";
-            item(e.file, "/deformable/cells", nc + " 4", "Int");
-            x << "</Topology>\n  <Geometry GeometryType=\"XYZ\">";
-            item(e.file, "/deformable/points", nn + " 3", "Float");
-            x << "</Geometry>\n";
-            for (const char *a : {"J", "volumetric_strain", "grain_id"})
-              attribute(e.file, block, a, "Cell", nc);
-            attribute(e.file, block, "displacement", "Node", nn + " 3");
-          }
-        else if (std::string(block) == "grains")
-          {
-            x << "  <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << N << "\" NodesPerElement=\"1\"/>\n  <Geometry GeometryType=\"XYZ\">";
-            item(e.file, "/grains/centres", N + " 3", "Float");
-            x << "</Geometry>\n";
-            for (const char *a : {"radius", "rotation", "angular_velocity"})
-              attribute(e.file, block, a, "Node", N);
-            attribute(e.file, block, "id", "Node", N, "Int");
-            attribute(e.file, block, "velocity", "Node", N + " 3");
-          }
-        else
-          {
-            const std::string &n = std::string(block) == "contacts" ? M : W;
-            x << "  <Topology TopologyType=\"Polyline\" NumberOfElements=\"" << n << "\" NodesPerElement=\"2\">";
-            item(e.file, std::string("/") + block + "/lines", n + " 2", "Int");
-            x << "</Topology>\n  <Geometry GeometryType=\"XYZ\">";
-            item(e.file, std::string("/") + block + "/points", std::to_string(2 * std::stoul(n)) + " 3", "Float");
-            x << "</Geometry>\n";
-            if (std::string(block) == "contacts")
-              {
-                for (const char *a : {"normal_force", "tangential_force", "gap"})
-                  attribute(e.file, block, a, "Cell", M);
-                attribute(e.file, block, "force", "Cell", M + " 3");
-              }
-          }
-        x << " </Grid>\n";
-      }
-    x << "</Grid>\n";
-  };
-  x << "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n<Xdmf Version=\"2.0\">\n<Domain>\n";
-  if (!entries_.empty() && entries_.back().n_cells > 0)
-    collection("deformable");
-  if (!entries_.empty() && entries_.back().n_grains > 0)
+  std::error_code ec;
+  std::filesystem::create_directories(directory_ + "/snapshots", ec);
+  if (ec)
+    throw OutputError("cannot create '" + directory_ + "/snapshots': " + ec.message());
+}
+
+void SnapshotWriter::write(const Scene &scene, const std::vector<Contact> &contacts,
+                           const std::vector<NodeContact> &node_contacts, double h, double time)
+{
+  char name[64];
+  std::snprintf(name, sizeof name, "snapshots/snapshot_%04zu", entries_.size());
+  const std::vector<SnapshotBlock> blocks = snapshot_blocks(scene, contacts, node_contacts, h);
+  const std::string                base   = directory_ + "/" + name;
+  write_hdf5(base + ".h5", blocks, time);
+  Entry e{name, time, {}};
+  for (const SnapshotBlock &b : blocks)
     {
-      collection("grains");
-      collection("contacts");
+      write_file_atomically(base + "_" + b.name + ".vtu", vtu(b));
+      e.blocks.push_back(b.name);
     }
-  collection("walls");
-  x << "</Domain>\n</Xdmf>\n";
-  write_file_atomically(directory_ + "/snapshots.xdmf", x.str());
+  entries_.push_back(e);
+  write_index();
+}
+
+void SnapshotWriter::write_index() const
+{
+  // ParaView's PVD reader: one DataSet per block and time; the parts of one time step form a
+  // multiblock dataset (grains, contacts, walls, deformable).
+  std::ostringstream x;
+  x << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n<Collection>\n";
+  for (const Entry &e : entries_)
+    {
+      // A run resumed in another folder has its earlier snapshots in the list but not on disk.
+      if (!std::filesystem::exists(directory_ + "/" + e.file + ".h5"))
+        continue;
+      char t[32];
+      std::snprintf(t, sizeof t, "%.10g", e.time);
+      for (std::size_t k = 0; k < e.blocks.size(); ++k)
+        x << "<DataSet timestep=\"" << t << "\" part=\"" << k << "\" name=\"" << e.blocks[k] << "\" file=\"" << e.file
+          << "_" << e.blocks[k] << ".vtu\"/>\n";
+    }
+  x << "</Collection>\n</VTKFile>\n";
+  write_file_atomically(directory_ + "/snapshots.pvd", x.str());
 }
 
 void SnapshotWriter::save_state(BinaryOut &out) const
 {
   out.put(std::uint64_t(entries_.size()));
   for (const Entry &e : entries_)
-    out.put(e.file), out.put(e.time), out.put(e.n_grains), out.put(e.n_contacts), out.put(e.n_walls), out.put(e.n_nodes),
-      out.put(e.n_cells);
+    {
+      out.put(e.file), out.put(e.time);
+      out.put(std::uint64_t(e.blocks.size()));
+      for (const std::string &b : e.blocks)
+        out.put(b);
+    }
 }
 
 void SnapshotWriter::load_state(BinaryIn &in)
 {
   entries_.resize(in.count(8));
   for (Entry &e : entries_)
-    in.get(e.file), in.get(e.time), in.get(e.n_grains), in.get(e.n_contacts), in.get(e.n_walls), in.get(e.n_nodes),
-      in.get(e.n_cells);
-  write_xdmf(); // drops snapshots written after the checkpoint from the index
+    {
+      in.get(e.file), in.get(e.time);
+      e.blocks.resize(in.count(8));
+      for (std::string &b : e.blocks)
+        in.get(b);
+    }
+  write_index(); // drops snapshots written after the checkpoint from the index
 }
 } // namespace softgrains

@@ -62,7 +62,11 @@ StateObservables measure_state(const Scene &scene, const std::vector<Contact> &c
         }
     }
   o.phi      = area / V;
-  o.phi_bulk = (bhi - blo).minCoeff() > 0. ? bulk_area / (bhi - blo).prod() : 0.;
+  // The bulk window must hold a sample of the bulk: at least 4 mean diameters each way (about
+  // 15 grains). Smaller (a box under 2 x 'Bulk margin' + 4 diameters), the bulk values are
+  // undefined (NaN: an empty CSV field, JSON null), not 0 or a fraction above the packing limit.
+  const bool bulk = (bhi - blo).minCoeff() >= 4. * s.mean_diameter;
+  o.phi_bulk      = bulk ? bulk_area / (bhi - blo).prod() : std::nan("");
 
   // Pairs, stress, cone, penetration.
   std::map<std::uint64_t, Pair> pairs;
@@ -203,7 +207,9 @@ StateObservables measure_state(const Scene &scene, const std::vector<Contact> &c
   for (unsigned i = 0; i < N; ++i)
     if (!rattler[i] && inside(centre[i]))
       ++o.n_bulk_grains, bulk_contacts += grain_contacts[i];
-  o.Z_star_bulk      = o.n_bulk_grains ? double(bulk_contacts) / o.n_bulk_grains : 0.;
+  if (!bulk)
+    o.n_bulk_grains = 0;
+  o.Z_star_bulk      = bulk && o.n_bulk_grains ? double(bulk_contacts) / o.n_bulk_grains : std::nan("");
   o.mean_f           = n_pairs ? fn_sum / n_pairs : 0.;
   o.mean_l           = n_pairs ? lsum / n_pairs : 0.;
   o.sigma_l          = o.mean_f * o.mean_l / (s.mean_diameter * s.mean_diameter);
