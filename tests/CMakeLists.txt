@@ -102,6 +102,13 @@ add_test(NAME disk_full
           ${CMAKE_SOURCE_DIR}/cases/quickstart.prm ${CMAKE_CURRENT_BINARY_DIR}/disk_full)
 set_tests_properties(disk_full PROPERTIES LABELS "unit" TIMEOUT 900 SKIP_RETURN_CODE 77)
 
+# Fuzz test: 300 seeded mutations of the shipped cases, 2 s each (then SIGTERM): no signal, no
+# hang, exit 0/1/3 (130 after the SIGTERM), no NaN in any output, input errors name the file.
+add_test(NAME fuzz_cases
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_cases.py $<TARGET_FILE:softgrains> ${CMAKE_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/fuzz_cases 300 22 2)
+set_tests_properties(fuzz_cases PROPERTIES LABELS "unit" TIMEOUT 1200)
+
 # The study report from the archived reduced runs (seconds; needs Debian's python3-matplotlib).
 add_test(NAME cantor2020_report
          COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${CMAKE_BINARY_DIR}/report_test -DEXE=$<TARGET_FILE:softgrains>

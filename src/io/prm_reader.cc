@@ -94,6 +94,19 @@ struct Declared
   }
 };
 
+/// Length of the valid UTF-8 sequence at s[i] (1 for ASCII), 0 if the bytes there are not one.
+std::size_t utf8_length(const std::string &s, std::size_t i)
+{
+  const unsigned char c = s[i];
+  const std::size_t   n = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xe ? 3 : (c >> 3) == 0x1e ? 4 : 0;
+  if (n == 0 || i + n > s.size() || (n == 2 && c < 0xc2))
+    return 0;
+  for (std::size_t k = 1; k < n; ++k)
+    if ((static_cast<unsigned char>(s[i + k]) >> 6) != 0x2)
+      return 0;
+  return n;
+}
+
 std::string lower(std::string s)
 {
   for (char &c : s)
@@ -126,6 +139,12 @@ std::string where_text(const std::vector<std::string> &path)
   return s;
 }
 
+/// "subsection A/B, parameter 'N'" (or "parameter 'N'" at the top level).
+std::string parameter_text(const std::vector<std::string> &path, const std::string &name)
+{
+  return (path.empty() ? std::string() : where_text(path) + ", ") + "parameter '" + name + "'";
+}
+
 const char *listing_hint = "softgrains --print-parameters lists every parameter";
 
 /// Reads one file into the handler; `origin` names the place for messages ("case.prm:14").
@@ -151,6 +170,17 @@ public:
       }
     if (stack_.size() >= 32)
       throw InputError(included_from + ": include " + quote_value(name) + ": includes nested deeper than 32 files");
+    // Only regular files of a sane size: an include of /dev/zero or of a folder is an error, not
+    // an endless read.
+    {
+      std::error_code fe;
+      const auto      status = std::filesystem::status(path, fe);
+      const std::string at   = included_from.empty() ? std::string() : included_from + ": ";
+      if (!fe && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
+        throw InputError(at + "parameter file " + quote_value(name) + " is not a regular file");
+      if (!fe && std::filesystem::is_regular_file(status) && std::filesystem::file_size(path, fe) > (16u << 20))
+        throw InputError(at + "parameter file " + quote_value(name) + " is over 16 MB: not a parameter file");
+    }
     std::ifstream in(path, std::ios::binary);
     if (!in)
       throw InputError((included_from.empty() ? std::string() : included_from + ": ") + "cannot read parameter file " +
@@ -206,7 +236,7 @@ public:
       {
         for (std::size_t k = 0; k < path.size(); ++k)
           prm_.leave_subsection();
-        throw InputError(origin + ": " + where_text(path) + ", parameter '" + name + "': " + quote_value(value) +
+        throw InputError(origin + ": " + parameter_text(path, name) + ": " + quote_value(value) +
                          " is not valid; allowed: " + e->second);
       }
     for (std::size_t k = 0; k < path.size(); ++k)
@@ -223,6 +253,8 @@ private:
       msg += "; did you mean '" + close + "'?";
     else if (d.entries.count(name))
       msg += "; '" + name + "' is a parameter (set " + name + " = ...)";
+    else if (!here.empty() && declared_.subsections.count(name))
+      msg += "; '" + name + "' is a top-level subsection: is an 'end' missing before this line?";
     else
       {
         std::string all;
@@ -250,7 +282,7 @@ private:
       const double x  = std::strtod(s, &end);
       const bool   number = end != s && *end == '\0';
       if (number && (errno == ERANGE || !std::isfinite(x) || (x != 0. && std::abs(x) < DBL_MIN)))
-        throw InputError(origin + ": " + where_text(path) + ", parameter '" + name + "': " + quote_value(token) +
+        throw InputError(origin + ": " + parameter_text(path, name) + ": " + quote_value(token) +
                          " is outside the range of normal doubles (magnitude 2.2e-308 to 1.8e308, or 0); allowed: " +
                          pattern);
       token.clear();
@@ -269,16 +301,21 @@ private:
     // cut every later message short.
     {
       unsigned line = 1;
-      for (unsigned char c : text)
-        if (c == '\n')
-          ++line;
-        else if (c < 0x20 && c != '\t' && c != '\r')
-          {
-            char b[8];
-            std::snprintf(b, sizeof b, "\\x%02x", unsigned(c));
-            throw InputError(file + ":" + std::to_string(line) + ": byte " + b +
-                             " is not text (a parameter file has printable characters, tabs and line ends only)");
-          }
+      for (std::size_t i = 0; i < text.size();)
+        {
+          const unsigned char c = text[i];
+          const std::size_t   n = utf8_length(text, i);
+          if (c == '\n')
+            ++line;
+          if (n == 0 || (c < 0x20 && c != '\t' && c != '\r' && c != '\n') || c == 0x7f)
+            {
+              char b[8];
+              std::snprintf(b, sizeof b, "\\x%02x", unsigned(c));
+              throw InputError(file + ":" + std::to_string(line) + ": byte " + b +
+                               " is not text (a parameter file is UTF-8 text: printable characters, tabs and line ends)");
+            }
+          i += n;
+        }
     }
     std::istringstream in(text);
     unsigned           n = 0;
@@ -385,19 +422,19 @@ std::string quote_value(const std::string &value)
 {
   std::string s;
   std::size_t shown = 0;
-  for (unsigned char c : value)
+  for (std::size_t i = 0; i < value.size() && shown < 60; ++shown)
     {
-      if (shown == 60)
-        break;
-      if (c < 0x20 || c == 0x7f)
+      const unsigned char c = value[i];
+      const std::size_t   n = utf8_length(value, i);
+      if (n == 0 || c < 0x20 || c == 0x7f)
         {
           char b[8];
           std::snprintf(b, sizeof b, "\\x%02x", unsigned(c));
           s += b;
+          ++i;
         }
       else
-        s += char(c);
-      ++shown;
+        s += value.substr(i, n), i += n;
     }
   s = "'" + s + "'";
   if (value.size() > 60)
