@@ -25,12 +25,15 @@ find_package(OpenMP REQUIRED)
 # (parameter handling), so most translation units compile in seconds.
 file(GLOB_RECURSE SOFTGRAINS_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cc)
 add_library(softgrains_lib ${SOFTGRAINS_SOURCES})
-target_include_directories(softgrains_lib PUBLIC ${CMAKE_SOURCE_DIR}/include)
+target_include_directories(softgrains_lib PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>
+                                                  $<INSTALL_INTERFACE:include>)
 target_link_libraries(softgrains_lib Eigen3::Eigen CGAL::CGAL OpenMP::OpenMP_CXX)
 # Eigen's own OpenMP products would split small matrices across threads: off (the threads are
 # over grains).
 target_compile_definitions(softgrains_lib PUBLIC EIGEN_DONT_PARALLELIZE)
-target_compile_definitions(softgrains_lib PUBLIC SOFTGRAINS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+# The source folder: where a build-tree binary finds meshes/ and scripts/ (an installed one
+# finds them in <prefix>/share/softgrains; data_directory() in io/atomic_file.h).
+target_compile_definitions(softgrains_lib PRIVATE SOFTGRAINS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 deal_ii_setup_target(softgrains_lib)
 # The commit the binary is built from, regenerated at every build (cmake/source_version.cmake).
 add_custom_target(softgrains_source_version ALL
@@ -38,7 +41,7 @@ add_custom_target(softgrains_source_version ALL
           -P ${CMAKE_SOURCE_DIR}/cmake/source_version.cmake
   BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/softgrains_source_version.h)
 add_dependencies(softgrains_lib softgrains_source_version)
-target_include_directories(softgrains_lib PRIVATE ${CMAKE_BINARY_DIR}/generated)
+target_include_directories(softgrains_lib PRIVATE $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated>)
 if(SOFTGRAINS_NATIVE)
   target_compile_options(softgrains_lib PUBLIC -march=native)
 endif()
@@ -46,6 +49,27 @@ endif()
 add_executable(softgrains app/main.cc)
 target_link_libraries(softgrains softgrains_lib)
 deal_ii_setup_target(softgrains)
+
+# cmake --install build --prefix PREFIX: the executable, the library with its headers and a CMake
+# package (find_package(softgrains) gives softgrains::softgrains_lib), and the data the binary
+# reads at run time (meshes, plot scripts) with the cases, under PREFIX/share/softgrains.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS softgrains RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS softgrains_lib EXPORT softgrainsTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY include/softgrains DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY meshes/ DESTINATION ${CMAKE_INSTALL_DATADIR}/softgrains/meshes FILES_MATCHING PATTERN "*.msh" PATTERN "README.md")
+install(FILES scripts/plot_common.py scripts/plot_compaction.py scripts/plot_calibration.py scripts/plot_snapshot.py
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/softgrains/scripts)
+install(DIRECTORY cases/ DESTINATION ${CMAKE_INSTALL_DATADIR}/softgrains/cases FILES_MATCHING PATTERN "*.prm")
+install(FILES docs/outputs.md DESTINATION ${CMAKE_INSTALL_DATADIR}/softgrains/docs)
+install(EXPORT softgrainsTargets NAMESPACE softgrains:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/softgrains)
+configure_package_config_file(cmake/softgrainsConfig.cmake.in ${CMAKE_BINARY_DIR}/softgrainsConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/softgrains)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/softgrainsConfigVersion.cmake VERSION 0.1.0 COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/softgrainsConfig.cmake ${CMAKE_BINARY_DIR}/softgrainsConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/softgrains)
 
 enable_testing()
 add_subdirectory(tests)

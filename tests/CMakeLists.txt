@@ -25,6 +25,7 @@ set(SOFTGRAINS_TESTS
 foreach(t ${SOFTGRAINS_TESTS})
   add_executable(test_${t} test_${t}.cc)
   target_link_libraries(test_${t} softgrains_lib GTest::gtest GTest::gtest_main)
+  target_compile_definitions(test_${t} PRIVATE SOFTGRAINS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   deal_ii_setup_target(test_${t})
   add_test(NAME ${t} COMMAND test_${t})
   # One OpenMP thread each: ctest runs tests side by side (-j), and threads of several tests on
@@ -102,6 +103,14 @@ add_test(NAME disk_full
           ${CMAKE_SOURCE_DIR}/cases/quickstart.prm ${CMAKE_CURRENT_BINARY_DIR}/disk_full)
 set_tests_properties(disk_full PROPERTIES LABELS "unit" TIMEOUT 900 SKIP_RETURN_CODE 77)
 
+# The installed project (cmake --install into a temporary prefix): the installed binary runs a
+# case from another folder with its data from PREFIX/share/softgrains, and a CMake project
+# outside the tree builds against find_package(softgrains).
+add_test(NAME install
+  COMMAND ${CMAKE_COMMAND} -DBUILD=${CMAKE_BINARY_DIR} -DSRC=${CMAKE_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/install_test
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/check_install.cmake)
+set_tests_properties(install PROPERTIES LABELS "unit" TIMEOUT 900)
+
 # Fuzz test: 300 seeded mutations of the shipped cases, 2 s each (then SIGTERM): no signal, no
 # hang, exit 0/1/3 (130 after the SIGTERM), no NaN in any output, input errors name the file.
 add_test(NAME fuzz_cases
@@ -118,6 +127,7 @@ set_tests_properties(cantor2020_report PROPERTIES LABELS "unit")
 # The reduced Cantor 2020 study: opt-in (scripts/test.sh -L study), about 10 minutes per friction.
 add_executable(test_cantor2020_reduced test_cantor2020_reduced.cc)
 target_link_libraries(test_cantor2020_reduced softgrains_lib GTest::gtest GTest::gtest_main)
+target_compile_definitions(test_cantor2020_reduced PRIVATE SOFTGRAINS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 deal_ii_setup_target(test_cantor2020_reduced)
 add_test(NAME cantor2020_reduced COMMAND test_cantor2020_reduced)
 set_tests_properties(cantor2020_reduced PROPERTIES LABELS "study" TIMEOUT 7200)
@@ -126,12 +136,14 @@ set_tests_properties(cantor2020_reduced PROPERTIES LABELS "study" TIMEOUT 7200)
 # tables quoted in docs/performance.md into build/benchmarks/.
 add_executable(nlgs_benchmark benchmarks/nlgs_benchmark.cc)
 target_link_libraries(nlgs_benchmark softgrains_lib)
+target_compile_definitions(nlgs_benchmark PRIVATE SOFTGRAINS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 deal_ii_setup_target(nlgs_benchmark)
 file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/benchmarks)
 add_test(NAME benchmark_nlgs COMMAND nlgs_benchmark ${CMAKE_BINARY_DIR}/benchmarks/nlgs.md)
 set_tests_properties(benchmark_nlgs PROPERTIES LABELS "benchmark" TIMEOUT 3600)
 add_executable(deformable_benchmark benchmarks/deformable_benchmark.cc)
 target_link_libraries(deformable_benchmark softgrains_lib)
+target_compile_definitions(deformable_benchmark PRIVATE SOFTGRAINS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 deal_ii_setup_target(deformable_benchmark)
 add_test(NAME benchmark_deformable COMMAND deformable_benchmark ${CMAKE_BINARY_DIR}/benchmarks/deformable.md)
 set_tests_properties(benchmark_deformable PROPERTIES LABELS "benchmark" TIMEOUT 7200)

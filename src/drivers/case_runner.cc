@@ -215,7 +215,7 @@ int run_calibration(const RunParameters &p)
   RunOutput out(p);
   out.log() << "softgrains " << source_version() << ": " << p.file << "\n  calibration: one deformable grain, mesh " << mesh->name << " ("
             << mesh->cells.size() << " cells, " << mesh->n_dofs() << " DOFs), nu = " << p.poisson_ratio
-            << "\n  output: " << out.directory() << "\n";
+            << "\n  output: " << out.directory() << "\n  data: " << data_directory() << "\n";
   MoreauJean        stepper(scene, p.time, p.nlgs, p.newton);
   CalibrationDriver driver(scene, stepper, p.calibration, out.log());
   const auto states = driver.run([&](const CalibrationState &st) { out.record(st, scene, stepper); });
@@ -298,7 +298,7 @@ int run_case(const RunParameters &p, bool resume)
             << scene.n_grains() << " rigid grains, " << scene.deformable.size() << " deformable grains, effects: "
             << (e.friction ? "friction" : "frictionless") << (e.gravity ? ", gravity" : "")
             << (p.snapshots ? ", snapshots" : "") << (p.plots ? ", plots" : "") << "\n  output: " << out.directory()
-            << "\n";
+            << "\n  data: " << data_directory() << "\n";
   if (resume && !resuming)
     out.log() << "  no checkpoint in " << out.directory() << ": starting from the beginning\n";
   driver.count_setup_time(earlier_seconds + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());

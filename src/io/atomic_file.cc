@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <fcntl.h>
 #include <thread>
@@ -61,6 +62,21 @@ void write_file_atomically(const std::string &path, const std::string &content)
                         "', if any, is kept)");
     }
   commit_file(path);
+}
+
+std::string data_directory()
+{
+  if (const char *env = std::getenv("SOFTGRAINS_DATA_DIR"); env && *env)
+    return env;
+  std::error_code             ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec)
+    {
+      const std::filesystem::path share = exe.parent_path().parent_path() / "share" / "softgrains";
+      if (std::filesystem::is_directory(share / "meshes", ec))
+        return share.string();
+    }
+  return SOFTGRAINS_SOURCE_DIR;
 }
 
 std::string machine_description()

@@ -1,3 +1,4 @@
+#include <softgrains/io/atomic_file.h>
 #include <softgrains/io/parameters.h>
 #include <softgrains/io/prm_reader.h>
 
@@ -68,7 +69,8 @@ void declare(ParameterHandler &prm)
   prm.enter_subsection("Deformable grains");
   prm.declare_entry("Mesh", "meshes/disk_q192.msh", Patterns::Anything(),
                     "Mesh template (gmsh file, unit-radius disk): absolute, relative to the .prm file, or relative "
-                    "to the softgrains source folder (meshes/README.md lists them).");
+                    "to softgrains' data folder (the source folder, or <prefix>/share/softgrains when installed; "
+                    "meshes/README.md lists them).");
   prm.declare_entry("Poisson ratio", "0.4999", Patterns::Double(-0.99, 0.49999),
                     "nu of the neo-Hookean law [-], below 0.5 (nearly incompressible: 0.4999).");
   prm.declare_entry("Dense factorisation up to", "100", Patterns::Integer(0),
@@ -437,7 +439,7 @@ RunParameters read_parameters(const std::string &file, const std::vector<std::st
       const std::filesystem::path m(p.mesh_file);
       std::vector<std::filesystem::path> tried = {m};
       if (m.is_relative())
-        tried = {std::filesystem::path(file).parent_path() / m, std::filesystem::path(SOFTGRAINS_SOURCE_DIR) / m};
+        tried = {std::filesystem::path(file).parent_path() / m, std::filesystem::path(data_directory()) / m};
       p.mesh_file.clear();
       for (const auto &t : tried)
         if (exists_or_invalid(file, "subsection Deformable grains, parameter 'Mesh'", t))
@@ -447,7 +449,8 @@ RunParameters read_parameters(const std::string &file, const std::vector<std::st
           }
       if (p.mesh_file.empty())
         invalid(file, "subsection Deformable grains, parameter 'Mesh'",
-                quote_value(m.string()) + " not found (relative paths: to the .prm file or the softgrains source folder)");
+                quote_value(m.string()) + " not found (relative paths: to the .prm file, then to softgrains' data folder " +
+                  quote_value(data_directory()) + ")");
     }
   const std::filesystem::path dir = std::filesystem::path(file).parent_path();
 

@@ -274,7 +274,7 @@ void RunOutput::plot(const char *script, const char *outputs)
 {
   if (!p_.plots)
     return;
-  const std::string path = std::string(SOFTGRAINS_SOURCE_DIR) + "/scripts/" + script;
+  const std::string path = data_directory() + "/scripts/" + script;
   const std::string cmd  = "/usr/bin/python3 '" + path + "' '" + dir_ + "' > '" + dir_ + "/plot.log' 2>&1";
   if (std::system(cmd.c_str()) != 0)
     log() << "warning: plots not written (see " << dir_ << "/plot.log; they need python3-matplotlib)\n";

@@ -18,6 +18,11 @@ void        commit_file(const std::string &path);
 void        discard_temporary(const std::string &path);
 /// "hostname, CPU model, N cores" of this machine, for the records of timed runs.
 std::string machine_description();
+/// The folder that holds softgrains' shipped data (meshes/, scripts/, cases/): $SOFTGRAINS_DATA_DIR
+/// if set; else <prefix>/share/softgrains beside an installed binary (<prefix>/bin/softgrains);
+/// else the source folder the binary was built from. So an installed binary runs without the
+/// source tree, and a build-tree binary uses its sources.
+std::string data_directory();
 /// The git commit of the source this binary was built from ("abc1234", or "abc1234 with
 /// uncommitted changes"), for the records of runs.
 std::string source_version();
