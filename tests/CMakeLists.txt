@@ -15,6 +15,7 @@ set(SOFTGRAINS_TESTS
   single_grain
   newton_convergence
   two_grains
+  deformable_friction
   deformable_compaction
   rigid_limit
   hertz

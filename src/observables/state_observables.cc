@@ -84,6 +84,10 @@ StateObservables measure_state(const Scene &scene, const std::vector<Contact> &c
     p.fn_max = std::max(p.fn_max, fn);
   };
   Eigen::Matrix2d sigma = Eigen::Matrix2d::Zero();
+  // The walls' side of the balance: the trace of -(1/V) sum over wall contacts of f (x) (x_c - o),
+  // o the box centre (f on the grain). For grains at rest it equals the Love-Weber trace.
+  const Vec2 o_box  = 0.5 * (lo + hi);
+  double     walls_trace = 0.;
   double          fsum = 0.;
   unsigned        nclosed = 0, n_sliding = 0, n_frictional = 0;
   for (const Contact &c : contacts)
@@ -93,6 +97,8 @@ StateObservables measure_state(const Scene &scene, const std::vector<Contact> &c
       sigma -= f * (c.point - scene.position(c.a)).transpose();
       if (!scene.is_wall(c.b))
         sigma += f * (c.point - scene.position(c.b)).transpose();
+      else
+        walls_trace -= f.dot(c.point - o_box);
       add(c.a, scene.is_wall(c.b) ? 0 : c.b, scene.is_wall(c.b) ? int(c.b - Nr) : -1, f, c.rn / h);
       if (c.rn > 0.)
         fsum += c.rn / h, ++nclosed;
@@ -119,6 +125,7 @@ StateObservables measure_state(const Scene &scene, const std::vector<Contact> &c
         }
       else if (scene.is_wall(c.b))
         {
+          walls_trace -= f.dot(xp - o_box);
           add(Nr + c.ga, 0, int(c.b - Nr), f, c.rn / h);
           gap = scene.wall_distance(c.b - Nr, xp);
         }
@@ -156,6 +163,7 @@ StateObservables measure_state(const Scene &scene, const std::vector<Contact> &c
   o.sigma1  = eig.eigenvalues()(1);
   o.sigma2  = eig.eigenvalues()(0);
   o.P_sigma = 0.5 * (o.sigma1 + o.sigma2);
+  o.P_walls = 0.5 * walls_trace / V;
 
   // Rattlers, iteratively, on force-carrying pairs.
   auto carries = [&](const Pair &p) { return p.fn_max > threshold && p.fn_max > 0.; };

@@ -41,6 +41,10 @@ struct StateObservables
   unsigned n_force_pairs = 0, n_bulk_grains = 0;
   Eigen::Matrix2d sigma = Eigen::Matrix2d::Zero(); ///< Love–Weber, compression positive, Pa
   double sigma1 = 0., sigma2 = 0., P_sigma = 0.;
+  /// Mean stress of the wall contact forces alone, -(1/2V) sum f . (x_c - box centre): P when the
+  /// walls are frictionless and at rest; with wall friction the side walls carry part of the load
+  /// (a Janssen effect), and P_walls, not P, is what P_sigma equals once the grains are at rest.
+  double P_walls = 0.;
   double mean_f = 0., mean_l = 0., sigma_l = 0.; ///< <f> N/m, <l> m, sigma_l = <f><l>/d^2
   double eq1_ratio = 0.;        ///< phi Z sigma_l / (pi P) (Cantor 2020, Eq. 1; 1 if it holds)
   double sliding_fraction = 0.; ///< of force-carrying grain contacts with mu > 0
