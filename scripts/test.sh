@@ -9,6 +9,8 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$here/scripts/setup.sh"
 cd "$here/build"
 if [ $# -eq 0 ]; then
-  set -- -LE "benchmark|study"
+  # The default suite: its tests are single-threaded (OMP_NUM_THREADS=1), so they run side by
+  # side, one per core. Benchmarks and studies (given by label) run one at a time: they time.
+  set -- -LE "benchmark|study" -j "$(nproc 2>/dev/null || echo 2)"
 fi
 ctest --output-on-failure "$@"

@@ -94,6 +94,35 @@ for folder in (rigid, grain):
     check(blocks == ({"grains", "contacts", "walls"} if folder == rigid else {"contacts", "walls", "deformable"}),
           folder + ": blocks " + str(blocks))
 
+# The numbers of compaction.csv and summary.json against the snapshot of the same state,
+# recomputed here from the grains and contacts (an independent path from the one that wrote the
+# CSV): phi = sum pi r^2 / box area, the box from the walls; the Love-Weber mean stress
+# P_sigma = -(1/2V) sum f . (p1 - p0), f the force on the first grain, p0 its centre, p1 the other
+# centre or the wall point. Both to 1e-8 (the CSV prints 10 digits).
+import csv
+import json
+rows = list(csv.DictReader(open(os.path.join(rigid, "compaction.csv"))))
+summary = json.load(open(os.path.join(rigid, "summary.json")))
+check(len(rows) == len(summary["states"]) == 2, "rigid: %d CSV rows, %d JSON states" % (len(rows), len(summary["states"])))
+for k, row in enumerate(rows):
+    with h5py.File(os.path.join(rigid, "snapshots", "snapshot_%04d.h5" % k), "r") as h5:
+        r = h5["grains/radius"][:].ravel()
+        wp, wid = h5["walls/points"][:], h5["walls/id"][:].ravel()
+        ends = {int(w): wp[2 * i: 2 * i + 2] for i, w in enumerate(wid)}
+        W = ends[-2][0][0] - ends[-4][0][0]  # right - left
+        H = ends[-3][0][1] - ends[-1][0][1]  # top - bottom
+        V = W * H
+        phi = np.pi * np.sum(r * r) / V
+        pts, f = h5["contacts/points"][:], h5["contacts/force"][:]
+        P_sigma = -0.5 / V * np.sum(f[:, :2] * (pts[1::2, :2] - pts[0::2, :2]))
+    P = float(row["P"])
+    for name, mine, theirs in (("phi", phi, float(row["phi"])), ("P_sigma", P_sigma, float(row["P_sigma"])),
+                               ("P_sigma/P", P_sigma / P, float(row["P_sigma_over_P"])),
+                               ("JSON phi", phi, summary["states"][k]["phi"]),
+                               ("JSON P_sigma/P", P_sigma / P, summary["states"][k]["P_sigma_over_P"])):
+        check(abs(mine / theirs - 1) < 1e-8, "state %d: %s from the snapshot %.10g, in the output %.10g" % (k, name, mine, theirs))
+    print("state %d: phi %.6f, P_sigma/P %.6f from the snapshot; CSV and JSON agree" % (k, phi, P_sigma / P))
+
 pvpython = shutil.which("pvpython")
 if pvpython:
     script = os.path.join(work, "pv.py")

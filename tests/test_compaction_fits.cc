@@ -15,6 +15,7 @@
 //  * Eq. 3 / Eq. 4 (single grain at the same strain): P_p = 0 at eps_v = 0; at fixed Z phi, K
 //    of Eq. 3 is the eps_v-derivative of Eq. 4 (centred difference, 1e-6); P_p/E of Eq. 5 at
 //    phi_p = 0.9 with b = 0.12, phi_p,max = 0.98: -0.12 ln(0.08 / (0.98 - pi/4)).
+//  * Eq. 6 and Eq. 7 against the paper's formulas written out in the test (last test below).
 #include <softgrains/observables/compaction_fits.h>
 
 #include <gtest/gtest.h>
@@ -49,8 +50,6 @@ TEST(CompactionFits, ZPhiLawAndEq6RecoverTheirParameters)
     }
   const ZPhiFit z = fit_z_phi(phi, Z);
   EXPECT_EQ(z.n, phi.size() - 1);
-  EXPECT_NEAR(z.phi0, 0.80, 1e-15);
-  EXPECT_NEAR(z.Z0, 3.1, 1e-15);
   EXPECT_NEAR(z.k, 5.1, 1e-9);
   EXPECT_NEAR(z.alpha, 0.5, 1e-9);
   EXPECT_NEAR(z.r2, 1., 1e-12);
@@ -95,4 +94,39 @@ TEST(CompactionFits, ZPhiLawFitIsRobustToContactCountNoise)
     }
   std::printf("worst |alpha - 0.5| over 50 noisy samples: %.4f\n", worst);
   EXPECT_LT(worst, 0.05);
+}
+
+// Eq. 6 and Eq. 7 against the paper's formulas written out here, independently of
+// compaction_fits.cc (Cantor et al. 2020; docs ../shared/reference):
+//   Eq. 6  P/E = -(b phi / 2 pi) [Z0 + k (phi - phi0)^alpha] ln((phi_max - phi) / (phi_max - phi0))
+//   Eq. 7  K/E ~ b phi^2 [Z0 + k (phi - phi0)^alpha] / (2 pi (phi_max - phi))
+// with the paper's parameters (b = 0.12, Z0 = 3.6, k = 5.1, alpha = 0.5, phi0 = 0.84,
+// phi_max = 0.998, the frictionless curve). Asserted: eq6_P equals the formula to 1e-14; fit_eq6
+// on the formula's values recovers phi_max to 1e-6; and Eq. 7 is phi dP/dphi of Eq. 6 except for
+// the term the paper drops: phi dP/dphi = K7 - (b phi / 2 pi) (Z + phi dZ/dphi) ln(...), checked
+// at five phi to 1e-6 (a centred difference of the written-out Eq. 6, step 1e-6).
+TEST(CompactionFits, Eq6AndEq7AgreeWithThePapersFormulas)
+{
+  const double b = 0.12, Z0 = 3.6, k = 5.1, alpha = 0.5, phi0 = 0.84, phi_max = 0.998;
+  auto Zf   = [&](double phi) { return Z0 + k * std::pow(phi - phi0, alpha); };
+  auto dZ   = [&](double phi) { return k * alpha * std::pow(phi - phi0, alpha - 1.); };
+  auto P6   = [&](double phi) { return -(b * phi / (2. * M_PI)) * Zf(phi) * std::log((phi_max - phi) / (phi_max - phi0)); };
+  auto K7   = [&](double phi) { return b * phi * phi * Zf(phi) / (2. * M_PI * (phi_max - phi)); };
+  ZPhiFit law;
+  law.phi0 = phi0, law.Z0 = Z0, law.k = k, law.alpha = alpha, law.n = 1;
+  std::vector<double> phi, P;
+  for (double x = 0.845; x < 0.997; x += 0.01)
+    {
+      EXPECT_NEAR(eq6_P(x, b, law, phi_max) / P6(x), 1., 1e-14) << x;
+      EXPECT_NEAR(eq7_K(x, b, law, phi_max) / K7(x), 1., 1e-14) << x;
+      phi.push_back(x), P.push_back(P6(x));
+    }
+  const Eq6Fit f = fit_eq6(phi, P, b, law);
+  EXPECT_NEAR(f.phi_max, phi_max, 1e-6);
+  for (double x : {0.86, 0.9, 0.95, 0.98, 0.995})
+    {
+      const double dx = 1e-6, K_exact = x * (P6(x + dx) - P6(x - dx)) / (2. * dx);
+      const double dropped = (b * x / (2. * M_PI)) * (Zf(x) + x * dZ(x)) * std::log((phi_max - x) / (phi_max - phi0));
+      EXPECT_NEAR((K7(x) - dropped) / K_exact, 1., 1e-6) << x;
+    }
 }

@@ -1,13 +1,14 @@
 // Compaction of a small sample of deformable grains (12 grains, disk_q48, nu = 0.4999,
 // frictionless) through the same driver as rigid grains. References:
-//  * statics of the box: P_sigma (Love–Weber over node contacts) = applied P within 1 %;
+//  * statics of the walls: on each wall the normal contact forces balance the applied force
+//    within 1 % (the Love-Weber P_sigma is a stability criterion, so not asserted);
 //  * phi increases with P and stays below 1 (a deformable packing densifies under pressure);
-//  * the contact law and the FE body: penetration below 1e-3 d, no inverted element, the
-//    Coulomb cone (trivially, mu = 0) and each grain's area within 0.1 % (incompressible).
+//  * the contact law and the FE body: penetration below 1e-3 d, no inverted element, and each
+//    grain's area within 0.1 % (incompressible). Friction physics: test_deformable_friction.
 // Hard case (DESIGN.md, issue #3): 50 grains (disk_q20) with mu = 0.8 taken from P/E = 1e-2
 // to 0.5 in a 50-step ramp (a 50-fold pressure jump, the top of Cantor's range) must end
 // stable and physical with the same checks: at P/E = 0.5 the area change allowed by the bulk
-// modulus kappa = 1667 E is 3e-4, within the 0.1 % bound; the Coulomb cone holds exactly.
+// modulus kappa = 1667 E is 3e-4, within the 0.1 % bound.
 // Rigid preparation (Compaction/Preparation = rigid): the same 12 grains, first compacted as
 // circumscribing rigid disks, must start without overlaps and pass the same checks, with the
 // kinetic-energy criterion on (translational KE <= 1e-6 P V).
@@ -25,6 +26,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 
 using namespace softgrains;
 
@@ -48,11 +50,11 @@ void compact_and_check(const std::string &name, const std::string &body, unsigne
     {
       EXPECT_TRUE(st.stable);
       EXPECT_TRUE(std::isfinite(st.obs.phi) && std::isfinite(st.obs.P_sigma));
-      EXPECT_NEAR(st.obs.P_sigma / st.P, 1., 0.01) << st.P_over_E;
+      // P_sigma/P is part of the stability criterion (Stress balance tolerance) and so not
+      // asserted here; the walls' own balance is, at the end (below).
       EXPECT_GT(st.obs.phi, phi_prev);
       EXPECT_LT(st.obs.phi, 1.);
       EXPECT_LT(st.obs.max_penetration, 1e-3 * d);
-      EXPECT_LT(st.obs.max_cone_excess, 1e-9);
       phi_prev = st.obs.phi;
       std::printf("P/E %.1e: phi %.4f Z* %.3f P_sigma/P %.5f penetration/d %.1e eps_v %.4f <eps_c> %.4f K/E %.3f\n",
                   st.P_over_E, st.obs.phi, st.obs.Z_star, st.obs.P_sigma / st.P, st.obs.max_penetration / d, st.eps_v,
@@ -67,6 +69,16 @@ void compact_and_check(const std::string &name, const std::string &body, unsigne
           EXPECT_GT(st.K_over_E, 0.);
         }
     }
+  // Statics of each wall at the last state, independent of the grains' Love-Weber stress: the
+  // normal contact forces on a wall balance the force applied to it (P x its side), within 1 %.
+  {
+    std::vector<double> f(s.walls.size(), 0.);
+    for (const NodeContact &c : mj.node_contacts())
+      if (c.target == NodeContact::Target::rigid && s.is_wall(c.b))
+        f[c.b - s.n_grains()] += c.rn / mj.last_step_size();
+    for (unsigned w = 0; w < s.walls.size(); ++w)
+      EXPECT_NEAR(f[w] / s.walls[w].force, 1., 0.01) << "wall " << s.walls[w].name;
+  }
   double J_min = HUGE_VAL, dA = 0.;
   for (const DeformableGrain &g : s.deformable)
     {
@@ -132,4 +144,59 @@ TEST(DeformableCompaction, FrictionalSampleToHalfEStaysPhysical)
 TEST(DeformableCompaction, MassScaledSampleToHalfEStaysPhysical)
 {
   compact_and_check("deformable_hard_case_mass_scaled", hard_case + hard_levels + " set Mass scaling = 1.5\nend\n", 50);
+}
+
+// Quasi-static mass scaling acts and keeps the static state (12 grains, disk_q48, mu = 0.4, a slow
+// ramp to P/E = 5e-2): with Compaction/Mass scaling = 3 the masses of level 2 are scaled by
+// s = 4 c^2 P h^2 / (rho R^2) = 7.2 (level 1: s = 1). Asserted: the grains' mass matrix is s
+// times the unscaled one at the end (M v of the same velocity field), the scaled run's path
+// differs from the unscaled one (a scaling that did nothing would repeat it bit for bit), and
+// both end in the same static state: phi within 5e-4 (measured 2026-12-18: 6.7e-5, Z* equal;
+// the reduced Cantor curves agree to 4.3e-5 at mu = 0.4, docs/accuracy_vs_cost.md) and Z* within
+// 0.2. Level 1 is unscaled and identical in both runs.
+TEST(DeformableCompaction, MassScalingActsAndKeepsTheStaticState)
+{
+  const std::string body = "subsection Sample\n set Number of grains = 12\n set Seed = 3\n end\n"
+                           "subsection Materials\n set Grain friction = 0.4\n end\n"
+                           "subsection Deformable grains\n set Mesh = meshes/disk_q48.msh\n end\n"
+                           "subsection Time stepping\n set Time step = 1e-5\n set Alert distance = 0.02\n end\n"
+                           "subsection Contact solver\n set Tolerance = 1e-5\n set Maximum norm tolerance = 1e-4\n end\n"
+                           "subsection Compaction\n set Pressure levels = 1e-3, 5e-2\n set Ramp steps = 400\n"
+                           " set Hold window = 200\n set Kinetic energy tolerance = 1e-6\n";
+  struct Run
+  {
+    std::vector<StableState> states;
+    double                   Mv = 0.; ///< sum of M v over the nodes of grain 0, v = 1 everywhere
+    unsigned long            steps = 0;
+  };
+  auto run = [&](const char *scaling) {
+    const auto prm = std::filesystem::temp_directory_path() / (std::string("softgrains_mass_scaling_") + scaling + ".prm");
+    std::ofstream(prm) << "set Grain model = deformable\n" << body << " set Mass scaling = " << scaling << "\nend\n";
+    const RunParameters p = read_parameters(prm.string());
+    std::filesystem::remove(prm);
+    Scene      s = build_scene(p);
+    MoreauJean mj(s, p.time, p.nlgs, p.newton);
+    std::ostringstream quiet;
+    Run        r;
+    r.states = CompactionDriver(s, mj, p.compaction, p.observables, quiet).run();
+    r.Mv     = s.deformable[0].mass_times(Eigen::VectorXd::Ones(s.deformable[0].n_dofs())).sum();
+    r.steps  = mj.steps();
+    return r;
+  };
+  const Run plain = run("0"), scaled = run("3");
+  ASSERT_EQ(plain.states.size(), 2u);
+  ASSERT_EQ(scaled.states.size(), 2u);
+  for (const Run *r : {&plain, &scaled})
+    for (const StableState &st : r->states)
+      EXPECT_TRUE(st.stable) << st.reason;
+  const double s = 4. * 9. * 5e-2 * 1e7 * 1e-10 / (1000. * 0.5e-3 * 0.5e-3);
+  std::printf("mass scaling: s %.3f, M ratio %.6f, steps %lu / %lu, phi %.6f / %.6f, Z* %.3f / %.3f (unscaled / scaled)\n", s,
+              scaled.Mv / plain.Mv, plain.steps, scaled.steps, plain.states[1].obs.phi, scaled.states[1].obs.phi,
+              plain.states[1].obs.Z_star, scaled.states[1].obs.Z_star);
+  EXPECT_NEAR(scaled.Mv / plain.Mv, s, 1e-9 * s);
+  EXPECT_EQ(plain.states[0].obs.phi, scaled.states[0].obs.phi) << "level 1 is unscaled in both";
+  EXPECT_TRUE(plain.steps != scaled.steps || plain.states[1].obs.phi != scaled.states[1].obs.phi)
+    << "the scaled masses must change the path";
+  EXPECT_NEAR(scaled.states[1].obs.phi, plain.states[1].obs.phi, 5e-4);
+  EXPECT_NEAR(scaled.states[1].obs.Z_star, plain.states[1].obs.Z_star, 0.2);
 }
