@@ -46,9 +46,18 @@ if(SOFTGRAINS_NATIVE)
   target_compile_options(softgrains_lib PUBLIC -march=native)
 endif()
 
-add_executable(softgrains app/main.cc)
-target_link_libraries(softgrains softgrains_lib)
-deal_ii_setup_target(softgrains)
+# The program is a shared library (app/main.cc) that a small launcher without deal.II loads after
+# blocking SIGINT/SIGTERM (app/launcher.cc: a signal while deal.II's libraries load is then an
+# interrupt, not a silent kill).
+set_target_properties(softgrains_lib PROPERTIES POSITION_INDEPENDENT_CODE ON)
+add_library(softgrains_app SHARED app/main.cc)
+target_link_libraries(softgrains_app softgrains_lib)
+deal_ii_setup_target(softgrains_app)
+include(GNUInstallDirs)
+add_executable(softgrains app/launcher.cc)
+target_link_libraries(softgrains ${CMAKE_DL_LIBS})
+target_compile_definitions(softgrains PRIVATE SOFTGRAINS_APP_RELDIR="../${CMAKE_INSTALL_LIBDIR}/softgrains")
+add_dependencies(softgrains softgrains_app)
 
 # cmake --install build --prefix PREFIX: the executable, the library with its headers and a CMake
 # package (find_package(softgrains) gives softgrains::softgrains_lib), and the data the binary
@@ -56,6 +65,7 @@ deal_ii_setup_target(softgrains)
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 install(TARGETS softgrains RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS softgrains_app LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/softgrains)
 install(TARGETS softgrains_lib EXPORT softgrainsTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY include/softgrains DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -1,4 +1,4 @@
-// softgrains: runs the study a .prm file describes.
+// softgrains: runs the study a .prm file describes (loaded and started by app/launcher.cc).
 //   softgrains case.prm [--set Subsection/Name=value ...] [--resume]   run it (with overrides;
 //                              --resume continues an interrupted compaction from its checkpoint)
 //   softgrains --print-parameters  every parameter with default, allowed values, documentation
@@ -14,6 +14,7 @@
 #include <softgrains/drivers/compaction_driver.h>
 #include <softgrains/io/parameters.h>
 
+#include <csignal>
 #include <cstring>
 #include <filesystem>
 #include <iostream>
@@ -31,12 +32,21 @@ const char *usage_text = "usage: softgrains <case.prm> [--set Subsection/Name=va
                          "out of memory, output not writable), 130 interrupted, 4 internal error\n";
 } // namespace
 
-int main(int argc, char **argv)
+/// Called by the launcher (app/launcher.cc) with SIGINT and SIGTERM blocked.
+extern "C" int softgrains_main(int argc, char **argv)
 {
   using namespace softgrains;
   // First of all: a SIGINT/SIGTERM while the case is read or the scene built is seen by the run
-  // (which then stops cleanly) instead of killing the process silently.
+  // (which then stops cleanly) instead of killing the process silently. One that arrived while
+  // the libraries were loading is pending, and is delivered to the handler when unblocked here.
   install_interrupt_handlers();
+  {
+    sigset_t s;
+    sigemptyset(&s);
+    sigaddset(&s, SIGINT);
+    sigaddset(&s, SIGTERM);
+    sigprocmask(SIG_UNBLOCK, &s, nullptr);
+  }
   std::ios::sync_with_stdio(true);
   if (argc == 2 && (std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0))
     {

@@ -112,6 +112,17 @@ add_test(NAME install
           -P ${CMAKE_CURRENT_SOURCE_DIR}/check_install.cmake)
 set_tests_properties(install PROPERTIES LABELS "unit" TIMEOUT 900)
 
+# A SIGTERM/SIGINT from 5 ms after the start on (while deal.II's libraries load) stops the run
+# cleanly with exit 130 (app/launcher.cc).
+add_test(NAME early_signal
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_early_signal.py $<TARGET_FILE:softgrains>
+          ${CMAKE_SOURCE_DIR}/cases/single_grain_calibration.prm ${CMAKE_CURRENT_BINARY_DIR}/early_signal)
+set_tests_properties(early_signal PROPERTIES LABELS "unit" TIMEOUT 600)
+# --help: the usage on stdout, exit 0.
+add_test(NAME help COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:softgrains> -DPRM=--help -DRC=0 -DSTDOUT_ONLY=1
+         "-DREGEX=^usage: softgrains <case.prm>.*exit codes: 0 done, 1 input error" -P ${CMAKE_CURRENT_SOURCE_DIR}/check_bad_input.cmake)
+set_tests_properties(help PROPERTIES LABELS "unit")
+
 # Fuzz test: 300 seeded mutations of the shipped cases, 2 s each (then SIGTERM): no signal, no
 # hang, exit 0/1/3 (130 after the SIGTERM), no NaN in any output, input errors name the file.
 add_test(NAME fuzz_cases

@@ -1,6 +1,6 @@
 # Runs softgrains on a bad input and checks that it fails cleanly: the exit code is RC (default
 # 1, the input-error code; 3 for a run that ends without a valid result), never a crash, and the
-# message (stderr, or stdout + stderr with ANY_STREAM) matches REGEX (file and parameter named).
+# message (stderr; stdout + stderr with ANY_STREAM; stdout with STDOUT_ONLY) matches REGEX (file and parameter named).
 # SET, if given, is passed as --set overrides; several are separated by '@@'.
 if(NOT DEFINED RC)
   set(RC 1)
@@ -22,7 +22,9 @@ message(STATUS "exit code ${rc}; stderr: ${err}")
 if(NOT rc EQUAL RC)
   message(FATAL_ERROR "expected exit code ${RC}, got '${rc}'")
 endif()
-if(ANY_STREAM)
+if(STDOUT_ONLY)
+  set(err "${out}")
+elseif(ANY_STREAM)
   set(err "${out}${err}")
 endif()
 if(NOT "${err}" MATCHES "${REGEX}")
