@@ -2,7 +2,7 @@
 """Disk-full test (issue #22): a run whose output disk fills up stops with exit code 3 and a
 message, leaves no temporary file and nothing corrupt under a final name (every HDF5, VTU, CSV
 and JSON file that exists reads back), and its checkpoint, if one was written, resumes to the
-end on a disk with room.
+end on a disk with room. A read-only mount as the output folder is an input error (exit 1).
 
 The disk is a small tmpfs, mounted for the test; where mounting is not allowed (not root, a
 container without CAP_SYS_ADMIN) the test is skipped with exit code 77 and a message.
@@ -73,6 +73,16 @@ for size in ("160k", "260k", "420k", "700k"):
             print("  resumed from its checkpoint: exit %d" % r.returncode)
             if r.returncode != 0 or "resumed at level" not in r.stdout:
                 failures.append("disk %s: the checkpoint did not resume to the end: %d %s" % (size, r.returncode, r.stderr[-400:]))
+    finally:
+        subprocess.run(["umount", small])
+# A read-only mount as the output folder: an input error naming the parameter, exit 1.
+if subprocess.run(["mount", "-t", "tmpfs", "-o", "size=64k,ro", "tmpfs", small], stderr=subprocess.DEVNULL).returncode == 0:
+    try:
+        p = subprocess.run([exe, case, "--set", "Output/Directory=" + small] + common, capture_output=True, text=True,
+                           timeout=120)
+        print("read-only mount: exit %d: %s" % (p.returncode, p.stderr.strip()[:160]))
+        if p.returncode != 1 or "parameter 'Directory'" not in p.stderr or "Read-only file system" not in p.stderr:
+            failures.append("read-only mount: expected exit 1 naming Output/Directory, got %d: %s" % (p.returncode, p.stderr))
     finally:
         subprocess.run(["umount", small])
 if failures:
