@@ -20,6 +20,8 @@ find_package(CGAL CONFIG REQUIRED)
 # OpenMP (GCC's libgomp): the per-grain FE work of a step runs on several threads. Each grain's
 # arithmetic is the same on any thread, so results do not depend on the thread count (tested).
 find_package(OpenMP REQUIRED)
+# nlohmann/json (Debian nlohmann-json3-dev, header-only): summary.json in src/io/run_output.cc.
+find_package(nlohmann_json 3.9 REQUIRED)
 
 # The library: everything but main(). deal.II headers are used only where they are needed
 # (parameter handling), so most translation units compile in seconds.

@@ -4,6 +4,7 @@
 #include <softgrains/io/run_output.h>
 #include <softgrains/observables/compaction_fits.h>
 
+#include <nlohmann/json.hpp>
 #include <omp.h>
 
 #include <algorithm>
@@ -55,22 +56,25 @@ std::string num(double x, const char *undefined = "")
   std::snprintf(b, sizeof b, "%.10g", x);
   return b;
 }
-std::string jnum(double x) { return num(x, "null"); }
-std::string json_string(const std::string &s)
+using Json = nlohmann::ordered_json; // keys in the order written
+
+/// A number for JSON: null when not finite (an observable undefined for the state), 0 for -0.
+Json value(double x)
 {
-  std::string o = "\"";
-  for (char c : s)
-    if (c == '"' || c == '\\')
-      o += std::string("\\") + c;
-    else if (static_cast<unsigned char>(c) < 0x20) // control characters (a path with a newline)
-      {
-        char u[8];
-        std::snprintf(u, sizeof u, "\\u%04x", static_cast<unsigned>(c));
-        o += u;
-      }
-    else
-      o += c;
-  return o + "\"";
+  if (!std::isfinite(x))
+    return nullptr;
+  return x == 0. ? 0. : x;
+}
+
+/// "Subsection/Name = value" of every "set" line of a fingerprint.
+Json settings_list(const std::string &fingerprint)
+{
+  Json               list = Json::array();
+  std::istringstream lines(fingerprint);
+  for (std::string line; std::getline(lines, line);)
+    if (line.rfind("set ", 0) == 0)
+      list.push_back(line.substr(4));
+  return list;
 }
 
 /// One CSV line of numbers.
@@ -158,45 +162,49 @@ std::string RunOutput::csv() const
 
 std::string RunOutput::json(const Scene &scene, const MoreauJean &stepper, double wall_time, bool final) const
 {
-  std::ostringstream o;
   const StepTimings &t        = stepper.timings();
   double             analysis = 0.;
   for (const StableState &s : states_)
     analysis += s.analysis_time;
-  o << "{\n  \"parameter_file\": " << json_string(p_.file) << ",\n  \"driver\": " << json_string(p_.driver)
-    << ",\n  \"grain_model\": \"" << (p_.deformable ? "deformable" : "rigid") << "\",\n  \"complete\": " << (final ? "true" : "false")
-    << ",\n  \"machine\": " << json_string(machine_description()) << ",\n  \"source\": " << json_string(source_version()) << ",\n  \"n_grains\": " << scene.n_grains() + scene.deformable.size()
-    << ",\n  \"mean_diameter\": " << jnum(p_.sample.mean_diameter) << ",\n  \"young_modulus\": " << jnum(p_.young_modulus);
+  Json o;
+  o["parameter_file"] = p_.file;
+  o["driver"]         = p_.driver;
+  o["grain_model"]    = p_.deformable ? "deformable" : "rigid";
+  o["complete"]       = final;
+  o["machine"]        = machine_description();
+  o["source"]         = source_version();
+  o["n_grains"]       = scene.n_grains() + scene.deformable.size();
+  o["mean_diameter"]  = value(p_.sample.mean_diameter);
+  o["young_modulus"]  = value(p_.young_modulus);
   if (p_.deformable && !scene.deformable.empty())
-    o << ",\n  \"mesh\": " << json_string(scene.deformable.front().mesh().name) << ",\n  \"poisson_ratio\": " << jnum(p_.poisson_ratio);
+    o["mesh"] = scene.deformable.front().mesh().name, o["poisson_ratio"] = value(p_.poisson_ratio);
+  o["all_stable"] = std::all_of(states_.begin(), states_.end(), [](const StableState &s) { return s.stable; });
   // Every parameter that shapes the run and differs from its default (the checkpoint
   // fingerprint), so that a summary says how it was made (e.g. Compaction/Mass scaling).
-  o << ",\n  \"all_stable\": "
-    << (std::all_of(states_.begin(), states_.end(), [](const StableState &s) { return s.stable; }) ? "true" : "false");
-  o << ",\n  \"settings\": [";
-  {
-    std::istringstream lines(p_.fingerprint);
-    bool               first = true;
-    for (std::string line; std::getline(lines, line);)
-      if (line.rfind("set ", 0) == 0)
-        o << (first ? "" : ", ") << json_string(line.substr(4)), first = false;
-  }
-  o << "]"
-    << ",\n  \"friction\": " << (scene.effects().friction ? "true" : "false")
-    << ",\n  \"grain_friction\": " << jnum(p_.materials.empty() ? 0. : p_.materials.front().friction) << ",\n  \"time_step\": " << jnum(p_.time.h)
-    << ",\n  \"theta\": " << jnum(p_.time.theta) << ",\n  \"nlgs_tolerance\": " << jnum(p_.nlgs.tolerance)
-    << ",\n  \"steps\": " << stepper.steps() << ",\n  \"steps_at_sweep_cap\": " << stepper.capped_steps()
-    << ",\n  \"step_cuts\": " << stepper.step_cuts() << ",\n  \"newton_iterations\": " << stepper.total_newton_iterations()
-    << ",\n  \"factorisations\": " << stepper.total_factorisations() << ",\n  \"threads\": " << omp_get_max_threads()
-    << ",\n  \"mean_sweeps_per_step\": " << jnum(double(stepper.total_sweeps()) / std::max(1ul, stepper.steps()))
-    << ",\n  \"ns_per_contact_update\": "
-    << jnum(stepper.total_contact_updates() ? 1e9 * t.nlgs / stepper.total_contact_updates() : 0.)
-    << ",\n  \"wall_time\": {\"total\": " << jnum(wall_time) << ", \"step_loop\": " << jnum(t.total)
-    << ", \"fe\": " << jnum(t.fe) << ", \"detection\": " << jnum(t.detection) << ", \"nlgs\": " << jnum(t.nlgs)
-    << ", \"analysis\": " << jnum(analysis) << ", \"output\": " << jnum(output_seconds_);
+  o["settings"] = settings_list(p_.fingerprint);
+  o["friction"]             = scene.effects().friction;
+  o["grain_friction"]       = value(p_.materials.empty() ? 0. : p_.materials.front().friction);
+  o["time_step"]            = value(p_.time.h);
+  o["theta"]                = value(p_.time.theta);
+  o["nlgs_tolerance"]       = value(p_.nlgs.tolerance);
+  o["steps"]                = stepper.steps();
+  o["steps_at_sweep_cap"]   = stepper.capped_steps();
+  o["step_cuts"]            = stepper.step_cuts();
+  o["newton_iterations"]    = stepper.total_newton_iterations();
+  o["factorisations"]       = stepper.total_factorisations();
+  o["threads"]              = omp_get_max_threads();
+  o["mean_sweeps_per_step"] = value(double(stepper.total_sweeps()) / std::max(1ul, stepper.steps()));
+  o["ns_per_contact_update"] = value(stepper.total_contact_updates() ? 1e9 * t.nlgs / stepper.total_contact_updates() : 0.);
+  Json &w       = o["wall_time"];
+  w["total"]    = value(wall_time);
+  w["step_loop"] = value(t.total);
+  w["fe"]        = value(t.fe);
+  w["detection"] = value(t.detection);
+  w["nlgs"]      = value(t.nlgs);
+  w["analysis"]  = value(analysis);
+  w["output"]    = value(output_seconds_);
   if (preparation_seconds_ >= 0.) // part of the total, outside the step loop
-    o << ", \"preparation\": " << jnum(preparation_seconds_);
-  o << "}";
+    w["preparation"] = value(preparation_seconds_);
   // Cantor 2020 analysis over the stable states so far: the Z-phi law on Z* (rattlers
   // excluded), Eq. 6 for phi_max with the single-grain b, and Eq. 2 / Eq. 7 against K.
   std::vector<double> phi, Z, P;
@@ -206,32 +214,46 @@ std::string RunOutput::json(const Scene &scene, const MoreauJean &stepper, doubl
   const double  b   = p_.observables.single_grain_b;
   const Eq6Fit  eq6 = b > 0. ? fit_eq6(phi, P, b, z) : Eq6Fit();
   const double  phi_p_max = b > 0. ? p_.observables.single_grain_phi_max : 0.;
-  o << ",\n  \"analysis\": {\"z_phi\": {\"on\": \"Z_star\", \"phi0\": " << jnum(z.phi0) << ", \"Z0\": " << jnum(z.Z0)
-    << ", \"k\": " << jnum(z.k) << ", \"alpha\": " << jnum(z.alpha) << ", \"r2\": " << jnum(z.r2) << ", \"points\": " << z.n
-    << "}, \"eq6\": {\"b\": " << jnum(b) << ", \"phi_max\": " << jnum(eq6.phi_max) << ", \"r2\": " << jnum(eq6.r2)
-    << "}, \"eq3_eq4\": {\"b\": " << jnum(b) << ", \"phi_p_max\": " << jnum(phi_p_max) << "}},\n  \"states\": [";
-  for (unsigned k = 0; k < states_.size(); ++k)
+  o["analysis"] = {{"z_phi", {{"on", "Z_star"}, {"phi0", value(z.phi0)}, {"Z0", value(z.Z0)}, {"k", value(z.k)},
+                              {"alpha", value(z.alpha)}, {"r2", value(z.r2)}, {"points", z.n}}},
+                   {"eq6", {{"b", value(b)}, {"phi_max", value(eq6.phi_max)}, {"r2", value(eq6.r2)}}},
+                   {"eq3_eq4", {{"b", value(b)}, {"phi_p_max", value(phi_p_max)}}}};
+  Json states = Json::array();
+  for (const StableState &s : states_)
     {
-      const StableState &s = states_[k];
-      const double       K2 = eq6.phi_max > 0. ? eq7_K(s.obs.phi, b, z, eq6.phi_max) : 0.;
-      o << (k ? ",\n" : "\n") << "    {\"P_over_E\": " << jnum(s.P_over_E) << ", \"stable\": " << (s.stable ? "true" : "false")
-        << (s.stable ? std::string() : ", \"reason\": " + json_string(s.reason))
-        << ", \"phi\": " << jnum(s.obs.phi) << ", \"phi_bulk\": " << jnum(s.obs.phi_bulk) << ", \"Z\": " << jnum(s.obs.Z)
-        << ", \"Z_star\": " << jnum(s.obs.Z_star) << ", \"Z_star_bulk\": " << jnum(s.obs.Z_star_bulk)
-        << ", \"P_sigma_over_P\": " << jnum(s.obs.P_sigma / s.P) << ", \"eq1_ratio\": " << jnum(s.obs.eq1_ratio)
-        << ", \"eps_v\": " << jnum(s.eps_v) << ", \"voronoi_strain\": " << jnum(s.voronoi_strain)
-        << ", \"solid_strain\": " << jnum(solid_strain(s, states_.front()))
-        << ", \"voronoi_strain_weighted\": " << jnum(s.voronoi_strain_weighted) << ", \"voronoi_strain_sd\": " << jnum(s.voronoi_strain_sd)
-        << ", \"K_over_E\": " << jnum(s.K_over_E) << ", \"K_eq2_over_E\": " << jnum(eq2_K(s.obs.phi, s.obs.Z_star, z.phi0, z.Z0))
-        << ", \"K_eq7_over_E\": " << jnum(K2)
-        << ", \"P_eq4_over_E\": " << jnum(phi_p_max > 0. ? eq4_P(s.eps_v, s.obs.phi, s.obs.Z_star, b, phi_p_max) : 0.)
-        << ", \"K_eq3_over_E\": " << jnum(phi_p_max > 0. ? eq3_K(s.eps_v, s.obs.phi, s.obs.Z_star, b, phi_p_max) : 0.)
-        << ", \"eps_v_l\": " << jnum(s.obs.mean_l > 0. ? -2. * std::log(s.obs.mean_l / p_.sample.mean_diameter) : 0.)
-        << ", \"kinetic_energy\": " << jnum(s.obs.kinetic_energy)
-        << ", \"wall_time\": " << jnum(s.wall_time) << "}";
+      const double K2 = eq6.phi_max > 0. ? eq7_K(s.obs.phi, b, z, eq6.phi_max) : 0.;
+      Json         j;
+      j["P_over_E"] = value(s.P_over_E);
+      j["stable"]   = s.stable;
+      if (!s.stable)
+        j["reason"] = s.reason;
+      j["phi"]                     = value(s.obs.phi);
+      j["phi_bulk"]                = value(s.obs.phi_bulk);
+      j["Z"]                       = value(s.obs.Z);
+      j["Z_star"]                  = value(s.obs.Z_star);
+      j["Z_star_bulk"]             = value(s.obs.Z_star_bulk);
+      j["P_sigma_over_P"]          = value(s.obs.P_sigma / s.P);
+      j["eq1_ratio"]               = value(s.obs.eq1_ratio);
+      j["eps_v"]                   = value(s.eps_v);
+      j["voronoi_strain"]          = value(s.voronoi_strain);
+      j["solid_strain"]            = value(solid_strain(s, states_.front()));
+      j["voronoi_strain_weighted"] = value(s.voronoi_strain_weighted);
+      j["voronoi_strain_sd"]       = value(s.voronoi_strain_sd);
+      j["K_over_E"]                = value(s.K_over_E);
+      j["K_eq2_over_E"]            = value(eq2_K(s.obs.phi, s.obs.Z_star, z.phi0, z.Z0));
+      j["K_eq7_over_E"]            = value(K2);
+      j["P_eq4_over_E"]  = value(phi_p_max > 0. ? eq4_P(s.eps_v, s.obs.phi, s.obs.Z_star, b, phi_p_max) : 0.);
+      j["K_eq3_over_E"]  = value(phi_p_max > 0. ? eq3_K(s.eps_v, s.obs.phi, s.obs.Z_star, b, phi_p_max) : 0.);
+      j["eps_v_l"]       = value(s.obs.mean_l > 0. ? -2. * std::log(s.obs.mean_l / p_.sample.mean_diameter) : 0.);
+      j["kinetic_energy"] = value(s.obs.kinetic_energy);
+      j["wall_time"]      = value(s.wall_time);
+      states.push_back(j);
     }
-  o << "\n  ]\n}\n";
-  return o.str();
+  o["states"] = states;
+  o["units"]  = {{"mean_diameter", "m"}, {"young_modulus", "Pa"}, {"time_step", "s"}, {"wall_time", "s"},
+                 {"ns_per_contact_update", "ns"}, {"states.kinetic_energy", "J/m"}, {"states.wall_time", "s"},
+                 {"other numbers", "1 (dimensionless; P and K over E); docs/outputs.md"}};
+  return o.dump(2, ' ', false, Json::error_handler_t::replace) + "\n"; // bad UTF-8 in a path: U+FFFD
 }
 
 void RunOutput::record(const StableState &state, const Scene &scene, const MoreauJean &stepper)
@@ -299,31 +321,34 @@ std::string RunOutput::calibration_json(const Scene &scene, const MoreauJean &st
   std::vector<double> phi, P;
   for (const CalibrationState &s : calibration_)
     phi.push_back(s.phi_p), P.push_back(s.P_over_E);
-  const Eq5Fit       f = fit_eq5(phi, P, M_PI / 4.);
-  const StepTimings &t = stepper.timings();
-  std::ostringstream o;
+  const Eq5Fit           f = fit_eq5(phi, P, M_PI / 4.);
+  const StepTimings     &t = stepper.timings();
   const DeformableGrain &g = scene.deformable.front();
-  o << "{\n  \"parameter_file\": " << json_string(p_.file) << ",\n  \"driver\": \"calibration\",\n  \"complete\": "
-    << (final ? "true" : "false") << ",\n  \"machine\": " << json_string(machine_description()) << ",\n  \"source\": " << json_string(source_version())
-    << ",\n  \"mesh\": " << json_string(g.mesh().name) << ",\n  \"cells\": " << g.mesh().cells.size()
-    << ",\n  \"dofs\": " << g.n_dofs() << ",\n  \"poisson_ratio\": " << jnum(p_.poisson_ratio)
-    << ",\n  \"time_step\": " << jnum(p_.time.h) << ",\n  \"steps\": " << stepper.steps()
-    << ",\n  \"step_cuts\": " << stepper.step_cuts() << ",\n  \"eq5_fit\": {\"b\": " << jnum(f.b)
-    << ", \"phi_p_max\": " << jnum(f.phi_max) << ", \"r2\": " << jnum(f.r2) << ", \"phi_p_from\": " << jnum(f.phi_from)
-    << ", \"phi_p_to\": " << jnum(f.phi_to) << ", \"points\": " << f.n << "},\n  \"all_stable\": "
-    << (std::all_of(calibration_.begin(), calibration_.end(), [](const CalibrationState &s) { return s.stable; }) ? "true" : "false")
-    << ",\n  \"not_stable\": [";
-  {
-    bool first = true;
-    for (const CalibrationState &s : calibration_)
-      if (!s.stable)
-        o << (first ? "" : ", ") << "{\"increment\": " << s.increment << ", \"reason\": " << json_string(s.reason) << "}",
-          first = false;
-  }
-  o << "],\n  \"wall_time\": {\"total\": " << jnum(wall_time)
-    << ", \"step_loop\": " << jnum(t.total) << ", \"fe\": " << jnum(t.fe) << ", \"detection\": " << jnum(t.detection)
-    << ", \"nlgs\": " << jnum(t.nlgs) << "}\n}\n";
-  return o.str();
+  Json                   o;
+  o["parameter_file"] = p_.file;
+  o["driver"]         = "calibration";
+  o["complete"]       = final;
+  o["machine"]        = machine_description();
+  o["source"]         = source_version();
+  o["mesh"]           = g.mesh().name;
+  o["cells"]          = g.mesh().cells.size();
+  o["dofs"]           = g.n_dofs();
+  o["poisson_ratio"]  = value(p_.poisson_ratio);
+  o["time_step"]      = value(p_.time.h);
+  o["steps"]          = stepper.steps();
+  o["step_cuts"]      = stepper.step_cuts();
+  o["eq5_fit"] = {{"b", value(f.b)},           {"phi_p_max", value(f.phi_max)}, {"r2", value(f.r2)},
+                  {"phi_p_from", value(f.phi_from)}, {"phi_p_to", value(f.phi_to)}, {"points", f.n}};
+  o["all_stable"] = std::all_of(calibration_.begin(), calibration_.end(), [](const CalibrationState &s) { return s.stable; });
+  Json bad        = Json::array();
+  for (const CalibrationState &s : calibration_)
+    if (!s.stable)
+      bad.push_back({{"increment", s.increment}, {"reason", s.reason}});
+  o["not_stable"] = bad;
+  o["wall_time"]  = {{"total", value(wall_time)}, {"step_loop", value(t.total)}, {"fe", value(t.fe)},
+                     {"detection", value(t.detection)}, {"nlgs", value(t.nlgs)}};
+  o["units"]      = {{"time_step", "s"}, {"wall_time", "s"}, {"other numbers", "1 (dimensionless); docs/outputs.md"}};
+  return o.dump(2, ' ', false, Json::error_handler_t::replace) + "\n"; // bad UTF-8 in a path: U+FFFD
 }
 
 void RunOutput::record(const CalibrationState &state, const Scene &scene, const MoreauJean &stepper)
