@@ -9,6 +9,7 @@ default reader opens snapshots.pvd with the same cell counts.
 usage: check_snapshot_readers.py SOFTGRAINS SOURCE_DIR WORK_DIR"""
 import math
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -104,6 +105,8 @@ import json
 rows = list(csv.DictReader(open(os.path.join(rigid, "compaction.csv"))))
 summary = json.load(open(os.path.join(rigid, "summary.json")))
 check(len(rows) == len(summary["states"]) == 2, "rigid: %d CSV rows, %d JSON states" % (len(rows), len(summary["states"])))
+text = open(os.path.join(rigid, "compaction.csv")).read()
+check(not re.search(r"(^|,)-0(,|$)", text, re.M), "compaction.csv holds a -0")
 for k, row in enumerate(rows):
     with h5py.File(os.path.join(rigid, "snapshots", "snapshot_%04d.h5" % k), "r") as h5:
         r = h5["grains/radius"][:].ravel()

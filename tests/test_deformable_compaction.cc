@@ -54,6 +54,9 @@ void compact_and_check(const std::string &name, const std::string &body, unsigne
       // asserted here; the walls' own balance is, at the end (below).
       EXPECT_GT(st.obs.phi, phi_prev);
       EXPECT_LT(st.obs.phi, 1.);
+      // A box under 2 x 'Bulk margin' + 4 diameters has no bulk window: undefined, not 0.
+      if ((st.obs.box_hi - st.obs.box_lo).minCoeff() < (2. * p.observables.bulk_margin + 4.) * d)
+        EXPECT_TRUE(std::isnan(st.obs.phi_bulk) && std::isnan(st.obs.Z_star_bulk)) << st.obs.phi_bulk;
       EXPECT_LT(st.obs.max_penetration, 1e-3 * d);
       phi_prev = st.obs.phi;
       std::printf("P/E %.1e: phi %.4f Z* %.3f P_sigma/P %.5f penetration/d %.1e eps_v %.4f <eps_c> %.4f K/E %.3f\n",
