@@ -58,6 +58,7 @@ deal_ii_setup_target(softgrains_app)
 include(GNUInstallDirs)
 add_executable(softgrains app/launcher.cc)
 target_link_libraries(softgrains ${CMAKE_DL_LIBS})
+target_link_options(softgrains PRIVATE -Wl,--as-needed) # libc only: no libstdc++ to load first
 target_compile_definitions(softgrains PRIVATE SOFTGRAINS_APP_RELDIR="../${CMAKE_INSTALL_LIBDIR}/softgrains")
 add_dependencies(softgrains softgrains_app)
 

@@ -112,7 +112,7 @@ add_test(NAME install
           -P ${CMAKE_CURRENT_SOURCE_DIR}/check_install.cmake)
 set_tests_properties(install PROPERTIES LABELS "unit" TIMEOUT 900)
 
-# A SIGTERM/SIGINT from 5 ms after the start on (while deal.II's libraries load) stops the run
+# A SIGTERM/SIGINT from 20 ms after the start on (while deal.II's libraries load) stops the run
 # cleanly with exit 130 (app/launcher.cc).
 add_test(NAME early_signal
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_early_signal.py $<TARGET_FILE:softgrains>
