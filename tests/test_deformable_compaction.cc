@@ -203,3 +203,20 @@ TEST(DeformableCompaction, MassScalingActsAndKeepsTheStaticState)
   EXPECT_NEAR(scaled.states[1].obs.phi, plain.states[1].obs.phi, 5e-4);
   EXPECT_NEAR(scaled.states[1].obs.Z_star, plain.states[1].obs.Z_star, 0.2);
 }
+
+// Extreme friction (mu = 2, 12 grains, disk_q48): stable states whose walls balance, physical
+// grains (issue #22 found mu = 2 levels of the 200-grain case called stable at P_sigma/P = 0.79
+// when the stress balance was off by default; it is on now, and the walls' balance is checked
+// here independently of it).
+TEST(DeformableCompaction, HighFrictionStaysStaticAndPhysical)
+{
+  compact_and_check("deformable_mu2",
+                    "subsection Sample\n set Number of grains = 12\n set Seed = 3\n end\n"
+                    "subsection Materials\n set Grain friction = 2\n end\n"
+                    "subsection Deformable grains\n set Mesh = meshes/disk_q48.msh\n end\n"
+                    "subsection Time stepping\n set Time step = 1e-5\n set Alert distance = 0.02\n end\n"
+                    "subsection Contact solver\n set Tolerance = 1e-5\n set Maximum norm tolerance = 1e-4\n end\n"
+                    "subsection Compaction\n set Pressure levels = 1e-3, 2e-2\n set Ramp steps = 300\n"
+                    " set Hold window = 200\n set Maximum steps per level = 20000\n end\n",
+                    12);
+}
