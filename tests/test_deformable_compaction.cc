@@ -82,6 +82,35 @@ void compact_and_check(const std::string &name, const std::string &body, unsigne
     for (unsigned w = 0; w < s.walls.size(); ++w)
       EXPECT_NEAR(f[w] / s.walls[w].force, 1., 0.01) << "wall " << s.walls[w].name;
   }
+  // Each deformed grain stays (nearly) inside its radical Voronoi cell (power distance
+  // |x - c|^2 - R^2 with the centroid c and the radius R of a disk of the grain's area, as the
+  // Voronoi strain uses), checked from the definition, not from the cells: for every node, how
+  // far beyond the radical line of its nearest competitor it lies, (pow_own - pow_min) / (2 |c - c_m|),
+  // in diameters. Two grains of equal size meet on the bisector; with the 10 % size spread the
+  // contact face moves off the radical line by a fraction of the contact width, which 0.05 d
+  // bounds up to P/E = 0.05 (measured 2026-12-18: 0.008 d for the 12-grain samples, 0.010 d at
+  // mu = 2). Not asserted at P/E = 0.5: there the grains fill the box (phi 0.96) as polygons of
+  // their contacts, which the tessellation of equal-area disks only approximates (0.13-0.15 d
+  // measured with disk_q20's 8 boundary segments).
+  {
+    std::vector<Vec2>   c;
+    std::vector<double> R2;
+    for (const DeformableGrain &g : s.deformable)
+      c.push_back(g.centroid()), R2.push_back(g.state().area / M_PI);
+    double worst = 0.;
+    for (unsigned l = 0; l < s.deformable.size(); ++l)
+      for (unsigned a : s.deformable[l].mesh().boundary)
+        {
+          const Vec2   x   = s.deformable[l].position(a);
+          const double own = (x - c[l]).squaredNorm() - R2[l];
+          for (unsigned m = 0; m < s.deformable.size(); ++m)
+            if (m != l)
+              worst = std::max(worst, (own - ((x - c[m]).squaredNorm() - R2[m])) / (2. * (c[l] - c[m]).norm()) / d);
+        }
+    std::printf("%s: nodes beyond their radical Voronoi cell by at most %.4f d\n", name.c_str(), worst);
+    if (p.compaction.levels.back() <= 0.05)
+      EXPECT_LT(worst, 0.05);
+  }
   double J_min = HUGE_VAL, dA = 0.;
   for (const DeformableGrain &g : s.deformable)
     {
