@@ -123,6 +123,13 @@ add_test(NAME help COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:softgrains> -DPR
          "-DREGEX=^usage: softgrains <case.prm>.*exit codes: 0 done, 1 input error" -P ${CMAKE_CURRENT_SOURCE_DIR}/check_bad_input.cmake)
 set_tests_properties(help PROPERTIES LABELS "unit")
 
+# kill -9 at random times, then --resume: nothing corrupt under a final name after any kill, and
+# the resumed run ends with the uninterrupted run's results.
+add_test(NAME kill_resume
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_kill_resume.py $<TARGET_FILE:softgrains>
+          ${CMAKE_SOURCE_DIR}/cases/quickstart.prm ${CMAKE_CURRENT_BINARY_DIR}/kill_resume)
+set_tests_properties(kill_resume PROPERTIES LABELS "unit" TIMEOUT 900)
+
 # Fuzz test: 300 seeded mutations of the shipped cases, 2 s each (then SIGTERM): no signal, no
 # hang, exit 0/1/3 (130 after the SIGTERM), no NaN in any output, input errors name the file.
 add_test(NAME fuzz_cases
