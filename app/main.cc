@@ -14,7 +14,6 @@
 #include <softgrains/drivers/compaction_driver.h>
 #include <softgrains/io/parameters.h>
 
-#include <csignal>
 #include <cstring>
 #include <filesystem>
 #include <iostream>
@@ -37,17 +36,9 @@ extern "C" int softgrains_main(int argc, char **argv)
 {
   using namespace softgrains;
   // First of all: a SIGINT/SIGTERM while the case is read or the scene built is seen by the run
-  // (which then stops cleanly) instead of killing the process silently. One that arrived while
-  // the libraries were loading is pending, and is delivered to the handler when unblocked here.
+  // (which then stops cleanly) instead of killing the process silently; one that arrived while
+  // the libraries were loading is pending and reaches the handler now.
   install_interrupt_handlers();
-  {
-    sigset_t s;
-    sigemptyset(&s);
-    sigaddset(&s, SIGINT);
-    sigaddset(&s, SIGTERM);
-    sigprocmask(SIG_UNBLOCK, &s, nullptr);
-  }
-  std::ios::sync_with_stdio(true);
   if (argc == 2 && (std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0))
     {
       std::cout << usage_text;

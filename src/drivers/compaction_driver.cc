@@ -188,10 +188,11 @@ std::vector<StableState> CompactionDriver::run(const std::function<void(const St
                   // Frictionless walls: the grains' stress must carry the applied P. With wall
                   // friction the side walls take part of the load, and the reference is the wall
                   // forces' own mean stress (StateObservables::P_walls).
-                  const double P_ref = scene_.materials.wall_mu() > 0. ? m.P_walls : P_target;
+                  const bool   wall_friction = scene_.materials.wall_mu() > 0.;
+                  const double P_ref         = wall_friction ? m.P_walls : P_target;
                   if (!why[0] && settings_.stress_tol > 0. && !(std::abs(m.P_sigma / P_ref - 1.) <= settings_.stress_tol))
                     std::snprintf(why, sizeof why, "contact stress P_sigma/%s = %.4f outside 1 +- 'Stress balance tolerance' %.1e",
-                                  scene_.materials.wall_mu() > 0. ? "P_walls" : "P", m.P_sigma / P_ref, settings_.stress_tol);
+                                  wall_friction ? "P_walls" : "P", m.P_sigma / P_ref, settings_.stress_tol);
                 }
               if (why[0] == '\0')
                 {

@@ -94,6 +94,13 @@ void install_interrupt_handlers()
 {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
+  // The launcher (app/launcher.cc) starts the program with both blocked: one that arrived while
+  // the libraries loaded is pending, and reaches the handler now.
+  sigset_t s;
+  sigemptyset(&s);
+  sigaddset(&s, SIGINT);
+  sigaddset(&s, SIGTERM);
+  sigprocmask(SIG_UNBLOCK, &s, nullptr);
 }
 bool interrupt_requested() { return interrupt_flag != 0; }
 void set_interrupt_requested(bool on) { interrupt_flag = on ? 1 : 0; }
@@ -144,16 +151,10 @@ CompactionProgress read_checkpoint(const std::string &path, const std::string &f
   stepper.load_state(in);
   CompactionProgress p;
   in.get(p.level), in.get(p.level_steps), in.get(p.sweeps), in.get(p.phi_ref), in.get(p.P_prev), in.get(p.rep),
-    in.get(p.wall_time);
-  if (in.version >= 6)
-    in.get(p.reason);
+    in.get(p.wall_time), in.get(p.reason);
   p.states.resize(in.count(8));
   for (StableState &s : p.states)
-    {
-      visit(s, [&](auto &x) { in.get(x); });
-      if (in.version >= 6)
-        in.get(s.reason);
-    }
+    visit(s, [&](auto &x) { in.get(x); }), in.get(s.reason);
   BinaryIn tail(in.get<std::string>(), in.source());
   if (output_state)
     output_state(tail);

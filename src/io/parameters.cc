@@ -392,10 +392,7 @@ RunParameters read_parameters(const std::string &file, const std::vector<std::st
   }
   ParameterHandler prm;
   declare(prm);
-  read_prm_file(prm, file);
-  // Command-line overrides "Subsection/.../Name=value", applied after the file.
-  for (const std::string &o : overrides)
-    apply_prm_override(prm, o);
+  read_prm_file(prm, file, overrides); // then the command line's --set, checked the same way
 
   RunParameters p;
   p.file   = file;

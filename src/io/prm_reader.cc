@@ -199,18 +199,8 @@ public:
   void set(const std::vector<std::string> &path, const std::string &name, const std::string &value,
            const std::string &origin)
   {
-    const Declared *d = &declared_;
-    for (std::size_t k = 0; k < path.size(); ++k)
-      {
-        const auto it = d->subsections.find(path[k]);
-        if (it == d->subsections.end())
-          {
-            const std::vector<std::string> here(path.begin(), path.begin() + k);
-            unknown_subsection(*d, here, path[k], origin);
-          }
-        d = &it->second;
-      }
-    const auto e = d->entries.find(name);
+    const Declared *d = &subsection(path, origin);
+    const auto      e = d->entries.find(name);
     if (e == d->entries.end())
       {
         std::string msg = origin + ": " + where_text(path) + " has no parameter " + quote_value(name);
@@ -245,7 +235,7 @@ public:
 
 private:
   [[noreturn]] void unknown_subsection(const Declared &d, const std::vector<std::string> &here, const std::string &name,
-                                       const std::string &origin)
+                                       const std::string &origin) const
   {
     std::string       msg   = origin + ": " + where_text(here) + " has no subsection " + quote_value(name);
     const std::string close = closest_name(name, d.subsection_names());
@@ -344,7 +334,7 @@ private:
               throw InputError(origin + ": 'subsection' without a name");
             std::vector<std::string> p = path_;
             p.push_back(rest);
-            check_subsection(p, origin);
+            subsection(p, origin);
             path_.push_back(rest);
           }
         else if (word == "end")
@@ -385,7 +375,8 @@ private:
       }
   }
 
-  void check_subsection(const std::vector<std::string> &path, const std::string &origin)
+  /// The declarations of the subsection at `path`; an unknown name on the way is an error.
+  const Declared &subsection(const std::vector<std::string> &path, const std::string &origin) const
   {
     const Declared *d = &declared_;
     for (std::size_t k = 0; k < path.size(); ++k)
@@ -395,6 +386,7 @@ private:
           unknown_subsection(*d, std::vector<std::string>(path.begin(), path.begin() + k), path[k], origin);
         d = &it->second;
       }
+    return *d;
   }
 
   static std::string strip_comment(const std::string &line)
@@ -456,27 +448,24 @@ std::string closest_name(const std::string &name, const std::vector<std::string>
   return best;
 }
 
-void read_prm_file(dealii::ParameterHandler &prm, const std::string &file)
+void read_prm_file(dealii::ParameterHandler &prm, const std::string &file, const std::vector<std::string> &overrides)
 {
-  Reader r(prm);
+  Reader r(prm); // one listing of the declarations for the file and every override
   r.file(file, "");
-}
-
-void apply_prm_override(dealii::ParameterHandler &prm, const std::string &o)
-{
-  const std::string origin = "--set " + quote_value(o);
-  const auto        eq     = o.find('=');
-  if (eq == std::string::npos || eq == 0)
-    throw InputError(origin + ": expected Subsection/Name=value");
-  std::vector<std::string> path;
-  std::string              part;
-  for (char c : o.substr(0, eq))
-    if (c == '/')
-      path.push_back(trim(part)), part.clear();
-    else
-      part += c;
-  const std::string name = trim(part);
-  Reader            r(prm);
-  r.set(path, name, trim(o.substr(eq + 1)), origin);
+  for (const std::string &o : overrides)
+    {
+      const std::string origin = "--set " + quote_value(o);
+      const auto        eq     = o.find('=');
+      if (eq == std::string::npos || eq == 0)
+        throw InputError(origin + ": expected Subsection/Name=value");
+      std::vector<std::string> path;
+      std::string              part;
+      for (char c : o.substr(0, eq))
+        if (c == '/')
+          path.push_back(trim(part)), part.clear();
+        else
+          part += c;
+      r.set(path, trim(part), trim(o.substr(eq + 1)), origin);
+    }
 }
 } // namespace softgrains

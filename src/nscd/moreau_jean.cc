@@ -566,13 +566,12 @@ void MoreauJean::load_state(BinaryIn &in)
                      std::to_string(n_deformable) + " deformable), the case " + std::to_string(scene_.n_bodies()) +
                      " (" + std::to_string(scene_.deformable.size()) + ")");
   in.get(scene_.q), in.get(scene_.v);
-  if (in.version >= 5)
-    {
-      const double s = in.get<double>();
-      if (!(s >= 1.) || !std::isfinite(s))
-        throw InputError(in.source() + ": corrupt mass scale");
-      scene_.set_mass_scale(s); // before the kept matrices are rebuilt with it
-    }
+  {
+    const double s = in.get<double>();
+    if (!(s >= 1.) || !std::isfinite(s))
+      throw InputError(in.source() + ": corrupt mass scale");
+    scene_.set_mass_scale(s); // before the kept matrices are rebuilt with it
+  }
   for (DeformableGrain &g : scene_.deformable)
     {
       // u is measured from the reference configuration: it must be the one the checkpoint's
@@ -583,31 +582,23 @@ void MoreauJean::load_state(BinaryIn &in)
       in.get(g.u), in.get(g.v);
       if (g.u.size() != g.n_dofs() || g.v.size() != g.n_dofs())
         throw InputError(in.source() + ": a grain's DOF count differs from the case's mesh");
-      if (in.version >= 3)
-        {
-          DeformableGrain::KeptMatrix k;
-          in.get(k.h), in.get(k.theta), in.get(k.u);
-          if (k.h > 0. && k.u.size() != g.n_dofs())
-            throw InputError(in.source() + ": corrupt kept iteration matrix");
-          g.restore_kept_matrix(k);
-        }
+      DeformableGrain::KeptMatrix k;
+      in.get(k.h), in.get(k.theta), in.get(k.u);
+      if (k.h > 0. && k.u.size() != g.n_dofs())
+        throw InputError(in.source() + ": corrupt kept iteration matrix");
+      g.restore_kept_matrix(k);
     }
   if (scene_.q.size() != n_bodies || scene_.v.size() != n_bodies)
     throw InputError(in.source() + ": corrupt body state");
   in.get(t_), in.get(n_steps_), in.get(level_), in.get(clean_steps_), in.get(cuts_), in.get(capped_);
   in.get(total_sweeps_), in.get(total_updates_);
-  if (in.version >= 2)
-    in.get(total_newton_its_);
-  if (in.version >= 3)
-    in.get(total_factorisations_);
+  in.get(total_newton_its_);
+  in.get(total_factorisations_);
   in.get(timings_);
-  if (in.version >= 4)
-    {
-      in.get(last_h_);
-      blocker_ = in.get<std::int32_t>();
-      if (blocker_ < -1 || blocker_ >= int(scene_.deformable.size()))
-        throw InputError(in.source() + ": corrupt step state");
-    }
+  in.get(last_h_);
+  blocker_ = in.get<std::int32_t>();
+  if (blocker_ < -1 || blocker_ >= int(scene_.deformable.size()))
+    throw InputError(in.source() + ": corrupt step state");
   else // the substep the saved step ended with, unless its level was relaxed just after it
     last_h_ = time_.h / double(1u << level_);
   contacts_.resize(in.count(8));

@@ -16,7 +16,8 @@ struct DiskSample;
 
 /// SIGINT and SIGTERM (Ctrl-C, a batch system's time limit) set a flag instead of killing the
 /// process; the compaction driver checks it after every step, writes a checkpoint and stops.
-/// A second signal kills as usual.
+/// A second signal kills as usual. Unblocks both (the launcher blocks them until the handlers
+/// are in place).
 void install_interrupt_handlers();
 bool interrupt_requested();
 /// For tests: raise or clear the flag by hand.

@@ -30,11 +30,9 @@ std::string closest_name(const std::string &name, const std::vector<std::string>
 /// digits, as in its JSON listing) back to the name.
 std::string demangle_prm_name(const std::string &mangled);
 
-/// Reads `file` into prm (whose entries are declared). include lines are resolved relative to
-/// the including file, then to the working directory (deal.II's rule); an include cycle or a
-/// depth over 32 is an error.
-void read_prm_file(dealii::ParameterHandler &prm, const std::string &file);
-
-/// One override "Subsection/.../Name=value" (the command line's --set), checked as a file's line.
-void apply_prm_override(dealii::ParameterHandler &prm, const std::string &override_text);
+/// Reads `file` into prm (whose entries are declared), then the overrides
+/// "Subsection/.../Name=value" (the command line's --set), each checked as a file's line.
+/// include lines are resolved relative to the including file, then to the working directory
+/// (deal.II's rule); an include cycle or a depth over 32 is an error.
+void read_prm_file(dealii::ParameterHandler &prm, const std::string &file, const std::vector<std::string> &overrides = {});
 } // namespace softgrains
