@@ -29,7 +29,7 @@ TEST(Cantor2020Reduced, CompactionLawAndObservables)
   const RunParameters p =
     read_parameters(std::string(SOFTGRAINS_SOURCE_DIR) + "/cases/cantor2020/reduced.prm", {"Materials/Grain friction=" + mu});
   Scene              s = prepared_scene(p, initial_sample(p), std::cout); // with its rigid preparation
-  MoreauJean         mj(s, p.time, p.nlgs, p.newton);
+  MoreauJean         mj(s, p.time, p.contact_solver, p.newton);
   CompactionDriver   drv(s, mj, p.compaction, p.observables, std::cout);
   const auto         states = drv.run();
   ASSERT_FALSE(states.empty());

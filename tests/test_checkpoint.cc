@@ -83,7 +83,7 @@ void interrupt_and_resume(const RunParameters &p, unsigned long after)
   Finished          reference;
   {
     Scene            s = build_scene(p);
-    MoreauJean       mj(s, p.time, p.nlgs, p.newton);
+    MoreauJean       mj(s, p.time, p.contact_solver, p.newton);
     CompactionDriver drv(s, mj, p.compaction, p.observables, std::cout);
     reference = finish(s, mj, drv.run());
   }
@@ -93,7 +93,7 @@ void interrupt_and_resume(const RunParameters &p, unsigned long after)
   unsigned long written = 0, interrupted_at = 0;
   {
     Scene            s = build_scene(p);
-    MoreauJean       mj(s, p.time, p.nlgs, p.newton);
+    MoreauJean       mj(s, p.time, p.contact_solver, p.newton);
     CompactionDriver drv(s, mj, every_step, p.observables, std::cout);
     set_interrupt_requested(false);
     try
@@ -115,7 +115,7 @@ void interrupt_and_resume(const RunParameters &p, unsigned long after)
   }
   EXPECT_EQ(interrupted_at, after + 1);
   Scene            s = build_scene(p);
-  MoreauJean       mj(s, p.time, p.nlgs, p.newton);
+  MoreauJean       mj(s, p.time, p.contact_solver, p.newton);
   CompactionDriver drv(s, mj, p.compaction, p.observables, std::cout);
   const CompactionProgress progress = read_checkpoint(path, p.fingerprint, mj);
   EXPECT_EQ(mj.steps(), interrupted_at);
@@ -179,7 +179,7 @@ TEST(Checkpoint, BadCheckpointsStopWithAMessage)
   const RunParameters p    = parameters("bad", deformable_case);
   const std::string   path = (std::filesystem::temp_directory_path() / "softgrains_test_bad_checkpoint").string();
   Scene               s    = build_scene(p);
-  MoreauJean          mj(s, p.time, p.nlgs, p.newton);
+  MoreauJean          mj(s, p.time, p.contact_solver, p.newton);
   CompactionProgress  progress;
   write_checkpoint(path, p.fingerprint, mj, progress);
   EXPECT_NO_THROW(read_checkpoint(path, p.fingerprint, mj));
@@ -252,8 +252,8 @@ TEST(Checkpoint, MutualPairsSwitchReachesTheSolverAndTheFingerprint)
   // as the other.
   const std::string body = "set Grain model = deformable\n";
   const RunParameters on = parameters("pairs_on", body), off = parameters("pairs_off", body, {"Contact solver/Mutual pairs=false"});
-  EXPECT_TRUE(on.nlgs.mutual_pairs);
-  EXPECT_FALSE(off.nlgs.mutual_pairs);
+  EXPECT_TRUE(dynamic_cast<const NlgsSolver &>(*on.contact_solver).settings().mutual_pairs);
+  EXPECT_FALSE(dynamic_cast<const NlgsSolver &>(*off.contact_solver).settings().mutual_pairs);
   EXPECT_EQ(on.fingerprint.find("Mutual pairs"), std::string::npos) << on.fingerprint;
   EXPECT_NE(off.fingerprint.find("set Contact solver/Mutual pairs = false"), std::string::npos) << off.fingerprint;
   // The rigid preparation has no node contacts: both start from the same prepared disks.
@@ -271,7 +271,7 @@ TEST(Checkpoint, ResultsDoNotDependOnTheThreadCount)
     {
       omp_set_num_threads(k + 1);
       Scene            s = build_scene(p);
-      MoreauJean       mj(s, p.time, p.nlgs, p.newton);
+      MoreauJean       mj(s, p.time, p.contact_solver, p.newton);
       CompactionDriver drv(s, mj, p.compaction, p.observables, std::cout);
       run[k] = finish(s, mj, drv.run());
     }

@@ -40,7 +40,7 @@ void compact_and_check(const std::string &name, const std::string &body, unsigne
   const RunParameters p = read_parameters(prm.string());
   Scene               s = prepared_scene(p, initial_sample(p), std::cout);
   ASSERT_EQ(s.deformable.size(), n_grains);
-  MoreauJean       mj(s, p.time, p.nlgs, p.newton);
+  MoreauJean       mj(s, p.time, p.contact_solver, p.newton);
   CompactionDriver drv(s, mj, p.compaction, p.observables, std::cout);
   const auto       states = drv.run();
   ASSERT_EQ(states.size(), p.compaction.levels.size());
@@ -207,7 +207,7 @@ TEST(DeformableCompaction, MassScalingActsAndKeepsTheStaticState)
     const RunParameters p = read_parameters(prm.string());
     std::filesystem::remove(prm);
     Scene      s = build_scene(p);
-    MoreauJean mj(s, p.time, p.nlgs, p.newton);
+    MoreauJean mj(s, p.time, p.contact_solver, p.newton);
     std::ostringstream quiet;
     Run        r;
     r.states = CompactionDriver(s, mj, p.compaction, p.observables, quiet).run();

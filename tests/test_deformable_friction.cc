@@ -128,7 +128,7 @@ double phi_at_small_pressure(const char *model, double mu, unsigned n = 12)
   Scene s = build_scene(p);
   // The parameter reaches the grain-wall pairs of the material table.
   EXPECT_EQ(s.materials.wall_mu(), mu);
-  MoreauJean         mj(s, p.time, p.nlgs, p.newton);
+  MoreauJean         mj(s, p.time, p.contact_solver, p.newton);
   std::ostringstream quiet;
   const auto         st = CompactionDriver(s, mj, p.compaction, p.observables, quiet).run();
   std::printf("%s mu %.1f: phi %.5f Z* %.3f P_sigma/P %.5f sliding %.3f, %lu steps %s\n", model, mu, st.back().obs.phi,

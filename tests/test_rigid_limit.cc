@@ -30,7 +30,7 @@ double phi_at_small_pressure(const char *model)
   }
   const RunParameters p = read_parameters(prm.string());
   Scene               s = build_scene(p);
-  MoreauJean          mj(s, p.time, p.nlgs, p.newton);
+  MoreauJean          mj(s, p.time, p.contact_solver, p.newton);
   std::ostringstream  quiet;
   const auto          st = CompactionDriver(s, mj, p.compaction, p.observables, quiet).run();
   std::filesystem::remove(prm);

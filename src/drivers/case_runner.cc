@@ -78,7 +78,7 @@ DiskSample prepare_rigid(const RunParameters &p, const DiskSample &sample, std::
   for (double &R : disks.radii)
     R *= mesh->area_scale * r_max;
   Scene            s     = build_scene(r, disks);
-  MoreauJean       mj(s, r.time, r.nlgs);
+  MoreauJean       mj(s, r.time, r.contact_solver);
   CompactionDriver drv(s, mj, r.compaction, obs, log);
   // Its checkpoint holds only what the preparation reads (another Poisson ratio resumes it too).
   const std::string fingerprint = preparation_fingerprint(p.fingerprint);
@@ -216,7 +216,7 @@ int run_calibration(const RunParameters &p)
   out.log() << "softgrains " << source_version() << ": " << p.file << "\n  calibration: one deformable grain, mesh " << mesh->name << " ("
             << mesh->cells.size() << " cells, " << mesh->n_dofs() << " DOFs), nu = " << p.poisson_ratio
             << "\n  output: " << out.directory() << "\n  data: " << data_directory() << "\n";
-  MoreauJean        stepper(scene, p.time, p.nlgs, p.newton);
+  MoreauJean        stepper(scene, p.time, p.contact_solver, p.newton);
   CalibrationDriver driver(scene, stepper, p.calibration, out.log());
   const auto states = driver.run([&](const CalibrationState &st) { out.record(st, scene, stepper); });
   out.finish(states, scene, stepper, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
@@ -278,7 +278,7 @@ int run_case(const RunParameters &p, bool resume)
           scene = build_scene(p, prepared);
         }
     }
-  MoreauJean        stepper(scene, p.time, p.nlgs, p.newton);
+  MoreauJean        stepper(scene, p.time, p.contact_solver, p.newton);
   CompactionDriver  driver(scene, stepper, p.compaction, p.observables, out.log());
   double            wall_before = earlier_seconds; // the run's wall time before this process
   if (resuming)

@@ -278,7 +278,7 @@ std::vector<StableState> CompactionDriver::run(const std::function<void(const St
       pr.P_prev = P_target;
       ++pr.level;
       pr.level_steps = pr.sweeps = 0;
-      pr.rep                     = NlgsReport();
+      pr.rep                     = SolverReport();
       pr.reason.clear();
       pr.phi_ref                 = phi_now();
       take_checkpoint();

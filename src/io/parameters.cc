@@ -180,18 +180,7 @@ void declare(ParameterHandler &prm)
                     "Gap below which a pair enters the contact problem, in mean diameters [-].");
   prm.leave_subsection();
 
-  prm.enter_subsection("Contact solver");
-  prm.declare_entry("Tolerance", "1e-4", Patterns::Double(0.),
-                    "NLGS stops when ||dr||_2/||r||_2 (quadratic norm over a sweep) is below this [-] ...");
-  prm.declare_entry("Maximum norm tolerance", "1e-3", Patterns::Double(0.),
-                    "... and max_c |dr_c| / mean |r| (maximum norm, catches newly closed contacts) below this [-].");
-  prm.declare_entry("Maximum sweeps", "3000", Patterns::Integer(1),
-                    "NLGS sweep cap per step; steps that hit it are counted and reported.");
-  prm.declare_entry("Mutual pairs", "true", Patterns::Bool(),
-                    "Without friction, solve each mutual node-to-segment pair of two deformable grains as one "
-                    "2x2 problem (true) or each contact on its own (false: same solution, many more sweeps; "
-                    "for comparisons). No effect with friction (docs/design.md, \"Mutual node-to-segment pairs\").");
-  prm.leave_subsection();
+  declare_contact_solver_parameters(prm);
 
   prm.enter_subsection("Compaction");
   prm.declare_entry("Pressure levels", "1e-4", Patterns::List(Patterns::Double(0.), 1),
@@ -537,14 +526,14 @@ RunParameters read_parameters(const std::string &file, const std::vector<std::st
   if (!(p.time.h > 0.))
     invalid(file, "subsection Time stepping, parameter 'Time step'", "must be > 0 (s)");
 
-  prm.enter_subsection("Contact solver");
-  p.nlgs.tolerance     = prm.get_double("Tolerance");
-  p.nlgs.max_tolerance = prm.get_double("Maximum norm tolerance");
-  p.nlgs.max_sweeps    = prm.get_integer("Maximum sweeps");
-  p.nlgs.mutual_pairs  = prm.get_bool("Mutual pairs");
-  prm.leave_subsection();
-  if (!(p.nlgs.tolerance > 0.) || !(p.nlgs.max_tolerance > 0.))
-    invalid(file, "subsection Contact solver, parameters 'Tolerance' and 'Maximum norm tolerance'", "must be > 0");
+  try
+    {
+      p.contact_solver = parse_contact_solver(prm);
+    }
+  catch (const InputError &e)
+    {
+      throw InputError(file + ": " + e.what());
+    }
 
   prm.enter_subsection("Compaction");
   p.compaction.levels          = doubles(prm.get("Pressure levels"));

@@ -186,7 +186,8 @@ std::string RunOutput::json(const Scene &scene, const MoreauJean &stepper, doubl
   o["grain_friction"]       = value(p_.materials.empty() ? 0. : p_.materials.front().friction);
   o["time_step"]            = value(p_.time.h);
   o["theta"]                = value(p_.time.theta);
-  o["nlgs_tolerance"]       = value(p_.nlgs.tolerance);
+  o["contact_solver"]       = p_.contact_solver->name();
+  o["nlgs_tolerance"]       = value(p_.contact_solver->tolerance());
   o["steps"]                = stepper.steps();
   o["steps_at_sweep_cap"]   = stepper.capped_steps();
   o["step_cuts"]            = stepper.step_cuts();

@@ -75,12 +75,15 @@ void RigidBodyGroup::update_positions(double h, double theta)
     s.q[b] += h * ((1. - theta) * v_prev_[b] + theta * s.v[b]);
 }
 
-MoreauJean::MoreauJean(Scene &scene, const TimeSettings &time, const NlgsSettings &nlgs, const NewtonSettings &newton)
-  : scene_(scene), time_(time), nlgs_(nlgs), newton_(newton), effects_(scene.effects()), rigid_(scene),
+MoreauJean::MoreauJean(Scene &scene, const TimeSettings &time, std::shared_ptr<const ContactSolver> solver,
+                       const NewtonSettings &newton)
+  : scene_(scene), time_(time), solver_(std::move(solver)), newton_(newton), effects_(scene.effects()), rigid_(scene),
     detector_(time.alert)
 {
   if (!(time.h > 0.) || time.theta < 0.5 || time.theta > 1.)
     throw InputError("time step must be > 0 and theta in [0.5, 1]");
+  if (!solver_)
+    throw std::logic_error("MoreauJean: no contact solver");
   blocks_.resize(scene.deformable.size());
   for (DeformableGrain &g : scene.deformable)
     g.set_max_shift(newton_.max_shift);
@@ -242,7 +245,7 @@ void MoreauJean::warm_start()
   carry_impulses(node_contacts_, node_previous_, effects_.friction);
 }
 
-NlgsReport MoreauJean::attempt(double h)
+SolverReport MoreauJean::attempt(double h)
 {
   const double theta = time_.theta;
   const auto   t0    = Clock::now();
@@ -284,7 +287,7 @@ NlgsReport MoreauJean::attempt(double h)
         c.rn *= s, c.rt *= s;
     }
 
-  NlgsReport rep;
+  SolverReport rep;
   newton_its_     = 0;
   newton_history_.clear();
   bool converged  = G == 0;
@@ -423,7 +426,8 @@ NlgsReport MoreauJean::attempt(double h)
         }
 
       const auto t2 = Clock::now();
-      rep           = nlgs_.solve(contacts_, node_contacts_, scene_.v, blocks_, effects_.friction);
+      ContactProblem problem{contacts_, node_contacts_, scene_.v, blocks_, effects_.friction};
+      rep = solver_->solve(problem);
       timings_.nlgs += seconds_since(t2);
       total_sweeps_ += rep.sweeps;
       total_updates_ += std::uint64_t(rep.sweeps) * (contacts_.size() + node_contacts_.size());
@@ -466,13 +470,13 @@ NlgsReport MoreauJean::attempt(double h)
   return rep;
 }
 
-NlgsReport MoreauJean::step()
+SolverReport MoreauJean::step()
 {
   // Step cut: a failed attempt (inverted element, Newton not converging, K^ not positive
   // definite) is undone and its interval covered by two half steps, recursively, at most
   // max_cuts deep. The depth that worked is kept for the following steps (no attempt is wasted
   // on a size that just failed) and relaxed by one level after 20 clean steps.
-  std::function<NlgsReport(double, unsigned)> advance = [&](double h, unsigned depth) -> NlgsReport {
+  std::function<SolverReport(double, unsigned)> advance = [&](double h, unsigned depth) -> SolverReport {
     const std::vector<Vec3> q0 = scene_.q, v0 = scene_.v;
     try
       {
@@ -508,7 +512,7 @@ NlgsReport MoreauJean::step()
       }
   };
   const unsigned level = level_, n = 1u << level;
-  NlgsReport     rep;
+  SolverReport     rep;
   for (unsigned k = 0; k < n; ++k)
     rep = advance(time_.h / n, level);
   if (level_ > 0 && ++clean_steps_ >= 20)

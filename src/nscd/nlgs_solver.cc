@@ -7,6 +7,8 @@
 #include <iostream>
 #include <numeric>
 
+#include <deal.II/base/parameter_handler.h>
+
 namespace softgrains
 {
 namespace
@@ -37,8 +39,20 @@ struct SweepNorms
   }
 };
 
-template <bool Friction>
-void sweep(std::vector<Contact> &contacts, std::vector<Vec3> &v, SweepNorms &s)
+/// r + omega (r_local - r) back in the cone: r_n >= 0, |r_t| <= mu r_n (successive
+/// over-relaxation; only compiled into the Relax kernels, so omega = 1 runs the plain update).
+inline void relax(double omega, double mu, double rn_old, double rt_old, double &rn, double &rt)
+{
+  rn = std::max(0., rn_old + omega * (rn - rn_old));
+  rt = std::clamp(rt_old + omega * (rt - rt_old), -mu * rn, mu * rn);
+}
+inline double relax_normal(double omega, double rn_old, double rn)
+{
+  return std::max(0., rn_old + omega * (rn - rn_old));
+}
+
+template <bool Friction, bool Relax>
+void sweep(std::vector<Contact> &contacts, std::vector<Vec3> &v, SweepNorms &s, double omega)
 {
   for (Contact &c : contacts)
     {
@@ -50,6 +64,8 @@ void sweep(std::vector<Contact> &contacts, std::vector<Vec3> &v, SweepNorms &s)
           const double ut = c.ht_a.dot(va) + c.ht_b.dot(vb) - (c.w_nt * c.rn + c.w_tt * c.rt);
           double rn, rt;
           c.status = solve_signorini_coulomb(un, ut, c.w_nn, c.w_nt, c.w_tt, c.mu, rn, rt);
+          if constexpr (Relax)
+            relax(omega, c.mu, c.rn, c.rt, rn, rt);
           const double dn = rn - c.rn, dt = rt - c.rt;
           if (dn != 0. || dt != 0.)
             {
@@ -63,7 +79,9 @@ void sweep(std::vector<Contact> &contacts, std::vector<Vec3> &v, SweepNorms &s)
       else
         {
           const double un = c.hn_a.dot(va) + c.hn_b.dot(vb) + c.gap_term - c.w_nn * c.rn;
-          const double rn = solve_signorini(un, c.w_nn);
+          double rn = solve_signorini(un, c.w_nn);
+          if constexpr (Relax)
+            rn = relax_normal(omega, c.rn, rn);
           const double dn = rn - c.rn;
           if (dn != 0.)
             {
@@ -80,13 +98,16 @@ void sweep(std::vector<Contact> &contacts, std::vector<Vec3> &v, SweepNorms &s)
 /// A frictionless mutual pair (c, m) solved as one 2x2 problem (solve_signorini_pair), so that
 /// Gauss-Seidel does not have to find the split of two nearly identical rows one contact at a
 /// time (docs/design.md, "Mutual node-to-segment pairs").
-void solve_pair(NodeContact &c, NodeContact &m, std::vector<ContactBlock> &blocks, SweepNorms &s)
+template <bool Relax>
+void solve_pair(NodeContact &c, NodeContact &m, std::vector<ContactBlock> &blocks, SweepNorms &s, double omega)
 {
   ContactBlock &A = blocks[c.ga], &B = blocks[c.b]; // m is B's node on A's segment
   const double  q1 = A.u(2 * c.row_a) + B.u(2 * c.row_b) + c.gap_term - c.w_nn * c.rn - c.w_pair * m.rn;
   const double  q2 = B.u(2 * m.row_a) + A.u(2 * m.row_b) + m.gap_term - c.w_pair * c.rn - m.w_nn * m.rn;
   double        r1, r2;
   solve_signorini_pair(q1, q2, c.w_nn, c.w_pair, m.w_nn, r1, r2);
+  if constexpr (Relax)
+    r1 = relax_normal(omega, c.rn, r1), r2 = relax_normal(omega, m.rn, r2);
   const double d1 = r1 - c.rn, d2 = r2 - m.rn;
   if (d1 != 0.)
     A.apply_normal(c.row_a, d1), B.apply_normal(c.row_b, d1);
@@ -99,9 +120,9 @@ void solve_pair(NodeContact &c, NodeContact &m, std::vector<ContactBlock> &block
   s.add_normal(d2, r2);
 }
 
-template <bool Friction>
+template <bool Friction, bool Relax>
 void sweep(std::vector<NodeContact> &contacts, std::vector<Vec3> &v, std::vector<ContactBlock> &blocks, SweepNorms &s,
-           bool mutual_pairs)
+           bool mutual_pairs, double omega)
 {
   for (std::size_t i = 0; i < contacts.size(); ++i)
     {
@@ -110,7 +131,7 @@ void sweep(std::vector<NodeContact> &contacts, std::vector<Vec3> &v, std::vector
         if (mutual_pairs && c.mate != 0)
           {
             if (c.mate - 1 > i) // the second of the pair is solved with the first
-              solve_pair(c, contacts[c.mate - 1], blocks, s);
+              solve_pair<Relax>(c, contacts[c.mate - 1], blocks, s, omega);
             continue;
           }
       ContactBlock &A  = blocks[c.ga];
@@ -129,10 +150,16 @@ void sweep(std::vector<NodeContact> &contacts, std::vector<Vec3> &v, std::vector
         }
       double rn, rt = 0.;
       if constexpr (Friction)
-        c.status = solve_signorini_coulomb(un, ut, c.w_nn, c.w_nt, c.w_tt, c.mu, rn, rt);
+        {
+          c.status = solve_signorini_coulomb(un, ut, c.w_nn, c.w_nt, c.w_tt, c.mu, rn, rt);
+          if constexpr (Relax)
+            relax(omega, c.mu, c.rn, c.rt, rn, rt);
+        }
       else
         {
-          rn       = solve_signorini(un, c.w_nn);
+          rn = solve_signorini(un, c.w_nn);
+          if constexpr (Relax)
+            rn = relax_normal(omega, c.rn, rn);
           c.status = rn > 0. ? ContactStatus::stick : ContactStatus::open;
         }
       const double dn = rn - c.rn, dt = rt - c.rt;
@@ -157,7 +184,7 @@ void sweep(std::vector<NodeContact> &contacts, std::vector<Vec3> &v, std::vector
 /// SOFTGRAINS_DEBUG_NLGS: the node contacts of a call that reached the sweep cap whose impulses
 /// changed most in its last sweep, with their impulses over the last three sweeps (r2, r1, now).
 void print_capped_call(const std::vector<NodeContact> &contacts, const std::vector<double> &r2,
-                       const std::vector<double> &r1, const NlgsReport &rep, double max_tolerance)
+                       const std::vector<double> &r1, const SolverReport &rep, double max_tolerance)
 {
   double   mean   = 0.;
   unsigned active = 0;
@@ -184,17 +211,17 @@ void print_capped_call(const std::vector<NodeContact> &contacts, const std::vect
 }
 } // namespace
 
-NlgsReport NlgsSolver::solve(std::vector<Contact> &contacts, std::vector<Vec3> &v, bool friction) const
+SolverReport NlgsSolver::solve(std::vector<Contact> &contacts, std::vector<Vec3> &v, bool friction) const
 {
   std::vector<NodeContact>  none;
   std::vector<ContactBlock> no_blocks;
   return solve(contacts, none, v, no_blocks, friction);
 }
 
-NlgsReport NlgsSolver::solve(std::vector<Contact> &contacts, std::vector<NodeContact> &node_contacts,
+SolverReport NlgsSolver::solve(std::vector<Contact> &contacts, std::vector<NodeContact> &node_contacts,
                              std::vector<Vec3> &v, std::vector<ContactBlock> &blocks, bool friction) const
 {
-  NlgsReport rep;
+  SolverReport rep;
   if (contacts.empty() && node_contacts.empty())
     return rep;
   rep.converged = false;
@@ -211,17 +238,19 @@ NlgsReport NlgsSolver::solve(std::vector<Contact> &contacts, std::vector<NodeCon
           for (std::size_t i = 0; i < node_contacts.size(); ++i)
             r1[i] = node_contacts[i].rn;
         }
-      SweepNorms s;
-      if (friction)
+      SweepNorms   s;
+      const double w = settings_.relaxation;
+      if (w != 1.)
         {
-          sweep<true>(contacts, v, s);
-          sweep<true>(node_contacts, v, blocks, s, settings_.mutual_pairs);
+          if (friction)
+            sweep<true, true>(contacts, v, s, w), sweep<true, true>(node_contacts, v, blocks, s, settings_.mutual_pairs, w);
+          else
+            sweep<false, true>(contacts, v, s, w), sweep<false, true>(node_contacts, v, blocks, s, settings_.mutual_pairs, w);
         }
+      else if (friction)
+        sweep<true, false>(contacts, v, s, w), sweep<true, false>(node_contacts, v, blocks, s, settings_.mutual_pairs, w);
       else
-        {
-          sweep<false>(contacts, v, s);
-          sweep<false>(node_contacts, v, blocks, s, settings_.mutual_pairs);
-        }
+        sweep<false, false>(contacts, v, s, w), sweep<false, false>(node_contacts, v, blocks, s, settings_.mutual_pairs, w);
       s.max_dr = std::sqrt(s.max_dr);
       if (s.sum_r2 == 0.)
         {
@@ -248,5 +277,40 @@ NlgsReport NlgsSolver::solve(std::vector<Contact> &contacts, std::vector<NodeCon
   if (debug && !rep.converged && !node_contacts.empty() && r2.size() == node_contacts.size())
     print_capped_call(node_contacts, r2, r1, rep, settings_.max_tolerance);
   return rep;
+}
+
+void NlgsSolver::declare_parameters(dealii::ParameterHandler &prm)
+{
+  namespace Patterns = dealii::Patterns;
+  prm.declare_entry("Tolerance", "1e-4", Patterns::Double(0.),
+                    "NLGS stops when ||dr||_2/||r||_2 (quadratic norm over a sweep) is below this [-] ...");
+  prm.declare_entry("Maximum norm tolerance", "1e-3", Patterns::Double(0.),
+                    "... and max_c |dr_c| / mean |r| (maximum norm, catches newly closed contacts) below this [-].");
+  prm.declare_entry("Maximum sweeps", "3000", Patterns::Integer(1),
+                    "NLGS sweep cap per step; steps that hit it are counted and reported.");
+  prm.declare_entry("Mutual pairs", "true", Patterns::Bool(),
+                    "Without friction, solve each mutual node-to-segment pair of two deformable grains as one "
+                    "2x2 problem (true) or each contact on its own (false: same solution, many more sweeps; "
+                    "for comparisons). No effect with friction (docs/design.md, \"Mutual node-to-segment pairs\").");
+  prm.declare_entry("Relaxation", "1", Patterns::Double(0., 2.),
+                    "Over-relaxation omega of the NLGS, in (0, 2): each update r + omega (r_local - r) projected "
+                    "into the cone; 1 = plain NLGS. Same converged solution, fewer sweeps without friction "
+                    "(docs/performance.md, \"Contact solver\"; with friction above 1.5 it can stall at the cap).");
+}
+
+NlgsSettings NlgsSolver::parse_parameters(dealii::ParameterHandler &prm)
+{
+  NlgsSettings s;
+  s.tolerance     = prm.get_double("Tolerance");
+  s.max_tolerance = prm.get_double("Maximum norm tolerance");
+  s.max_sweeps    = prm.get_integer("Maximum sweeps");
+  s.mutual_pairs  = prm.get_bool("Mutual pairs");
+  s.relaxation    = prm.get_double("Relaxation");
+  if (!(s.tolerance > 0.) || !(s.max_tolerance > 0.))
+    throw InputError("subsection Contact solver, parameters 'Tolerance' and 'Maximum norm tolerance': must be > 0");
+  if (!(s.relaxation > 0. && s.relaxation < 2.))
+    throw InputError("subsection Contact solver, parameter 'Relaxation': must be in (0, 2) (1 = plain NLGS), not " +
+                     prm.get("Relaxation"));
+  return s;
 }
 } // namespace softgrains

@@ -183,7 +183,7 @@ SampleRun run_sample(const std::string &model, const std::string &mesh, double n
                      << "\n set Ramp steps = 300\n set Hold window = 200\n end\n";
   const RunParameters p = read_parameters(prm.string());
   Scene               s = build_scene(p);
-  MoreauJean          mj(s, p.time, p.nlgs, p.newton);
+  MoreauJean          mj(s, p.time, p.contact_solver, p.newton);
   std::ostringstream  quiet;
   const auto          t0 = Clock::now();
   SampleRun           r;

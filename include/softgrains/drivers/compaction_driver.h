@@ -50,7 +50,7 @@ struct StableState
   bool             stable = true; ///< false if the level hit max_level_steps
   std::string      reason;        ///< why it is not stable: the criterion that failed last
   StateObservables obs;
-  NlgsReport       nlgs;           ///< of the last step
+  SolverReport       nlgs;           ///< of the last step
   double           mean_sweeps = 0.; ///< over the level
   double           wall_time = 0.;   ///< s since the start of the run
   double           analysis_time = 0.; ///< s spent measuring this state (observables, Voronoi)
@@ -87,7 +87,7 @@ struct CompactionProgress
   unsigned long            sweeps      = 0; ///< NLGS sweeps in it
   double                   phi_ref = 0., P_prev = 0.;
   std::string              reason; ///< the stability criterion that failed last in this level
-  NlgsReport               rep;
+  SolverReport               rep;
   double                   wall_time = 0.; ///< s of the run so far, over all its sessions
   std::vector<StableState> states;         ///< recorded so far
 };

@@ -1,7 +1,7 @@
 #pragma once
 // Everything a run reads from its .prm file (deal.II ParameterHandler syntax). Declaration,
-// parsing and validation live in src/io/parameters.cc, the only place that includes
-// deal.II's ParameterHandler.
+// parsing and validation live in src/io/parameters.cc, except for the components that declare
+// and parse their own parameters (the contact solvers: nscd/contact_solver.h).
 #include <softgrains/drivers/calibration_driver.h>
 #include <softgrains/drivers/compaction_driver.h>
 #include <softgrains/grains/material.h>
@@ -41,7 +41,7 @@ struct RunParameters
 
   TimeSettings       time;
   double             alert_diameters = 0.05;
-  NlgsSettings       nlgs;
+  std::shared_ptr<const ContactSolver> contact_solver; ///< subsection Contact solver
   CompactionSettings compaction;
   bool               rigid_preparation = false; ///< Compaction/Preparation = rigid
   double             preparation_kinetic_factor = 1.; ///< Compaction/Preparation kinetic energy factor

@@ -1,10 +1,13 @@
 #pragma once
-// One Moreau–Jean theta-method time step with contacts solved by NLGS.
+// One Moreau–Jean theta-method time step; its contact problem goes to a ContactSolver.
 #include <softgrains/contact/contact_detection.h>
 #include <softgrains/contact/node_detection.h>
 #include <softgrains/nscd/contact_block.h>
 #include <softgrains/grains/body_group.h>
+#include <softgrains/nscd/contact_solver.h>
 #include <softgrains/nscd/nlgs_solver.h>
+
+#include <memory>
 #include <softgrains/scene/scene.h>
 
 #include <vector>
@@ -82,15 +85,20 @@ private:
 /// (g~ <= 0) takes u_n >= 0 instead (inelastic impact, no restitution), which leaves a
 /// penetration of at most h (1 - theta) times the impact speed; theta = 1 has none (docs/design.md).
 /// Coulomb's law on (u_t, r_t).
-/// Stages: free velocity, detection, relations (H, G, W), warm start, NLGS, position update.
+/// Stages: free velocity, detection, relations (H, G, W), warm start, contact solve, position update.
 class MoreauJean
 {
 public:
-  MoreauJean(Scene &scene, const TimeSettings &time, const NlgsSettings &nlgs,
+  MoreauJean(Scene &scene, const TimeSettings &time, std::shared_ptr<const ContactSolver> solver,
              const NewtonSettings &newton = NewtonSettings());
+  /// With the NLGS of these settings.
+  MoreauJean(Scene &scene, const TimeSettings &time, const NlgsSettings &nlgs,
+             const NewtonSettings &newton = NewtonSettings())
+    : MoreauJean(scene, time, std::make_shared<NlgsSolver>(nlgs), newton)
+  {}
 
   /// One step of length h (cut into halves if a deformable grain's Newton loop fails).
-  NlgsReport                  step();
+  SolverReport                  step();
   const std::vector<Contact> &contacts() const { return contacts_; }
   const std::vector<NodeContact> &node_contacts() const { return node_contacts_; }
   /// Newton iterations of the last step (0 without deformable grains) and step cuts so far.
@@ -124,7 +132,7 @@ public:
   void load_state(BinaryIn &in);
 
 private:
-  NlgsReport attempt(double h);
+  SolverReport attempt(double h);
   void       build_relations(double h);
   void       build_node_relations(double h, const std::vector<Eigen::VectorXd> &v_n);
   void       warm_start();
@@ -134,7 +142,7 @@ private:
 
   Scene               &scene_;
   TimeSettings         time_;
-  NlgsSolver           nlgs_;
+  std::shared_ptr<const ContactSolver> solver_;
   NewtonSettings       newton_;
   Effects              effects_;
   RigidBodyGroup       rigid_;

@@ -1,9 +1,8 @@
 #pragma once
 // Nonlinear Gauss–Seidel over the contacts (the LMGC90 reference solver).
-#include <softgrains/contact/contact.h>
-#include <softgrains/contact/node_contact.h>
-#include <softgrains/nscd/contact_block.h>
+#include <softgrains/nscd/contact_solver.h>
 
+#include <memory>
 #include <vector>
 
 namespace softgrains
@@ -16,20 +15,19 @@ namespace softgrains
 /// just closed (r went from 0 to a finite value) keeps the loop going until it has settled.
 /// Without friction, a mutual node-to-segment pair (NodeContact::mate) is solved as one 2x2
 /// problem (docs/design.md, "Mutual node-to-segment pairs").
+///
+/// Relaxation omega (successive over-relaxation of the projected Gauss-Seidel, as Siconos'
+/// NSGS "omega"): each contact's new impulse is r + omega (r_local - r), projected back into the
+/// cone (r_n >= 0, |r_t| <= mu r_n); omega = 1 is the plain NLGS and runs the unrelaxed kernel
+/// (bit for bit the same as without the option). Its fixed point is the same exact solution;
+/// docs/performance.md measures sweeps, time and the stable states against omega.
 struct NlgsSettings
 {
   double   tolerance     = 1e-5;
   double   max_tolerance = 1e-4;
   unsigned max_sweeps    = 2000;
   bool     mutual_pairs  = true; ///< false: every contact on its own (for comparisons)
-};
-
-struct NlgsReport
-{
-  unsigned sweeps    = 0;
-  double   quad_norm = 0.;
-  double   max_norm  = 0.;
-  bool     converged = true;
+  double   relaxation    = 1.;   ///< omega, in (0, 2)
 };
 
 /// Solves the contact problem u = u_free + W r with the exact local law on every contact.
@@ -37,16 +35,31 @@ struct NlgsReport
 /// so each contact update costs O(1) whatever the number of contacts.
 /// The frictionless kernel has no tangential arithmetic at all (effects the scene did not ask for
 /// are not computed).
-class NlgsSolver
+class NlgsSolver final : public ContactSolver
 {
 public:
   explicit NlgsSolver(const NlgsSettings &s) : settings_(s) {}
-  NlgsReport solve(std::vector<Contact> &contacts, std::vector<Vec3> &v, bool friction) const;
+  SolverReport solve(std::vector<Contact> &contacts, std::vector<Vec3> &v, bool friction) const;
   /// Rigid contacts and deformable-node contacts together: node contacts read and update the
   /// grains' condensed blocks (ContactBlock::u) instead of body velocities.
-  NlgsReport solve(std::vector<Contact> &contacts, std::vector<NodeContact> &node_contacts, std::vector<Vec3> &v,
-                   std::vector<ContactBlock> &blocks, bool friction) const;
+  SolverReport solve(std::vector<Contact> &contacts, std::vector<NodeContact> &node_contacts, std::vector<Vec3> &v,
+                     std::vector<ContactBlock> &blocks, bool friction) const;
+  SolverReport solve(ContactProblem &p) const override
+  {
+    return solve(p.contacts, p.node_contacts, p.v, p.blocks, p.friction);
+  }
+  std::string         name() const override { return "nlgs"; }
+  double              tolerance() const override { return settings_.tolerance; }
   const NlgsSettings &settings() const { return settings_; }
+
+  /// In subsection "Contact solver": Tolerance, Maximum norm tolerance, Maximum sweeps, Mutual
+  /// pairs, Relaxation.
+  static void         declare_parameters(dealii::ParameterHandler &prm);
+  static NlgsSettings parse_parameters(dealii::ParameterHandler &prm);
+  static std::shared_ptr<const ContactSolver> create(dealii::ParameterHandler &prm)
+  {
+    return std::make_shared<NlgsSolver>(parse_parameters(prm));
+  }
 
 private:
   NlgsSettings settings_;
