@@ -2,7 +2,7 @@
 # Sets up, builds and runs the default test suite (all tests but the 'benchmark' and 'study'
 # labels).
 #   scripts/test.sh               default suite
-#   scripts/test.sh -L benchmark  the benchmarks (they write docs tables, minutes)
+#   scripts/test.sh -L benchmark  the benchmarks (they write docs tables, minutes; with LAMMPS, -L benchmark_lammps)
 #   scripts/test.sh -L study      the reduced Cantor 2020 study (about 10 minutes)
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"

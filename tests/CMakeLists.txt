@@ -22,6 +22,7 @@ set(SOFTGRAINS_TESTS
   voronoi
   compaction_fits
   checkpoint
+  contact_solver
 )
 foreach(t ${SOFTGRAINS_TESTS})
   add_executable(test_${t} test_${t}.cc)
@@ -166,3 +167,11 @@ target_compile_definitions(deformable_benchmark PRIVATE SOFTGRAINS_SOURCE_DIR="$
 deal_ii_setup_target(deformable_benchmark)
 add_test(NAME benchmark_deformable COMMAND deformable_benchmark ${CMAKE_BINARY_DIR}/benchmarks/deformable.md)
 set_tests_properties(benchmark_deformable PROPERTIES LABELS "benchmark" TIMEOUT 7200)
+# Contact solver against LAMMPS (issue #20): rigid jamming of 1000, 4000 and 16000 disks, both
+# codes from the same positions with the same stop criterion; installs the Debian package lammps
+# if missing. Its own label (scripts/test.sh -L benchmark_lammps); about 30 minutes.
+add_test(NAME benchmark_contact_solver
+         COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/benchmarks/contact_solver_vs_lammps.py
+                 --softgrains $<TARGET_FILE:softgrains> --out ${CMAKE_BINARY_DIR}/benchmarks/contact_solver
+                 --time-step 2e-4)
+set_tests_properties(benchmark_contact_solver PROPERTIES LABELS "benchmark_lammps" TIMEOUT 10800)

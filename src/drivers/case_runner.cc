@@ -66,6 +66,14 @@ DiskSample prepare_rigid(const RunParameters &p, const DiskSample &sample, std::
   // Rigid steps are cheap: the preparation gets at least the default cap, whatever the
   // deformable levels are allowed.
   r.compaction.max_level_steps = std::max(p.compaction.max_level_steps, 200000ul);
+  // Its own time step: the ramp and the hold window keep their durations in seconds.
+  if (p.preparation_time_step > 0.)
+    {
+      const double k            = p.time.h / p.preparation_time_step;
+      r.time.h                  = p.preparation_time_step;
+      r.compaction.ramp_steps   = unsigned(std::lround(p.compaction.ramp_steps * k));
+      r.compaction.hold_window  = std::max(1u, unsigned(std::lround(p.compaction.hold_window * k)));
+    }
   ObservableSettings obs = p.observables;
   obs.voronoi            = false;
   // The disks circumscribe the grains' polygons (the template is scaled to the disk's area, so

@@ -22,8 +22,8 @@ extern "C" void on_signal(int sig)
 }
 
 constexpr char     magic[8] = {'S', 'G', 'C', 'K', 'P', 'T', '\0', '\0'};
-constexpr unsigned version  = 6; // 2: total Newton iterations; 3: total factorisations; 4: last step size; 5: mass scale;
-                                  // 6: the reason of a state that is not stable
+constexpr unsigned version  = 7; // 2: total Newton iterations; 3: total factorisations; 4: last step size; 5: mass scale;
+                                  // 6: the reason of a state that is not stable; 7: detection diagnostics
 constexpr char     prep_magic[8] = {'S', 'G', 'P', 'R', 'E', 'P', '\0', '\0'};
 
 void put_stamp(BinaryOut &out, const char (&stamp)[8])
@@ -140,7 +140,7 @@ CompactionProgress read_checkpoint(const std::string &path, const std::string &f
   BinaryIn &in = *opened;
   in.version = in.get<unsigned>();
   // Version 6 changed the snapshot list (VTU blocks); older checkpoints are not resumed.
-  if (in.version < 6 || in.version > version)
+  if (in.version < version || in.version > version)
     throw InputError(in.source() + ": format version " + std::to_string(in.version) + ", this build resumes version " +
                      std::to_string(version) + " only: run without --resume to start over");
   const auto stored = canonical_fingerprint(in.get<std::string>()); // older ones list every parameter

@@ -178,6 +178,12 @@ void declare(ParameterHandler &prm)
                     "below 1 an impact leaves up to h(1-theta) times its speed of penetration (docs/design.md).");
   prm.declare_entry("Alert distance", "0.05", Patterns::Double(0.),
                     "Gap below which a pair enters the contact problem, in mean diameters [-].");
+  prm.declare_entry("Adaptive alert distance", "true", Patterns::Bool(),
+                    "Widen a step's alert distance to 2 h v_max when the bodies move fast enough to close by more "
+                    "than 'Alert distance' within the step (v_max: the largest body or node speed at the step's start "
+                    "and after the external forces): no contact is missed, however long the step. false: the fixed "
+                    "distance; contacts found penetrating when first detected are counted (summary.json "
+                    "missed_contacts) and reported (docs/accuracy_vs_cost.md, \"Rigid compaction: time step\").");
   prm.leave_subsection();
 
   declare_contact_solver_parameters(prm);
@@ -224,6 +230,11 @@ void declare(ParameterHandler &prm)
                     "tolerance' x P x box area (phi and the stress balance as the levels) [-], >= 1. 1: as the "
                     "levels. The deformable grains start at rest either way and their level 1 settles the "
                     "rest (docs/accuracy_vs_cost.md, 'Rigid preparation criterion').");
+  prm.declare_entry("Preparation time step", "0", Patterns::Double(0.),
+                    "With Preparation = rigid: the rigid disks' time step [s]; 0 = 'Time step'. Rigid NSCD "
+                    "takes steps far longer than the grains' FE need; the preparation's ramp and hold window "
+                    "keep their physical durations ('Ramp steps' and 'Hold window' x 'Time step') "
+                    "(docs/accuracy_vs_cost.md, 'Rigid compaction: time step').");
   prm.leave_subsection();
 
   prm.enter_subsection("Observables");
@@ -522,6 +533,7 @@ RunParameters read_parameters(const std::string &file, const std::vector<std::st
   p.time.theta      = prm.get_double("Theta");
   p.alert_diameters = prm.get_double("Alert distance");
   p.time.alert      = p.alert_diameters * p.sample.mean_diameter;
+  p.time.adaptive_alert = prm.get_bool("Adaptive alert distance");
   prm.leave_subsection();
   if (!(p.time.h > 0.))
     invalid(file, "subsection Time stepping, parameter 'Time step'", "must be > 0 (s)");
@@ -548,6 +560,7 @@ RunParameters read_parameters(const std::string &file, const std::vector<std::st
   p.compaction.wall_mass       = prm.get_double("Wall mass");
   p.rigid_preparation          = prm.get("Preparation") == "rigid";
   p.preparation_kinetic_factor = prm.get_double("Preparation kinetic energy factor");
+  p.preparation_time_step      = prm.get_double("Preparation time step");
   const double mass_scaling    = prm.get_double("Mass scaling");
   prm.leave_subsection();
   check_increasing(file, "subsection Compaction, parameter 'Pressure levels'", p.compaction.levels, true);
@@ -560,6 +573,9 @@ RunParameters read_parameters(const std::string &file, const std::vector<std::st
     invalid(file, "subsection Compaction, parameter 'Preparation kinetic energy factor'",
             "applies only to a rigid preparation with a kinetic energy criterion (Grain model = deformable, "
             "Preparation = rigid, 'Kinetic energy tolerance' > 0): leave it at 1");
+  if (p.preparation_time_step > 0. && !(p.deformable && p.rigid_preparation))
+    invalid(file, "subsection Compaction, parameter 'Preparation time step'",
+            "applies only to a rigid preparation (Grain model = deformable, Preparation = rigid): leave it at 0");
   if (mass_scaling > 0.)
     {
       if (!p.deformable)

@@ -190,6 +190,11 @@ std::string RunOutput::json(const Scene &scene, const MoreauJean &stepper, doubl
   o["nlgs_tolerance"]       = value(p_.contact_solver->tolerance());
   o["steps"]                = stepper.steps();
   o["steps_at_sweep_cap"]   = stepper.capped_steps();
+  o["steps_with_widened_alert"] = stepper.detection_diagnostics().steps_widened;
+  o["max_alert_distance_over_d"] = value(stepper.detection_diagnostics().max_alert / p_.sample.mean_diameter);
+  o["missed_contacts"]      = stepper.detection_diagnostics().missed_contacts;
+  o["steps_with_missed_contacts"] = stepper.detection_diagnostics().steps_missed;
+  o["max_missed_depth_over_d"]    = value(stepper.detection_diagnostics().max_missed_depth / p_.sample.mean_diameter);
   o["step_cuts"]            = stepper.step_cuts();
   o["newton_iterations"]    = stepper.total_newton_iterations();
   o["factorisations"]       = stepper.total_factorisations();
@@ -287,6 +292,7 @@ void RunOutput::finish(const std::vector<StableState> &states, const Scene &scen
                 "done: %lu steps in %.2f s (detection %.2f s, NLGS %.2f s, %lu steps at the sweep cap)\n", stepper.steps(),
                 wall_time, t.detection, t.nlgs, stepper.capped_steps());
   log() << line;
+  warn_detection(stepper);
   plot("plot_compaction.py", "phi_P.png, Z_phi.png");
   log() << "results: " << dir_ << "/compaction.csv, summary.json" << (p_.snapshots ? ", snapshots.pvd (ParaView)" : "")
         << "\n";
@@ -359,6 +365,20 @@ void RunOutput::record(const CalibrationState &state, const Scene &scene, const 
               stepper);
 }
 
+void RunOutput::warn_detection(const MoreauJean &stepper)
+{
+  const DetectionDiagnostics &d = stepper.detection_diagnostics();
+  if (d.missed_contacts == 0)
+    return;
+  char line[400];
+  std::snprintf(line, sizeof line,
+                "warning: %lu contacts in %lu steps were penetrating when first detected (up to %.2e d): they closed "
+                "by more than the alert distance within a step. Raise 'Time stepping/Alert distance' or lower "
+                "'Time step' (docs/accuracy_vs_cost.md, \"Rigid compaction: time step\")\n",
+                d.missed_contacts, d.steps_missed, d.max_missed_depth / p_.sample.mean_diameter);
+  log() << line;
+}
+
 void RunOutput::finish(const std::vector<CalibrationState> &states, const Scene &scene, const MoreauJean &stepper,
                        double wall_time)
 {
@@ -369,6 +389,7 @@ void RunOutput::finish(const std::vector<CalibrationState> &states, const Scene 
   std::snprintf(line, sizeof line, "done: %lu steps, %lu step cuts, %.2f s (FE %.2f s, NLGS %.2f s)\n", stepper.steps(),
                 stepper.step_cuts(), wall_time, stepper.timings().fe, stepper.timings().nlgs);
   log() << line;
+  warn_detection(stepper);
   plot("plot_calibration.py", "calibration.png");
   log() << "results: " << dir_ << "/calibration.csv, summary.json (Eq. 5 fit)"
         << (p_.snapshots ? ", snapshots.pvd (ParaView)" : "") << "\n";

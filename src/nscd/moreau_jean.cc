@@ -237,6 +237,22 @@ void carry_impulses(std::vector<C> &now, const std::vector<C> &before, bool fric
         }
     }
 }
+/// Contacts of `now` with a negative gap whose key is not in `before` (both sorted by key, as
+/// carry_impulses reads them); the deepest penetration among them goes into depth.
+template <class C>
+unsigned long count_missed(const std::vector<C> &now, const std::vector<C> &before, double &depth)
+{
+  unsigned long n = 0;
+  auto          p = before.begin();
+  for (const C &c : now)
+    {
+      while (p != before.end() && p->key() < c.key())
+        ++p;
+      if (c.gap < 0. && !(p != before.end() && p->key() == c.key()))
+        ++n, depth = std::max(depth, -c.gap);
+    }
+  return n;
+}
 } // namespace
 
 void MoreauJean::warm_start()
@@ -260,14 +276,39 @@ SolverReport MoreauJean::attempt(double h)
   });
 
   const auto t1 = Clock::now();
+  // The alert distance of this step: at least what two bodies can close within it.
+  double alert = time_.alert;
+  if (time_.adaptive_alert && alert > 0.)
+    {
+      double v2 = 0.;
+      const std::vector<Vec3> &v0 = rigid_.previous_velocity();
+      for (std::size_t b = 0; b < scene_.v.size(); ++b)
+        v2 = std::max({v2, scene_.v[b].head<2>().squaredNorm(), b < v0.size() ? v0[b].head<2>().squaredNorm() : 0.});
+      for (const DeformableGrain &g : scene_.deformable)
+        for (Eigen::Index a = 0; a + 1 < g.v.size(); a += 2)
+          v2 = std::max(v2, g.v(a) * g.v(a) + g.v(a + 1) * g.v(a + 1));
+      const double closing = 2. * h * std::sqrt(v2);
+      if (closing > alert)
+        alert = closing, ++detection_diag_.steps_widened;
+    }
+  detection_diag_.max_alert = std::max(detection_diag_.max_alert, alert);
+  detector_.set_alert_distance(alert);
   previous_.swap(contacts_);
   detector_.detect(scene_, contacts_);
   node_previous_.swap(node_contacts_);
   if (G > 0)
-    detect_node_contacts(scene_, time_.alert, node_contacts_);
+    detect_node_contacts(scene_, alert, node_contacts_);
   else
     node_contacts_.clear();
   timings_.detection += seconds_since(t1);
+  {
+    // Contacts penetrating when first detected: the last step did not have them (DetectionDiagnostics).
+    unsigned long missed = 0;
+    missed += count_missed(contacts_, previous_, detection_diag_.max_missed_depth);
+    missed += count_missed(node_contacts_, node_previous_, detection_diag_.max_missed_depth);
+    detection_diag_.missed_contacts += missed;
+    detection_diag_.steps_missed += missed > 0;
+  }
 
   if (G > 0)
     update_segment_frames(v_n, h, 0.5);
@@ -553,6 +594,7 @@ void MoreauJean::save_state(BinaryOut &out) const
     out.put(timings_);
   out.put(last_h_); // format 4: the warm start's impulses are of a step of this length
   out.put(std::int32_t(blocker_));
+  out.put(detection_diag_); // format 7
   // The warm start of the next step needs the keys and impulses of this step's contacts only.
   out.put(std::uint64_t(contacts_.size()));
   for (const Contact &c : contacts_)
@@ -601,6 +643,7 @@ void MoreauJean::load_state(BinaryIn &in)
   in.get(timings_);
   in.get(last_h_);
   blocker_ = in.get<std::int32_t>();
+  in.get(detection_diag_);
   if (blocker_ < -1 || blocker_ >= int(scene_.deformable.size()))
     throw InputError(in.source() + ": corrupt step state");
   else // the substep the saved step ended with, unless its level was relaxed just after it

@@ -16,6 +16,7 @@ public:
   explicit ContactDetector(double alert_distance) : alert_(alert_distance) {}
   void   detect(const Scene &scene, std::vector<Contact> &out);
   double alert_distance() const { return alert_; }
+  void   set_alert_distance(double a) { alert_ = a; }
 
 private:
   double                alert_;

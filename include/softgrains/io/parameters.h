@@ -45,6 +45,7 @@ struct RunParameters
   CompactionSettings compaction;
   bool               rigid_preparation = false; ///< Compaction/Preparation = rigid
   double             preparation_kinetic_factor = 1.; ///< Compaction/Preparation kinetic energy factor
+  double             preparation_time_step      = 0.; ///< Compaction/Preparation time step (0: Time step)
   ObservableSettings observables;
 
   std::string output_directory;

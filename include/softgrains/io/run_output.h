@@ -59,6 +59,8 @@ private:
   std::string calibration_csv() const;
   std::string calibration_json(const Scene &scene, const MoreauJean &stepper, double wall_time, bool final) const;
   void        plot(const char *script, const char *outputs);
+  /// The log's warning when the detection may have missed contacts (DetectionDiagnostics).
+  void        warn_detection(const MoreauJean &stepper);
   /// The files of one recorded state: CSV and JSON (atomically), snapshot if asked for.
   void        write_state(const char *csv_name, const std::string &csv_text, const std::string &json_text,
                           const Scene &scene, const MoreauJean &stepper);

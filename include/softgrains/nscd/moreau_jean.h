@@ -22,6 +22,10 @@ struct TimeSettings
   double h     = 1e-5; ///< time step, s
   double theta = 1.;   ///< theta of the Moreau–Jean scheme, in [0.5, 1]
   double alert = 0.;   ///< alert distance of the detection, m
+  /// Widen a step's alert distance to 2 h v_max when the bodies move fast enough to close by
+  /// more than `alert` within it (v_max: the largest body or boundary-node speed, at the step's
+  /// start and after the external forces), so that no contact is missed however long the step.
+  bool adaptive_alert = true;
 };
 
 /// Which iteration matrix K^ = M + h^2 theta^2 K_t the Newton loop of a step uses. Every
@@ -49,6 +53,21 @@ struct NewtonSettings
   /// alpha = 1, 4, 16, ... up to this bound, before cutting the step (0: cut at once).
   double max_shift = 0.;
   IterationMatrix matrix = IterationMatrix::every_iteration;
+};
+
+/// Whether the detection saw every contact. A pair enters the contact problem of a step only
+/// if it is within the alert distance at the step's start; a pair that closes by more than
+/// that within one step meets without having been in the problem, and the next step finds it
+/// penetrating. Such "missed" contacts (penetrating when first detected) are what limits the
+/// step of a rigid quasi-static compaction (docs/accuracy_vs_cost.md, "Rigid compaction: time
+/// step"); the next step pushes them apart again.
+struct DetectionDiagnostics
+{
+  unsigned long steps_widened = 0;  ///< steps whose alert distance was widened (TimeSettings::adaptive_alert)
+  double        max_alert     = 0.; ///< the widest alert distance used, m
+  unsigned long missed_contacts = 0;  ///< contacts penetrating when first detected, over all steps
+  unsigned long steps_missed    = 0;  ///< steps that had any
+  double        max_missed_depth = 0.; ///< deepest such penetration, m
 };
 
 struct StepTimings
@@ -113,6 +132,7 @@ public:
   unsigned long               steps() const { return n_steps_; }
   const TimeSettings         &settings() const { return time_; }
   const StepTimings          &timings() const { return timings_; }
+  const DetectionDiagnostics &detection_diagnostics() const { return detection_diag_; }
   bool                        friction() const { return effects_.friction; }
   /// Steps whose NLGS hit the sweep cap so far (reported by the drivers).
   unsigned long               capped_steps() const { return capped_; }
@@ -161,5 +181,6 @@ private:
   unsigned long        n_steps_ = 0, capped_ = 0, total_sweeps_ = 0, total_updates_ = 0, total_newton_its_ = 0;
   unsigned long        total_factorisations_ = 0;
   StepTimings          timings_;
+  DetectionDiagnostics detection_diag_;
 };
 } // namespace softgrains

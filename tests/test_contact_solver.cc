@@ -1,0 +1,177 @@
+// The contact solver and the detection around it (issue #20), against independent references:
+//  * over-relaxation does not move the solution: a frictionless and a frictional column of
+//    disks under gravity carry the weight above each contact (statics), to the solver
+//    tolerance, for omega = 0.7, 1 and 1.5;
+//  * a capped solve is reported, never silent: with a sweep cap far below what the problem
+//    needs, the report says not converged and the stepper counts the step;
+//  * the adaptive alert distance: at a step long enough that bodies close by far more than the
+//    alert distance, the fixed distance misses contacts (found penetrating when first detected,
+//    the reference: geometry) and the adaptive one misses none and keeps penetrations at the
+//    solver's round-off level (theta = 1 leaves none by construction);
+//  * 2D jamming of 1000 frictionless bidisperse disks (50:50, ratio 1.4) at a long step:
+//    bulk phi_J = 0.84 +- 0.005 (O'Hern et al. PRE 68, 011306 (2003): 0.842 for large N) and
+//    isostatic bulk Z* = 4 within 0.05 (Henkes et al. arXiv 0907.3451). The 0.05 is what the
+//    measurement shows at this protocol (3.96-4.00 over three seeds, docs/accuracy_vs_cost.md,
+//    "Rigid compaction: time step"); the long step is what makes this test cheap.
+#include <softgrains/drivers/compaction_driver.h>
+#include <softgrains/nscd/moreau_jean.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+
+using namespace softgrains;
+
+namespace
+{
+/// n disks stacked under gravity on a floor between two frictionless side walls, brought to
+/// rest; returns the largest |f / supported weight - 1| over the floor and the pairs, and the
+/// largest side-wall and tangential force over the disk weight (test_rigid_column's statics).
+struct ColumnErrors
+{
+  double normal = 0., side = 0., tangential = 0.;
+  unsigned seen = 0;
+};
+ColumnErrors column(double mu, double omega, unsigned n = 8)
+{
+  const double R = 1e-3, g = 9.81, gap = 1e-5;
+  Scene        s;
+  s.materials = MaterialTable({Material{1000., mu}}, FrictionRule::geometric, 0.);
+  s.gravity   = Vec2(0., -g);
+  for (unsigned k = 0; k < n; ++k)
+    s.add_grain(k, Vec2(0., R + gap + k * (2. * R + gap)), R, 0);
+  Wall floor, left, right;
+  floor.normal = Vec2(0., 1.);
+  left.normal  = Vec2(1., 0.);
+  right.normal = Vec2(-1., 0.);
+  s.add_wall(floor, Vec2(0., 0.));
+  s.add_wall(left, Vec2(-R * 1.001, 0.));
+  s.add_wall(right, Vec2(R * 1.001, 0.));
+  s.finalize();
+  NlgsSettings ns{1e-10, 1e-10, 20000};
+  ns.relaxation  = omega;
+  const double h = 1e-4;
+  MoreauJean   mj(s, TimeSettings{h, 1., 0.1 * R}, ns);
+  for (int k = 0; k < 1000; ++k)
+    mj.step();
+  EXPECT_EQ(mj.capped_steps(), 0u);
+  const double mg = s.mass[0] * g;
+  ColumnErrors e;
+  for (const Contact &c : mj.contacts())
+    {
+      const double f = c.rn / h;
+      e.tangential   = std::max(e.tangential, std::abs(c.rt / h) / mg);
+      if (c.b == s.wall_body(0))
+        e.normal = std::max(e.normal, std::abs(f / (n * mg) - 1.)), ++e.seen;
+      else if (s.is_wall(c.b))
+        e.side = std::max(e.side, f / mg);
+      else
+        e.normal = std::max(e.normal, std::abs(f / ((n - 1 - std::min(c.a, c.b)) * mg) - 1.)), ++e.seen;
+    }
+  return e;
+}
+
+/// Bidisperse disks compacted at P/E = 1e-4 with the step h; ramp and hold window of 0.01 s.
+struct Compacted
+{
+  StableState          state;
+  DetectionDiagnostics detection;
+};
+Compacted compact(unsigned n, double h, bool adaptive, unsigned seed)
+{
+  SampleSpec spec;
+  spec.n_grains       = n;
+  spec.distribution   = SizeDistribution::bidisperse;
+  spec.diameter_ratio = 1.4;
+  spec.seed           = seed;
+  const DiskSample sample = deposit(spec);
+  Scene            s;
+  s.materials = MaterialTable({Material{1000., 0.}}, FrictionRule::geometric, 0.);
+  double m    = 0.;
+  for (unsigned i = 0; i < n; ++i)
+    s.add_grain(i, sample.centres[i], sample.radii[i], 0), m += 1000. * M_PI * sample.radii[i] * sample.radii[i];
+  add_box_walls(s, sample.width, sample.height, WallMode::force, m / std::sqrt(double(n)));
+  s.finalize();
+  TimeSettings ts{h, 1., 0.05 * spec.mean_diameter};
+  ts.adaptive_alert = adaptive;
+  MoreauJean         mj(s, ts, NlgsSettings{1e-4, 1e-3, 3000});
+  CompactionSettings cs;
+  cs.levels         = {1e-4};
+  cs.young_modulus  = 1e7;
+  cs.ramp_steps     = unsigned(std::lround(0.01 / h));
+  cs.hold_window    = cs.ramp_steps;
+  cs.max_level_steps = 200 * cs.hold_window;
+  cs.progress_every = 0;
+  ObservableSettings os;
+  os.mean_diameter = spec.mean_diameter;
+  CompactionDriver drv(s, mj, cs, os, std::cout);
+  const auto       st = drv.run();
+  const auto      &d  = mj.detection_diagnostics();
+  std::printf("N %u h %.1e adaptive %d: %lu steps, phi_bulk %.5f, Z*_bulk %.3f, max penetration %.2e d, missed %lu "
+              "(deepest %.2e d), widened %lu steps (to %.2f d)\n",
+              n, h, int(adaptive), mj.steps(), st.back().obs.phi_bulk, st.back().obs.Z_star_bulk,
+              st.back().obs.max_penetration / spec.mean_diameter, d.missed_contacts, d.max_missed_depth / spec.mean_diameter,
+              d.steps_widened, d.max_alert / spec.mean_diameter);
+  return {st.back(), d};
+}
+} // namespace
+
+TEST(ContactSolver, RelaxationKeepsTheStaticForces)
+{
+  for (const double mu : {0., 0.5})
+    for (const double omega : {0.7, 1., 1.5})
+      {
+        const ColumnErrors e = column(mu, omega);
+        std::printf("column mu %.1f omega %.1f: normal %.2e, side wall %.2e, tangential %.2e (relative)\n", mu, omega,
+                    e.normal, e.side, e.tangential);
+        EXPECT_EQ(e.seen, 8u);
+        EXPECT_LT(e.normal, 1e-8) << "mu " << mu << " omega " << omega;
+        EXPECT_LT(e.side, 1e-8);
+        EXPECT_LT(e.tangential, 1e-8);
+      }
+}
+
+TEST(ContactSolver, CappedSolveIsReported)
+{
+  SampleSpec spec;
+  spec.n_grains = 200;
+  const DiskSample sample = deposit(spec);
+  Scene            s;
+  s.materials = MaterialTable({Material{1000., 0.4}}, FrictionRule::geometric, 0.);
+  s.gravity   = Vec2(0., -9.81);
+  for (unsigned i = 0; i < spec.n_grains; ++i)
+    s.add_grain(i, sample.centres[i], sample.radii[i], 0);
+  add_box_walls(s, sample.width, sample.height, WallMode::fixed, 1.);
+  s.finalize();
+  MoreauJean   mj(s, TimeSettings{1e-4, 1., 0.05e-3}, NlgsSettings{1e-12, 1e-12, 3});
+  SolverReport last;
+  for (int k = 0; k < 300; ++k)
+    last = mj.step();
+  EXPECT_FALSE(last.converged);
+  EXPECT_EQ(last.sweeps, 3u);
+  EXPECT_GT(last.quad_norm, 1e-12);
+  EXPECT_GT(mj.capped_steps(), 100u);
+}
+
+TEST(ContactSolver, AdaptiveAlertMissesNoContact)
+{
+  // h = 4e-4 s is 0.4 d sqrt(rho / P): walls and grains close by up to ~0.9 d per step in the
+  // collapse of the deposit, 18 times the 0.05 d alert distance.
+  const Compacted fixed = compact(300, 4e-4, false, 3), adaptive = compact(300, 4e-4, true, 3);
+  EXPECT_GT(fixed.detection.missed_contacts, 0u) << "the hazard the adaptive distance removes";
+  EXPECT_EQ(adaptive.detection.missed_contacts, 0u);
+  EXPECT_GT(adaptive.detection.steps_widened, 0u);
+  EXPECT_TRUE(adaptive.state.stable);
+  EXPECT_LT(adaptive.state.obs.max_penetration, 1e-3 * 1e-3);
+}
+
+TEST(ContactSolver, FrictionlessJammingIsIsostatic)
+{
+  const Compacted c = compact(1000, 4e-4, true, 11);
+  EXPECT_TRUE(c.state.stable);
+  EXPECT_EQ(c.detection.missed_contacts, 0u);
+  EXPECT_GE(c.state.obs.phi_bulk, 0.835);
+  EXPECT_LE(c.state.obs.phi_bulk, 0.845);
+  EXPECT_NEAR(c.state.obs.Z_star_bulk, 4., 0.05);
+}
