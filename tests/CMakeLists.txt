@@ -34,6 +34,9 @@ foreach(t ${SOFTGRAINS_TESTS})
   # the same cores only wait for each other. The thread test sets its own count.
   set_tests_properties(${t} PROPERTIES LABELS "unit" ENVIRONMENT "OMP_NUM_THREADS=1")
 endforeach()
+# contact_solver runs one case on two threads beside the other tests: threads that sleep rather
+# than spin while they wait for each other.
+set_tests_properties(contact_solver PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")
 
 # Bad input: each case must exit with code 1 and a message naming the file and the parameter.
 function(bad_input name regex)

@@ -8,6 +8,9 @@
 //    alert distance, the fixed distance misses contacts (found penetrating when first detected,
 //    the reference: geometry) and the adaptive one misses none and keeps penetrations at the
 //    solver's round-off level (theta = 1 leaves none by construction);
+//  * the coloured ordering's result does not depend on the thread count: one and two threads
+//    give the same stable state bit for bit (the sums of the convergence norms go by fixed
+//    chunks);
 //  * 2D jamming of 1000 frictionless bidisperse disks (50:50, ratio 1.4) at a long step:
 //    bulk phi_J = 0.84 +- 0.005 (O'Hern et al. PRE 68, 011306 (2003): 0.842 for large N) and
 //    isostatic bulk Z* = 4 within 0.05 (Henkes et al. arXiv 0907.3451). The 0.05 is what the
@@ -20,6 +23,7 @@
 
 #include <cmath>
 #include <iostream>
+#include <omp.h>
 
 using namespace softgrains;
 
@@ -78,7 +82,7 @@ struct Compacted
   StableState          state;
   DetectionDiagnostics detection;
 };
-Compacted compact(unsigned n, double h, bool adaptive, unsigned seed)
+Compacted compact(unsigned n, double h, bool adaptive, unsigned seed, bool coloured = false)
 {
   SampleSpec spec;
   spec.n_grains       = n;
@@ -95,7 +99,9 @@ Compacted compact(unsigned n, double h, bool adaptive, unsigned seed)
   s.finalize();
   TimeSettings ts{h, 1., 0.05 * spec.mean_diameter};
   ts.adaptive_alert = adaptive;
-  MoreauJean         mj(s, ts, NlgsSettings{1e-4, 1e-3, 3000});
+  NlgsSettings ns{1e-4, 1e-3, 3000};
+  ns.coloured = coloured;
+  MoreauJean         mj(s, ts, ns);
   CompactionSettings cs;
   cs.levels         = {1e-4};
   cs.young_modulus  = 1e7;
@@ -174,4 +180,19 @@ TEST(ContactSolver, FrictionlessJammingIsIsostatic)
   EXPECT_GE(c.state.obs.phi_bulk, 0.835);
   EXPECT_LE(c.state.obs.phi_bulk, 0.845);
   EXPECT_NEAR(c.state.obs.Z_star_bulk, 4., 0.05);
+}
+
+TEST(ContactSolver, ColouredOrderingIndependentOfThreads)
+{
+  omp_set_num_threads(1);
+  const Compacted one = compact(600, 4e-4, true, 5, true);
+  omp_set_num_threads(2);
+  const Compacted two = compact(600, 4e-4, true, 5, true);
+  omp_set_num_threads(1);
+  EXPECT_EQ(one.state.step, two.state.step);
+  EXPECT_EQ(one.state.obs.phi, two.state.obs.phi);
+  EXPECT_EQ(one.state.obs.Z_star, two.state.obs.Z_star);
+  EXPECT_EQ(one.state.obs.P_sigma, two.state.obs.P_sigma);
+  EXPECT_EQ(one.state.nlgs.sweeps, two.state.nlgs.sweeps);
+  EXPECT_TRUE(one.state.stable);
 }

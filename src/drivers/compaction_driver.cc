@@ -150,7 +150,10 @@ std::vector<StableState> CompactionDriver::run(const std::function<void(const St
                             stepper_.contacts().size() + stepper_.node_contacts().size(), pr.rep.sweeps,
                             pr.rep.converged ? "" : " (sweep cap)", stepper_.last_step_size(), stepper_.step_cuts(),
                             wall());
-              log_ << line << std::flush;
+              log_ << line;
+              if (!pr.reason.empty() && n > settings_.ramp_steps)
+                log_ << "  last stability check: " << pr.reason << "\n";
+              log_ << std::flush;
             }
           if (n >= settings_.ramp_steps && (n - settings_.ramp_steps) % settings_.hold_window == 0 &&
               n > settings_.ramp_steps)

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <iostream>
 #include <numeric>
+#include <type_traits>
 
 #include <deal.II/base/parameter_handler.h>
 
@@ -27,6 +28,11 @@ struct SweepNorms
     sum_r2 += r2;
     sum_r += std::sqrt(r2);
     active += (rn > 0.);
+  }
+  void merge(const SweepNorms &o)
+  {
+    sum_dr2 += o.sum_dr2, sum_r2 += o.sum_r2, sum_r += o.sum_r, max_dr = std::max(max_dr, o.max_dr);
+    active += o.active;
   }
   /// Frictionless update: no tangential part, no square root.
   void add_normal(double dn, double rn)
@@ -52,10 +58,11 @@ inline double relax_normal(double omega, double rn_old, double rn)
 }
 
 template <bool Friction, bool Relax>
-void sweep(std::vector<Contact> &contacts, std::vector<Vec3> &v, SweepNorms &s, double omega)
+void sweep_range(Contact *first, Contact *last, std::vector<Vec3> &v, SweepNorms &s, double omega)
 {
-  for (Contact &c : contacts)
+  for (Contact *it = first; it != last; ++it)
     {
+      Contact &c = *it;
       Vec3 &va = v[c.a];
       Vec3 &vb = v[c.b];
       if constexpr (Friction)
@@ -93,6 +100,92 @@ void sweep(std::vector<Contact> &contacts, std::vector<Vec3> &v, SweepNorms &s, 
           s.add_normal(dn, rn);
         }
     }
+}
+
+template <bool Friction, bool Relax>
+void sweep(std::vector<Contact> &contacts, std::vector<Vec3> &v, SweepNorms &s, double omega)
+{
+  sweep_range<Friction, Relax>(contacts.data(), contacts.data() + contacts.size(), v, s, omega);
+}
+
+/// Contacts grouped by colour: no two contacts of a colour share a body, so a colour's updates
+/// are independent and run in parallel; contacts on a body with many of them (a wall) and any
+/// beyond 64 colours form a last group swept serially. Built greedily in detection order.
+struct Colouring
+{
+  std::vector<std::uint32_t> order;  ///< contact indices, colour by colour, the serial group last
+  std::vector<std::size_t>   start;  ///< start[k]: first position of colour k; start.back(): the serial group
+  std::vector<std::size_t>   chunk0; ///< first chunk of each colour (fixed chunks: thread-independent sums)
+  std::size_t                chunks = 0;
+};
+constexpr std::size_t kChunk         = 256;
+constexpr unsigned    kSharedContacts = 16; ///< a body with more contacts than this is swept serially
+
+Colouring colour(const std::vector<Contact> &contacts)
+{
+  std::uint32_t n_bodies = 0;
+  for (const Contact &c : contacts)
+    n_bodies = std::max({n_bodies, c.a + 1, c.b + 1});
+  std::vector<unsigned> degree(n_bodies, 0);
+  for (const Contact &c : contacts)
+    ++degree[c.a], ++degree[c.b];
+  std::vector<std::uint64_t> used(n_bodies, 0);
+  std::vector<int>           col(contacts.size(), -1);
+  int                        n_col = 0;
+  for (std::size_t i = 0; i < contacts.size(); ++i)
+    {
+      const Contact &c = contacts[i];
+      if (degree[c.a] > kSharedContacts || degree[c.b] > kSharedContacts)
+        continue;
+      const std::uint64_t taken = used[c.a] | used[c.b];
+      if (taken == ~std::uint64_t(0))
+        continue;
+      const int k = __builtin_ctzll(~taken);
+      used[c.a] |= std::uint64_t(1) << k, used[c.b] |= std::uint64_t(1) << k;
+      col[i] = k, n_col = std::max(n_col, k + 1);
+    }
+  Colouring out;
+  out.start.assign(n_col + 1, 0);
+  for (const int k : col)
+    if (k >= 0)
+      ++out.start[k + 1];
+  for (int k = 0; k < n_col; ++k)
+    out.start[k + 1] += out.start[k];
+  out.order.resize(contacts.size());
+  std::vector<std::size_t> fill(out.start.begin(), out.start.end() - 1);
+  std::size_t              serial = out.start.back();
+  for (std::size_t i = 0; i < contacts.size(); ++i)
+    out.order[col[i] >= 0 ? fill[col[i]]++ : serial++] = std::uint32_t(i);
+  out.chunk0.resize(n_col);
+  for (int k = 0; k < n_col; ++k)
+    out.chunk0[k] = out.chunks, out.chunks += (out.start[k + 1] - out.start[k] + kChunk - 1) / kChunk;
+  return out;
+}
+
+/// One sweep of contacts stored in colour order (Colouring::order applied): each colour in
+/// parallel over fixed chunks, then the serial group. The norms are summed chunk by chunk in
+/// a fixed order, so the result does not depend on the number of threads.
+template <bool Friction, bool Relax>
+void coloured_sweep(std::vector<Contact> &w, const Colouring &col, std::vector<Vec3> &v, SweepNorms &s, double omega,
+                    std::vector<SweepNorms> &chunk)
+{
+  chunk.assign(col.chunks, SweepNorms());
+  const std::size_t n_col = col.chunk0.size();
+#pragma omp parallel if (w.size() >= 4 * kChunk)
+  for (std::size_t k = 0; k < n_col; ++k)
+    {
+      const std::size_t b = col.start[k], e = col.start[k + 1];
+      const long        n = long((e - b + kChunk - 1) / kChunk);
+#pragma omp for schedule(static)
+      for (long q = 0; q < n; ++q)
+        {
+          Contact *first = w.data() + b + std::size_t(q) * kChunk;
+          sweep_range<Friction, Relax>(first, std::min(first + kChunk, w.data() + e), v, chunk[col.chunk0[k] + q], omega);
+        }
+    }
+  for (const SweepNorms &c : chunk)
+    s.merge(c);
+  sweep_range<Friction, Relax>(w.data() + col.start.back(), w.data() + w.size(), v, s, omega);
 }
 
 /// A frictionless mutual pair (c, m) solved as one 2x2 problem (solve_signorini_pair), so that
@@ -229,6 +322,29 @@ SolverReport NlgsSolver::solve(std::vector<Contact> &contacts, std::vector<NodeC
   // contacts, from their impulses over the last three sweeps (snapshots only then: no cost otherwise).
   static const bool debug = std::getenv("SOFTGRAINS_DEBUG_NLGS") != nullptr;
   std::vector<double> r2, r1; // rn two sweeps and one sweep before the last
+  // Coloured ordering: the rigid contacts are swept in a copy stored colour by colour, copied
+  // back at the end (the list stays in detection order for the warm start).
+  const bool              coloured = settings_.coloured && !contacts.empty();
+  Colouring               col;
+  std::vector<Contact>    work;
+  std::vector<SweepNorms> chunk;
+  if (coloured)
+    {
+      col = colour(contacts);
+      work.resize(contacts.size());
+      for (std::size_t p = 0; p < col.order.size(); ++p)
+        work[p] = contacts[col.order[p]];
+    }
+  std::vector<Contact> &rigid = coloured ? work : contacts;
+  auto rigid_sweep = [&](auto friction_tag, auto relax_tag, SweepNorms &s, double w) {
+    constexpr bool F = decltype(friction_tag)::value, R = decltype(relax_tag)::value;
+    if (coloured)
+      coloured_sweep<F, R>(rigid, col, v, s, w, chunk);
+    else
+      sweep<F, R>(rigid, v, s, w);
+  };
+  using T = std::true_type;
+  using N = std::false_type;
   for (rep.sweeps = 1; rep.sweeps <= settings_.max_sweeps; ++rep.sweeps)
     {
       if (debug && rep.sweeps + 2 >= settings_.max_sweeps)
@@ -243,14 +359,14 @@ SolverReport NlgsSolver::solve(std::vector<Contact> &contacts, std::vector<NodeC
       if (w != 1.)
         {
           if (friction)
-            sweep<true, true>(contacts, v, s, w), sweep<true, true>(node_contacts, v, blocks, s, settings_.mutual_pairs, w);
+            rigid_sweep(T(), T(), s, w), sweep<true, true>(node_contacts, v, blocks, s, settings_.mutual_pairs, w);
           else
-            sweep<false, true>(contacts, v, s, w), sweep<false, true>(node_contacts, v, blocks, s, settings_.mutual_pairs, w);
+            rigid_sweep(N(), T(), s, w), sweep<false, true>(node_contacts, v, blocks, s, settings_.mutual_pairs, w);
         }
       else if (friction)
-        sweep<true, false>(contacts, v, s, w), sweep<true, false>(node_contacts, v, blocks, s, settings_.mutual_pairs, w);
+        rigid_sweep(T(), N(), s, w), sweep<true, false>(node_contacts, v, blocks, s, settings_.mutual_pairs, w);
       else
-        sweep<false, false>(contacts, v, s, w), sweep<false, false>(node_contacts, v, blocks, s, settings_.mutual_pairs, w);
+        rigid_sweep(N(), N(), s, w), sweep<false, false>(node_contacts, v, blocks, s, settings_.mutual_pairs, w);
       s.max_dr = std::sqrt(s.max_dr);
       if (s.sum_r2 == 0.)
         {
@@ -274,6 +390,9 @@ SolverReport NlgsSolver::solve(std::vector<Contact> &contacts, std::vector<NodeC
         }
     }
   rep.sweeps = std::min(rep.sweeps, settings_.max_sweeps);
+  if (coloured)
+    for (std::size_t p = 0; p < col.order.size(); ++p)
+      contacts[col.order[p]] = work[p];
   if (debug && !rep.converged && !node_contacts.empty() && r2.size() == node_contacts.size())
     print_capped_call(node_contacts, r2, r1, rep, settings_.max_tolerance);
   return rep;
@@ -292,6 +411,12 @@ void NlgsSolver::declare_parameters(dealii::ParameterHandler &prm)
                     "Without friction, solve each mutual node-to-segment pair of two deformable grains as one "
                     "2x2 problem (true) or each contact on its own (false: same solution, many more sweeps; "
                     "for comparisons). No effect with friction (docs/design.md, \"Mutual node-to-segment pairs\").");
+  prm.declare_entry("Ordering", "detection", Patterns::Selection("detection|colours"),
+                    "Order of the NLGS updates of rigid contacts. detection: the detection's order, serial (the "
+                    "reference). colours: grouped so that no two contacts of a group share a body, each group "
+                    "updated in parallel with the OpenMP threads ('Threads'); contacts on walls serially after "
+                    "them. The result does not depend on the thread count, but differs from 'detection' by the "
+                    "order (another path to the same tolerance). Node contacts of deformable grains stay serial.");
   prm.declare_entry("Relaxation", "1", Patterns::Double(0., 2.),
                     "Over-relaxation omega of the NLGS, in (0, 2): each update r + omega (r_local - r) projected "
                     "into the cone; 1 = plain NLGS. Same converged solution, fewer sweeps without friction "
@@ -306,6 +431,7 @@ NlgsSettings NlgsSolver::parse_parameters(dealii::ParameterHandler &prm)
   s.max_sweeps    = prm.get_integer("Maximum sweeps");
   s.mutual_pairs  = prm.get_bool("Mutual pairs");
   s.relaxation    = prm.get_double("Relaxation");
+  s.coloured      = prm.get("Ordering") == "colours";
   if (!(s.tolerance > 0.) || !(s.max_tolerance > 0.))
     throw InputError("subsection Contact solver, parameters 'Tolerance' and 'Maximum norm tolerance': must be > 0");
   if (!(s.relaxation > 0. && s.relaxation < 2.))

@@ -169,7 +169,7 @@ def read_dump(path):
     return [((x % W), (y % H), r) for x, y, r in disks], W, H
 
 
-def run_lammps(lmp, work, disks, W, H, solid, mu):
+def run_lammps(lmp, work, disks, W, H, solid, mu, phi_only=False):
     data = os.path.join(work, "lammps.data")
     write_lammps_data(data, disks, W, H)
     kn = 1e4 * P
@@ -188,7 +188,7 @@ def run_lammps(lmp, work, disks, W, H, solid, mu):
     vars_ = {"data": data, "P": P, "kn": kn, "gamman": gamman, "gammat": 0.5 * gamman, "mu": mu, "dt": dt,
              "window": window, "maxwin": 60, "dphi": DPHI, "ketol": KE_TOL, "d": D,
              "out": os.path.join(work, "lammps"), "skin": 0.1 * D, "pdamp": pdamp, "modulus": modulus,
-             "solid_area": solid, "rho": RHO}
+             "solid_area": solid, "rho": RHO, "phi_only": int(phi_only)}
     cmd = [lmp, "-in", os.path.join(os.path.dirname(os.path.abspath(__file__)), "lammps_compaction.in"),
            "-log", os.path.join(work, "lammps.log"), "-screen", "none"]
     for k, v in vars_.items():
@@ -283,6 +283,8 @@ def main():
     ap.add_argument("--repeats", type=int, default=1, help="softgrains runs per row (median wall time)")
     ap.add_argument("--set", action="append", default=[], help="softgrains --set override, repeatable")
     ap.add_argument("--no-lammps", action="store_true")
+    ap.add_argument("--lammps-phi-only-from", type=int, default=16000,
+                    help="from this N on, LAMMPS stops at the phi stop (its KE stop takes ~4x longer)")
     ap.add_argument("--softgrains-ke", action="store_true",
                     help="also run softgrains to the KE criterion (frictionless NSCD packings keep KE/PV ~ 3e-7: "
                          "it may run to the step cap)")
@@ -304,7 +306,7 @@ def main():
             s["wall"] = statistics.median(x["wall"] for x in sg)
             ske = (run_softgrains(args.softgrains, work, positions, W, H, mu, args.time_step, args.set, True)
                    if args.softgrains_ke else {"wall": None, "steps": None, "stable": None})
-            lam = run_lammps(lmp, work, disks, W, H, solid, mu) if lmp else {}
+            lam = run_lammps(lmp, work, disks, W, H, solid, mu, n >= args.lammps_phi_only_from) if lmp else {}
             row = {"N": n, "mu": mu, "phi0": solid / (W * H), "label": args.label, "h": args.time_step,
                    "sg_wall": s["wall"], "sg_steps": s["steps"], "sg_sweeps": s["sweeps"], "sg_stable": s["stable"],
                    "sg_capped": s["capped"], "sg_phi_bulk": s["phi_bulk"], "sg_zstar_bulk": s["zstar_bulk"],

@@ -28,6 +28,9 @@ struct NlgsSettings
   unsigned max_sweeps    = 2000;
   bool     mutual_pairs  = true; ///< false: every contact on its own (for comparisons)
   double   relaxation    = 1.;   ///< omega, in (0, 2)
+  /// Rigid contacts swept colour by colour, each colour in parallel (OpenMP); results do not
+  /// depend on the thread count ('Ordering = colours').
+  bool     coloured      = false;
 };
 
 /// Solves the contact problem u = u_free + W r with the exact local law on every contact.
