@@ -19,6 +19,8 @@
 #include <softgrains/drivers/compaction_driver.h>
 #include <softgrains/nscd/moreau_jean.h>
 
+#include "column_scene.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -40,19 +42,7 @@ struct ColumnErrors
 ColumnErrors column(double mu, double omega, unsigned n = 8)
 {
   const double R = 1e-3, g = 9.81, gap = 1e-5;
-  Scene        s;
-  s.materials = MaterialTable({Material{1000., mu}}, FrictionRule::geometric, 0.);
-  s.gravity   = Vec2(0., -g);
-  for (unsigned k = 0; k < n; ++k)
-    s.add_grain(k, Vec2(0., R + gap + k * (2. * R + gap)), R, 0);
-  Wall floor, left, right;
-  floor.normal = Vec2(0., 1.);
-  left.normal  = Vec2(1., 0.);
-  right.normal = Vec2(-1., 0.);
-  s.add_wall(floor, Vec2(0., 0.));
-  s.add_wall(left, Vec2(-R * 1.001, 0.));
-  s.add_wall(right, Vec2(R * 1.001, 0.));
-  s.finalize();
+  Scene        s = column_scene(n, R, g, gap, mu);
   NlgsSettings ns{1e-10, 1e-10, 20000};
   ns.relaxation  = omega;
   const double h = 1e-4;

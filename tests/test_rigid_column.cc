@@ -4,6 +4,8 @@
 // NLGS tolerance 1e-10 with a converged static state).
 #include <softgrains/nscd/moreau_jean.h>
 
+#include "column_scene.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -16,19 +18,7 @@ TEST(RigidColumn, ForcesEqualSupportedWeight)
 {
   const unsigned n = 8;
   const double   R = 1e-3, g = 9.81, gap = 1e-5;
-  Scene          s;
-  s.materials = MaterialTable({Material{1000., 0.}}, FrictionRule::geometric, 0.);
-  s.gravity   = Vec2(0., -g);
-  for (unsigned k = 0; k < n; ++k)
-    s.add_grain(k, Vec2(0., R + gap + k * (2. * R + gap)), R, 0);
-  Wall floor, left, right;
-  floor.normal = Vec2(0., 1.);
-  left.normal  = Vec2(1., 0.);
-  right.normal = Vec2(-1., 0.);
-  s.add_wall(floor, Vec2(0., 0.));
-  s.add_wall(left, Vec2(-R * 1.001, 0.));
-  s.add_wall(right, Vec2(R * 1.001, 0.));
-  s.finalize();
+  Scene          s = column_scene(n, R, g, gap, 0.);
   const double h = 1e-4;
   MoreauJean   mj(s, TimeSettings{h, 0.5, 0.1 * R}, NlgsSettings{1e-10, 1e-10, 10000});
   for (int k = 0; k < 1000; ++k)

@@ -221,36 +221,37 @@ void MoreauJean::update_segment_frames(const std::vector<Eigen::VectorXd> &v, do
 
 namespace
 {
-/// Both lists are sorted by key(): one merge carries the previous impulses over.
-template <class C>
-void carry_impulses(std::vector<C> &now, const std::vector<C> &before, bool friction)
+/// Both lists are sorted by key(): one merge pairs each contact of `now` with its
+/// predecessor in `before`, f(contact, predecessor or nullptr).
+template <class C, class F>
+void match_previous(std::vector<C> &now, const std::vector<C> &before, F &&f)
 {
   auto p = before.begin();
   for (C &c : now)
     {
       while (p != before.end() && p->key() < c.key())
         ++p;
-      if (p != before.end() && p->key() == c.key())
-        {
-          c.rn = p->rn;
-          c.rt = friction ? p->rt : 0.;
-        }
+      f(c, p != before.end() && p->key() == c.key() ? &*p : nullptr);
     }
 }
-/// Contacts of `now` with a negative gap whose key is not in `before` (both sorted by key, as
-/// carry_impulses reads them); the deepest penetration among them goes into depth.
 template <class C>
-unsigned long count_missed(const std::vector<C> &now, const std::vector<C> &before, double &depth)
+void carry_impulses(std::vector<C> &now, const std::vector<C> &before, bool friction)
+{
+  match_previous(now, before, [&](C &c, const C *prev) {
+    if (prev)
+      c.rn = prev->rn, c.rt = friction ? prev->rt : 0.;
+  });
+}
+/// Contacts of `now` with a negative gap that `before` did not have; the deepest penetration
+/// among them goes into depth.
+template <class C>
+unsigned long count_missed(std::vector<C> &now, const std::vector<C> &before, double &depth)
 {
   unsigned long n = 0;
-  auto          p = before.begin();
-  for (const C &c : now)
-    {
-      while (p != before.end() && p->key() < c.key())
-        ++p;
-      if (c.gap < 0. && !(p != before.end() && p->key() == c.key()))
-        ++n, depth = std::max(depth, -c.gap);
-    }
+  match_previous(now, before, [&](const C &c, const C *prev) {
+    if (!prev && c.gap < 0.)
+      ++n, depth = std::max(depth, -c.gap);
+  });
   return n;
 }
 } // namespace
@@ -281,9 +282,10 @@ SolverReport MoreauJean::attempt(double h)
   if (time_.adaptive_alert && alert > 0.)
     {
       double v2 = 0.;
-      const std::vector<Vec3> &v0 = rigid_.previous_velocity();
-      for (std::size_t b = 0; b < scene_.v.size(); ++b)
-        v2 = std::max({v2, scene_.v[b].head<2>().squaredNorm(), b < v0.size() ? v0[b].head<2>().squaredNorm() : 0.});
+      for (const Vec3 &vb : scene_.v) // the free velocity
+        v2 = std::max(v2, vb.head<2>().squaredNorm());
+      for (const Vec3 &vb : rigid_.previous_velocity()) // the step's start
+        v2 = std::max(v2, vb.head<2>().squaredNorm());
       for (const DeformableGrain &g : scene_.deformable)
         for (Eigen::Index a = 0; a + 1 < g.v.size(); a += 2)
           v2 = std::max(v2, g.v(a) * g.v(a) + g.v(a + 1) * g.v(a + 1));
