@@ -30,6 +30,12 @@ add_library(softgrains_lib ${SOFTGRAINS_SOURCES})
 target_include_directories(softgrains_lib PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>
                                                   $<INSTALL_INTERFACE:include>)
 target_link_libraries(softgrains_lib Eigen3::Eigen CGAL::CGAL OpenMP::OpenMP_CXX)
+# CHOLMOD (SuiteSparse, a dependency of Debian's libdeal.ii-dev): the supernodal sparse Cholesky
+# of the contact solver's Newton correction (src/nscd/active_set_newton.cc).
+find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+target_include_directories(softgrains_lib PRIVATE ${CHOLMOD_INCLUDE_DIR})
+target_link_libraries(softgrains_lib ${CHOLMOD_LIBRARY})
 # Eigen's own OpenMP products would split small matrices across threads: off (the threads are
 # over grains).
 target_compile_definitions(softgrains_lib PUBLIC EIGEN_DONT_PARALLELIZE)

@@ -11,6 +11,11 @@
 //  * the coloured ordering's result does not depend on the thread count: one and two threads
 //    give the same stable state bit for bit (the sums of the convergence norms go by fixed
 //    chunks);
+//  * the Newton correction (nlgs-newton) does not move the solution either (the frictionless
+//    column's statics), and it does what it is for: the 1000-disk jamming below reaches the same
+//    kind of state (phi_J, Z* = 4) with several times fewer NLGS sweeps per step than NLGS
+//    alone (measured 44 against 554 at h = 2e-4 s, docs/performance.md; the test asks for 3x,
+//    so only corrections that do nothing or are all rejected fail it);
 //  * 2D jamming of 1000 frictionless bidisperse disks (50:50, ratio 1.4) at a long step:
 //    bulk phi_J = 0.84 +- 0.005 (O'Hern et al. PRE 68, 011306 (2003): 0.842 for large N) and
 //    isostatic bulk Z* = 4 within 0.05 (Henkes et al. arXiv 0907.3451). The 0.05 is what the
@@ -39,12 +44,13 @@ struct ColumnErrors
   double normal = 0., side = 0., tangential = 0.;
   unsigned seen = 0;
 };
-ColumnErrors column(double mu, double omega, unsigned n = 8)
+ColumnErrors column(double mu, double omega, unsigned n = 8, bool newton = false)
 {
   const double R = 1e-3, g = 9.81, gap = 1e-5;
   Scene        s = column_scene(n, R, g, gap, mu);
   NlgsSettings ns{1e-10, 1e-10, 20000};
   ns.relaxation  = omega;
+  ns.newton      = newton;
   const double h = 1e-4;
   MoreauJean   mj(s, TimeSettings{h, 1., 0.1 * R}, ns);
   for (int k = 0; k < 1000; ++k)
@@ -71,8 +77,9 @@ struct Compacted
 {
   StableState          state;
   DetectionDiagnostics detection;
+  double               sweeps_per_step = 0.;
 };
-Compacted compact(unsigned n, double h, bool adaptive, unsigned seed, bool coloured = false)
+Compacted compact(unsigned n, double h, bool adaptive, unsigned seed, bool coloured = false, bool newton = false)
 {
   SampleSpec spec;
   spec.n_grains       = n;
@@ -91,6 +98,7 @@ Compacted compact(unsigned n, double h, bool adaptive, unsigned seed, bool colou
   ts.adaptive_alert = adaptive;
   NlgsSettings ns{1e-4, 1e-3, 3000};
   ns.coloured = coloured;
+  ns.newton   = newton;
   MoreauJean         mj(s, ts, ns);
   CompactionSettings cs;
   cs.levels         = {1e-4};
@@ -104,12 +112,12 @@ Compacted compact(unsigned n, double h, bool adaptive, unsigned seed, bool colou
   CompactionDriver drv(s, mj, cs, os, std::cout);
   const auto       st = drv.run();
   const auto      &d  = mj.detection_diagnostics();
-  std::printf("N %u h %.1e adaptive %d: %lu steps, phi_bulk %.5f, Z*_bulk %.3f, max penetration %.2e d, missed %lu "
+  std::printf("N %u h %.1e adaptive %d newton %d: %.1f sweeps/step, %lu steps, phi_bulk %.5f, Z*_bulk %.3f, max penetration %.2e d, missed %lu "
               "(deepest %.2e d), widened %lu steps (to %.2f d)\n",
-              n, h, int(adaptive), mj.steps(), st.back().obs.phi_bulk, st.back().obs.Z_star_bulk,
+              n, h, int(adaptive), int(newton), double(mj.total_sweeps()) / mj.steps(), mj.steps(), st.back().obs.phi_bulk, st.back().obs.Z_star_bulk,
               st.back().obs.max_penetration / spec.mean_diameter, d.missed_contacts, d.max_missed_depth / spec.mean_diameter,
               d.steps_widened, d.max_alert / spec.mean_diameter);
-  return {st.back(), d};
+  return {st.back(), d, double(mj.total_sweeps()) / mj.steps()};
 }
 } // namespace
 
@@ -162,14 +170,28 @@ TEST(ContactSolver, AdaptiveAlertMissesNoContact)
   EXPECT_LT(adaptive.state.obs.max_penetration, 1e-3 * 1e-3);
 }
 
+TEST(ContactSolver, NewtonCorrectionKeepsTheStaticForces)
+{
+  const ColumnErrors e = column(0., 1., 8, true);
+  std::printf("nlgs-newton column: worst relative error %.2e, side walls %.2e\n", e.normal, e.side);
+  EXPECT_EQ(e.seen, 8u);
+  EXPECT_LT(e.normal, 1e-8);
+  EXPECT_LT(e.side, 1e-8);
+}
+
 TEST(ContactSolver, FrictionlessJammingIsIsostatic)
 {
-  const Compacted c = compact(1000, 4e-4, true, 11);
-  EXPECT_TRUE(c.state.stable);
-  EXPECT_EQ(c.detection.missed_contacts, 0u);
-  EXPECT_GE(c.state.obs.phi_bulk, 0.835);
-  EXPECT_LE(c.state.obs.phi_bulk, 0.845);
-  EXPECT_NEAR(c.state.obs.Z_star_bulk, 4., 0.05);
+  const Compacted plain  = compact(1000, 4e-4, true, 11);
+  const Compacted newton = compact(1000, 4e-4, true, 11, false, true);
+  for (const Compacted *c : {&plain, &newton})
+    {
+      EXPECT_TRUE(c->state.stable);
+      EXPECT_EQ(c->detection.missed_contacts, 0u);
+      EXPECT_GE(c->state.obs.phi_bulk, 0.835);
+      EXPECT_LE(c->state.obs.phi_bulk, 0.845);
+      EXPECT_NEAR(c->state.obs.Z_star_bulk, 4., 0.05);
+    }
+  EXPECT_LT(3. * newton.sweeps_per_step, plain.sweeps_per_step) << "the Newton correction cuts the sweeps";
 }
 
 TEST(ContactSolver, ColouredOrderingIndependentOfThreads)

@@ -19,6 +19,7 @@ struct Method
 
 const Method methods[] = {
   {"nlgs", &NlgsSolver::declare_parameters, &NlgsSolver::create},
+  {"nlgs-newton", &NlgsSolver::declare_newton_parameters, &NlgsSolver::create_newton},
 };
 } // namespace
 
@@ -38,7 +39,10 @@ void declare_contact_solver_parameters(dealii::ParameterHandler &prm)
   prm.enter_subsection("Contact solver");
   prm.declare_entry("Method", methods[0].name, dealii::Patterns::Selection(pattern),
                     "The contact solver: nlgs = nonlinear Gauss-Seidel over the contacts with the exact local "
-                    "Signorini-Coulomb law (the LMGC90 reference; docs/design.md, \"The contact solver\").");
+                    "Signorini-Coulomb law (the LMGC90 reference); nlgs-newton = the same with a Newton "
+                    "correction of the frictionless rigid contacts on their active set every few sweeps (fewer "
+                    "sweeps for large frictionless packings; with friction it is nlgs). docs/design.md, "
+                    "\"The contact solver\".");
   for (const Method &m : methods)
     m.declare(prm);
   prm.leave_subsection();

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <iostream>
 #include <numeric>
@@ -345,8 +346,16 @@ SolverReport NlgsSolver::solve(std::vector<Contact> &contacts, std::vector<NodeC
   };
   using T = std::true_type;
   using N = std::false_type;
+  // nlgs-newton: frictionless rigid contacts get an active-set Newton correction every
+  // `interval` sweeps while the sweeps have not converged.
+  std::unique_ptr<NewtonCorrection> newton;
+  if (settings_.newton && !friction && !rigid.empty())
+    newton = std::make_unique<NewtonCorrection>(settings_.newton_settings);
   for (rep.sweeps = 1; rep.sweeps <= settings_.max_sweeps; ++rep.sweeps)
     {
+      if (newton && rep.sweeps > 1 && (rep.sweeps - 1) % settings_.newton_settings.interval == 0 &&
+          newton->stats().tried < settings_.newton_settings.max_corrections)
+        newton->correct(rigid, v);
       if (debug && rep.sweeps + 2 >= settings_.max_sweeps)
         {
           r2.swap(r1);
@@ -390,6 +399,16 @@ SolverReport NlgsSolver::solve(std::vector<Contact> &contacts, std::vector<NodeC
         }
     }
   rep.sweeps = std::min(rep.sweeps, settings_.max_sweeps);
+  if (newton)
+    {
+      static const bool debug_newton = std::getenv("SOFTGRAINS_DEBUG_CORRECTION") != nullptr;
+      if (debug_newton)
+        std::fprintf(stderr, "solve: %zu contacts, %u sweeps, %u corrections tried, %u accepted, %.2e s\n",
+                     rigid.size(), rep.sweeps, newton->stats().tried, newton->stats().accepted, newton->stats().seconds);
+      newton_stats_.tried += newton->stats().tried;
+      newton_stats_.accepted += newton->stats().accepted;
+      newton_stats_.seconds += newton->stats().seconds;
+    }
   if (coloured)
     for (std::size_t p = 0; p < col.order.size(); ++p)
       contacts[col.order[p]] = work[p];
@@ -421,6 +440,31 @@ void NlgsSolver::declare_parameters(dealii::ParameterHandler &prm)
                     "Over-relaxation omega of the NLGS, in (0, 2): each update r + omega (r_local - r) projected "
                     "into the cone; 1 = plain NLGS. Same converged solution, fewer sweeps without friction "
                     "(docs/performance.md, \"Contact solver\"; with friction above 1.5 it can stall at the cap).");
+}
+
+void NlgsSolver::declare_newton_parameters(dealii::ParameterHandler &prm)
+{
+  namespace Patterns = dealii::Patterns;
+  const NewtonCorrectionSettings d;
+  prm.declare_entry("Newton correction interval", std::to_string(d.interval), Patterns::Integer(1),
+                    "Method nlgs-newton: NLGS sweeps before each Newton correction of the frictionless rigid "
+                    "contacts on their active set (docs/design.md, \"The contact solver\").");
+  prm.declare_entry("Newton corrections per solve", std::to_string(d.max_corrections), Patterns::Integer(0),
+                    "Method nlgs-newton: at most this many corrections per contact solve; plain NLGS after them.");
+  prm.declare_entry("Newton regularisation", "1e-3", Patterns::Double(0., 1.),
+                    "Method nlgs-newton: eps of the factorised W_AA + eps diag(W_AA) (the active Delassus matrix "
+                    "of a hyperstatic contact set is singular) [-].");
+}
+
+std::shared_ptr<const ContactSolver> NlgsSolver::create_newton(dealii::ParameterHandler &prm)
+{
+  NlgsSettings s = parse_parameters(prm);
+  s.newton       = true;
+  auto &n        = s.newton_settings;
+  n.interval        = prm.get_integer("Newton correction interval");
+  n.max_corrections = prm.get_integer("Newton corrections per solve");
+  n.regularisation  = prm.get_double("Newton regularisation");
+  return std::make_shared<NlgsSolver>(s);
 }
 
 NlgsSettings NlgsSolver::parse_parameters(dealii::ParameterHandler &prm)

@@ -1,5 +1,6 @@
 #pragma once
 // Nonlinear Gauss–Seidel over the contacts (the LMGC90 reference solver).
+#include <softgrains/nscd/active_set_newton.h>
 #include <softgrains/nscd/contact_solver.h>
 
 #include <memory>
@@ -31,6 +32,10 @@ struct NlgsSettings
   /// Rigid contacts swept colour by colour, each colour in parallel (OpenMP); results do not
   /// depend on the thread count ('Ordering = colours').
   bool     coloured      = false;
+  /// Method nlgs-newton: frictionless rigid contacts get a Newton correction on their active set
+  /// every `newton.interval` sweeps (active_set_newton.h); with friction it is plain NLGS.
+  bool                     newton = false;
+  NewtonCorrectionSettings newton_settings;
 };
 
 /// Solves the contact problem u = u_free + W r with the exact local law on every contact.
@@ -51,7 +56,7 @@ public:
   {
     return solve(p.contacts, p.node_contacts, p.v, p.blocks, p.friction);
   }
-  std::string         name() const override { return "nlgs"; }
+  std::string         name() const override { return settings_.newton ? "nlgs-newton" : "nlgs"; }
   double              tolerance() const override { return settings_.tolerance; }
   const NlgsSettings &settings() const { return settings_; }
 
@@ -63,8 +68,16 @@ public:
   {
     return std::make_shared<NlgsSolver>(parse_parameters(prm));
   }
+  /// Method nlgs-newton: the NLGS parameters and, in the same subsection, Newton correction
+  /// interval, Newton corrections per solve, Newton regularisation.
+  static void declare_newton_parameters(dealii::ParameterHandler &prm);
+  static std::shared_ptr<const ContactSolver> create_newton(dealii::ParameterHandler &prm);
+
+  /// nlgs-newton: the corrections of every solve so far.
+  const NewtonCorrectionStats &newton_stats() const { return newton_stats_; }
 
 private:
-  NlgsSettings settings_;
+  NlgsSettings                  settings_;
+  mutable NewtonCorrectionStats newton_stats_;
 };
 } // namespace softgrains
