@@ -8,7 +8,8 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${BUILD_DIR:-$here/build}"
 
 packages=(cmake make g++ libdeal.ii-dev libcgal-dev libeigen3-dev libgtest-dev libboost-dev
-          python3-matplotlib python3-numpy python3-scipy python3-h5py python3-meshio nlohmann-json3-dev)
+          python3-matplotlib python3-numpy python3-scipy python3-h5py python3-meshio nlohmann-json3-dev
+          libsuitesparse-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
