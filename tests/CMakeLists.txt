@@ -134,6 +134,10 @@ add_test(NAME kill_resume
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_kill_resume.py $<TARGET_FILE:softgrains>
           ${CMAKE_SOURCE_DIR}/cases/quickstart.prm ${CMAKE_CURRENT_BINARY_DIR}/kill_resume)
 set_tests_properties(kill_resume PROPERTIES LABELS "unit" TIMEOUT 900)
+add_test(NAME kill_resume_nlgs_newton
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_kill_resume.py $<TARGET_FILE:softgrains>
+          ${CMAKE_CURRENT_SOURCE_DIR}/input/quickstart_nlgs_newton.prm ${CMAKE_CURRENT_BINARY_DIR}/kill_resume_nlgs_newton)
+set_tests_properties(kill_resume_nlgs_newton PROPERTIES LABELS "unit" TIMEOUT 900)
 
 # Fuzz test: 300 seeded mutations of the shipped cases, 2 s each (then SIGTERM): no signal, no
 # hang, exit 0/1/3 (130 after the SIGTERM), no NaN in any output, input errors name the file.
