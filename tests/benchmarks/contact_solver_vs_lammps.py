@@ -24,7 +24,7 @@ periodic box. Z*: 2 x force-carrying grain pairs / non-rattlers, rattlers remove
 
 Writes <outdir>/contact_solver_vs_lammps.md and .csv. Usage:
   contact_solver_vs_lammps.py --softgrains build/softgrains --out build/benchmarks \
-      [--sizes 1000,4000,16000] [--mu 0,0.5] [--repeats 1] [--set 'Contact solver/Relaxation=1.8' ...]
+      [--sizes 1000,4000,16000] [--mu 0,0.5] [--repeats 1] [--seed 1] [--set 'Contact solver/Relaxation=1.8' ...]
 """
 import argparse
 import csv
@@ -283,6 +283,7 @@ def main():
     ap.add_argument("--repeats", type=int, default=1, help="softgrains runs per row (median wall time)")
     ap.add_argument("--set", action="append", default=[], help="softgrains --set override, repeatable")
     ap.add_argument("--no-lammps", action="store_true")
+    ap.add_argument("--seed", type=int, default=1, help="shuffle of the lattice's sizes (the table: 1)")
     ap.add_argument("--lammps-phi-only-from", type=int, default=16000,
                     help="from this N on, LAMMPS stops at the phi stop (its KE stop takes ~4x longer)")
     ap.add_argument("--softgrains-ke", action="store_true",
@@ -294,7 +295,7 @@ def main():
     lmp = None if args.no_lammps else ensure_lammps()
     rows = []
     for n in [int(x) for x in args.sizes.split(",")]:
-        disks, W, H, solid = lattice(n, seed=1)
+        disks, W, H, solid = lattice(n, seed=args.seed)
         for mu in [float(x) for x in args.mu.split(",")]:
             work = os.path.join(args.out, f"bench_{n}_{mu:g}")
             os.makedirs(work, exist_ok=True)
