@@ -30,7 +30,7 @@ add_library(softgrains_lib ${SOFTGRAINS_SOURCES})
 target_include_directories(softgrains_lib PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>
                                                   $<INSTALL_INTERFACE:include>)
 target_link_libraries(softgrains_lib Eigen3::Eigen CGAL::CGAL OpenMP::OpenMP_CXX)
-# CHOLMOD (SuiteSparse, a dependency of Debian's libdeal.ii-dev): the supernodal sparse Cholesky
+# CHOLMOD (SuiteSparse, a dependency of Debian's libdeal.ii-dev): the sparse Cholesky
 # of the contact solver's Newton correction (src/nscd/active_set_newton.cc).
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(CHOLMOD_LIBRARY cholmod REQUIRED)

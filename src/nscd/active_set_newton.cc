@@ -36,12 +36,12 @@ struct NewtonCorrection::Impl
     llt.cholmod().postorder          = 0;
   }
 
-  /// Contact sides by body for the contacts in `list`; bodies that cannot move (fixed walls,
+  /// Contact sides by body for the contacts of `rows`; bodies that cannot move (fixed walls,
   /// G = 0) get none, so they couple nothing.
-  void sides(const std::vector<Contact> &contacts, const std::vector<std::uint32_t> &list, std::size_t n_bodies)
+  void sides(const std::vector<Contact> &contacts, std::size_t n_bodies)
   {
     body_start.assign(n_bodies + 1, 0);
-    for (const std::uint32_t c : list)
+    for (const std::uint32_t c : rows)
       {
         ++body_start[contacts[c].a + 1];
         if (!contacts[c].gn_b.isZero(0.))
@@ -50,7 +50,7 @@ struct NewtonCorrection::Impl
     std::partial_sum(body_start.begin(), body_start.end(), body_start.begin());
     body_side.resize(body_start.back());
     std::vector<std::uint32_t> fill(body_start.begin(), body_start.end() - 1);
-    for (const std::uint32_t c : list)
+    for (const std::uint32_t c : rows)
       {
         body_side[fill[contacts[c].a]++] = 2 * c;
         if (!contacts[c].gn_b.isZero(0.))
@@ -62,7 +62,7 @@ struct NewtonCorrection::Impl
   /// plus eps W_ii on the diagonal. index must map the rows' contacts to their rows.
   void assemble(const std::vector<Contact> &contacts, std::size_t n_bodies, double eps)
   {
-    sides(contacts, rows, n_bodies);
+    sides(contacts, n_bodies);
     triplets.clear();
     for (std::size_t i = 0; i < rows.size(); ++i)
       triplets.emplace_back(int(i), int(i), eps * contacts[rows[i]].w_nn);

@@ -399,16 +399,10 @@ SolverReport NlgsSolver::solve(std::vector<Contact> &contacts, std::vector<NodeC
         }
     }
   rep.sweeps = std::min(rep.sweeps, settings_.max_sweeps);
-  if (newton)
-    {
-      static const bool debug_newton = std::getenv("SOFTGRAINS_DEBUG_CORRECTION") != nullptr;
-      if (debug_newton)
-        std::fprintf(stderr, "solve: %zu contacts, %u sweeps, %u corrections tried, %u accepted, %.2e s\n",
-                     rigid.size(), rep.sweeps, newton->stats().tried, newton->stats().accepted, newton->stats().seconds);
-      newton_stats_.tried += newton->stats().tried;
-      newton_stats_.accepted += newton->stats().accepted;
-      newton_stats_.seconds += newton->stats().seconds;
-    }
+  static const bool debug_newton = std::getenv("SOFTGRAINS_DEBUG_CORRECTION") != nullptr;
+  if (newton && debug_newton)
+    std::fprintf(stderr, "solve: %zu contacts, %u sweeps, %u corrections tried, %u accepted, %.2e s\n", rigid.size(),
+                 rep.sweeps, newton->stats().tried, newton->stats().accepted, newton->stats().seconds);
   if (coloured)
     for (std::size_t p = 0; p < col.order.size(); ++p)
       contacts[col.order[p]] = work[p];

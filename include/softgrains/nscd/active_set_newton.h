@@ -25,7 +25,7 @@ struct NewtonCorrectionStats
 /// which is the optimality condition of  min_r E(r) = 1/2 r^T W r + q^T r,  r >= 0,  W = H M^-1 H^T.
 /// Active set A = {c : r_c - w_c / W_cc > 0} (where the exact local solve would leave the contact
 /// closed: a primal-dual active-set guess). The step sets r_I = 0, solves
-/// (W_AA + eps D_AA) dr_A = -w_A with a sparse Cholesky factorisation (CHOLMOD, supernodal),
+/// (W_AA + eps D_AA) dr_A = -w_A with a sparse Cholesky factorisation (CHOLMOD, simplicial),
 /// projects r onto r >= 0 and keeps the result only if it lowers E (halving the step up to three
 /// times), computed exactly as  dE = 1/2 dr^T (w_before + w_after).  A rejected correction leaves
 /// r and v as they were. NLGS sweeps follow in every case, so the solution and the convergence
@@ -41,8 +41,7 @@ public:
   /// Returns true if the correction was accepted.
   bool correct(std::vector<Contact> &contacts, std::vector<Vec3> &v);
 
-  const NewtonCorrectionStats    &stats() const { return stats_; }
-  const NewtonCorrectionSettings &settings() const { return settings_; }
+  const NewtonCorrectionStats &stats() const { return stats_; }
 
 private:
   struct Impl;

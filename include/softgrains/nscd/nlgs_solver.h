@@ -73,11 +73,7 @@ public:
   static void declare_newton_parameters(dealii::ParameterHandler &prm);
   static std::shared_ptr<const ContactSolver> create_newton(dealii::ParameterHandler &prm);
 
-  /// nlgs-newton: the corrections of every solve so far.
-  const NewtonCorrectionStats &newton_stats() const { return newton_stats_; }
-
 private:
-  NlgsSettings                  settings_;
-  mutable NewtonCorrectionStats newton_stats_;
+  NlgsSettings settings_;
 };
 } // namespace softgrains
