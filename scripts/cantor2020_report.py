@@ -6,9 +6,6 @@ Usage: /usr/bin/python3 scripts/cantor2020_report.py [--name NAME] [--single-gra
 (--docs: write DIR/NAME.md and DIR/NAME/ instead of docs/; --snapshots: a run folder with its
 snapshots/, the frictionless one, for Fig. 1; the run folders in data/ carry no snapshots, so a
 regeneration without it keeps the Fig. 1 drawn before, if there is one)
-       /usr/bin/python3 scripts/cantor2020_report.py --fig1-crop RUN
-(crops the snapshots Fig. 1 draws from RUN into RUN/fig1/, a few per cent of their size, for
-scripts/pack_cantor2020.sh to carry to the next machine; prints their paths relative to RUN)
 NAME defaults to cantor2020 (the full study); scripts/run_cantor2020.sh uses cantor2020_reduced and
 cantor2020_mid for the smaller studies. A run folder needs summary.json and compaction.csv only (the
 copies the sweep keeps in data/cantor2020/ are enough). The calibration run of the study's mesh
@@ -134,28 +131,6 @@ def fig1_choice(run):
     return files, P, chosen, min(1.0, np.sqrt(150.0 / max(n, 1)))
 
 
-def fig1_crop(run):
-    """Crops the snapshots that Fig. 1 would draw from run into run/fig1/ (plot_snapshot.
-    crop_snapshot), so that a checkpoint pack carries them to the next machine: the packs carry
-    no snapshots (13 MB each at 1500 grains), and a run resumed elsewhere would otherwise draw
-    its Fig. 1 (a) from the first state it reaches there. Prints the crops, one path per line
-    relative to run; returns 0, or 1 without snapshots or h5py."""
-    import plot_snapshot
-    choice = fig1_choice(run)
-    if choice is None:
-        return 1
-    files, _, chosen, zoom = choice
-    os.makedirs(os.path.join(run, "fig1"), exist_ok=True)
-    for k in chosen:
-        name = os.path.basename(files[k])
-        if os.path.basename(os.path.dirname(files[k])) == "fig1":
-            print(os.path.join("fig1", name))  # already a crop: carried as it is
-            continue
-        plot_snapshot.crop_snapshot(files[k], os.path.join(run, "fig1", name), zoom)
-        print(os.path.join("fig1", name))
-    return 0
-
-
 def fig1_snapshots(run, out_dir):
     """The paper's Fig. 1 from a run folder's snapshots (fig1_choice): about 150 grains around
     the box centre. Returns the caption's source note, or None."""
@@ -190,8 +165,6 @@ def material_text(summary):
 
 def main(args):
     global DOCS
-    if len(args) == 2 and args[0] == "--fig1-crop":
-        return fig1_crop(args[1])
     single, name, snapshots = None, "cantor2020", None
     while len(args) >= 2 and args[0] in ("--single-grain", "--name", "--docs", "--snapshots"):
         if args[0] == "--name":

@@ -26,14 +26,9 @@ from matplotlib.patches import Circle  # noqa: E402
 
 
 def snapshot_files(run):
-    """The run's snapshots, by state: {level (from 1): path}. States missing from snapshots/ are
-    taken from fig1/, the Fig. 1 crops a checkpoint pack carries to the next machine
-    (crop_snapshot; scripts/pack_cantor2020.sh)."""
-    found = {}
-    for sub in ("fig1", "snapshots"):  # the full snapshot wins over a crop of it
-        for f in glob.glob(os.path.join(run, sub, "snapshot_*.h5")):
-            found[int(re.search(r"(\d+)\.h5$", f).group(1)) + 1] = f
-    return found
+    """The run's snapshots, by state: {level (from 1): path}."""
+    return {int(re.search(r"(\d+)\.h5$", f).group(1)) + 1: f
+            for f in glob.glob(os.path.join(run, "snapshots", "snapshot_*.h5"))}
 
 
 def view_box(pts, zoom):
@@ -43,41 +38,6 @@ def view_box(pts, zoom):
         mid, half = 0.5 * (lo + hi), 0.5 * zoom * (hi - lo)
         lo, hi = mid - half, mid + half
     return lo, hi
-
-
-def crop_snapshot(src, dst, zoom):
-    """Writes to dst the deformable cells of snapshot src that reach into the central fraction
-    zoom of the box, with what draw_state needs to draw them exactly as from src at that zoom
-    (the full extent and the strain range as attributes) and the walls. About zoom^2 of the
-    file: a 1500-grain state at Fig. 1's zoom is 0.4 MB instead of 13 MB. Written to a
-    temporary name, then renamed."""
-    import h5py
-    with h5py.File(src, "r") as h5:
-        pts = h5["deformable/points"][:, :2]
-        cells = h5["deformable/cells"][:]
-        eps = h5["deformable/volumetric_strain"][:]
-        lo, hi = view_box(pts, zoom)
-        xy = pts[cells]  # (cells, 4, 2)
-        keep = np.all((xy.max(axis=1) >= lo) & (xy.min(axis=1) <= hi), axis=1)
-        used, local = np.unique(cells[keep], return_inverse=True)
-        walls = {k: h5["walls/" + k][:] for k in ("points", "lines")} if "walls" in h5 else None
-        full_lo, full_hi = pts.min(axis=0), pts.max(axis=0)
-        limit = max(np.abs(eps).max(), 1e-12)
-    tmp = dst + ".tmp"
-    with h5py.File(tmp, "w") as out:
-        g = out.create_group("deformable")
-        g.create_dataset("points", data=pts[used], compression="gzip")
-        g.create_dataset("cells", data=local.reshape(-1, 4).astype(np.int32), compression="gzip")
-        g.create_dataset("volumetric_strain", data=eps[keep], compression="gzip")
-        g.attrs["extent_lo"], g.attrs["extent_hi"] = full_lo, full_hi
-        g.attrs["strain_limit"] = limit
-        g.attrs["cropped_from"] = os.path.basename(src)
-        g.attrs["zoom"] = zoom
-        if walls:
-            w = out.create_group("walls")
-            for k, v in walls.items():
-                w.create_dataset(k, data=v)
-    os.replace(tmp, dst)
 
 
 def state_rows(run):
@@ -108,19 +68,13 @@ def draw_state(fig, ax, path, zoom=1.0, colorbar=True):
             pts = h5["deformable/points"][:, :2]
             cells = h5["deformable/cells"][:]
             eps = h5["deformable/volumetric_strain"][:]
-            # A crop (crop_snapshot) keeps the full state's strain range and extent.
-            cz = h5["deformable"].attrs.get("zoom", 1.0)
-            if zoom > cz + 1e-12:
-                print("plot_snapshot: %s is a crop to the central %.0f %% of the box; drawn at zoom %g, its "
-                      "outer part is empty" % (path, 100 * cz, zoom), file=sys.stderr)
-            lim = h5["deformable"].attrs.get("strain_limit", max(np.abs(eps).max(), 1e-12))
+            lim = max(np.abs(eps).max(), 1e-12)
             col = PolyCollection(pts[cells], array=eps, cmap="RdBu_r", edgecolors="none")
             col.set_clim(-lim, lim)
             ax.add_collection(col)
             if colorbar:
                 fig.colorbar(col, ax=ax, shrink=0.8, label="volumetric strain -ln J (per cell)")
-            extent = np.array([h5["deformable"].attrs.get("extent_lo", pts.min(axis=0)),
-                               h5["deformable"].attrs.get("extent_hi", pts.max(axis=0))])
+            extent = np.array([pts.min(axis=0), pts.max(axis=0)])
         else:
             c = h5["grains/centres"][:, :2]
             r = h5["grains/radius"][:]

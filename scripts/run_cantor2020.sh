@@ -8,11 +8,8 @@
 # results/cantor2020/<size>_mu<mu>/ (everything: log, snapshots, checkpoint; not in git), and the
 # report docs/cantor2020.md (full) or docs/cantor2020_<size>.md with its figures.
 # A complete run's summary.json and compaction.csv (all the report reads, a few kB) are copied to
-# data/cantor2020/<size>_mu<mu>/, which is in git: a sweep longer than one machine's life is
-# finished piecewise, and the report always has every friction completed so far. A run that is
-# stopped part-way can be carried to another machine the same way: stop the sweep (SIGTERM to
-# its process group), then scripts/pack_cantor2020.sh <size> packs each unfinished run's
-# checkpoint (about 5 MB at full size); a run with no checkpoint of its own is resumed from that pack.
+# data/cantor2020/<size>_mu<mu>/, which is in git, so the report can be regenerated anywhere.
+# Run state (checkpoints, snapshots, logs) stays in results/, outside git.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 size="${1:-reduced}"
@@ -41,27 +38,21 @@ archive() {
   done
   echo "cantor2020: $from archived in $to"
 }
-# A complete run: its report inputs into data/, and its checkpoint pack (if any) is no longer needed.
-keep_result() {
-  archive "$1" compaction.csv provenance.txt
-  if [ -f "$2" ]; then rm -f "$2" && echo "cantor2020: $2 removed (the run is complete)"; fi
-}
+# A complete run: its report inputs into data/.
+keep_result() { archive "$1" compaction.csv provenance.txt; }
 export -f complete archive keep_result
 run_one() {
-  local mu="$1" out="results/cantor2020/${size}_mu$1" pack="data/cantor2020/checkpoints/${size}_mu$1.tar.xz"
+  local mu="$1" out="results/cantor2020/${size}_mu$1"
   if complete "data/cantor2020/${size}_mu$1"; then
     echo "cantor2020: data/cantor2020/${size}_mu$1 is complete, skipped"
     return 0
   fi
   if complete "$out"; then
-    keep_result "$out" "$pack"
+    keep_result "$out"
     return 0
   fi
   echo "cantor2020: running mu = $mu -> $out"
   mkdir -p "$out"
-  if [ ! -f "$out/checkpoint" ] && [ ! -f "$out/preparation.checkpoint" ] && [ -f "$pack" ]; then
-    tar -xJf "$pack" -C "$out" && echo "cantor2020: $out resumes from $pack"
-  fi
   # Provenance: the code each start or resume ran, as the binary says (the tree may have moved on
   # since setup built it).
   echo "$(date -u +%FT%TZ) $(build/softgrains --version | cut -d' ' -f2-), $(nproc) cores" >> "$out/provenance.txt"
@@ -70,7 +61,7 @@ run_one() {
     --set "Threads=$threads" --resume > /dev/null || rc=$?
   if [ "$rc" -eq 0 ]; then
     echo "cantor2020: mu = $mu done"
-    keep_result "$out" "$pack"
+    keep_result "$out"
   elif [ "$rc" -eq 130 ]; then # SIGINT/SIGTERM: the checkpoint was written
     echo "cantor2020: mu = $mu interrupted; the same command resumes it"
     return 1

@@ -53,12 +53,3 @@ foreach(link ${links})
     message(FATAL_ERROR "report.md links ${png}, which was not written")
   endif()
 endforeach()
-# The Fig. 1 crops that the checkpoint packs carry draw what the full snapshots draw, and the
-# report finds them without the snapshots (tests/check_fig1_crop.py; runs last, it renames the
-# run's snapshots/).
-execute_process(COMMAND /usr/bin/python3 "${SRC}/tests/check_fig1_crop.py" "${SRC}" "${OUT}/snapshot_run"
-                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-message(STATUS "${out}${err}")
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "the Fig. 1 crop check failed")
-endif()

@@ -102,8 +102,8 @@ TEST(RunOutput, FolderIsCompleteAndConsistent)
   fs::remove_all(dir);
 }
 
-// A checkpoint carried to another machine without its snapshots (data/cantor2020/checkpoints)
-// resumes with the list of every snapshot so far; the index names only the files present.
+// A run resumed after some of its snapshots were deleted (to save disk, say) resumes with the
+// list of every snapshot so far; the index names only the files present.
 TEST(RunOutput, SnapshotIndexNamesOnlyTheFilesPresent)
 {
   const fs::path dir = fs::temp_directory_path() / "softgrains_test_snapshot_index";
@@ -123,7 +123,7 @@ TEST(RunOutput, SnapshotIndexNamesOnlyTheFilesPresent)
   const std::string both = slurp((dir / "snapshots.pvd").string());
   EXPECT_NE(both.find("snapshots/snapshot_0000_grains.vtu"), std::string::npos);
   EXPECT_NE(both.find("snapshots/snapshot_0001_grains.vtu"), std::string::npos);
-  fs::remove(dir / "snapshots/snapshot_0000.h5"); // as after a carried checkpoint
+  fs::remove(dir / "snapshots/snapshot_0000.h5"); // deleted by the user before the resume
   SnapshotWriter resumed(dir.string());
   BinaryIn       in(state.bytes(), "test");
   resumed.load_state(in);
