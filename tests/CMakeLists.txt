@@ -139,6 +139,13 @@ add_test(NAME kill_resume_nlgs_newton
           ${CMAKE_CURRENT_SOURCE_DIR}/input/quickstart_nlgs_newton.prm ${CMAKE_CURRENT_BINARY_DIR}/kill_resume_nlgs_newton)
 set_tests_properties(kill_resume_nlgs_newton PROPERTIES LABELS "unit" TIMEOUT 900)
 
+# The hard end of the Cantor study (issue #21): 50 frictional grains jumped to P/E 0.5, every
+# level stable and balanced to 0.5 %, no inverted element, at most two step cuts (15 s).
+add_test(NAME high_pressure
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_high_pressure.py $<TARGET_FILE:softgrains>
+          ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/high_pressure)
+set_tests_properties(high_pressure PROPERTIES LABELS "unit" TIMEOUT 600)
+
 # Fuzz test: 300 seeded mutations of the shipped cases, 2 s each (then SIGTERM): no signal, no
 # hang, exit 0/1/3 (130 after the SIGTERM), no NaN in any output, input errors name the file.
 add_test(NAME fuzz_cases
