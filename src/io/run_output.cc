@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 #include <omp.h>
+#include <sys/resource.h>
 
 #include <algorithm>
 #include <chrono>
@@ -160,6 +161,16 @@ std::string RunOutput::csv() const
   return o.str();
 }
 
+namespace
+{
+/// Peak resident memory of this process so far [MB] (getrusage; Linux reports kB).
+double peak_resident_mb()
+{
+  rusage u{};
+  return getrusage(RUSAGE_SELF, &u) == 0 ? double(u.ru_maxrss) / 1024. : 0.;
+}
+} // namespace
+
 std::string RunOutput::json(const Scene &scene, const MoreauJean &stepper, double wall_time, bool final) const
 {
   const StepTimings &t        = stepper.timings();
@@ -199,6 +210,7 @@ std::string RunOutput::json(const Scene &scene, const MoreauJean &stepper, doubl
   o["newton_iterations"]    = stepper.total_newton_iterations();
   o["factorisations"]       = stepper.total_factorisations();
   o["threads"]              = omp_get_max_threads();
+  o["peak_memory_mb"]       = value(peak_resident_mb());
   o["mean_sweeps_per_step"] = value(double(stepper.total_sweeps()) / std::max(1ul, stepper.steps()));
   o["ns_per_contact_update"] = value(stepper.total_contact_updates() ? 1e9 * t.nlgs / stepper.total_contact_updates() : 0.);
   Json &w       = o["wall_time"];
@@ -256,7 +268,7 @@ std::string RunOutput::json(const Scene &scene, const MoreauJean &stepper, doubl
       states.push_back(j);
     }
   o["states"] = states;
-  o["units"]  = {{"mean_diameter", "m"}, {"young_modulus", "Pa"}, {"time_step", "s"}, {"wall_time", "s"},
+  o["units"]  = {{"mean_diameter", "m"}, {"young_modulus", "Pa"}, {"time_step", "s"}, {"wall_time", "s"}, {"peak_memory_mb", "MB"},
                  {"ns_per_contact_update", "ns"}, {"states.kinetic_energy", "J/m"}, {"states.wall_time", "s"},
                  {"other numbers", "1 (dimensionless; P and K over E); docs/outputs.md"}};
   return o.dump(2, ' ', false, Json::error_handler_t::replace) + "\n"; // bad UTF-8 in a path: U+FFFD
@@ -352,9 +364,10 @@ std::string RunOutput::calibration_json(const Scene &scene, const MoreauJean &st
     if (!s.stable)
       bad.push_back({{"increment", s.increment}, {"reason", s.reason}});
   o["not_stable"] = bad;
+  o["peak_memory_mb"] = value(peak_resident_mb());
   o["wall_time"]  = {{"total", value(wall_time)}, {"step_loop", value(t.total)}, {"fe", value(t.fe)},
                      {"detection", value(t.detection)}, {"nlgs", value(t.nlgs)}};
-  o["units"]      = {{"time_step", "s"}, {"wall_time", "s"}, {"other numbers", "1 (dimensionless); docs/outputs.md"}};
+  o["units"]      = {{"time_step", "s"}, {"wall_time", "s"}, {"peak_memory_mb", "MB"}, {"other numbers", "1 (dimensionless); docs/outputs.md"}};
   return o.dump(2, ' ', false, Json::error_handler_t::replace) + "\n"; // bad UTF-8 in a path: U+FFFD
 }
 
