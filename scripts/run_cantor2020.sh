@@ -56,11 +56,12 @@ run_one() {
   # Provenance: the code each start or resume ran, as the binary says (the tree may have moved on
   # since setup built it).
   echo "$(date -u +%FT%TZ) $(build/softgrains --version | cut -d' ' -f2-), $(nproc) cores" >> "$out/provenance.txt"
-  local rc=0
+  local rc=0 t0
+  t0="$(date +%s)"
   build/softgrains "cases/cantor2020/$size.prm" --set "Materials/Grain friction=$mu" --set "Output/Directory=$out" \
     --set "Threads=$threads" --resume > /dev/null || rc=$?
   if [ "$rc" -eq 0 ]; then
-    echo "cantor2020: mu = $mu done"
+    echo "cantor2020: mu = $mu done in $(( $(date +%s) - t0 )) s"
     keep_result "$out"
   elif [ "$rc" -eq 130 ]; then # SIGINT/SIGTERM: the checkpoint was written
     echo "cantor2020: mu = $mu interrupted; the same command resumes it"
