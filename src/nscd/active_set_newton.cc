@@ -118,6 +118,12 @@ inline double normal_velocity(const Contact &c, const std::vector<Vec3> &v)
 {
   return c.hn_a.dot(v[c.a]) + c.hn_b.dot(v[c.b]) + c.gap_term;
 }
+/// v += G_c d: the velocities after a change d of contact c's normal impulse.
+inline void apply_normal(const Contact &c, double d, std::vector<Vec3> &v)
+{
+  v[c.a] += c.gn_a * d;
+  v[c.b] += c.gn_b * d;
+}
 } // namespace
 
 bool NewtonCorrection::correct(std::vector<Contact> &contacts, std::vector<Vec3> &v)
@@ -159,11 +165,8 @@ bool NewtonCorrection::correct(std::vector<Contact> &contacts, std::vector<Vec3>
   for (size_t c = 0; c < n; ++c)
     if (m.index[c] < 0 && contacts[c].rn != 0.)
       {
-        Contact     &k = contacts[c];
-        const double d = -k.rn;
-        v[k.a] += k.gn_a * d;
-        v[k.b] += k.gn_b * d;
-        k.rn = 0.;
+        apply_normal(contacts[c], -contacts[c].rn, v);
+        contacts[c].rn = 0.;
       }
   Eigen::VectorXd rhs(na);
   for (size_t i = 0; i < na; ++i)
@@ -205,15 +208,10 @@ bool NewtonCorrection::correct(std::vector<Contact> &contacts, std::vector<Vec3>
       v = m.v0;
       for (size_t c = 0; c < n; ++c)
         {
-          Contact     &k = contacts[c];
           const double r = std::max(0., m.r0[c] + alpha * (m.r_full[c] - m.r0[c]));
-          const double d = r - m.r0[c];
-          if (d != 0.)
-            {
-              v[k.a] += k.gn_a * d;
-              v[k.b] += k.gn_b * d;
-            }
-          k.rn = r;
+          if (r != m.r0[c])
+            apply_normal(contacts[c], r - m.r0[c], v);
+          contacts[c].rn = r;
         }
       double dE = 0.;
       for (size_t c = 0; c < n; ++c)
