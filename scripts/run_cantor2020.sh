@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # The Cantor et al. 2020 study (issue #4): the five grain frictions of one study size as
 # independent runs, then the report.
-#   scripts/run_cantor2020.sh [reduced|mid|full] [parallel jobs, default 1] [frictions, default "0 0.2 0.4 0.6 0.8"]
+#   scripts/run_cantor2020.sh [reduced|mid|full|reduced_p1] [parallel jobs, default 1] [frictions, default "0 0.2 0.4 0.6 0.8"]
 # (a subset of the frictions runs only those, e.g. "0.6 0.8"; the report still shows all done so far)
+# reduced_p1: the reduced study on P1 triangle grains (cases/cantor2020/reduced_p1.prm), mu = 0 and
+# 0.8 by default, reported next to the Q1/P0 curves in docs/cantor2020_element.md.
 # Runs whose summary.json is complete are skipped; an interrupted run continues from its
 # checkpoint (--resume), so an interrupted sweep loses at most a few minutes. Output:
 # results/cantor2020/<size>_mu<mu>/ (everything: log, snapshots, checkpoint; not in git), and the
@@ -14,8 +16,10 @@ set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 size="${1:-reduced}"
 jobs="${2:-1}"
-frictions="${3:-0 0.2 0.4 0.6 0.8}"
-case "$size" in reduced|mid|full) ;; *) echo "usage: $0 [reduced|mid|full] [jobs] [frictions]" >&2; exit 2 ;; esac
+default_frictions="0 0.2 0.4 0.6 0.8"
+[ "$size" = reduced_p1 ] && default_frictions="0 0.8"
+frictions="${3:-$default_frictions}"
+case "$size" in reduced|mid|full|reduced_p1) ;; *) echo "usage: $0 [reduced|mid|full|reduced_p1] [jobs] [frictions]" >&2; exit 2 ;; esac
 [[ "$jobs" =~ ^[1-9][0-9]*$ ]] || { echo "$0: jobs must be a positive integer, got '$jobs'" >&2; exit 2; }
 for mu in $frictions; do
   case "$mu" in 0|0.2|0.4|0.6|0.8) ;; *) echo "$0: frictions are among 0 0.2 0.4 0.6 0.8 (the study's), got '$mu'" >&2; exit 2 ;; esac
@@ -90,6 +94,10 @@ if ! complete "data/cantor2020/${size}_single_grain"; then
 fi
 status=0
 printf '%s\n' $frictions | xargs -P "$jobs" -I{} bash -c 'run_one {}' || status=$?
+if [ "$size" = reduced_p1 ]; then # next to the Q1/P0 curves of the reduced study
+  /usr/bin/python3 scripts/element_report.py
+  exit "$status"
+fi
 # The report: the archived complete runs, and the partial ones still in results/.
 runs=()
 for mu in 0 0.2 0.4 0.6 0.8; do

@@ -1,5 +1,6 @@
 #!/usr/bin/python3
-"""Snapshots open in standard tools (issue #22): for a rigid compaction and a deformable grain,
+"""Snapshots open in standard tools (issue #22): for a rigid compaction and a deformable grain
+(quadrilaterals, and triangles: disk_t96),
 meshio (Debian's python3-meshio) reads every VTU block of snapshots.pvd, and its cell counts and
 fields equal those of the HDF5 file of the same state read by h5py (two writers, two readers);
 the HDF5 datasets carry units, ids are integers, deformable runs hold their node contacts, and
@@ -44,8 +45,11 @@ run("quickstart.prm", rigid, "Sample/Number of grains=120", "Compaction/Pressure
     "Compaction/Ramp steps=200", "Compaction/Hold window=200", "Output/Progress interval=0")
 grain = os.path.join(work, "grain")
 run("single_grain_pressure_step.prm", grain)
+# The same grain as linear triangles (disk_t96): a triangle block.
+triangles = os.path.join(work, "triangles")
+run("single_grain_pressure_step.prm", triangles, "Deformable grains/Mesh=" + os.path.join(src, "meshes", "disk_t96.msh"))
 
-for folder in (rigid, grain):
+for folder in (rigid, grain, triangles):
     pvd = ET.parse(os.path.join(folder, "snapshots.pvd")).getroot()
     sets = pvd.findall("./Collection/DataSet")
     check(len(sets) > 0, folder + ": empty snapshots.pvd")
@@ -77,7 +81,7 @@ for folder in (rigid, grain):
                 # The force vector's normal part is the normal force (independent fields).
                 check(np.all(np.linalg.norm(m.cell_data["force"][0], axis=1) >= np.abs(fn) * (1 - 1e-9)),
                       vtu + ": |force| below its normal component")
-                if folder == grain:
+                if folder != rigid:
                     check(np.all(m.cell_data["kind"][0] == 1), vtu + ": a deformable grain's contacts are node contacts")
             elif block == "walls":
                 pts = g["points"][:]
@@ -87,7 +91,9 @@ for folder in (rigid, grain):
                 check(all(ends.count(e) == 2 for e in ends), "%s: walls do not meet at the corners: %s" % (vtu, ends))
             elif block == "deformable":
                 n = g["cells"].shape[0]
-                check(n_cells == n and m.cells[0].type == "quad", "%s: %d quads for %d cells" % (vtu, n_cells, n))
+                kind, nv = ("triangle", 3) if folder == triangles else ("quad", 4)
+                check(n_cells == n and m.cells[0].type == kind and g["cells"].shape[1] == nv,
+                      "%s: %d %ss for %d cells" % (vtu, n_cells, kind, n))
                 J = m.cell_data["J"][0].ravel()
                 check(np.allclose(m.cell_data["volumetric_strain"][0].ravel(), -np.log(J)), vtu + ": volumetric strain is not -ln J")
                 check(g["grain_id"].dtype.kind == "i", h5name + ": grain_id is not an integer")
@@ -134,7 +140,7 @@ if pvpython:
                 "r = OpenDataFile(sys.argv[1]); r.UpdatePipeline(max(r.TimestepValues))\nd = sm.Fetch(r)\n"
                 "print(r.GetXMLName(), ' '.join('%s=%d' % (d.GetMetaData(i).Get(d.NAME()), d.GetBlock(i).GetNumberOfCells()) "
                 "for i in range(d.GetNumberOfBlocks())))\n")
-    for folder in (rigid, grain):
+    for folder in (rigid, grain, triangles):
         cmd = [pvpython, "--force-offscreen-rendering", script, os.path.join(folder, "snapshots.pvd")]
         if shutil.which("xvfb-run"):
             cmd = ["xvfb-run", "-a"] + cmd

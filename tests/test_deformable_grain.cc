@@ -10,8 +10,11 @@
 //  * patch test: a homogeneous deformation gives zero force at every interior node;
 //  * incompressibility: nu = 0.4999 under a homogeneous volumetric compression costs
 //    kappa/mu ~ 5000 times the energy of an isochoric stretch of the same size.
+// Each on both elements: the Q1/P0 grain (disk_q48) and the P1 triangle grain on the same nodes
+// (disk_t96).
 #include <softgrains/grains/deformable_grain.h>
 
+#include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -22,16 +25,20 @@ using namespace softgrains;
 
 namespace
 {
-std::shared_ptr<const MeshTemplate> q48()
+std::shared_ptr<const MeshTemplate> mesh(const std::string &name)
 {
-  return MeshTemplate::load(std::string(SOFTGRAINS_SOURCE_DIR) + "/meshes/disk_q48.msh");
+  return MeshTemplate::load(std::string(SOFTGRAINS_SOURCE_DIR) + "/meshes/" + name + ".msh");
 }
 
-DeformableGrain make(double nu = 0.3)
+class Grain : public ::testing::TestWithParam<const char *>
 {
-  return DeformableGrain(q48(), 0, Vec2(0.1, -0.2), 1e-3, 0, NeoHookean::from_young_poisson(1e7, nu), 1000.,
-                         Factorisation::dense);
-}
+protected:
+  DeformableGrain make(double nu = 0.3) const
+  {
+    return DeformableGrain(mesh(GetParam()), 0, Vec2(0.1, -0.2), 1e-3, 0, NeoHookean::from_young_poisson(1e7, nu),
+                           1000., Factorisation::dense);
+  }
+};
 
 Eigen::VectorXd affine(const DeformableGrain &g, const Mat2 &A, const Vec2 &t)
 {
@@ -46,11 +53,13 @@ Eigen::VectorXd affine(const DeformableGrain &g, const Mat2 &A, const Vec2 &t)
 }
 } // namespace
 
-TEST(MeshTemplate, AreaBoundaryMass)
+TEST_P(Grain, TemplateAreaBoundaryMass)
 {
-  const auto t = q48();
+  const auto t = mesh(GetParam());
+  const bool p1 = t->element == MeshTemplate::Element::p1;
   EXPECT_EQ(t->n_nodes(), 57u);
-  EXPECT_EQ(t->cells.size(), 48u);
+  EXPECT_EQ(t->cells.size(), p1 ? 96u : 48u);
+  EXPECT_EQ(t->nodes_per_cell, p1 ? 3u : 4u);
   EXPECT_EQ(t->boundary.size(), 16u);
   EXPECT_NEAR(t->area * t->area_scale * t->area_scale, M_PI, 1e-12);
   double signed_area = 0.;
@@ -60,7 +69,7 @@ TEST(MeshTemplate, AreaBoundaryMass)
   EXPECT_NEAR(Eigen::VectorXd(t->mass * Eigen::VectorXd::Ones(t->n_nodes())).sum(), t->area, 1e-12);
 }
 
-TEST(DeformableGrain, ForceAndTangentMatchFiniteDifferences)
+TEST_P(Grain, ForceAndTangentMatchFiniteDifferences)
 {
   const DeformableGrain g = make(0.45);
   Mat2                  A;
@@ -95,7 +104,7 @@ TEST(DeformableGrain, ForceAndTangentMatchFiniteDifferences)
   EXPECT_LT((Eigen::MatrixXd(Ks) - K).cwiseAbs().maxCoeff() / kscale, 1e-14);
 }
 
-TEST(DeformableGrain, ObjectiveUnderLargeRotations)
+TEST_P(Grain, ObjectiveUnderLargeRotations)
 {
   const DeformableGrain g  = make(0.4999);
   const double          A0 = M_PI * 1e-6;
@@ -129,7 +138,7 @@ TEST(NeoHookean, FusedEvaluationMatchesReference)
   EXPECT_LT((A - law.A_iso(F)).norm(), 1e-12 * law.A_iso(F).norm());
 }
 
-TEST(DeformableGrain, PatchTest)
+TEST_P(Grain, PatchTest)
 {
   const DeformableGrain g = make(0.3);
   Mat2                  A;
@@ -147,7 +156,7 @@ TEST(DeformableGrain, PatchTest)
   EXPECT_LT(interior / scale, 1e-10);
 }
 
-TEST(DeformableGrain, NearIncompressibleVolumetricStiffness)
+TEST_P(Grain, NearIncompressibleVolumetricStiffness)
 {
   const DeformableGrain g = make(0.4999);
   Mat2                  vol = 0.99 * Mat2::Identity(), iso;
@@ -168,7 +177,7 @@ TEST(NeoHookean, InverseCubeRootIsExactToRoundOff)
   EXPECT_LT(worst, 1e-15);
 }
 
-TEST(DeformableGrain, PrestressedRotationModeLimitsTheStep)
+TEST_P(Grain, PrestressedRotationModeLimitsTheStep)
 {
   // Under a mean in-plane stress sigma_m < 0 the linearised rotation dU = theta e_z x (x - c)
   // has no material stiffness and the geometric stiffness theta^2 tr(sigma) a, while its mass
@@ -196,4 +205,35 @@ TEST(DeformableGrain, PrestressedRotationModeLimitsTheStep)
   // Unstressed, the same steps are fine.
   g.u.setZero();
   EXPECT_TRUE(g.iteration_matrix_positive_definite(10. * h_star, 1.));
+}
+
+INSTANTIATE_TEST_SUITE_P(Elements, Grain, ::testing::Values("disk_q48", "disk_t96"));
+
+TEST_P(Grain, AreaPreservingModesCountTheElementsConstraints)
+{
+  // Why the P1 grain locks and the Q1/P0 grain does not (docs/design.md, "Grain elements"). In
+  // the reference state the volumetric stiffness is K_vol = kappa U''(1) sum_c g_c g_c^T / A_c,
+  // one rank-one term per cell (g_c = A_c dJ~_c/du: one constraint per cell). The modes a nearly
+  // incompressible grain can take without stiffening with kappa are null(K_vol): at least
+  // n_dofs - n_cells of them, the rigid motions among them. Counting argument, independent of the
+  // assembly: P1 on 57 nodes and 96 triangles keeps at least 114 - 96 = 18 (15 beyond the three
+  // rigid ones); Q1/P0 on 48 quadrilaterals at least 66. A fully integrated Q1 (4 constraints per
+  // cell) would keep only the rigid motions.
+  const DeformableGrain g = make(0.4999);
+  NeoHookean            iso_law = NeoHookean::from_young_poisson(1e7, 0.4999);
+  iso_law.kappa                 = 0.;
+  const DeformableGrain iso(mesh(GetParam()), 0, Vec2(0.1, -0.2), 1e-3, 0, iso_law, 1000., Factorisation::dense);
+  Eigen::MatrixXd K, Kiso;
+  g.evaluate(Eigen::VectorXd::Zero(g.n_dofs()), nullptr, &K, nullptr);
+  iso.evaluate(Eigen::VectorXd::Zero(g.n_dofs()), nullptr, &Kiso, nullptr);
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> vol(K - Kiso);
+  const double                                         top = vol.eigenvalues().cwiseAbs().maxCoeff();
+  unsigned                                             free_modes = 0;
+  for (int k = 0; k < vol.eigenvalues().size(); ++k)
+    free_modes += std::abs(vol.eigenvalues()(k)) < 1e-9 * top;
+  const unsigned bound = g.n_dofs() - g.mesh().cells.size();
+  std::printf("%s: %u area-preserving modes (n_dofs - n_cells = %u)\n", g.mesh().name.c_str(), free_modes, bound);
+  // On these meshes the cell constraints are independent: exactly the bound (a wrong volumetric
+  // assembly, e.g. 4 points per Q1 cell, or a rank-deficient one, changes the count).
+  EXPECT_EQ(free_modes, bound);
 }

@@ -222,7 +222,7 @@ int run_calibration(const RunParameters &p)
   scene.finalize();
   RunOutput out(p);
   out.log() << "softgrains " << source_version() << ": " << p.file << "\n  calibration: one deformable grain, mesh " << mesh->name << " ("
-            << mesh->cells.size() << " cells, " << mesh->n_dofs() << " DOFs), nu = " << p.poisson_ratio
+            << mesh->cells.size() << " " << mesh->element_name() << " cells, " << mesh->n_dofs() << " DOFs), nu = " << p.poisson_ratio
             << "\n  output: " << out.directory() << "\n  data: " << data_directory() << "\n";
   MoreauJean        stepper(scene, p.time, p.contact_solver, p.newton);
   CalibrationDriver driver(scene, stepper, p.calibration, out.log());

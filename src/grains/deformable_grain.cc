@@ -9,8 +9,6 @@ namespace softgrains
 {
 namespace
 {
-using Mat8 = Eigen::Matrix<double, 8, 8>;
-
 /// d2J/dF2 on (F00, F01, F10, F11): J = F00 F11 - F01 F10 is quadratic in F.
 Mat4 d2J()
 {
@@ -47,6 +45,20 @@ void DeformableGrain::set_mass_scale(double s)
 DeformableGrain::Evaluation DeformableGrain::evaluate(const Eigen::VectorXd &uu, Eigen::VectorXd *f_int,
                                                       Eigen::MatrixXd *K_dense, std::vector<double> *K_sparse) const
 {
+  if (mesh_->element == MeshTemplate::Element::p1)
+    return evaluate_cells<3, 1>(uu, f_int, K_dense, K_sparse);
+  return evaluate_cells<4, 4>(uu, f_int, K_dense, K_sparse);
+}
+
+template <unsigned NV, unsigned NQ>
+DeformableGrain::Evaluation DeformableGrain::evaluate_cells(const Eigen::VectorXd &uu, Eigen::VectorXd *f_int,
+                                                            Eigen::MatrixXd *K_dense, std::vector<double> *K_sparse) const
+{
+  // NV nodes and NQ points per cell (Q1/P0: 4, 4; P1: 3, 1). With one point the mean
+  // dilatation is the pointwise J and this is the plain displacement formulation.
+  using Nodal = Eigen::Matrix<double, NV, 2>;
+  using MatN  = Eigen::Matrix<double, NV, NV>;
+  using MatE  = Eigen::Matrix<double, 2 * NV, 2 * NV>;
   const MeshTemplate &m = *mesh_;
   const double        inv_s = 1. / scale_, s2 = scale_ * scale_;
   Evaluation          ev;
@@ -65,17 +77,17 @@ DeformableGrain::Evaluation DeformableGrain::evaluate(const Eigen::VectorXd &uu,
   for (unsigned c = 0; c < m.cells.size(); ++c)
     {
       const auto &nodes = m.cells[c];
-      Eigen::Matrix<double, 2, 4> x;
-      for (unsigned a = 0; a < 4; ++a)
+      Eigen::Matrix<double, 2, NV> x;
+      for (unsigned a = 0; a < NV; ++a)
         x.col(a) = reference(nodes[a]) + uu.segment<2>(2 * nodes[a]);
-      Mat2                        F[MeshTemplate::n_q];
-      Eigen::Matrix<double, 4, 2> G[MeshTemplate::n_q];
-      double                      J[MeshTemplate::n_q], w[MeshTemplate::n_q];
+      Mat2   F[NQ];
+      Nodal  G[NQ];
+      double J[NQ], w[NQ];
       double                      Jint = 0.;
-      for (unsigned q = 0; q < MeshTemplate::n_q; ++q)
+      for (unsigned q = 0; q < NQ; ++q)
         {
           // X = centre + s Q X^, so dN/dX = Q dN/dX^ / s; F_ij = sum_a x_a,i dN_a/dX_j.
-          G[q].noalias() = m.grad[c][q] * QT_s;
+          G[q].noalias() = m.grad[c][q].template topRows<NV>() * QT_s;
           F[q].noalias() = x * G[q];
           J[q] = F[q].determinant();
           w[q] = m.JxW[c][q] * s2;
@@ -93,31 +105,31 @@ DeformableGrain::Evaluation DeformableGrain::evaluate(const Eigen::VectorXd &uu,
       double e = law_.kappa * A0 * NeoHookean::U(Jt);
       if (!f_int && !need_K)
         {
-          for (unsigned q = 0; q < MeshTemplate::n_q; ++q)
+          for (unsigned q = 0; q < NQ; ++q)
             e += law_.psi_iso(F[q]) * w[q];
           ev.energy += e;
           continue;
         }
       // B (dF_ij/dx_ak = delta_ik g_aj, g = dN/dX) is never formed: with the nodal gradients g
-      // (4x2) the force is fe(a, i) = sum_j P_ij g_aj, i.e. fe = P g^T, and the stiffness block
+      // (NV x 2) the force is fe(a, i) = sum_j P_ij g_aj, i.e. fe = P g^T, and the stiffness block
       // of displacement components (i, k) is g C_ik g^T with C_ik the 2x2 block of
       // C = A + dU d2J at rows (i, .) and columns (k, .): 192 multiply-adds per point instead
-      // of 384 for B^T C B.
-      Eigen::Matrix<double, 2, 4> fe = Eigen::Matrix<double, 2, 4>::Zero(), gJ = fe;
-      Mat4                        Kik[2][2];
+      // of 384 for B^T C B (Q1).
+      Eigen::Matrix<double, 2, NV> fe = Eigen::Matrix<double, 2, NV>::Zero(), gJ = fe;
+      MatN                         Kik[2][2];
       if (need_K)
         for (auto &row : Kik)
-          for (Mat4 &k : row)
+          for (MatN &k : row)
             k.setZero();
       const double dU = law_.kappa * NeoHookean::dU(Jt);
-      for (unsigned q = 0; q < MeshTemplate::n_q; ++q)
+      for (unsigned q = 0; q < NQ; ++q)
         {
           double psi;
           Mat2   P;
           Mat4   A;
           law_.evaluate(F[q], psi, P, need_K ? &A : nullptr);
           e += psi * w[q];
-          const Eigen::Matrix<double, 4, 2> &g = G[q];
+          const Nodal &g = G[q];
           Mat2 JFiT;
           JFiT << F[q](1, 1), -F[q](1, 0), -F[q](0, 1), F[q](0, 0); // J F^-T = cofactor of F
           fe.noalias() += (w[q] * P) * g.transpose();
@@ -133,31 +145,31 @@ DeformableGrain::Evaluation DeformableGrain::evaluate(const Eigen::VectorXd &uu,
       ev.energy += e;
       fe += dU * gJ;
       // Back to the element's DOF order (2a + i).
-      Mat8 Ke;
+      MatE Ke;
       if (need_K)
         {
           const double kv = law_.kappa * NeoHookean::d2U(Jt) / A0;
           for (unsigned i = 0; i < 2; ++i)
             for (unsigned k = 0; k < 2; ++k)
-              for (unsigned a = 0; a < 4; ++a)
-                for (unsigned b = 0; b < 4; ++b)
+              for (unsigned a = 0; a < NV; ++a)
+                for (unsigned b = 0; b < NV; ++b)
                   Ke(2 * a + i, 2 * b + k) = Kik[i][k](a, b) + kv * gJ(i, a) * gJ(k, b);
         }
       if (f_int)
-        for (unsigned a = 0; a < 4; ++a)
+        for (unsigned a = 0; a < NV; ++a)
           f_int->segment<2>(2 * nodes[a]) += fe.col(a);
       if (K_sparse)
         {
           const auto &entry = m.cell_entry[c];
           double     *val   = K_sparse->data();
-          for (unsigned r = 0; r < 8; ++r)
-            for (unsigned q = 0; q < 8; ++q)
+          for (unsigned r = 0; r < 2 * NV; ++r)
+            for (unsigned q = 0; q < 2 * NV; ++q)
               val[entry[8 * r + q]] += Ke(r, q);
         }
       if (K_dense)
-        for (unsigned a = 0; a < 4; ++a)
-          for (unsigned b = 0; b < 4; ++b)
-            K_dense->block<2, 2>(2 * nodes[a], 2 * nodes[b]) += Ke.block<2, 2>(2 * a, 2 * b);
+        for (unsigned a = 0; a < NV; ++a)
+          for (unsigned b = 0; b < NV; ++b)
+            K_dense->template block<2, 2>(2 * nodes[a], 2 * nodes[b]) += Ke.template block<2, 2>(2 * a, 2 * b);
     }
   return ev;
 }
@@ -168,11 +180,11 @@ std::vector<double> DeformableGrain::cell_dilatation() const
   std::vector<double> out(m.cells.size());
   for (unsigned c = 0; c < m.cells.size(); ++c)
     {
-      Eigen::Matrix<double, 2, 4> x;
-      for (unsigned a = 0; a < 4; ++a)
+      Eigen::Matrix<double, 2, 4> x = Eigen::Matrix<double, 2, 4>::Zero(); // a triangle's column 3 and grad row 3 are 0
+      for (unsigned a = 0; a < m.nodes_per_cell; ++a)
         x.col(a) = position(m.cells[c][a]);
       double Jint = 0.;
-      for (unsigned q = 0; q < MeshTemplate::n_q; ++q)
+      for (unsigned q = 0; q < m.n_q; ++q)
         Jint += (x * m.grad[c][q] * Q_.transpose() / scale_).determinant() * m.JxW[c][q] * scale_ * scale_;
       out[c] = Jint / (m.cell_area[c] * scale_ * scale_);
     }
@@ -181,7 +193,7 @@ std::vector<double> DeformableGrain::cell_dilatation() const
 
 Vec2 DeformableGrain::centroid() const
 {
-  // Consistent-mass centroid: sum_ab M_ab x_b / total mass (exact area centroid for Q1).
+  // Consistent-mass centroid: sum_ab M_ab x_b / total mass (exact area centroid for Q1 and P1).
   Eigen::VectorXd x(n_dofs());
   for (unsigned a = 0; a < mesh_->n_nodes(); ++a)
     x.segment<2>(2 * a) = position(a);
@@ -344,8 +356,8 @@ std::string DeformableGrain::describe_indefinite(const Eigen::VectorXd &uk) cons
   for (unsigned cc = 0; cc < m.cells.size(); ++cc)
     {
       double a2 = 0.;
-      for (unsigned a : m.cells[cc])
-        a2 += phi.segment<2>(2 * a).squaredNorm();
+      for (unsigned k = 0; k < m.nodes_per_cell; ++k)
+        a2 += phi.segment<2>(2 * m.cells[cc][k]).squaredNorm();
       amp.push_back({a2, cc});
     }
   std::sort(amp.rbegin(), amp.rend());
@@ -356,11 +368,12 @@ std::string DeformableGrain::describe_indefinite(const Eigen::VectorXd &uk) cons
     {
       const unsigned cc = amp[r].second;
       const auto    &nd = m.cells[cc];
-      const double   hx = phi(2 * nd[0]) - phi(2 * nd[1]) - phi(2 * nd[2]) + phi(2 * nd[3]);
-      const double   hy = phi(2 * nd[0] + 1) - phi(2 * nd[1] + 1) - phi(2 * nd[2] + 1) + phi(2 * nd[3] + 1);
+      const bool     q1 = m.nodes_per_cell == 4; // hourglass: the Q1 pattern + - - + (0 for a triangle)
+      const double   hx = q1 ? phi(2 * nd[0]) - phi(2 * nd[1]) - phi(2 * nd[2]) + phi(2 * nd[3]) : 0.;
+      const double   hy = q1 ? phi(2 * nd[0] + 1) - phi(2 * nd[1] + 1) - phi(2 * nd[2] + 1) + phi(2 * nd[3] + 1) : 0.;
       int            nb = 0;
-      for (unsigned a : nd)
-        nb += m.boundary_slot[a] >= 0;
+      for (unsigned k = 0; k < m.nodes_per_cell; ++k)
+        nb += m.boundary_slot[nd[k]] >= 0;
       std::snprintf(buf, sizeof buf, " cell %u: amp %.2f, hourglass %.2f, J~ %.5f, p/mu %.3f, %d boundary nodes;", cc,
                     amp[r].first, (hx * hx + hy * hy) / (4. * amp[r].first), Jt[cc],
                     law_.kappa * NeoHookean::dU(Jt[cc]) / law_.mu, nb);

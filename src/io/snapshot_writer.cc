@@ -352,7 +352,13 @@ std::vector<SnapshotBlock> snapshot_blocks(const Scene &scene, const std::vector
       // Deformable grains: their meshes in the current configuration, with the mean dilatation J
       // of each cell and the volumetric strain -ln J (the colouring of Cantor's Fig. 1).
       SnapshotBlock b;
-      b.name = "deformable", b.geometry_name = "points", b.topology_name = "cells", b.nodes_per_cell = 4, b.vtk_type = 9;
+      // One cell kind per block: quadrilaterals (VTK_QUAD 9) or triangles (VTK_TRIANGLE 5).
+      const unsigned nv = scene.deformable.front().mesh().nodes_per_cell;
+      for (const DeformableGrain &g : scene.deformable)
+        if (g.mesh().nodes_per_cell != nv)
+          throw OutputError("snapshot: deformable grains of one scene mix triangle and quadrilateral meshes");
+      b.name = "deformable", b.geometry_name = "points", b.topology_name = "cells", b.nodes_per_cell = nv;
+      b.vtk_type = nv == 3 ? 5 : 9;
       std::vector<double>    disp, J, eps;
       std::vector<long long> gid;
       for (const DeformableGrain &g : scene.deformable)
@@ -367,7 +373,10 @@ std::vector<SnapshotBlock> snapshot_blocks(const Scene &scene, const std::vector
           for (unsigned c = 0; c < g.mesh().cells.size(); ++c)
             {
               const auto &v = g.mesh().cells[c]; // deal.II order 0,1,2,3 -> counter-clockwise 0,1,3,2
-              b.cells.insert(b.cells.end(), {base + v[0], base + v[1], base + v[3], base + v[2]});
+              if (nv == 3)
+                b.cells.insert(b.cells.end(), {base + v[0], base + v[1], base + v[2]});
+              else
+                b.cells.insert(b.cells.end(), {base + v[0], base + v[1], base + v[3], base + v[2]});
               J.push_back(Jc[c]);
               eps.push_back(-std::log(Jc[c]));
               gid.push_back((long long)g.id());

@@ -52,9 +52,10 @@ StateObservables measure_state(const Scene &scene, const std::vector<Contact> &c
         {
           // Cell area and centroid (bilinear cell: mean of its corners is close enough for the
           // window test; the area is exact).
-          Vec2 x = Vec2::Zero();
-          for (unsigned v : grain.mesh().cells[c])
-            x += 0.25 * grain.position(v);
+          const unsigned nv = grain.mesh().nodes_per_cell;
+          Vec2           x  = Vec2::Zero();
+          for (unsigned k = 0; k < nv; ++k)
+            x += grain.position(grain.mesh().cells[c][k]) / double(nv);
           const double a = J[c] * grain.mesh().cell_area[c] * std::pow(grain.radius() * grain.mesh().area_scale, 2);
           area += a;
           if (inside(x))

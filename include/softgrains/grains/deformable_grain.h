@@ -197,6 +197,10 @@ private:
   [[noreturn]] void throw_indefinite(const Eigen::VectorXd &uk) const;
   /// Debug aid: the most negative mode of K_t against M at uk and the cells it lives in.
   std::string       describe_indefinite(const Eigen::VectorXd &uk) const;
+  /// evaluate() for cells of NV nodes and NQ points (Q1/P0: 4, 4; P1: 3, 1).
+  template <unsigned NV, unsigned NQ>
+  Evaluation evaluate_cells(const Eigen::VectorXd &uu, Eigen::VectorXd *f_int, Eigen::MatrixXd *K_dense,
+                            std::vector<double> *K_pattern) const;
   /// K^-1 X with the factorisation as it was computed (without Qk_).
   Eigen::MatrixXd raw_solve(const Eigen::MatrixXd &X) const;
   /// x with every node's pair multiplied by A.

@@ -22,7 +22,7 @@ struct SnapshotBlock
   std::string geometry_name;  ///< HDF5 dataset of the points ("centres" or "points")
   std::string topology_name;  ///< HDF5 dataset of the connectivity ("" = implicit: one vertex a point)
   unsigned    nodes_per_cell = 1;
-  unsigned    vtk_type       = 1; ///< VTK_VERTEX 1, VTK_LINE 3, VTK_QUAD 9
+  unsigned    vtk_type       = 1; ///< VTK_VERTEX 1, VTK_LINE 3, VTK_TRIANGLE 5, VTK_QUAD 9
   std::vector<double>    points;  ///< x y z per point
   std::vector<long long> cells;   ///< nodes_per_cell point indices per cell
   struct Field
