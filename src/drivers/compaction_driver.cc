@@ -127,6 +127,8 @@ std::vector<StableState> CompactionDriver::run(const std::function<void(const St
       const double   P_prev   = pr.P_prev;
       unsigned long &n        = pr.level_steps;
       bool           stable   = false;
+      if (n == 0)
+        pr.ke_window_sum = 0.; // a resumed level keeps the sum of its window
       while (n < settings_.max_level_steps)
         {
           // Geometric ramp from the previous level to this one.
@@ -136,6 +138,9 @@ std::vector<StableState> CompactionDriver::run(const std::function<void(const St
           pr.rep = stepper_.step();
           pr.sweeps += pr.rep.sweeps;
           ++n;
+          const bool window_mean = settings_.kinetic_window_mean && settings_.kinetic_tol > 0.;
+          if (window_mean && n > settings_.ramp_steps)
+            pr.ke_window_sum += scene_.translational_kinetic_energy();
           if (settings_.progress_every && stepper_.steps() % settings_.progress_every == 0)
             {
               Vec2 lo, hi;
@@ -166,9 +171,9 @@ std::vector<StableState> CompactionDriver::run(const std::function<void(const St
               // Translation only: a rattler spinning in its cage keeps its rotational energy for
               // ever (nothing dissipates it without friction) and changes neither phi nor the
               // stress (docs/design.md).
-              const bool quiet =
-                !(settings_.kinetic_tol > 0.) ||
-                scene_.translational_kinetic_energy() <= settings_.kinetic_tol * P_target * (hi - lo).prod();
+              const double ke = window_mean ? pr.ke_window_sum / settings_.hold_window : scene_.translational_kinetic_energy();
+              pr.ke_window_sum = 0.;
+              const bool quiet = !(settings_.kinetic_tol > 0.) || ke <= settings_.kinetic_tol * P_target * (hi - lo).prod();
               // The criteria in order of cost; the first that fails is the reason a level that
               // runs out of steps is NOT STABLE. A state without force-carrying contacts is
               // never stable (a step so short that nothing moved keeps phi constant), nor one
@@ -178,8 +183,8 @@ std::vector<StableState> CompactionDriver::run(const std::function<void(const St
                 std::snprintf(why, sizeof why, "phi still changing by %.2e (relative) over a hold window",
                               std::abs(phi - pr.phi_ref) / phi);
               else if (!quiet)
-                std::snprintf(why, sizeof why, "translational kinetic energy %.2e x P V, above 'Kinetic energy tolerance'",
-                              scene_.translational_kinetic_energy() / (P_target * (hi - lo).prod()));
+                std::snprintf(why, sizeof why, "translational kinetic energy%s %.2e x P V, above 'Kinetic energy tolerance'",
+                              window_mean ? " (window mean)" : "", ke / (P_target * (hi - lo).prod()));
               else
                 {
                   ObservableSettings o = obs_;
@@ -206,7 +211,7 @@ std::vector<StableState> CompactionDriver::run(const std::function<void(const St
               pr.phi_ref = phi;
             }
           else if (n == settings_.ramp_steps)
-            pr.phi_ref = phi_now();
+            pr.phi_ref = phi_now(), pr.ke_window_sum = 0.;
           if (interrupt_requested())
             {
               take_checkpoint();

@@ -22,8 +22,9 @@ extern "C" void on_signal(int sig)
 }
 
 constexpr char     magic[8] = {'S', 'G', 'C', 'K', 'P', 'T', '\0', '\0'};
-constexpr unsigned version  = 7; // 2: total Newton iterations; 3: total factorisations; 4: last step size; 5: mass scale;
-                                  // 6: the reason of a state that is not stable; 7: detection diagnostics
+constexpr unsigned version  = 8; // 2: total Newton iterations; 3: total factorisations; 4: last step size; 5: mass scale;
+                                  // 6: the reason of a state that is not stable; 7: detection diagnostics;
+                                  // 8: the hold window's kinetic energy sum
 constexpr char     prep_magic[8] = {'S', 'G', 'P', 'R', 'E', 'P', '\0', '\0'};
 
 void put_stamp(BinaryOut &out, const char (&stamp)[8])
@@ -120,7 +121,8 @@ void write_checkpoint(const std::string &path, const std::string &fingerprint, c
   out.put(fingerprint);
   stepper.save_state(out);
   out.put(progress.level), out.put(progress.level_steps), out.put(progress.sweeps), out.put(progress.phi_ref),
-    out.put(progress.P_prev), out.put(progress.rep), out.put(progress.wall_time), out.put(progress.reason);
+    out.put(progress.P_prev), out.put(progress.rep), out.put(progress.wall_time), out.put(progress.reason),
+    out.put(progress.ke_window_sum);
   out.put(std::uint64_t(progress.states.size()));
   for (const StableState &s : progress.states)
     visit(s, [&](const auto &x) { out.put(x); }), out.put(s.reason);
@@ -151,7 +153,7 @@ CompactionProgress read_checkpoint(const std::string &path, const std::string &f
   stepper.load_state(in);
   CompactionProgress p;
   in.get(p.level), in.get(p.level_steps), in.get(p.sweeps), in.get(p.phi_ref), in.get(p.P_prev), in.get(p.rep),
-    in.get(p.wall_time), in.get(p.reason);
+    in.get(p.wall_time), in.get(p.reason), in.get(p.ke_window_sum);
   p.states.resize(in.count(8));
   for (StableState &s : p.states)
     visit(s, [&](auto &x) { in.get(x); }), in.get(s.reason);

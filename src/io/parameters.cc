@@ -200,6 +200,10 @@ void declare(ParameterHandler &prm)
                     "With > 0, a level is stable only when also the translational kinetic energy of the grains "
                     "(centre-of-mass motion; spinning rattlers keep theirs for ever) is below this times P x box "
                     "area [-]. 0 = phi alone.");
+  prm.declare_entry("Kinetic energy measure", "instant", Patterns::Selection("instant|window mean"),
+                    "What 'Kinetic energy tolerance' is compared with: instant, the translational kinetic energy "
+                    "at the step of the check; window mean, its mean over the hold window just done (not caught "
+                    "by a trough of an oscillation). docs/accuracy_vs_cost.md, \"Kinetic energy criterion\".");
   prm.declare_entry("Stress balance tolerance", "1e-2", Patterns::Double(0.),
                     "A level is stable only when also the granular (Love-Weber) pressure of the contact forces "
                     "matches the applied one: |P_sigma / P - 1| below this [-]. 0 = not checked (not advised: "
@@ -556,6 +560,7 @@ RunParameters read_parameters(const std::string &file, const std::vector<std::st
   p.compaction.stability_tol   = prm.get_double("Stability tolerance");
   p.compaction.max_level_steps = prm.get_integer("Maximum steps per level");
   p.compaction.kinetic_tol     = prm.get_double("Kinetic energy tolerance");
+  p.compaction.kinetic_window_mean = prm.get("Kinetic energy measure") == "window mean";
   p.compaction.stress_tol      = prm.get_double("Stress balance tolerance");
   p.compaction.wall_mass       = prm.get_double("Wall mass");
   p.rigid_preparation          = prm.get("Preparation") == "rigid";

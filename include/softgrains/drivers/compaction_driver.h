@@ -24,6 +24,9 @@ struct CompactionSettings
   /// the grains) <= this x P V (V the box area): phi alone passes grains still sliding past
   /// each other slowly; spinning rattlers, which keep their energy, do not count (docs/design.md).
   double        kinetic_tol     = 0.;
+  /// Measure tested against kinetic_tol: false, the translational KE at the check; true, its
+  /// mean over the hold window just done (an instant can fall in a trough of an oscillation).
+  bool          kinetic_window_mean = false;
   /// With > 0, a level is stable only when also the granular stress balances the walls:
   /// |P_sigma / P - 1| <= this (on by default: a state whose contacts do not carry the applied
   /// load is not static, whatever phi does). A slow stress relaxation changes phi too little to see at low
@@ -86,6 +89,8 @@ struct CompactionProgress
   unsigned long            level_steps = 0; ///< steps done in it
   unsigned long            sweeps      = 0; ///< NLGS sweeps in it
   double                   phi_ref = 0., P_prev = 0.;
+  /// Sum of the translational KE over the steps of the current hold window (window mean only).
+  double                   ke_window_sum = 0.;
   std::string              reason; ///< the stability criterion that failed last in this level
   SolverReport               rep;
   double                   wall_time = 0.; ///< s of the run so far, over all its sessions
