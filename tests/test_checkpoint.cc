@@ -40,11 +40,12 @@ struct Finished
   unsigned long            steps = 0;
   std::vector<Vec3>        q;
   std::vector<Eigen::VectorXd> u;
+  unsigned long            cuts = 0, boosts = 0;
 };
 
 Finished finish(const Scene &s, const MoreauJean &mj, std::vector<StableState> states)
 {
-  Finished f{std::move(states), mj.steps(), s.q, {}};
+  Finished f{std::move(states), mj.steps(), s.q, {}, mj.step_cuts(), mj.mass_boosts()};
   for (const DeformableGrain &g : s.deformable)
     f.u.push_back(g.u);
   return f;
@@ -54,6 +55,8 @@ void expect_same(const Finished &a, const Finished &b)
 {
   ASSERT_EQ(a.states.size(), b.states.size());
   EXPECT_EQ(a.steps, b.steps);
+  EXPECT_EQ(a.cuts, b.cuts);
+  EXPECT_EQ(a.boosts, b.boosts);
   for (std::size_t k = 0; k < a.states.size(); ++k)
     {
       const StableState &x = a.states[k], &y = b.states[k];
@@ -77,7 +80,8 @@ void expect_same(const Finished &a, const Finished &b)
 
 /// Runs the case uninterrupted, then again with a checkpoint at every step and an interrupt
 /// `after` steps into the run, then resumed from the checkpoint; the two must agree exactly.
-void interrupt_and_resume(const RunParameters &p, unsigned long after)
+/// boosts_before, if given: the mass boosts done before the interrupt.
+void interrupt_and_resume(const RunParameters &p, unsigned long after, unsigned long *boosts_before = nullptr)
 {
   const std::string path = (std::filesystem::temp_directory_path() / "softgrains_test_checkpoint").string();
   Finished          reference;
@@ -109,6 +113,8 @@ void interrupt_and_resume(const RunParameters &p, unsigned long after)
     catch (const Interrupted &e)
       {
         interrupted_at = mj.steps();
+        if (boosts_before)
+          *boosts_before = mj.mass_boosts();
         std::printf("%s (%lu checkpoints written)\n", e.what(), written);
       }
     set_interrupt_requested(false);
@@ -163,6 +169,21 @@ TEST(Checkpoint, MassScaledRunResumesExactly)
   EXPECT_NEAR(p.compaction.mass_scale[0], 1.6, 1e-12);
   EXPECT_NEAR(p.compaction.mass_scale[1], 16., 1e-12);
   interrupt_and_resume(p, 150);
+}
+
+TEST(Checkpoint, MassBoostedRunResumesExactly)
+{
+  // Deformable grains/Maximum mass boost: grains whose K^ is indefinite get 4, 16, 64 times
+  // their mass. The second level (P/E 0.1 at h = 1e-5 s, beyond the rotation mode's h*) boosts
+  // grains again after the reset at its start; the interrupt at step 150 falls inside level 1
+  // after its first boosts, so the checkpoint must carry each grain's factor (and rebuild the
+  // kept matrices with it).
+  const RunParameters p = parameters("deformable_boost", deformable_case,
+                                     {"Deformable grains/Iteration matrix=kept across steps",
+                                      "Deformable grains/Maximum mass boost=64", "Compaction/Pressure levels=1e-3, 0.1"});
+  unsigned long boosts = 0;
+  interrupt_and_resume(p, 150, &boosts);
+  EXPECT_GT(boosts, 0u) << "no boost before the interrupt: the test checks nothing";
 }
 
 TEST(Checkpoint, RigidRunResumesExactly)

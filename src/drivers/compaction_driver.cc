@@ -128,7 +128,10 @@ std::vector<StableState> CompactionDriver::run(const std::function<void(const St
       unsigned long &n        = pr.level_steps;
       bool           stable   = false;
       if (n == 0)
-        pr.ke_window_sum = 0.; // a resumed level keeps the sum of its window
+        {
+          pr.ke_window_sum = 0.;        // a resumed level keeps the sum of its window
+          stepper_.reset_mass_boosts(); // and its grains' boosts (in the stepper's checkpoint)
+        }
       while (n < settings_.max_level_steps)
         {
           // Geometric ramp from the previous level to this one.

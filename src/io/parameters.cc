@@ -88,6 +88,12 @@ void declare(ParameterHandler &prm)
                     "K^ + alpha M, alpha = 1, 4, 16, ... up to this value [-], and cuts the step only if that fails. "
                     "0 = cut at once. Converges to the same state (docs/design.md); faster under sudden pressure steps, "
                     "slower on slow ramps (docs/accuracy_vs_cost.md).");
+  prm.declare_entry("Maximum mass boost", "0", Patterns::Double(0.),
+                    "Quasi-static runs (compaction): when a grain's M + h^2 theta^2 K_t is not positive definite, that "
+                    "grain's mass is multiplied by 4 and its velocity divided by 4 (momentum kept, kinetic energy "
+                    "quartered) and the step retried at the same size, up to this factor per grain and pressure level "
+                    "[-]; only then is the step cut. 0 = cut at once. The stable states are static, masses do not enter "
+                    "them (docs/design.md, \"Mass boost\"; docs/accuracy_vs_cost.md).");
   prm.declare_entry("Iteration matrix", "every iteration",
                     Patterns::Selection("every iteration|once per step|kept across steps"),
                     "every iteration: full Newton (tangent, factorisation and condensed contact blocks refreshed at "
@@ -344,6 +350,7 @@ std::string preparation_fingerprint(const std::string &fingerprint)
     "Deformable grains/Poisson ratio",         "Deformable grains/Dense factorisation up to",
     "Deformable grains/Newton tolerance",      "Deformable grains/Newton maximum iterations",
     "Deformable grains/Maximum step cuts",     "Deformable grains/Maximum mass shift",
+    "Deformable grains/Maximum mass boost",
     "Deformable grains/Iteration matrix",      "Compaction/Mass scaling",
     "Observables/Voronoi cells",               "Observables/Single-grain b",
     "Observables/Single-grain phi_max",        "Contact solver/Mutual pairs"};
@@ -411,6 +418,7 @@ RunParameters read_parameters(const std::string &file, const std::vector<std::st
   p.newton.max_iterations = prm.get_integer("Newton maximum iterations");
   p.newton.max_cuts       = prm.get_integer("Maximum step cuts");
   p.newton.max_shift      = prm.get_double("Maximum mass shift");
+  p.newton.max_boost      = prm.get_double("Maximum mass boost");
   {
     const std::string m = prm.get("Iteration matrix");
     p.newton.matrix       = m == "once per step"       ? IterationMatrix::once_per_step :

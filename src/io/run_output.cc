@@ -208,6 +208,7 @@ std::string RunOutput::json(const Scene &scene, const MoreauJean &stepper, doubl
   o["steps_with_missed_contacts"] = stepper.detection_diagnostics().steps_missed;
   o["max_missed_depth_over_d"]    = value(stepper.detection_diagnostics().max_missed_depth / p_.sample.mean_diameter);
   o["step_cuts"]            = stepper.step_cuts();
+  o["mass_boosts"]          = stepper.mass_boosts();
   o["newton_iterations"]    = stepper.total_newton_iterations();
   o["factorisations"]       = stepper.total_factorisations();
   o["threads"]              = omp_get_max_threads();
@@ -305,6 +306,8 @@ void RunOutput::finish(const std::vector<StableState> &states, const Scene &scen
                 "done: %lu steps in %.2f s (detection %.2f s, NLGS %.2f s, %lu steps at the sweep cap)\n", stepper.steps(),
                 wall_time, t.detection, t.nlgs, stepper.capped_steps());
   log() << line;
+  if (!scene.deformable.empty())
+    log() << "  " << stepper.step_cuts() << " step cuts, " << stepper.mass_boosts() << " mass boosts\n";
   warn_detection(stepper);
   plot("plot_compaction.py", "phi_P.png, Z_phi.png");
   log() << "results: " << dir_ << "/compaction.csv, summary.json" << (p_.snapshots ? ", snapshots.pvd (ParaView)" : "")

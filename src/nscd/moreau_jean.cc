@@ -527,18 +527,20 @@ SolverReport MoreauJean::step()
       }
     catch (const NumericalError &e)
       {
-        if (const auto *bad = dynamic_cast<const IndefiniteIterationMatrix *>(&e))
+        const auto *bad = dynamic_cast<const IndefiniteIterationMatrix *>(&e);
+        if (bad)
           for (unsigned g = 0; g < scene_.deformable.size(); ++g)
             if (scene_.deformable[g].id() == bad->grain)
               blocker_ = int(g);
-        if (scene_.deformable.empty() || depth >= newton_.max_cuts)
-          {
-            // std::to_string prints 6 decimals: h/256 of 10 us would read "h = 0.000000 s".
-            char where[160];
-            std::snprintf(where, sizeof where, " at t = %.6e s after %u step cuts (h = %.3e s; 'Maximum step cuts' = %u)",
-                          t_, depth, h, newton_.max_cuts);
-            throw NumericalError(std::string(e.what()) + where);
-          }
+        auto give_up = [&] {
+          // std::to_string prints 6 decimals: h/256 of 10 us would read "h = 0.000000 s".
+          char where[160];
+          std::snprintf(where, sizeof where, " at t = %.6e s after %u step cuts (h = %.3e s; 'Maximum step cuts' = %u)",
+                        t_, depth, h, newton_.max_cuts);
+          throw NumericalError(std::string(e.what()) + where);
+        };
+        if (scene_.deformable.empty())
+          give_up();
         if (std::getenv("SOFTGRAINS_DEBUG_CUTS"))
           std::fprintf(stderr, "step cut at t = %.6e s, h = %.3e: %s\n", t_, h, e.what());
         scene_.q = q0;
@@ -547,6 +549,10 @@ SolverReport MoreauJean::step()
           g.restore_step();
         contacts_.swap(previous_);
         node_contacts_.swap(node_previous_);
+        if (bad && boost_blocker())
+          return advance(h, depth);
+        if (depth >= newton_.max_cuts)
+          give_up();
         ++cuts_;
         clean_steps_ = 0;
         level_       = std::max(level_, depth + 1);
@@ -579,11 +585,46 @@ SolverReport MoreauJean::step()
   return rep;
 }
 
+bool MoreauJean::boost_blocker()
+{
+  // A heavier grain instead of a shorter step (docs/design.md, "Mass boost"): M + h^2 K_t turns
+  // positive definite once M outweighs the negative part of h^2 K_t, local or the rotation mode.
+  // The velocity is divided by the same factor, so the grain's momentum is kept and its kinetic
+  // energy falls: raising the mass at fixed velocity added energy, and the packing never
+  // settled (tried first, 2026-12-21). The stable states are static: masses do not enter them.
+  if (!(newton_.max_boost > 1.) || blocker_ < 0)
+    return false;
+  boost_.resize(scene_.deformable.size(), 1.);
+  double &f = boost_[blocker_];
+  if (4. * f > newton_.max_boost)
+    return false;
+  f *= 4.;
+  DeformableGrain &g = scene_.deformable[blocker_];
+  g.set_mass_scale(scene_.mass_scale() * f);
+  g.v *= 0.25;
+  ++boosts_;
+  if (std::getenv("SOFTGRAINS_DEBUG_CUTS"))
+    std::fprintf(stderr, "t = %.6e s: grain %d mass x %g\n", t_, blocker_, f);
+  blocker_ = -1;
+  return true;
+}
+
+void MoreauJean::reset_mass_boosts()
+{
+  for (unsigned g = 0; g < boost_.size(); ++g)
+    if (boost_[g] != 1.)
+      {
+        scene_.deformable[g].set_mass_scale(scene_.mass_scale());
+        boost_[g] = 1.;
+      }
+}
+
 void MoreauJean::save_state(BinaryOut &out) const
 {
   out.put(std::uint32_t(scene_.n_bodies())), out.put(std::uint32_t(scene_.deformable.size()));
   out.put(scene_.q), out.put(scene_.v);
   out.put(scene_.mass_scale()); // format 5: before the grains, whose kept matrices hold M
+  out.put(boost_), out.put(boosts_); // format 9: the grains' mass boosts, the same reason
   for (const DeformableGrain &g : scene_.deformable)
     {
       out.put(g.reference(0)), out.put(g.u), out.put(g.v);
@@ -619,6 +660,15 @@ void MoreauJean::load_state(BinaryIn &in)
     if (!(s >= 1.) || !std::isfinite(s))
       throw InputError(in.source() + ": corrupt mass scale");
     scene_.set_mass_scale(s); // before the kept matrices are rebuilt with it
+    in.get(boost_), in.get(boosts_);
+    if (!boost_.empty() && boost_.size() != scene_.deformable.size())
+      throw InputError(in.source() + ": corrupt mass boosts");
+    for (unsigned g = 0; g < boost_.size(); ++g)
+      {
+        if (!(boost_[g] >= 1.) || !std::isfinite(boost_[g]))
+          throw InputError(in.source() + ": corrupt mass boost");
+        scene_.deformable[g].set_mass_scale(s * boost_[g]);
+      }
   }
   for (DeformableGrain &g : scene_.deformable)
     {

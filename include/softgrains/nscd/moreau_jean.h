@@ -53,6 +53,11 @@ struct NewtonSettings
   /// alpha = 1, 4, 16, ... up to this bound, before cutting the step (0: cut at once).
   double max_shift = 0.;
   IterationMatrix matrix = IterationMatrix::every_iteration;
+  /// Quasi-static runs: when a grain's K^ is not positive definite, multiply that grain's mass
+  /// by 4 and divide its velocity by 4 (momentum kept, kinetic energy quartered), then retry the
+  /// step at the same size; up to this factor per grain until reset_mass_boosts(), and only then
+  /// cut the step (0 or 1: cut at once). docs/design.md, "Mass boost".
+  double max_boost = 0.;
 };
 
 /// Whether the detection saw every contact. A pair enters the contact problem of a step only
@@ -128,6 +133,11 @@ public:
   /// forces are r / last_step_size() (it is h unless the step was cut).
   double                      last_step_size() const { return last_h_; }
   unsigned long               step_cuts() const { return cuts_; }
+  /// Mass boosts so far (NewtonSettings::max_boost).
+  unsigned long               mass_boosts() const { return boosts_; }
+  /// Gives every boosted grain the scene's mass scale again (the compaction driver calls it at
+  /// the start of each level).
+  void                        reset_mass_boosts();
   double                      time() const { return t_; }
   unsigned long               steps() const { return n_steps_; }
   const TimeSettings         &settings() const { return time_; }
@@ -177,6 +187,11 @@ private:
   unsigned             clean_steps_ = 0;
   int                  blocker_     = -1; ///< grain whose K^ made the last cut, -1: none
   unsigned long        cuts_       = 0;
+  std::vector<double>  boost_;      ///< per deformable grain: its mass over the scene's scaled mass
+  unsigned long        boosts_     = 0;
+  /// After a failed attempt: the grain whose K^ was indefinite made heavier (if allowed);
+  /// true if the step should be retried at the same size.
+  bool                 boost_blocker();
   double               t_ = 0.;
   unsigned long        n_steps_ = 0, capped_ = 0, total_sweeps_ = 0, total_updates_ = 0, total_newton_its_ = 0;
   unsigned long        total_factorisations_ = 0;
