@@ -88,6 +88,7 @@ std::vector<CalibrationState> CalibrationDriver::run(const std::function<void(co
   for (unsigned k = 0; k < targets.size(); ++k)
     {
       unsigned long n = 0;
+      stepper_.reset_mass_boosts(); // Maximum mass boost: per increment, as per compaction level
       if (pressure)
         {
           // Linear ramp of the applied pressure from the previous level (ramp_steps = 1 is a

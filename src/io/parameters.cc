@@ -92,7 +92,7 @@ void declare(ParameterHandler &prm)
                     "Quasi-static runs (compaction): when a grain's M + h^2 theta^2 K_t is not positive definite, that "
                     "grain's mass is multiplied by 4 and its velocity divided by 4 (momentum kept, kinetic energy "
                     "quartered) and the step retried at the same size, up to this factor per grain and pressure level "
-                    "[-]; only then is the step cut. 0 = cut at once. The stable states are static, masses do not enter "
+                    "(calibration: increment) [-]; only then is the step cut. 0 = cut at once. The stable states are static, masses do not enter "
                     "them (docs/design.md, \"Mass boost\"; docs/accuracy_vs_cost.md).");
   prm.declare_entry("Iteration matrix", "every iteration",
                     Patterns::Selection("every iteration|once per step|kept across steps"),

@@ -361,6 +361,7 @@ std::string RunOutput::calibration_json(const Scene &scene, const MoreauJean &st
   o["time_step"]      = value(p_.time.h);
   o["steps"]          = stepper.steps();
   o["step_cuts"]      = stepper.step_cuts();
+  o["mass_boosts"]    = stepper.mass_boosts();
   o["eq5_fit"] = {{"b", value(f.b)},           {"phi_p_max", value(f.phi_max)}, {"r2", value(f.r2)},
                   {"phi_p_from", value(f.phi_from)}, {"phi_p_to", value(f.phi_to)}, {"points", f.n}};
   o["all_stable"] = std::all_of(calibration_.begin(), calibration_.end(), [](const CalibrationState &s) { return s.stable; });
