@@ -59,7 +59,7 @@ TEST_P(Grain, TemplateAreaBoundaryMass)
   const bool p1 = t->element == MeshTemplate::Element::p1;
   EXPECT_EQ(t->n_nodes(), 57u);
   EXPECT_EQ(t->cells.size(), p1 ? 96u : 48u);
-  EXPECT_EQ(t->nodes_per_cell, p1 ? 3u : 4u);
+  EXPECT_EQ(t->nodes_per_cell(), p1 ? 3u : 4u);
   EXPECT_EQ(t->boundary.size(), 16u);
   EXPECT_NEAR(t->area * t->area_scale * t->area_scale, M_PI, 1e-12);
   double signed_area = 0.;

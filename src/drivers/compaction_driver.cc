@@ -132,6 +132,7 @@ std::vector<StableState> CompactionDriver::run(const std::function<void(const St
           pr.ke_window_sum = 0.;        // a resumed level keeps the sum of its window
           stepper_.reset_mass_boosts(); // and its grains' boosts (in the stepper's checkpoint)
         }
+      const bool window_mean = settings_.kinetic_window_mean && settings_.kinetic_tol > 0.;
       while (n < settings_.max_level_steps)
         {
           // Geometric ramp from the previous level to this one.
@@ -141,7 +142,6 @@ std::vector<StableState> CompactionDriver::run(const std::function<void(const St
           pr.rep = stepper_.step();
           pr.sweeps += pr.rep.sweeps;
           ++n;
-          const bool window_mean = settings_.kinetic_window_mean && settings_.kinetic_tol > 0.;
           if (window_mean && n > settings_.ramp_steps)
             pr.ke_window_sum += scene_.translational_kinetic_energy();
           if (settings_.progress_every && stepper_.steps() % settings_.progress_every == 0)
@@ -214,7 +214,7 @@ std::vector<StableState> CompactionDriver::run(const std::function<void(const St
               pr.phi_ref = phi;
             }
           else if (n == settings_.ramp_steps)
-            pr.phi_ref = phi_now(), pr.ke_window_sum = 0.;
+            pr.phi_ref = phi_now();
           if (interrupt_requested())
             {
               take_checkpoint();

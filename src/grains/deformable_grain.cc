@@ -181,10 +181,10 @@ std::vector<double> DeformableGrain::cell_dilatation() const
   for (unsigned c = 0; c < m.cells.size(); ++c)
     {
       Eigen::Matrix<double, 2, 4> x = Eigen::Matrix<double, 2, 4>::Zero(); // a triangle's column 3 and grad row 3 are 0
-      for (unsigned a = 0; a < m.nodes_per_cell; ++a)
+      for (unsigned a = 0; a < m.nodes_per_cell(); ++a)
         x.col(a) = position(m.cells[c][a]);
       double Jint = 0.;
-      for (unsigned q = 0; q < m.n_q; ++q)
+      for (unsigned q = 0; q < m.n_q(); ++q)
         Jint += (x * m.grad[c][q] * Q_.transpose() / scale_).determinant() * m.JxW[c][q] * scale_ * scale_;
       out[c] = Jint / (m.cell_area[c] * scale_ * scale_);
     }
@@ -356,7 +356,7 @@ std::string DeformableGrain::describe_indefinite(const Eigen::VectorXd &uk) cons
   for (unsigned cc = 0; cc < m.cells.size(); ++cc)
     {
       double a2 = 0.;
-      for (unsigned k = 0; k < m.nodes_per_cell; ++k)
+      for (unsigned k = 0; k < m.nodes_per_cell(); ++k)
         a2 += phi.segment<2>(2 * m.cells[cc][k]).squaredNorm();
       amp.push_back({a2, cc});
     }
@@ -368,11 +368,11 @@ std::string DeformableGrain::describe_indefinite(const Eigen::VectorXd &uk) cons
     {
       const unsigned cc = amp[r].second;
       const auto    &nd = m.cells[cc];
-      const bool     q1 = m.nodes_per_cell == 4; // hourglass: the Q1 pattern + - - + (0 for a triangle)
+      const bool     q1 = m.nodes_per_cell() == 4; // hourglass: the Q1 pattern + - - + (0 for a triangle)
       const double   hx = q1 ? phi(2 * nd[0]) - phi(2 * nd[1]) - phi(2 * nd[2]) + phi(2 * nd[3]) : 0.;
       const double   hy = q1 ? phi(2 * nd[0] + 1) - phi(2 * nd[1] + 1) - phi(2 * nd[2] + 1) + phi(2 * nd[3] + 1) : 0.;
       int            nb = 0;
-      for (unsigned k = 0; k < m.nodes_per_cell; ++k)
+      for (unsigned k = 0; k < m.nodes_per_cell(); ++k)
         nb += m.boundary_slot[nd[k]] >= 0;
       std::snprintf(buf, sizeof buf, " cell %u: amp %.2f, hourglass %.2f, J~ %.5f, p/mu %.3f, %d boundary nodes;", cc,
                     amp[r].first, (hx * hx + hy * hy) / (4. * amp[r].first), Jt[cc],

@@ -44,9 +44,7 @@ std::shared_ptr<const MeshTemplate> MeshTemplate::load(const std::string &msh_fi
     }
   if (nv != 3 && nv != 4)
     throw InputError("mesh template '" + msh_file + "' has no triangles or quadrilaterals");
-  t->nodes_per_cell = nv;
-  t->element        = nv == 3 ? Element::p1 : Element::q1_mean_dilatation;
-  t->n_q            = nv == 3 ? 1 : 4;
+  t->element = nv == 3 ? Element::p1 : Element::q1_mean_dilatation;
 
   // Compact node numbering over the used vertices.
   std::vector<int> node_of(tria.n_vertices(), -1);
@@ -63,6 +61,14 @@ std::shared_ptr<const MeshTemplate> MeshTemplate::load(const std::string &msh_fi
       }
 
   std::vector<Eigen::Triplet<double>> m;
+  auto add_cell = [&](const std::array<unsigned, 4> &nodes, const std::array<Grad, max_q> &g,
+                      const std::array<double, max_q> &w, double a) {
+    t->cells.push_back(nodes);
+    t->grad.push_back(g);
+    t->JxW.push_back(w);
+    t->cell_area.push_back(a);
+    t->area += a;
+  };
   if (nv == 4)
     {
       // Shape data from deal.II's Q1 element on the straight-sided (bilinear) cells.
@@ -96,11 +102,7 @@ std::shared_ptr<const MeshTemplate> MeshTemplate::load(const std::string &msh_fi
                 for (unsigned j = 0; j < 4; ++j)
                   m.emplace_back(nodes[i], nodes[j], N[q](i) * N[q](j) * w[q]);
             }
-          t->cells.push_back(nodes);
-          t->grad.push_back(g);
-          t->JxW.push_back(w);
-          t->cell_area.push_back(a);
-          t->area += a;
+          add_cell(nodes, g, w, a);
         }
     }
   else
@@ -135,11 +137,7 @@ std::shared_ptr<const MeshTemplate> MeshTemplate::load(const std::string &msh_fi
           for (unsigned i = 0; i < 3; ++i)
             for (unsigned j = 0; j < 3; ++j)
               m.emplace_back(nodes[i], nodes[j], a / 12. * (i == j ? 2. : 1.));
-          t->cells.push_back(nodes);
-          t->grad.push_back(gq);
-          t->JxW.push_back(w);
-          t->cell_area.push_back(a);
-          t->area += a;
+          add_cell(nodes, gq, w, a);
         }
     }
   t->mass.resize(t->n_nodes(), t->n_nodes());

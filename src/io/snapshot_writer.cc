@@ -353,9 +353,9 @@ std::vector<SnapshotBlock> snapshot_blocks(const Scene &scene, const std::vector
       // of each cell and the volumetric strain -ln J (the colouring of Cantor's Fig. 1).
       SnapshotBlock b;
       // One cell kind per block: quadrilaterals (VTK_QUAD 9) or triangles (VTK_TRIANGLE 5).
-      const unsigned nv = scene.deformable.front().mesh().nodes_per_cell;
+      const unsigned nv = scene.deformable.front().mesh().nodes_per_cell();
       for (const DeformableGrain &g : scene.deformable)
-        if (g.mesh().nodes_per_cell != nv)
+        if (g.mesh().nodes_per_cell() != nv)
           throw OutputError("snapshot: deformable grains of one scene mix triangle and quadrilateral meshes");
       b.name = "deformable", b.geometry_name = "points", b.topology_name = "cells", b.nodes_per_cell = nv;
       b.vtk_type = nv == 3 ? 5 : 9;

@@ -85,6 +85,7 @@ MoreauJean::MoreauJean(Scene &scene, const TimeSettings &time, std::shared_ptr<c
   if (!solver_)
     throw std::logic_error("MoreauJean: no contact solver");
   blocks_.resize(scene.deformable.size());
+  boost_.assign(scene.deformable.size(), 1.);
   for (DeformableGrain &g : scene.deformable)
     g.set_max_shift(newton_.max_shift);
 }
@@ -594,7 +595,6 @@ bool MoreauJean::boost_blocker()
   // settled (tried first, 2026-12-21). The stable states are static: masses do not enter them.
   if (!(newton_.max_boost > 1.) || blocker_ < 0)
     return false;
-  boost_.resize(scene_.deformable.size(), 1.);
   double &f = boost_[blocker_];
   if (4. * f > newton_.max_boost)
     return false;
@@ -661,7 +661,7 @@ void MoreauJean::load_state(BinaryIn &in)
       throw InputError(in.source() + ": corrupt mass scale");
     scene_.set_mass_scale(s); // before the kept matrices are rebuilt with it
     in.get(boost_), in.get(boosts_);
-    if (!boost_.empty() && boost_.size() != scene_.deformable.size())
+    if (boost_.size() != scene_.deformable.size())
       throw InputError(in.source() + ": corrupt mass boosts");
     for (unsigned g = 0; g < boost_.size(); ++g)
       {

@@ -52,7 +52,7 @@ StateObservables measure_state(const Scene &scene, const std::vector<Contact> &c
         {
           // Cell area and centroid (bilinear cell: mean of its corners is close enough for the
           // window test; the area is exact).
-          const unsigned nv = grain.mesh().nodes_per_cell;
+          const unsigned nv = grain.mesh().nodes_per_cell();
           Vec2           x  = Vec2::Zero();
           for (unsigned k = 0; k < nv; ++k)
             x += grain.position(grain.mesh().cells[c][k]) / double(nv);

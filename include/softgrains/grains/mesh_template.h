@@ -30,8 +30,6 @@ struct MeshTemplate
 
   std::string                          name;
   Element                              element = Element::q1_mean_dilatation;
-  unsigned nodes_per_cell = 4; ///< 4 (Q1) or 3 (P1)
-  unsigned n_q            = 4; ///< quadrature points per cell: 4 (Q1) or 1 (P1)
   std::vector<Vec2>                    X;     ///< reference nodes, unit radius
   /// Node indices: deal.II vertex order for quadrilaterals; counter-clockwise for triangles
   /// (entry 3 unused).
@@ -56,6 +54,9 @@ struct MeshTemplate
 
   unsigned n_nodes() const { return X.size(); }
   unsigned n_dofs() const { return 2 * X.size(); }
+  unsigned nodes_per_cell() const { return element == Element::p1 ? 3 : 4; }
+  /// Quadrature points per cell: 4 (Q1, 2x2 Gauss) or 1 (P1).
+  unsigned n_q() const { return element == Element::p1 ? 1 : 4; }
   /// "Q1/P0" or "P1", for logs and summaries.
   const char *element_name() const { return element == Element::p1 ? "P1" : "Q1/P0"; }
 
