@@ -156,11 +156,20 @@ def fig1_snapshots(run, out_dir):
 
 
 def material_text(summary):
-    """nu and Compaction/Mass scaling as the summary records them (runs before 7176cd5 did not)."""
+    """nu, Compaction/Mass scaling, Compaction/Kinetic energy tolerance and Deformable
+    grains/Maximum mass boost as the summary records them (runs before 7176cd5 did not): the
+    settings in which the study's cases have changed, so that curves run at different ones show
+    it."""
     if "settings" not in summary:
         return "not recorded"
-    c = [x.split("=", 1)[1].strip() for x in summary["settings"] if x.startswith("Compaction/Mass scaling")]
-    return "%s, %s" % ("%g" % summary["poisson_ratio"] if "poisson_ratio" in summary else "-", c[0] if c else "off")
+
+    def setting(key, default):
+        c = [x.split("=", 1)[1].strip() for x in summary["settings"] if x.split("=", 1)[0].strip() == key]
+        return c[0] if c else default
+    return "%s, %s, %s, %s" % ("%g" % summary["poisson_ratio"] if "poisson_ratio" in summary else "-",
+                               setting("Compaction/Mass scaling", "off"),
+                               setting("Compaction/Kinetic energy tolerance", "0"),
+                               setting("Deformable grains/Maximum mass boost", "off"))
 
 
 def main(args):
@@ -335,7 +344,7 @@ def main(args):
              % (", ".join(str(n) for n in sizes), ", ".join("%g" % d["mu"] for d in data)),
              "Paper values: `../shared/reference/README.md` (Cantor et al. 2020).", "",
              "| mu | run | complete | states (stable) | phi range | Z0 | k (paper 5.1) | alpha (paper 0.5) | R^2 Z-phi | "
-             "phi_max Eq. 6 (paper) | R^2 Eq. 6 | max abs(P_sigma/P - 1) | Voronoi sum / box - 1 | nu, mass scaling | wall time, s (starts) | machine (of the last start) |",
+             "phi_max Eq. 6 (paper) | R^2 Eq. 6 | max abs(P_sigma/P - 1) | Voronoi sum / box - 1 | nu, mass scaling, KE tolerance, mass boost | wall time, s (starts) | machine (of the last start) |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for d in data:
         s, a = d["summary"], d["summary"]["analysis"]
