@@ -17,6 +17,7 @@ import sys
 
 import numpy as np
 
+from compare_runs import settings
 from plot_common import plt, save
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -162,14 +163,11 @@ def material_text(summary):
     it."""
     if "settings" not in summary:
         return "not recorded"
-
-    def setting(key, default):
-        c = [x.split("=", 1)[1].strip() for x in summary["settings"] if x.split("=", 1)[0].strip() == key]
-        return c[0] if c else default
+    own = settings(summary)
     return "%s, %s, %s, %s" % ("%g" % summary["poisson_ratio"] if "poisson_ratio" in summary else "-",
-                               setting("Compaction/Mass scaling", "off"),
-                               setting("Compaction/Kinetic energy tolerance", "0"),
-                               setting("Deformable grains/Maximum mass boost", "off"))
+                               own.get("Compaction/Mass scaling", "off"),
+                               own.get("Compaction/Kinetic energy tolerance", "0"),
+                               own.get("Deformable grains/Maximum mass boost", "off"))
 
 
 def main(args):
