@@ -1,6 +1,8 @@
 #include <softgrains/io/atomic_file.h>
+#include <softgrains/io/parameter_helpers.h>
 #include <softgrains/io/parameters.h>
 #include <softgrains/io/prm_reader.h>
+#include <softgrains/protocols/protocol.h>
 
 #include <deal.II/base/parameter_handler.h>
 
@@ -53,11 +55,8 @@ void for_each_setting(const std::string &listing, const std::function<void(const
 
 void declare(ParameterHandler &prm)
 {
-  prm.declare_entry("Driver", "compaction", Patterns::Selection("compaction|calibration"),
-                    "What the run does. compaction: isotropic compaction in a pressure-controlled box of four "
-                    "force-driven walls, one output row per stable state. calibration: one deformable grain of "
-                    "diameter 'Mean diameter' between four rigid frictionless walls, box side = diameter at the "
-                    "start (phi_p,0 = pi/4), driven through 'Packing fractions' (Cantor et al. 2020, Fig. 5).");
+  // First what the run does (`Driver`) and each protocol's subsection (protocols/protocol.h).
+  declare_protocol_parameters(prm);
   prm.declare_entry("Grain model", "rigid", Patterns::Selection("rigid|deformable"),
                     "rigid: rigid disks (the limiting case). deformable: plane-strain neo-Hookean finite-element "
                     "grains on the mesh template 'Mesh' (subsection Deformable grains).");
@@ -102,33 +101,6 @@ void declare(ParameterHandler &prm)
                     "its factorisation from step to step and refreshes it only when its Newton iterates stop "
                     "contracting (by 4x per iteration), when the step size changes, or at a checkpoint. The same "
                     "tolerance decides convergence in all three (docs/accuracy_vs_cost.md).");
-  prm.leave_subsection();
-
-  prm.enter_subsection("Calibration");
-  prm.declare_entry("Control", "strain", Patterns::Selection("strain|pressure"),
-                    "strain: the walls are moved to the box side of each 'Packing fractions' target; pressure: "
-                    "force-driven walls apply each of 'Pressure levels' (a pressure-step test).");
-  prm.declare_entry("Pressure levels", "0.01, 0.1, 0.5", Patterns::List(Patterns::Double(0.), 1),
-                    "Increasing applied P_p/E [-] under pressure control; the wall forces ramp linearly from the "
-                    "previous level over 'Ramp steps' (1 = a sudden step).");
-  prm.declare_entry("Wall mass", "0", Patterns::Double(0.),
-                    "Mass of each force-driven wall under pressure control [kg/m]; 0 = the grain's mass.");
-  prm.declare_entry("Packing fractions", "0.80, 0.82, 0.84, 0.86, 0.88, 0.90, 0.92, 0.94, 0.95, 0.96, 0.97, 0.975",
-                    Patterns::List(Patterns::Double(0.786, 0.9999), 1),
-                    "Increasing targets phi_p = A_grain / L^2 [-], each above pi/4.");
-  prm.declare_entry("Ramp steps", "50", Patterns::Integer(1),
-                    "Steps over which the walls move to the next target (or the pressure ramps to the next level).");
-  prm.declare_entry("Hold window", "20", Patterns::Integer(1),
-                    "Steps between two checks; an increment is stable when P_p (strain control) or phi_p "
-                    "(pressure control) changed by less than 'Stability tolerance' (relative) over one window.");
-  prm.declare_entry("Stability tolerance", "1e-4", Patterns::Double(0.),
-                    "Relative change of P_p (strain control) or phi_p (pressure control) over a hold window [-].");
-  prm.declare_entry("Stress balance tolerance", "1e-3", Patterns::Double(0.),
-                    "Pressure control: an increment is stable only when also the measured wall pressure P_p (the "
-                    "contact forces on the walls) matches the applied one, |P_p / P - 1| below this [-]. Under both "
-                    "controls a state without contact force on the walls is never stable.");
-  prm.declare_entry("Maximum steps per increment", "20000", Patterns::Integer(1),
-                    "Steps of an increment, ramp included; then it is recorded as NOT STABLE with the reason.");
   prm.leave_subsection();
 
   prm.enter_subsection("Sample");
@@ -194,59 +166,6 @@ void declare(ParameterHandler &prm)
 
   declare_contact_solver_parameters(prm);
 
-  prm.enter_subsection("Compaction");
-  prm.declare_entry("Pressure levels", "1e-4", Patterns::List(Patterns::Double(0.), 1),
-                    "Increasing pressure levels P/E [-], comma separated; each is held until stable.");
-  prm.declare_entry("Ramp steps", "500", Patterns::Integer(0), "Steps of the geometric ramp from one level to the next.");
-  prm.declare_entry("Hold window", "500", Patterns::Integer(1),
-                    "Steps between two stability checks: a level is stable when phi changed by less than "
-                    "'Stability tolerance' (relative) over one window.");
-  prm.declare_entry("Stability tolerance", "5e-4", Patterns::Double(0.), "Relative change of phi over a hold window [-].");
-  prm.declare_entry("Kinetic energy tolerance", "0", Patterns::Double(0.),
-                    "With > 0, a level is stable only when also the translational kinetic energy of the grains "
-                    "(centre-of-mass motion; spinning rattlers keep theirs for ever) is below this times P x box "
-                    "area [-]. 0 = phi alone.");
-  prm.declare_entry("Kinetic energy measure", "instant", Patterns::Selection("instant|window mean"),
-                    "What 'Kinetic energy tolerance' is compared with: instant, the translational kinetic energy "
-                    "at the step of the check; window mean, its mean over the hold window just done (not caught "
-                    "by a trough of an oscillation). docs/accuracy_vs_cost.md, \"Kinetic energy criterion\".");
-  prm.declare_entry("Stress balance tolerance", "1e-2", Patterns::Double(0.),
-                    "A level is stable only when also the granular (Love-Weber) pressure of the contact forces "
-                    "matches the applied one: |P_sigma / P - 1| below this [-]. 0 = not checked (not advised: "
-                    "phi can stay still while the load is not carried). Whatever it is, a state without "
-                    "force-carrying contacts is never stable.");
-  prm.declare_entry("Maximum steps per level", "200000", Patterns::Integer(1),
-                    "A level that is not stable after this many steps is recorded as not stable.");
-  prm.declare_entry("Wall mass", "0", Patterns::Double(0.),
-                    "Mass of each force-driven wall [kg/m]; 0: total grain mass / sqrt(N_p).");
-  prm.declare_entry("Mass scaling", "0", Patterns::Double(0.),
-                    "Deformable grains only. 0: off. c > 0: at each pressure level P, the masses of the grains and "
-                    "walls are the materials' times s = max(1, 4 c^2 P h^2 / (rho R^2)) (R the mean radius, rho "
-                    "the lowest density, h the time step), so that the step limit of a pre-stressed grain, "
-                    "R sqrt(s rho / (4 P)), is c times the time step. The stable states are static and do not "
-                    "depend on the masses; the dynamics towards them does. Measured (docs/accuracy_vs_cost.md, "
-                    "'Quasi-static mass scaling'): reduced Cantor curves at nu = 0.499, c = 1.5: mu = 0.4 phi within "
-                    "4.3e-5 and 41 % less CPU time, mu = 0 phi within 3.1e-4 and 48 % less.");
-  prm.declare_entry("Preparation", "none", Patterns::Selection("none|rigid"),
-                    "Deformable grains only. rigid: the deposited sample is first compacted as rigid disks (same "
-                    "radii, friction, walls, stability criteria, the kinetic energy one times 'Preparation kinetic energy factor'; at "
-                    "least 200000 steps) to the first pressure level; the deformable grains "
-                    "start from those positions at rest. It replaces thousands of FE steps of the collapse of the "
-                    "loose deposit, which also sets frictionless polygons spinning (docs/design.md). none: the "
-                    "deformable grains compact the deposit themselves.");
-  prm.declare_entry("Preparation kinetic energy factor", "1", Patterns::Double(1.),
-                    "With Preparation = rigid and 'Kinetic energy tolerance' > 0: the rigid disks are stable at "
-                    "the first level when their translational kinetic energy is below this times 'Kinetic energy "
-                    "tolerance' x P x box area (phi and the stress balance as the levels) [-], >= 1. 1: as the "
-                    "levels. The deformable grains start at rest either way and their level 1 settles the "
-                    "rest (docs/accuracy_vs_cost.md, 'Rigid preparation criterion').");
-  prm.declare_entry("Preparation time step", "0", Patterns::Double(0.),
-                    "With Preparation = rigid: the rigid disks' time step [s]; 0 = 'Time step'. Rigid NSCD "
-                    "takes steps far longer than the grains' FE need; the preparation's ramp and hold window "
-                    "keep their physical durations ('Ramp steps' and 'Hold window' x 'Time step') "
-                    "(docs/accuracy_vs_cost.md, 'Rigid compaction: time step').");
-  prm.leave_subsection();
-
   prm.enter_subsection("Observables");
   prm.declare_entry("Bulk margin", "3", Patterns::Double(0.),
                     "The bulk window (bulk phi, bulk Z*) is the box inset by this many mean diameters [-].");
@@ -279,6 +198,8 @@ void declare(ParameterHandler &prm)
   prm.leave_subsection();
 }
 
+} // namespace
+
 std::vector<double> doubles(const std::string &s)
 {
   std::vector<double> out;
@@ -292,8 +213,6 @@ std::vector<double> doubles(const std::string &s)
   throw InputError(file + ": " + where + ": " + what);
 }
 
-/// Whether `path` exists. A path the system cannot even look up (a component over 255
-/// characters, a loop of links, no permission) is the user's error, named with its parameter.
 bool exists_or_invalid(const std::string &file, const std::string &where, const std::filesystem::path &path)
 {
   std::error_code ec;
@@ -303,7 +222,6 @@ bool exists_or_invalid(const std::string &file, const std::string &where, const 
   return found;
 }
 
-/// The values of a list parameter: strictly increasing, and > 0 if `positive`.
 void check_increasing(const std::string &file, const std::string &where, const std::vector<double> &v, bool positive)
 {
   for (std::size_t k = 0; k < v.size(); ++k)
@@ -314,7 +232,6 @@ void check_increasing(const std::string &file, const std::string &where, const s
         invalid(file, where, "values must increase");
     }
 }
-} // namespace
 
 std::string canonical_fingerprint(const std::string &listing)
 {
@@ -407,7 +324,6 @@ RunParameters read_parameters(const std::string &file, const std::vector<std::st
 
   RunParameters p;
   p.file   = file;
-  p.driver      = prm.get("Driver");
   p.deformable  = prm.get("Grain model") == "deformable";
   p.threads     = prm.get_integer("Threads");
   prm.enter_subsection("Deformable grains");
@@ -426,24 +342,7 @@ RunParameters read_parameters(const std::string &file, const std::vector<std::st
                                                          IterationMatrix::every_iteration;
   }
   prm.leave_subsection();
-  prm.enter_subsection("Calibration");
-  p.calibration.control = prm.get("Control") == "pressure" ? CalibrationControl::pressure : CalibrationControl::strain;
-  p.calibration.pressure_levels = doubles(prm.get("Pressure levels"));
-  p.calibration.wall_mass       = prm.get_double("Wall mass");
-  p.calibration.phi_targets     = doubles(prm.get("Packing fractions"));
-  p.calibration.ramp_steps      = prm.get_integer("Ramp steps");
-  p.calibration.hold_window     = prm.get_integer("Hold window");
-  p.calibration.stability_tol   = prm.get_double("Stability tolerance");
-  p.calibration.balance_tol     = prm.get_double("Stress balance tolerance");
-  p.calibration.max_level_steps = prm.get_integer("Maximum steps per increment");
-  prm.leave_subsection();
-  if (p.driver == "calibration" && p.calibration.ramp_steps >= p.calibration.max_level_steps)
-    invalid(file, "subsection Calibration, parameter 'Ramp steps'",
-            std::to_string(p.calibration.ramp_steps) + " leaves no step of 'Maximum steps per increment' (" +
-              std::to_string(p.calibration.max_level_steps) + ") for the hold windows: give fewer ramp steps");
-  check_increasing(file, "subsection Calibration, parameter 'Packing fractions'", p.calibration.phi_targets, false);
-  check_increasing(file, "subsection Calibration, parameter 'Pressure levels'", p.calibration.pressure_levels, true);
-  if (p.deformable || p.driver == "calibration")
+  if (p.deformable)
     {
       const std::filesystem::path m(p.mesh_file);
       std::vector<std::filesystem::path> tried = {m};
@@ -559,53 +458,6 @@ RunParameters read_parameters(const std::string &file, const std::vector<std::st
       throw InputError(file + ": " + e.what());
     }
 
-  prm.enter_subsection("Compaction");
-  p.compaction.levels          = doubles(prm.get("Pressure levels"));
-  p.compaction.young_modulus   = p.young_modulus;
-  p.calibration.young_modulus  = p.young_modulus;
-  p.compaction.ramp_steps      = prm.get_integer("Ramp steps");
-  p.compaction.hold_window     = prm.get_integer("Hold window");
-  p.compaction.stability_tol   = prm.get_double("Stability tolerance");
-  p.compaction.max_level_steps = prm.get_integer("Maximum steps per level");
-  p.compaction.kinetic_tol     = prm.get_double("Kinetic energy tolerance");
-  p.compaction.kinetic_window_mean = prm.get("Kinetic energy measure") == "window mean";
-  p.compaction.stress_tol      = prm.get_double("Stress balance tolerance");
-  p.compaction.wall_mass       = prm.get_double("Wall mass");
-  p.rigid_preparation          = prm.get("Preparation") == "rigid";
-  p.preparation_kinetic_factor = prm.get_double("Preparation kinetic energy factor");
-  p.preparation_time_step      = prm.get_double("Preparation time step");
-  const double mass_scaling    = prm.get_double("Mass scaling");
-  prm.leave_subsection();
-  check_increasing(file, "subsection Compaction, parameter 'Pressure levels'", p.compaction.levels, true);
-  if (p.driver == "compaction" && p.compaction.ramp_steps + p.compaction.hold_window > p.compaction.max_level_steps)
-    invalid(file, "subsection Compaction, parameter 'Ramp steps'",
-            "with 'Hold window' " + std::to_string(p.compaction.hold_window) + ", " +
-              std::to_string(p.compaction.ramp_steps) + " ramp steps leave no hold window within 'Maximum steps per level' (" +
-              std::to_string(p.compaction.max_level_steps) + "): no level could become stable");
-  if (p.preparation_kinetic_factor != 1. && !(p.deformable && p.rigid_preparation && p.compaction.kinetic_tol > 0.))
-    invalid(file, "subsection Compaction, parameter 'Preparation kinetic energy factor'",
-            "applies only to a rigid preparation with a kinetic energy criterion (Grain model = deformable, "
-            "Preparation = rigid, 'Kinetic energy tolerance' > 0): leave it at 1");
-  if (p.preparation_time_step > 0. && !(p.deformable && p.rigid_preparation))
-    invalid(file, "subsection Compaction, parameter 'Preparation time step'",
-            "applies only to a rigid preparation (Grain model = deformable, Preparation = rigid): leave it at 0");
-  if (mass_scaling > 0.)
-    {
-      if (!p.deformable)
-        invalid(file, "subsection Compaction, parameter 'Mass scaling'",
-                "applies to deformable grains only (Grain model = deformable); rigid disks have no step limit "
-                "from their stress: set it to 0");
-      // The pre-stressed rotation mode of a grain under mean stress P limits the implicit step to
-      // h* = R sqrt(rho / (4 P)) (docs/design.md, "Step cuts"); s makes h* = c h.
-      double rho = HUGE_VAL;
-      for (const Material &m : p.materials)
-        rho = std::min(rho, m.density);
-      const double R = 0.5 * p.sample.mean_diameter;
-      for (double level : p.compaction.levels)
-        p.compaction.mass_scale.push_back(
-          std::max(1., 4. * mass_scaling * mass_scaling * level * p.young_modulus * p.time.h * p.time.h / (rho * R * R)));
-    }
-
   prm.enter_subsection("Observables");
   p.observables.bulk_margin     = prm.get_double("Bulk margin");
   p.observables.force_threshold = prm.get_double("Force threshold");
@@ -619,10 +471,11 @@ RunParameters read_parameters(const std::string &file, const std::vector<std::st
   p.output_directory           = prm.get("Directory");
   p.snapshots                  = prm.get_bool("Snapshots");
   p.plots                      = prm.get_bool("Plots");
-  p.compaction.progress_every  = prm.get_integer("Progress interval");
-  p.calibration.progress_every = p.compaction.progress_every;
-  p.compaction.checkpoint_seconds = 60. * prm.get_double("Checkpoint interval");
+  p.progress_every             = prm.get_integer("Progress interval");
+  p.checkpoint_seconds         = 60. * prm.get_double("Checkpoint interval");
   prm.leave_subsection();
+  // Last: a protocol's parameters may depend on all the others.
+  p.protocol = parse_protocol(prm, p);
   // Every value that shapes the run (all but subsection Output) and differs from its default:
   // a checkpoint only resumes the case that wrote it, and a parameter added later at its
   // default (which keeps the old behaviour) does not invalidate older checkpoints.

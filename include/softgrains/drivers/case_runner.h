@@ -1,5 +1,5 @@
 #pragma once
-// From parameters to a finished run: builds the scene the .prm describes and runs its driver.
+// From parameters to a finished run: builds the scene the .prm describes and runs its protocol.
 #include <softgrains/io/parameters.h>
 #include <softgrains/scene/sample_generation.h>
 #include <softgrains/scene/scene.h>
@@ -28,9 +28,10 @@ DiskSample prepare_rigid(const RunParameters &p, const DiskSample &sample, std::
 /// parameters ask for it.
 Scene prepared_scene(const RunParameters &p, const DiskSample &sample, std::ostream &log);
 
-/// Runs the driver and writes the run folder. Returns 0 on success. Compaction runs write
-/// <dir>/checkpoint (io/checkpoint.h); with resume, a run whose folder holds one continues
-/// from it (and starts from the beginning when there is none). Throws Interrupted after the
-/// checkpoint a SIGINT/SIGTERM asked for.
+/// Runs the case's protocol (p.protocol, protocols/protocol.h) on `Threads` threads and writes
+/// the run folder. Returns 0 on success. Compaction runs write <dir>/checkpoint
+/// (io/checkpoint.h); with resume, a run whose folder holds one continues from it (and starts
+/// from the beginning when there is none). Throws Interrupted after the checkpoint a
+/// SIGINT/SIGTERM asked for.
 int run_case(const RunParameters &p, bool resume = false);
 } // namespace softgrains

@@ -1,12 +1,14 @@
 #pragma once
 // Everything a run reads from its .prm file (deal.II ParameterHandler syntax). Declaration,
 // parsing and validation live in src/io/parameters.cc, except for the components that declare
-// and parse their own parameters (the contact solvers: nscd/contact_solver.h).
+// and parse their own parameters: the contact solvers (nscd/contact_solver.h) and the
+// protocols (protocols/protocol.h: subsections Compaction, Calibration).
 #include <softgrains/drivers/calibration_driver.h>
 #include <softgrains/drivers/compaction_driver.h>
 #include <softgrains/grains/material.h>
 #include <softgrains/nscd/moreau_jean.h>
 #include <softgrains/observables/state_observables.h>
+#include <softgrains/protocols/protocol.h>
 #include <softgrains/scene/sample_generation.h>
 
 #include <ostream>
@@ -18,7 +20,8 @@ namespace softgrains
 struct RunParameters
 {
   std::string file;   ///< the .prm it came from
-  std::string driver; ///< "compaction" or "calibration"
+  std::string driver; ///< the protocol's name (`Driver`): "compaction" or "calibration"
+  std::shared_ptr<const Protocol> protocol; ///< what the run does (protocols/protocol.h)
   bool        deformable = false; ///< Grain model = deformable
   unsigned    threads    = 0;     ///< Threads (0: OpenMP's default)
   std::string mesh_file;          ///< resolved path of the mesh template
@@ -51,6 +54,8 @@ struct RunParameters
   std::string output_directory;
   bool        snapshots = true;
   bool        plots     = true;
+  unsigned    progress_every     = 2000; ///< Output/Progress interval [steps]
+  double      checkpoint_seconds = 600.; ///< Output/Checkpoint interval, in s
   /// Every parameter outside subsection Output that differs from its default, one
   /// "set Subsection/Name = value" line each, in deal.II's order: what a checkpoint must match
   /// to be resumed (canonical_fingerprint()).

@@ -1,0 +1,79 @@
+#include <softgrains/io/parameter_helpers.h>
+#include <softgrains/io/parameters.h>
+#include <softgrains/protocols/calibration.h>
+#include <softgrains/protocols/compaction.h>
+#include <softgrains/protocols/protocol.h>
+
+#include <deal.II/base/parameter_handler.h>
+
+namespace softgrains
+{
+namespace
+{
+/// The registry: a protocol's name, what it does (for --print-parameters), its parameters and
+/// its factory. Adding a protocol is one line here (an explicit table rather than static
+/// registration objects, which a static library may drop at link time).
+struct Entry
+{
+  const char *name;
+  const char *doc;
+  void (*declare)(dealii::ParameterHandler &);
+  void (*parse)(dealii::ParameterHandler &, RunParameters &, bool);
+  std::shared_ptr<const Protocol> (*create)();
+};
+
+template <class P>
+std::shared_ptr<const Protocol> make()
+{
+  return std::make_shared<const P>();
+}
+
+const Entry protocols[] = {
+  {"compaction",
+   "isotropic compaction in a pressure-controlled box of four force-driven walls, one output row per stable state "
+   "(subsection Compaction)",
+   &CompactionProtocol::declare_parameters, &CompactionProtocol::parse_parameters, &make<CompactionProtocol>},
+  {"calibration",
+   "one deformable grain of diameter 'Mean diameter' between four rigid frictionless walls, box side = diameter at "
+   "the start (phi_p,0 = pi/4), driven through 'Packing fractions' or 'Pressure levels' (Cantor et al. 2020, Fig. 5; "
+   "subsection Calibration)",
+   &CalibrationProtocol::declare_parameters, &CalibrationProtocol::parse_parameters, &make<CalibrationProtocol>},
+};
+} // namespace
+
+std::vector<std::string> protocol_names()
+{
+  std::vector<std::string> names;
+  for (const Entry &e : protocols)
+    names.emplace_back(e.name);
+  return names;
+}
+
+void declare_protocol_parameters(dealii::ParameterHandler &prm)
+{
+  std::string pattern, doc = "What the run does (its protocol).";
+  for (const Entry &e : protocols)
+    {
+      pattern += (pattern.empty() ? "" : "|") + std::string(e.name);
+      doc += std::string(" ") + e.name + ": " + e.doc + ".";
+    }
+  prm.declare_entry("Driver", protocols[0].name, dealii::Patterns::Selection(pattern), doc);
+  for (const Entry &e : protocols)
+    e.declare(prm);
+}
+
+std::shared_ptr<const Protocol> parse_protocol(dealii::ParameterHandler &prm, RunParameters &p)
+{
+  p.driver = prm.get("Driver");
+  std::shared_ptr<const Protocol> selected;
+  for (const Entry &e : protocols)
+    {
+      e.parse(prm, p, p.driver == e.name);
+      if (p.driver == e.name)
+        selected = e.create();
+    }
+  if (!selected)
+    invalid(p.file, "parameter 'Driver'", "unknown protocol '" + p.driver + "'");
+  return selected;
+}
+} // namespace softgrains
