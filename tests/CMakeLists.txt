@@ -23,6 +23,7 @@ set(SOFTGRAINS_TESTS
   compaction_fits
   checkpoint
   contact_solver
+  scenes
 )
 foreach(t ${SOFTGRAINS_TESTS})
   add_executable(test_${t} test_${t}.cc)
@@ -77,6 +78,9 @@ endfunction()
 bad_set(value "Calibration/Packing fractions=0.5, 0.8" "--set 'Calibration/Packing fractions=0.5, 0.8'.*Double 0.786")
 bad_set(name "Sample/Numbr of grains=3" "--set 'Sample/Numbr of grains=3': subsection Sample has no parameter 'Numbr of grains'; did you mean 'Number of grains'")
 bad_set(newton_regularisation "Contact solver/Newton regularisation=2" "--set 'Contact solver/Newton regularisation=2'.*Double 0...1")
+bad_set(calibration_rigid "Grain model=rigid" "parameter 'Grain model': Driver = calibration runs one deformable finite-element grain")
+bad_set(calibration_walls "Scene/Walls=none" "subsection Scene, parameter 'Walls': Driver = calibration drives the four walls")
+bad_set(wall_syntax "Scene/Walls=floor: point 0 0" "subsection Scene, parameter 'Walls': wall 'floor' needs 'point x y' and 'normal nx ny'")
 bad_set(subsection "Time step=3" "--set 'Time step=3': the top level has no parameter 'Time step'; it is a parameter of subsection Time stepping")
 
 # Runs that end without a valid result: exit code 3, never 0 with a state called stable that is

@@ -136,6 +136,8 @@ def one(k):
     case = rng.choice(cases)
     d = os.path.join(work, "m%03d" % k)
     os.makedirs(d)
+    for data in glob.glob(os.path.join(os.path.dirname(case), "*.txt")):  # a case's positions file
+        shutil.copy(data, d)
     prm = os.path.join(d, "case.prm")
     text = texts[case]
     for _ in range(rng.randint(1, 3)):

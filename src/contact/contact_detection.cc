@@ -101,7 +101,7 @@ void ContactDetector::detect(const Scene &scene, std::vector<Contact> &out)
         set_frame(ct, scene.walls[w].normal);
         ct.point = scene.position(i) - ct.n * scene.grains[i].radius;
         ct.gap   = gap;
-        ct.mu    = scene.materials.wall_mu();
+        ct.mu    = scene.wall_mu(w);
         out.push_back(ct);
       }
   std::sort(out.begin(), out.end(), [](const Contact &x, const Contact &y) { return x.key() < y.key(); });

@@ -32,7 +32,7 @@ void detect_node_contacts(const Scene &scene, double alert, std::vector<NodeCont
               c.t      = Vec2(-c.n.y(), c.n.x());
               c.point  = x;
               c.gap    = gap;
-              c.mu     = scene.materials.wall_mu();
+              c.mu     = scene.wall_mu(w);
               out.push_back(c);
             }
           for (unsigned i = 0; i < scene.n_grains(); ++i)

@@ -97,6 +97,7 @@ DiskSample prepare_rigid(const RunParameters &p, const DiskSample &sample, std::
   Vec2 lo, hi;
   drv.box(lo, hi);
   DiskSample out = sample;
+  out.velocities.clear(); // the grains start from the prepared positions at rest
   out.width      = hi.x() - lo.x();
   out.height     = hi.y() - lo.y();
   for (unsigned i = 0; i < s.n_grains(); ++i)
@@ -117,9 +118,8 @@ Scene prepared_scene(const RunParameters &p, const DiskSample &sample, std::ostr
   return p.deformable && p.rigid_preparation ? build_scene(p, prepare_rigid(p, sample, log)) : build_scene(p, sample);
 }
 
-Scene build_scene(const RunParameters &p, const DiskSample &sample)
+std::vector<unsigned> add_grains(const RunParameters &p, const DiskSample &sample, Scene &s)
 {
-  Scene            s;
   s.materials = MaterialTable(p.materials, p.friction_rule, p.wall_friction);
   for (const auto &[a, b, mu] : p.friction_table)
     s.materials.set_pair(a, b, mu);
@@ -141,6 +141,16 @@ Scene build_scene(const RunParameters &p, const DiskSample &sample)
     std::mt19937_64 rng(p.sample.seed * 7919 + 17);
     std::shuffle(material.begin(), material.end(), rng);
   }
+  if (!sample.materials.empty())
+    {
+      for (unsigned i = 0; i < N; ++i)
+        if (sample.materials[i] >= p.materials.size())
+          throw InputError(p.file + ": subsection Sample, parameter 'Positions file': grain " + std::to_string(i + 1) +
+                           " (data line) has material " + std::to_string(sample.materials[i]) +
+                           ", but 'Number of materials' is " + std::to_string(p.materials.size()) +
+                           " (materials are numbered from 0)");
+      material = sample.materials;
+    }
   if (p.deformable)
     {
       // One template for all grains, scaled per grain; orientations random (seeded) so that
@@ -157,13 +167,41 @@ Scene build_scene(const RunParameters &p, const DiskSample &sample)
   else
     for (unsigned i = 0; i < N; ++i)
       s.add_grain(i, sample.centres[i], sample.radii[i], material[i]);
+  return material;
+}
 
+void apply_initial_velocities(const DiskSample &sample, Scene &s)
+{
+  if (sample.velocities.empty())
+    return;
+  for (unsigned i = 0; i < s.n_grains(); ++i)
+    s.v[i] = sample.velocities[i];
+  for (unsigned i = 0; i < s.deformable.size(); ++i)
+    {
+      // The rigid motion V + omega e_z x (x - c) at every node, c the grain's centroid.
+      DeformableGrain &g = s.deformable[i];
+      const Vec3      &V = sample.velocities[i];
+      const Vec2       c = g.centroid();
+      for (unsigned a = 0; a < g.mesh().n_nodes(); ++a)
+        {
+          const Vec2 r = g.position(a) - c;
+          g.v.segment<2>(2 * a) = V.head<2>() + V.z() * Vec2(-r.y(), r.x());
+        }
+    }
+}
+
+Scene build_scene(const RunParameters &p, const DiskSample &sample)
+{
+  Scene                       s;
+  const std::vector<unsigned> material = add_grains(p, sample, s);
+  const unsigned              N        = sample.radii.size();
   double mass = 0.;
   for (unsigned i = 0; i < N; ++i)
     mass += p.materials[material[i]].density * M_PI * sample.radii[i] * sample.radii[i];
   const double wall_mass = p.compaction.wall_mass > 0. ? p.compaction.wall_mass : mass / std::sqrt(double(N));
   add_box_walls(s, sample.width, sample.height, WallMode::force, wall_mass);
   s.finalize();
+  apply_initial_velocities(sample, s);
   return s;
 }
 

@@ -124,6 +124,8 @@ void declare(ParameterHandler &prm)
   prm.declare_entry("Box height", "0", Patterns::Double(0.), "Box height [m] for a positions file.");
   prm.leave_subsection();
 
+  SceneWalls::declare_parameters(prm);
+
   prm.enter_subsection("Materials");
   prm.declare_entry("Density", "1000", Patterns::Double(0.), "Grain density rho [kg/m^3] (2D: per metre of thickness), > 0.");
   prm.declare_entry("Young modulus", "1e7", Patterns::Double(0.),
@@ -362,6 +364,7 @@ RunParameters read_parameters(const std::string &file, const std::vector<std::st
     }
   const std::filesystem::path dir = std::filesystem::path(file).parent_path();
 
+  p.walls = SceneWalls::parse_parameters(prm, file);
   prm.enter_subsection("Sample");
   p.sample.n_grains       = prm.get_integer("Number of grains");
   p.sample.mean_diameter  = prm.get_double("Mean diameter");
@@ -383,9 +386,9 @@ RunParameters read_parameters(const std::string &file, const std::vector<std::st
         p.positions_file = (dir / p.positions_file).string();
       if (!exists_or_invalid(file, "subsection Sample, parameter 'Positions file'", p.positions_file))
         invalid(file, "subsection Sample, parameter 'Positions file'", "file " + quote_value(p.positions_file) + " does not exist");
-      if (!(p.box_width > 0.) || !(p.box_height > 0.))
+      if (p.walls.kind == SceneWalls::Kind::box && (!(p.box_width > 0.) || !(p.box_height > 0.)))
         invalid(file, "subsection Sample, parameters 'Box width' and 'Box height'",
-                "must both be > 0 with a positions file (the walls would overlap)");
+                "must both be > 0 with a positions file and Scene/Walls = box (the walls would overlap)");
     }
 
   prm.enter_subsection("Materials");

@@ -315,6 +315,22 @@ void RunOutput::finish(const std::vector<StableState> &states, const Scene &scen
   log().flush();
 }
 
+void RunOutput::snapshot(const Scene &scene, const MoreauJean &stepper)
+{
+  if (!snapshots_)
+    return;
+  const auto t0 = std::chrono::steady_clock::now();
+  snapshots_->write(scene, stepper.contacts(), stepper.node_contacts(), stepper.last_step_size(), stepper.time());
+  output_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void RunOutput::write(const std::string &name, const std::string &text)
+{
+  const auto t0 = std::chrono::steady_clock::now();
+  write_file_atomically(dir_ + "/" + name, text);
+  output_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
 void RunOutput::plot(const char *script, const char *outputs)
 {
   if (!p_.plots)

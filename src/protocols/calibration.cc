@@ -69,6 +69,9 @@ void CalibrationProtocol::parse_parameters(ParameterHandler &prm, RunParameters 
               std::to_string(p.calibration.max_level_steps) + ") for the hold windows: give fewer ramp steps");
   check_increasing(file, "subsection Calibration, parameter 'Packing fractions'", p.calibration.phi_targets, false);
   check_increasing(file, "subsection Calibration, parameter 'Pressure levels'", p.calibration.pressure_levels, true);
+  if (selected && p.walls.kind != SceneWalls::Kind::box)
+    invalid(file, "subsection Scene, parameter 'Walls'",
+            "Driver = calibration drives the four walls of a box around its grain: set Walls = box");
   if (selected && !p.deformable)
     invalid(file, "parameter 'Grain model'",
             "Driver = calibration runs one deformable finite-element grain: set Grain model = deformable");

@@ -125,6 +125,9 @@ void CompactionProtocol::parse_parameters(ParameterHandler &prm, RunParameters &
         p.compaction.mass_scale.push_back(
           std::max(1., 4. * mass_scaling * mass_scaling * level * p.young_modulus * p.time.h * p.time.h / (rho * R * R)));
     }
+  if (selected && p.walls.kind != SceneWalls::Kind::box)
+    invalid(file, "subsection Scene, parameter 'Walls'",
+            "Driver = compaction drives the four walls of the sample's box by the pressure levels: set Walls = box");
   p.compaction.progress_every     = p.progress_every;
   p.compaction.checkpoint_seconds = p.checkpoint_seconds;
 }

@@ -2,6 +2,7 @@
 #include <softgrains/io/parameters.h>
 #include <softgrains/protocols/calibration.h>
 #include <softgrains/protocols/compaction.h>
+#include <softgrains/protocols/dynamics.h>
 #include <softgrains/protocols/protocol.h>
 
 #include <deal.II/base/parameter_handler.h>
@@ -38,6 +39,10 @@ const Entry protocols[] = {
    "the start (phi_p,0 = pi/4), driven through 'Packing fractions' or 'Pressure levels' (Cantor et al. 2020, Fig. 5; "
    "subsection Calibration)",
    &CalibrationProtocol::declare_parameters, &CalibrationProtocol::parse_parameters, &make<CalibrationProtocol>},
+  {"dynamics",
+   "free dynamics of the scene (subsection Scene: walls; the grains of subsection Sample, with the velocities of a "
+   "positions file) for 'Duration', with a time series of energies, momenta and wall forces (subsection Dynamics)",
+   &DynamicsProtocol::declare_parameters, &DynamicsProtocol::parse_parameters, &make<DynamicsProtocol>},
 };
 } // namespace
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -230,20 +231,50 @@ DiskSample read_sample(const std::string &file, double width, double height)
       const auto hash = line.find('#');
       if (hash != std::string::npos)
         line.erase(hash);
-      std::istringstream is(line);
-      double             x, y, r;
-      if (!(is >> x))
+      std::istringstream  is(line);
+      std::vector<double> col;
+      std::string         word;
+      while (is >> word)
+        {
+          char  *end = nullptr;
+          const double value = std::strtod(word.c_str(), &end);
+          if (end == word.c_str() || *end != '\0' || !std::isfinite(value))
+            throw InputError(file + ":" + std::to_string(ln) + ": '" + word.substr(0, 40) + "' is not a finite number");
+          col.push_back(value);
+        }
+      if (col.empty())
         continue;
-      if (!(is >> y >> r))
-        throw InputError(file + ":" + std::to_string(ln) + ": expected 'x y radius'");
+      const std::string where = file + ":" + std::to_string(ln) + ": ";
+      if (col.size() != 3 && col.size() != 6 && col.size() != 7)
+        throw InputError(where + "expected 'x y radius' [m], optionally followed by 'vx vy omega' [m/s, rad/s] and "
+                         "'material', got " + std::to_string(col.size()) + " numbers");
+      const double x = col[0], y = col[1], r = col[2];
       if (!(r > 0.))
-        throw InputError(file + ":" + std::to_string(ln) + ": radius must be > 0, got " + std::to_string(r));
-      if (x - r < 0. || x + r > width || y - r < 0. || y + r > height)
+        throw InputError(where + "radius must be > 0, got " + std::to_string(r));
+      if (col.size() >= 6)
+        {
+          s.velocities.resize(s.radii.size(), Vec3::Zero());
+          s.velocities.emplace_back(col[3], col[4], col[5]);
+        }
+      else if (!s.velocities.empty())
+        s.velocities.push_back(Vec3::Zero());
+      const bool has_material = col.size() == 7;
+      if (!s.radii.empty() && has_material != !s.materials.empty())
+        throw InputError(where + "either every line gives a material (7 numbers) or none does");
+      if (has_material)
+        {
+          if (!(col[6] >= 0.) || col[6] != std::floor(col[6]) || col[6] > 1e6)
+            throw InputError(where + "the material must be an index 0, 1, ..., got " + std::to_string(col[6]));
+          s.materials.push_back(unsigned(col[6]));
+        }
+      if (width > 0. && height > 0. && (x - r < 0. || x + r > width || y - r < 0. || y + r > height))
         throw InputError(file + ":" + std::to_string(ln) + ": disk overlaps a wall of the box [0, " +
                          std::to_string(width) + "] x [0, " + std::to_string(height) + "]");
       s.centres.emplace_back(x, y);
       s.radii.push_back(r);
     }
+  if (!s.velocities.empty())
+    s.velocities.resize(s.radii.size(), Vec3::Zero());
   if (s.radii.empty())
     throw InputError("positions file '" + file + "' holds no disk");
   // Overlap check on a sort by x (files are small enough; this runs once).

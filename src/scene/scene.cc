@@ -68,6 +68,8 @@ Effects Scene::effects() const
 {
   Effects e;
   e.friction = materials.any_friction();
+  for (unsigned w = 0; w < walls.size(); ++w)
+    e.friction = e.friction || wall_mu(w) > 0.;
   e.gravity    = gravity.squaredNorm() > 0.;
   e.deformable = !deformable.empty();
   return e;

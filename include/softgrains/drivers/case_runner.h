@@ -8,8 +8,15 @@
 
 namespace softgrains
 {
+/// The grains of a sample (rigid or deformable as the parameters say) added to s, with the
+/// material table and gravity: materials from the sample (a positions file's column) or
+/// assigned by number fractions (deterministic for the seed). Returns each grain's material.
+std::vector<unsigned> add_grains(const RunParameters &p, const DiskSample &sample, Scene &s);
+/// The sample's initial velocities (if it has any) given to the grains of s (after finalize()):
+/// a rigid disk its (v_x, v_y, omega), a deformable grain the rigid motion they describe.
+void apply_initial_velocities(const DiskSample &sample, Scene &s);
 /// Sample (deposited or read), materials assigned by number fractions (deterministic for the
-/// seed), the four walls of the box, gravity.
+/// seed), the four walls of the box pressure-driven (compaction), gravity, initial velocities.
 Scene build_scene(const RunParameters &p);
 /// The same for a given sample (centres, radii, box).
 Scene build_scene(const RunParameters &p, const DiskSample &sample);

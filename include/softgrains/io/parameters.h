@@ -8,7 +8,9 @@
 #include <softgrains/grains/material.h>
 #include <softgrains/nscd/moreau_jean.h>
 #include <softgrains/observables/state_observables.h>
+#include <softgrains/protocols/dynamics.h>
 #include <softgrains/protocols/protocol.h>
+#include <softgrains/scene/scene_walls.h>
 #include <softgrains/scene/sample_generation.h>
 
 #include <ostream>
@@ -30,6 +32,8 @@ struct RunParameters
   NewtonSettings      newton;
   CalibrationSettings calibration;
 
+  SceneWalls       walls;    ///< subsection Scene
+  DynamicsSettings dynamics; ///< subsection Dynamics
   SampleSpec  sample;
   std::string positions_file;
   double      box_width = 0., box_height = 0.;

@@ -33,6 +33,13 @@ public:
   /// Compaction: final CSV and JSON (with K, timings, totals) and plots.
   void finish(const std::vector<StableState> &states, const Scene &scene, const MoreauJean &stepper, double wall_time);
   const std::string &directory() const { return dir_; }
+  /// A snapshot of the scene now (with Output/Snapshots = true; else nothing). For protocols
+  /// that write their own tables (dynamics).
+  void snapshot(const Scene &scene, const MoreauJean &stepper);
+  /// <dir>/name, written atomically.
+  void write(const std::string &name, const std::string &text);
+  /// Runs scripts/<script> on the run folder (with Output/Plots = true); `outputs` for the log.
+  void plot(const char *script, const char *outputs);
   /// Checkpoint: the snapshot list (the recorded states come back through the driver's
   /// progress, restore_states()).
   void save_state(BinaryOut &out) const;
@@ -58,7 +65,6 @@ private:
   double                          preparation_seconds_ = -1.; ///< < 0: not made by this run
   std::string calibration_csv() const;
   std::string calibration_json(const Scene &scene, const MoreauJean &stepper, double wall_time, bool final) const;
-  void        plot(const char *script, const char *outputs);
   /// The log's warning when the detection may have missed contacts (DetectionDiagnostics).
   void        warn_detection(const MoreauJean &stepper);
   /// The files of one recorded state: CSV and JSON (atomically), snapshot if asked for.

@@ -31,6 +31,10 @@ struct DiskSample
   std::vector<Vec2>   centres;
   std::vector<double> radii;
   double              width = 0., height = 0.; ///< the box [0, width] x [0, height]
+  /// Initial (v_x, v_y, omega) of each grain [m/s, rad/s]; empty: all at rest.
+  std::vector<Vec3> velocities;
+  /// Material of each grain (from 0); empty: assigned by the number fractions.
+  std::vector<unsigned> materials;
 };
 
 /// Radii for the spec, in a random order (deterministic for the seed).
@@ -43,7 +47,10 @@ std::vector<double> sample_radii(const SampleSpec &spec);
 /// The box width gives about spec.aspect_ratio at a packing fraction of 0.8.
 DiskSample deposit(const SampleSpec &spec);
 
-/// Reads "x y radius" per line ('#' comments) from a file; the box is given.
+/// Reads one grain per line ('#' comments) from a file: "x y radius" [m], optionally followed by
+/// "vx vy omega" [m/s, rad/s] and then "material" (an index from 0); lines without them are at
+/// rest (material: by the fractions), but either every line gives a material or none does.
+/// With width and height > 0 every disk must lie inside the box [0, width] x [0, height].
 /// Throws InputError naming the file and line for unreadable lines, non-positive radii, disks
 /// outside the box or overlapping each other.
 DiskSample read_sample(const std::string &file, double width, double height);

@@ -33,6 +33,7 @@ struct Wall
   double      mass   = 0.; ///< kg per metre of thickness, force mode only
   double      speed  = 0.; ///< m/s along +normal, velocity mode only
   double      force  = 0.; ///< N per metre along +normal (pushing into the domain), force mode only
+  double      friction = -1.; ///< grain-wall mu; < 0: the material table's wall friction
 };
 
 /// Which effects a scene calls for; the step loop runs only these (DESIGN.md "Scenes call for
@@ -83,6 +84,8 @@ public:
     return walls[w].normal.dot(x - position(wall_body(w)));
   }
 
+  /// Friction coefficient between any grain and wall w.
+  double  wall_mu(unsigned w) const { return walls[w].friction >= 0. ? walls[w].friction : materials.wall_mu(); }
   Effects effects() const;
   double  grain_area(unsigned i) const;
   /// Sum of the current areas of all grains, rigid and deformable.
