@@ -79,7 +79,7 @@ install(TARGETS softgrains_lib EXPORT softgrainsTargets ARCHIVE DESTINATION ${CM
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY include/softgrains DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY meshes/ DESTINATION ${CMAKE_INSTALL_DATADIR}/softgrains/meshes FILES_MATCHING PATTERN "*.msh" PATTERN "README.md")
-install(FILES scripts/plot_common.py scripts/plot_compaction.py scripts/plot_calibration.py scripts/plot_dynamics.py scripts/plot_snapshot.py
+install(FILES scripts/plot_common.py scripts/plot_compaction.py scripts/plot_calibration.py scripts/plot_dynamics.py scripts/plot_biaxial.py scripts/plot_snapshot.py
         DESTINATION ${CMAKE_INSTALL_DATADIR}/softgrains/scripts)
 install(DIRECTORY cases/ DESTINATION ${CMAKE_INSTALL_DATADIR}/softgrains/cases FILES_MATCHING PATTERN "*.prm" PATTERN "*.txt")
 install(FILES docs/outputs.md DESTINATION ${CMAKE_INSTALL_DATADIR}/softgrains/docs)

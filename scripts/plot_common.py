@@ -16,6 +16,16 @@ def save(fig, path):
     plt.close(fig)
 
 
+def read_columns(path):
+    """The columns of a CSV file by header name, as floats (an empty field is NaN); None without rows."""
+    import csv
+    with open(path) as f:
+        rows = list(csv.DictReader(f))
+    if not rows:
+        return None
+    return {k: [float(r[k]) if r[k] != "" else float("nan") for r in rows] for k in rows[0]}
+
+
 def cli(main, doc):
     """The scripts' command line: one argument, RUN_DIR; otherwise print the usage (doc)."""
     if len(sys.argv) != 2:

@@ -4,18 +4,15 @@ RUN_DIR/timeseries.csv.
 
 usage: /usr/bin/python3 scripts/plot_dynamics.py RUN_DIR   ->  RUN_DIR/energy.png, RUN_DIR/momentum.png
 """
-import csv
 import os
 
-from plot_common import cli, plt, save
+from plot_common import cli, plt, read_columns, save
 
 
 def main(run):
-    with open(os.path.join(run, "timeseries.csv")) as f:
-        rows = list(csv.DictReader(f))
-    if not rows:
+    col = read_columns(os.path.join(run, "timeseries.csv"))
+    if col is None:
         return 0
-    col = {k: [float(r[k]) if r[k] != "" else float("nan") for r in rows] for k in rows[0]}
     t = col["time"]
     fig, ax = plt.subplots(figsize=(5.5, 3.8))
     for key, label in (("kinetic_energy", "kinetic"), ("elastic_energy", "elastic"),

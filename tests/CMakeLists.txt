@@ -24,6 +24,7 @@ set(SOFTGRAINS_TESTS
   checkpoint
   contact_solver
   scenes
+  biaxial
 )
 foreach(t ${SOFTGRAINS_TESTS})
   add_executable(test_${t} test_${t}.cc)

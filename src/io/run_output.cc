@@ -47,16 +47,7 @@ private:
 
 /// A number for CSV and JSON: no "-0"; a value that is not finite (an observable undefined for
 /// this state) is written as an empty CSV field / JSON null, never as "nan".
-std::string num(double x, const char *undefined = "")
-{
-  if (!std::isfinite(x))
-    return undefined;
-  if (x == 0.)
-    x = 0.; // -0 -> 0
-  char b[32];
-  std::snprintf(b, sizeof b, "%.10g", x);
-  return b;
-}
+std::string num(double x, const char *undefined = "") { return std::isfinite(x) ? csv_number(x) : undefined; }
 using Json = nlohmann::ordered_json; // keys in the order written
 
 /// A number for JSON: null when not finite (an observable undefined for the state), 0 for -0.
@@ -67,16 +58,7 @@ Json value(double x)
   return x == 0. ? 0. : x;
 }
 
-/// "Subsection/Name = value" of every "set" line of a fingerprint.
-Json settings_list(const std::string &fingerprint)
-{
-  Json               list = Json::array();
-  std::istringstream lines(fingerprint);
-  for (std::string line; std::getline(lines, line);)
-    if (line.rfind("set ", 0) == 0)
-      list.push_back(line.substr(4));
-  return list;
-}
+Json settings_list(const std::string &fingerprint) { return Json(fingerprint_settings(fingerprint)); }
 
 /// One CSV line of numbers.
 std::string csv_line(std::initializer_list<double> vals)
@@ -93,6 +75,25 @@ const char *csv_header =
   "sliding_fraction,kinetic_energy,max_penetration_over_d,max_cone_excess,nlgs_sweeps,nlgs_quad_norm,"
   "nlgs_max_norm,nlgs_converged,mean_sweeps,wall_time,eps_v,voronoi_strain,voronoi_strain_weighted,voronoi_strain_sd,voronoi_total_over_box,K_over_E,mass_scale,solid_strain";
 } // namespace
+
+std::string csv_number(double x, int digits)
+{
+  if (!std::isfinite(x))
+    return "";
+  char b[40];
+  std::snprintf(b, sizeof b, "%.*g", digits, x == 0. ? 0. : x);
+  return b;
+}
+
+std::vector<std::string> fingerprint_settings(const std::string &fingerprint)
+{
+  std::vector<std::string> list;
+  std::istringstream       lines(fingerprint);
+  for (std::string line; std::getline(lines, line);)
+    if (line.rfind("set ", 0) == 0)
+      list.push_back(line.substr(4));
+  return list;
+}
 
 RunOutput::RunOutput(const RunParameters &p, bool resume) : p_(p), dir_(p.output_directory)
 {

@@ -113,14 +113,7 @@ DynamicsRow measure_dynamics(const Scene &scene, const MoreauJean &stepper)
 namespace
 {
 /// Round-trip precision: a time series is read back to check conservation laws to round-off.
-std::string num(double x)
-{
-  if (!std::isfinite(x))
-    return "";
-  char b[32];
-  std::snprintf(b, sizeof b, "%.17g", x == 0. ? 0. : x);
-  return b;
-}
+std::string num(double x) { return csv_number(x, 17); }
 
 std::string series_csv(const Scene &scene, const std::vector<DynamicsRow> &rows)
 {
@@ -252,14 +245,7 @@ int DynamicsProtocol::run(const RunParameters &p, bool resume) const
   o["grain_model"]     = p.deformable ? "deformable" : "rigid";
   o["machine"]         = machine_description();
   o["threads"]         = p.threads;
-  {
-    Json settings = Json::array();
-    std::istringstream lines(p.fingerprint);
-    for (std::string l; std::getline(lines, l);)
-      if (l.rfind("set ", 0) == 0)
-        settings.push_back(l.substr(4));
-    o["settings"] = settings;
-  }
+  o["settings"]        = fingerprint_settings(p.fingerprint);
   o["n_grains"]        = scene.n_grains() + scene.deformable.size();
   o["n_walls"]         = scene.walls.size();
   o["duration"]        = d.duration;

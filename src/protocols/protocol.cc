@@ -1,5 +1,6 @@
 #include <softgrains/io/parameter_helpers.h>
 #include <softgrains/io/parameters.h>
+#include <softgrains/protocols/biaxial.h>
 #include <softgrains/protocols/calibration.h>
 #include <softgrains/protocols/compaction.h>
 #include <softgrains/protocols/dynamics.h>
@@ -43,6 +44,12 @@ const Entry protocols[] = {
    "free dynamics of the scene (subsection Scene: walls; the grains of subsection Sample, with the velocities of a "
    "positions file) for 'Duration', with a time series of energies, momenta and wall forces (subsection Dynamics)",
    &DynamicsProtocol::declare_parameters, &DynamicsProtocol::parse_parameters, &make<DynamicsProtocol>},
+  {"biaxial",
+   "biaxial compression: the sample compacted isotropically to 'Confining pressure' (the criteria of subsection "
+   "Compaction), then the top wall driven down at 'Axial strain rate' with the lateral walls at the confining "
+   "pressure; one row per 'Output interval' of axial strain, the peak and residual friction angles and the "
+   "dilatancy in summary.json (subsection Biaxial)",
+   &BiaxialProtocol::declare_parameters, &BiaxialProtocol::parse_parameters, &make<BiaxialProtocol>},
 };
 } // namespace
 

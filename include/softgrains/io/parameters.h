@@ -8,6 +8,7 @@
 #include <softgrains/grains/material.h>
 #include <softgrains/nscd/moreau_jean.h>
 #include <softgrains/observables/state_observables.h>
+#include <softgrains/protocols/biaxial.h>
 #include <softgrains/protocols/dynamics.h>
 #include <softgrains/protocols/protocol.h>
 #include <softgrains/scene/scene_walls.h>
@@ -34,6 +35,7 @@ struct RunParameters
 
   SceneWalls       walls;    ///< subsection Scene
   DynamicsSettings dynamics; ///< subsection Dynamics
+  BiaxialSettings  biaxial;  ///< subsection Biaxial
   SampleSpec  sample;
   std::string positions_file;
   double      box_width = 0., box_height = 0.;

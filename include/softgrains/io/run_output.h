@@ -14,6 +14,12 @@ namespace softgrains
 {
 class BinaryOut;
 class BinaryIn;
+
+/// A number for CSV: printf's %.<digits>g (17: round trip), 0 for -0, "" when not finite.
+std::string csv_number(double x, int digits = 10);
+/// "Subsection/Name = value" of every "set" line of a fingerprint (summary.json "settings").
+std::vector<std::string> fingerprint_settings(const std::string &fingerprint);
+
 /// Owns the run folder. The CSV and the JSON summary are rewritten atomically after every
 /// stable state (an interrupted run keeps every state recorded so far); the log is appended
 /// and flushed line by line.

@@ -1,0 +1,30 @@
+#pragma once
+// Protocol "biaxial": biaxial compression of a sample in its box (seeds 002 and 004). The sample
+// is first compacted isotropically to the confining pressure p0 (the compaction protocol's
+// criteria, subsection Compaction); then the bottom wall is held, the top wall moves down at a
+// constant axial strain rate and the lateral walls keep the stress p0 (their force follows the
+// current height every step). One row per 'Output interval' of axial strain (subsection Biaxial).
+#include <softgrains/protocols/protocol.h>
+
+namespace softgrains
+{
+struct BiaxialSettings
+{
+  double confining_over_E = 1e-4; ///< p0 / E
+  double strain_rate      = 1.;   ///< axial strain rate [1/s]: top wall speed = rate x initial height
+  double final_strain     = 0.1;  ///< axial strain (H0 - H) / H0 at which the run ends
+  double output_interval  = 0.005; ///< axial strain between two rows
+};
+
+class BiaxialProtocol : public Protocol
+{
+public:
+  /// Subsection "Biaxial".
+  static void declare_parameters(dealii::ParameterHandler &prm);
+  static void parse_parameters(dealii::ParameterHandler &prm, RunParameters &p, bool selected);
+
+  std::string name() const override { return "biaxial"; }
+  bool        resumable() const override { return false; }
+  int         run(const RunParameters &p, bool resume) const override;
+};
+} // namespace softgrains

@@ -1,0 +1,286 @@
+#include <softgrains/drivers/case_runner.h>
+#include <softgrains/drivers/compaction_driver.h>
+#include <softgrains/io/atomic_file.h>
+#include <softgrains/io/checkpoint.h>
+#include <softgrains/io/parameter_helpers.h>
+#include <softgrains/io/parameters.h>
+#include <softgrains/io/run_output.h>
+#include <softgrains/observables/state_observables.h>
+#include <softgrains/protocols/biaxial.h>
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+
+namespace softgrains
+{
+using dealii::ParameterHandler;
+namespace Patterns = dealii::Patterns;
+
+void BiaxialProtocol::declare_parameters(ParameterHandler &prm)
+{
+  prm.enter_subsection("Biaxial");
+  prm.declare_entry("Confining pressure", "1e-4", Patterns::Double(0.),
+                    "p0 / E [-], > 0: the sample is first compacted isotropically to p0 (the criteria of subsection "
+                    "Compaction), then sheared with the lateral walls at p0.");
+  prm.declare_entry("Axial strain rate", "1", Patterns::Double(0.),
+                    "Rate of the axial strain (H0 - H) / H0 [1/s], > 0: the top wall moves down at this times the "
+                    "height H0 of the isotropic state. Keep the inertial number I = rate d sqrt(rho / p0) small "
+                    "(quasi-static: I < 1e-3; it is in every row and the summary).");
+  prm.declare_entry("Final axial strain", "0.1", Patterns::Double(0., 0.9),
+                    "Axial strain (H0 - H) / H0 at which the run ends [-].");
+  prm.declare_entry("Output interval", "0.005", Patterns::Double(0.),
+                    "Axial strain between two rows of biaxial.csv (and snapshots) [-], > 0.");
+  prm.leave_subsection();
+}
+
+void BiaxialProtocol::parse_parameters(ParameterHandler &prm, RunParameters &p, bool selected)
+{
+  prm.enter_subsection("Biaxial");
+  p.biaxial.confining_over_E = prm.get_double("Confining pressure");
+  p.biaxial.strain_rate      = prm.get_double("Axial strain rate");
+  p.biaxial.final_strain     = prm.get_double("Final axial strain");
+  p.biaxial.output_interval  = prm.get_double("Output interval");
+  prm.leave_subsection();
+  if (!selected)
+    return;
+  const std::string &file = p.file;
+  if (!(p.biaxial.confining_over_E > 0.))
+    invalid(file, "subsection Biaxial, parameter 'Confining pressure'", "must be > 0 (p0 / E)");
+  if (!(p.biaxial.strain_rate > 0.))
+    invalid(file, "subsection Biaxial, parameter 'Axial strain rate'", "must be > 0 (1/s)");
+  if (!(p.biaxial.final_strain > 0.))
+    invalid(file, "subsection Biaxial, parameter 'Final axial strain'", "must be > 0");
+  if (!(p.biaxial.output_interval > 0.) || p.biaxial.output_interval > p.biaxial.final_strain)
+    invalid(file, "subsection Biaxial, parameter 'Output interval'", "must be > 0 and at most 'Final axial strain'");
+  if (p.biaxial.final_strain / (p.biaxial.strain_rate * p.time.h) > 1e9)
+    invalid(file, "subsection Biaxial, parameter 'Axial strain rate'",
+            "needs more than 10^9 time steps to reach 'Final axial strain': give a higher rate or a longer 'Time step'");
+  if (p.walls.kind != SceneWalls::Kind::box)
+    invalid(file, "subsection Scene, parameter 'Walls'",
+            "Driver = biaxial drives the four walls of the sample's box: set Walls = box");
+}
+
+namespace
+{
+std::string num(double x) { return csv_number(x); }
+
+/// One row of biaxial.csv. Strains are positive in compression; stresses compression positive.
+struct BiaxialRow
+{
+  double        eps_a = 0., eps_lat = 0., eps_v = 0., time = 0.;
+  unsigned long step = 0;
+  StateObservables obs;
+  double        p = 0., q = 0., sin_phi = 0.;   ///< of the Love-Weber tensor: (s1 + s2)/2, (s1 - s2)/2, q/p
+  double        sigma_top = 0., sigma_side = 0.; ///< wall forces over the side they load, Pa
+  double        inertial = 0.;                   ///< rate d sqrt(rho / p)
+};
+
+const char *header = "eps_a,eps_lat,eps_v,time,step,sigma_xx,sigma_yy,sigma_xy,sigma1,sigma2,p,q,q_over_p,sin_phi,"
+                     "phi_deg,sigma_top_wall,sigma_side_walls,packing_fraction,Z,Z_star,rattler_fraction,"
+                     "sliding_fraction,inertial_number,kinetic_energy";
+
+std::string csv(const std::vector<BiaxialRow> &rows)
+{
+  std::ostringstream o;
+  o << header << "\n";
+  for (const BiaxialRow &r : rows)
+    o << num(r.eps_a) << "," << num(r.eps_lat) << "," << num(r.eps_v) << "," << num(r.time) << "," << r.step << ","
+      << num(r.obs.sigma(0, 0)) << "," << num(r.obs.sigma(1, 1)) << "," << num(r.obs.sigma(0, 1)) << "," << num(r.obs.sigma1)
+      << "," << num(r.obs.sigma2) << "," << num(r.p) << "," << num(r.q) << "," << num(r.q / r.p) << "," << num(r.sin_phi)
+      << "," << num(std::asin(std::clamp(r.sin_phi, -1., 1.)) * 180. / M_PI) << "," << num(r.sigma_top) << ","
+      << num(r.sigma_side) << "," << num(r.obs.phi) << "," << num(r.obs.Z) << "," << num(r.obs.Z_star) << ","
+      << num(r.obs.rattler_fraction) << "," << num(r.obs.sliding_fraction) << "," << num(r.inertial) << ","
+      << num(r.obs.kinetic_energy) << "\n";
+  return o.str();
+}
+} // namespace
+
+int BiaxialProtocol::run(const RunParameters &p, bool resume) const
+{
+  if (resume)
+    std::cout << "softgrains: biaxial runs take no checkpoints; starting from the beginning\n";
+  const auto       t0 = std::chrono::steady_clock::now();
+  const BiaxialSettings &b = p.biaxial;
+  const double     P0 = b.confining_over_E * p.young_modulus;
+  // The isotropic state: the compaction protocol's single level p0 (and its rigid preparation).
+  RunParameters    iso = p;
+  iso.compaction.levels = {b.confining_over_E};
+  iso.compaction.mass_scale.clear();
+  iso.compaction.checkpoint_seconds = 0.;
+  const DiskSample sample = initial_sample(p);
+  RunOutput        out(p);
+  install_interrupt_handlers();
+  Scene            scene = prepared_scene(iso, sample, out.log());
+  MoreauJean       stepper(scene, p.time, p.contact_solver, p.newton);
+  out.log() << "softgrains " << source_version() << ": " << p.file << "\n  biaxial: " << scene.n_grains() << " rigid grains, "
+            << scene.deformable.size() << " deformable grains; isotropic compaction to p0/E = " << b.confining_over_E
+            << ", then axial strain at " << b.strain_rate << " /s to " << b.final_strain << "\n  output: " << out.directory()
+            << "\n";
+  CompactionDriver drv(scene, stepper, iso.compaction, p.observables, out.log());
+  const auto       iso_states = drv.run();
+  if (iso_states.empty() || !iso_states.back().stable)
+    throw NumericalError("biaxial: the isotropic state at the confining pressure is not stable (" +
+                         (iso_states.empty() ? std::string("no state") : iso_states.back().reason) +
+                         "): the shear would start from a moving sample");
+  const StableState &iso_state = iso_states.back();
+  Vec2               lo, hi;
+  drv.box(lo, hi);
+  const double H0 = hi.y() - lo.y(), W0 = hi.x() - lo.x(), A0 = H0 * W0;
+  // Walls of add_box_walls: 0 bottom, 1 right, 2 top, 3 left. Bottom held, top driven, sides at p0.
+  Wall &bottom = scene.walls[0], &top = scene.walls[2];
+  bottom.mode = WallMode::fixed;
+  top.mode    = WallMode::velocity;
+  top.speed   = b.strain_rate * H0;
+  scene.finalize(); // the inverse masses follow the modes
+  scene.v[scene.wall_body(0)].setZero();
+  scene.v[scene.wall_body(2)].head<2>() = top.speed * top.normal;
+  double rho = HUGE_VAL;
+  for (const Material &m : p.materials)
+    rho = std::min(rho, m.density);
+  const double inertial0 = b.strain_rate * p.sample.mean_diameter * std::sqrt(rho / P0);
+  out.log() << "isotropic state: phi " << iso_state.obs.phi << ", Z* " << iso_state.obs.Z_star << ", box " << W0 << " x " << H0
+            << " m; shear: top wall at " << top.speed << " m/s, inertial number " << inertial0 << "\n";
+  if (inertial0 > 1e-3)
+    out.log() << "warning: inertial number " << inertial0
+              << " > 1e-3: the shear is not quasi-static (lower 'Axial strain rate')\n";
+
+  std::vector<BiaxialRow> rows;
+  auto measure = [&](double eps_a) {
+    drv.box(lo, hi);
+    BiaxialRow r;
+    r.eps_a   = eps_a;
+    r.eps_lat = (W0 - (hi.x() - lo.x())) / W0;
+    r.eps_v   = (A0 - (hi - lo).prod()) / A0;
+    r.time    = stepper.time();
+    r.step    = stepper.steps();
+    const double h = stepper.last_step_size();
+    r.obs     = measure_state(scene, stepper.contacts(), stepper.node_contacts(), h, lo, hi, P0, p.observables);
+    r.p       = 0.5 * (r.obs.sigma1 + r.obs.sigma2);
+    r.q       = 0.5 * (r.obs.sigma1 - r.obs.sigma2);
+    r.sin_phi = r.p > 0. ? r.q / r.p : NAN;
+    double f_top = 0., f_side = 0.;
+    for (const Contact &c : stepper.contacts())
+      if (h > 0. && c.b == scene.wall_body(2))
+        f_top += c.rn / h;
+      else if (h > 0. && (c.b == scene.wall_body(1) || c.b == scene.wall_body(3)))
+        f_side += 0.5 * c.rn / h;
+    for (const NodeContact &c : stepper.node_contacts())
+      if (c.target == NodeContact::Target::rigid && h > 0. && c.b == scene.wall_body(2))
+        f_top += c.rn / h;
+      else if (c.target == NodeContact::Target::rigid && h > 0. && (c.b == scene.wall_body(1) || c.b == scene.wall_body(3)))
+        f_side += 0.5 * c.rn / h;
+    r.sigma_top  = f_top / (hi.x() - lo.x());
+    r.sigma_side = f_side / (hi.y() - lo.y());
+    r.inertial   = b.strain_rate * p.sample.mean_diameter * std::sqrt(rho / std::max(r.p, 1e-300));
+    rows.push_back(r);
+    out.write("biaxial.csv", csv(rows));
+    out.snapshot(scene, stepper);
+    char line[240];
+    std::snprintf(line, sizeof line, "eps_a %.4f  eps_v %+.5f  q/p %.4f  phi %.5f  Z* %.3f  sliding %.3f  I %.2e  step %lu\n",
+                  r.eps_a, r.eps_v, r.sin_phi, r.obs.phi, r.obs.Z_star, r.obs.sliding_fraction, r.inertial, r.step);
+    out.log() << line;
+  };
+  measure(0.);
+  const unsigned long max_steps =
+    (unsigned long)(2. * b.final_strain / (b.strain_rate * p.time.h)) + 1000; // the top wall is kinematic
+  double next = b.output_interval;
+  for (unsigned long k = 0;; ++k)
+    {
+      drv.box(lo, hi);
+      scene.walls[1].force = scene.walls[3].force = P0 * (hi.y() - lo.y());
+      stepper.step();
+      drv.box(lo, hi);
+      const double eps_a = (H0 - (hi.y() - lo.y())) / H0;
+      if (eps_a >= next - 1e-12 * b.output_interval || eps_a >= b.final_strain)
+        {
+          measure(eps_a);
+          next += b.output_interval;
+        }
+      if (eps_a >= b.final_strain - 1e-12 * b.output_interval)
+        break;
+      if (k > max_steps)
+        throw NumericalError("biaxial: the top wall did not reach 'Final axial strain' in " + std::to_string(max_steps) + " steps");
+      if (interrupt_requested())
+        throw Interrupted("biaxial run interrupted at axial strain " + num(eps_a) + "; " + out.directory() +
+                            "/biaxial.csv holds the rows so far (biaxial runs take no checkpoints)",
+                          false);
+    }
+
+  // Peak and residual (mean over the last quarter of the strain) friction; dilatancy at the peak,
+  // sin psi = -d eps_v / d gamma with gamma = eps_a - eps_lat.
+  unsigned k_peak = 0;
+  for (unsigned k = 1; k < rows.size(); ++k)
+    if (rows[k].sin_phi > rows[k_peak].sin_phi)
+      k_peak = k;
+  double   residual = 0.;
+  unsigned n_res    = 0;
+  for (const BiaxialRow &r : rows)
+    if (r.eps_a >= 0.75 * b.final_strain)
+      residual += r.sin_phi, ++n_res;
+  residual /= std::max(1u, n_res);
+  // The slope by least squares over the five rows around the peak (a two-row difference is as
+  // noisy as the stick-slip of a small sample).
+  const unsigned ka = k_peak > 1 ? k_peak - 2 : 0, kb = std::min<unsigned>(rows.size() - 1, ka + 4);
+  double         sg = 0., sv = 0., sgg = 0., sgv = 0.;
+  for (unsigned k = ka; k <= kb; ++k)
+    {
+      const double g = rows[k].eps_a - rows[k].eps_lat, v = rows[k].eps_v;
+      sg += g, sv += v, sgg += g * g, sgv += g * v;
+    }
+  const double n_fit = kb - ka + 1., det = n_fit * sgg - sg * sg;
+  const double sin_psi = kb > ka && det > 0. ? -(n_fit * sgv - sg * sv) / det : NAN;
+  // The same over the whole run: the mean dilatancy from the peak to the end.
+  const double dgamma_end = (rows.back().eps_a - rows.back().eps_lat) - (rows[k_peak].eps_a - rows[k_peak].eps_lat);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  auto deg          = [](double s) { return std::isfinite(s) ? std::asin(std::clamp(s, -1., 1.)) * 180. / M_PI : NAN; };
+  using Json        = nlohmann::ordered_json;
+  auto   value      = [](double x) { return std::isfinite(x) ? Json(x) : Json(nullptr); };
+  Json   o;
+  o["parameter_file"] = p.file;
+  o["driver"]         = "biaxial";
+  o["complete"]       = true;
+  o["source"]         = source_version();
+  o["grain_model"]    = p.deformable ? "deformable" : "rigid";
+  o["machine"]        = machine_description();
+  o["settings"]       = fingerprint_settings(p.fingerprint);
+  o["n_grains"]       = scene.n_grains() + scene.deformable.size();
+  o["grain_friction"] = p.materials.empty() ? 0. : p.materials[0].friction;
+  o["confining_pressure"] = P0;
+  o["strain_rate"]    = b.strain_rate;
+  o["time_step"]      = p.time.h;
+  o["steps"]          = stepper.steps();
+  o["step_cuts"]      = stepper.step_cuts();
+  o["isotropic"]      = {{"phi", iso_state.obs.phi}, {"Z_star", iso_state.obs.Z_star}, {"P_sigma_over_P", iso_state.obs.P_sigma / P0},
+                         {"width", W0}, {"height", H0}};
+  o["inertial_number_max"] = value(std::max_element(rows.begin(), rows.end(), [](const BiaxialRow &x, const BiaxialRow &y) {
+                                 return x.inertial < y.inertial;
+                               })->inertial);
+  o["peak"]     = {{"sin_phi", value(rows[k_peak].sin_phi)}, {"phi_deg", value(deg(rows[k_peak].sin_phi))},
+                   {"eps_a", rows[k_peak].eps_a}, {"sin_psi", value(sin_psi)}, {"psi_deg", value(deg(sin_psi))}};
+  o["residual"] = {{"sin_phi", value(residual)}, {"phi_deg", value(deg(residual))}, {"from_eps_a", 0.75 * b.final_strain},
+                   {"rows", n_res}};
+  o["dilatancy_after_peak"] = value(dgamma_end > 0. ? -(rows.back().eps_v - rows[k_peak].eps_v) / dgamma_end : NAN);
+  o["wall_time"] = {{"total", wall}, {"fe", stepper.timings().fe}, {"detection", stepper.timings().detection},
+                    {"nlgs", stepper.timings().nlgs}};
+  out.write("summary.json", o.dump(2) + "\n");
+  char line[240];
+  std::snprintf(line, sizeof line,
+                "done: %lu steps in %.1f s; peak sin(phi) %.4f (%.2f deg) at eps_a %.4f, residual %.4f (%.2f deg), "
+                "dilatancy sin(psi) %.3f at the peak\n",
+                stepper.steps(), wall, rows[k_peak].sin_phi, deg(rows[k_peak].sin_phi), rows[k_peak].eps_a, residual,
+                deg(residual), sin_psi);
+  out.log() << line;
+  out.plot("plot_biaxial.py", "biaxial.png");
+  out.log() << "results: " << out.directory() << "/biaxial.csv, summary.json" << (p.snapshots ? ", snapshots.pvd (ParaView)" : "")
+            << "\n";
+  return 0;
+}
+} // namespace softgrains

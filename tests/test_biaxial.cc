@@ -1,0 +1,71 @@
+// Biaxial compression (issue #24, Driver = biaxial) of small rigid samples, end to end through
+// read_parameters and run_case: 150 polydisperse disks compacted isotropically to p0/E = 1e-4,
+// then sheared to 8 % axial strain at an inertial number of 1e-3 with the lateral walls at p0.
+// References (2D disk packings, e.g. Azéma & Radjai, Peyneau & Roux; the frictionless packings'
+// macroscopic friction coefficient is about 0.1, frictional disks at mu = 0.5 reach a peak
+// sin(phi) of about 0.3-0.4 and dilate):
+//   - the lateral walls keep p0 and the isotropic state is stable (P_sigma/P within 1 %);
+//   - frictionless: the mobilised friction stays small: residual sin(phi) < 0.15, peak < 0.25
+//     (150 grains fluctuate: the peak is the largest of 17 instantaneous rows);
+//   - mu = 0.5: the peak is at least 0.1 above the frictionless one and within 0.25-0.5, and the
+//     sample dilates at the peak (sin psi > 0).
+#include <softgrains/drivers/case_runner.h>
+#include <softgrains/io/parameters.h>
+
+#include <boost/property_tree/json_parser.hpp>
+#include <boost/property_tree/ptree.hpp>
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+using namespace softgrains;
+namespace fs = std::filesystem;
+
+namespace
+{
+boost::property_tree::ptree run_biaxial(double mu)
+{
+  const fs::path dir = fs::temp_directory_path() / ("softgrains_test_biaxial_" + std::to_string(mu));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string prm = (dir / "case.prm").string();
+  std::ofstream(prm) << "set Driver = biaxial\n"
+                     << "subsection Sample\n set Number of grains = 150\n set Size dispersion = 0.2\n end\n"
+                     << "subsection Materials\n set Grain friction = " << mu << "\n end\n"
+                     << "subsection Compaction\n set Hold window = 200\n set Ramp steps = 300\n"
+                     << " set Kinetic energy tolerance = 1e-5\n end\n"
+                     << "subsection Biaxial\n set Confining pressure = 1e-4\n set Axial strain rate = 1\n"
+                     << " set Final axial strain = 0.08\n set Output interval = 0.005\n end\n"
+                     << "subsection Output\n set Directory = " << (dir / "run").string()
+                     << "\n set Snapshots = false\n set Plots = false\n set Progress interval = 0\n end\n";
+  const RunParameters p = read_parameters(prm);
+  EXPECT_EQ(run_case(p), 0);
+  boost::property_tree::ptree s;
+  boost::property_tree::read_json((dir / "run" / "summary.json").string(), s);
+  std::ifstream csv(dir / "run" / "biaxial.csv");
+  unsigned      lines = 0;
+  for (std::string l; std::getline(csv, l);)
+    ++lines;
+  EXPECT_EQ(lines, 1u + 17u) << "header + rows at eps_a = 0, 0.005, ..., 0.08";
+  std::printf("biaxial mu = %.1f: isotropic phi %.4f, peak sin(phi) %.4f at eps_a %.3f, residual %.4f, sin(psi) at the peak %.3f\n",
+              mu, s.get<double>("isotropic.phi"), s.get<double>("peak.sin_phi"), s.get<double>("peak.eps_a"),
+              s.get<double>("residual.sin_phi"), s.get<double>("peak.sin_psi"));
+  EXPECT_NEAR(s.get<double>("isotropic.P_sigma_over_P"), 1., 0.01);
+  EXPECT_LE(s.get<double>("inertial_number_max"), 1.5e-3);
+  return s;
+}
+} // namespace
+
+TEST(Biaxial, FrictionlessWeakFrictionalStrongAndDilatant)
+{
+  const auto s0 = run_biaxial(0.), s5 = run_biaxial(0.5);
+  EXPECT_LT(s0.get<double>("residual.sin_phi"), 0.15);
+  EXPECT_LT(s0.get<double>("peak.sin_phi"), 0.25);
+  EXPECT_GT(s5.get<double>("peak.sin_phi"), s0.get<double>("peak.sin_phi") + 0.1);
+  EXPECT_GT(s5.get<double>("peak.sin_phi"), 0.25);
+  EXPECT_LT(s5.get<double>("peak.sin_phi"), 0.5);
+  EXPECT_GT(s5.get<double>("peak.sin_psi"), 0.);
+}
