@@ -6,7 +6,8 @@
 // sin(phi) of about 0.3-0.4 and dilate):
 //   - the lateral walls keep p0 and the isotropic state is stable (P_sigma/P within 1 %);
 //   - frictionless: the mobilised friction stays small: residual sin(phi) < 0.15, peak < 0.25
-//     (150 grains fluctuate: the peak is the largest of 17 instantaneous rows);
+//     (150 grains fluctuate: the peak is the largest of 17 rows, each the mean stress over
+//     0.5 % of axial strain);
 //   - mu = 0.5: the peak is at least 0.1 above the frictionless one and within 0.25-0.5, and the
 //     sample dilates at the peak (sin psi > 0).
 #include <softgrains/drivers/case_runner.h>

@@ -77,14 +77,19 @@ struct BiaxialRow
 {
   double        eps_a = 0., eps_lat = 0., eps_v = 0., time = 0.;
   unsigned long step = 0;
-  StateObservables obs;
-  double        p = 0., q = 0., sin_phi = 0.;   ///< of the Love-Weber tensor: (s1 + s2)/2, (s1 - s2)/2, q/p
+  StateObservables obs;       ///< at the row's step
+  /// Love-Weber tensor averaged over the steps since the previous row (the instant's at row 0):
+  /// a small sample's stick-slip makes single instants swing by tens of per cent.
+  Eigen::Matrix2d sigma_mean = Eigen::Matrix2d::Zero();
+  double        s1 = 0., s2 = 0.;               ///< principal values of sigma_mean
+  double        p = 0., q = 0., sin_phi = 0.;   ///< of sigma_mean: (s1 + s2)/2, (s1 - s2)/2, q/p
+  double        sin_phi_instant = 0.;           ///< of obs.sigma
   double        sigma_top = 0., sigma_side = 0.; ///< wall forces over the side they load, Pa
   double        inertial = 0.;                   ///< rate d sqrt(rho / p)
 };
 
 const char *header = "eps_a,eps_lat,eps_v,time,step,sigma_xx,sigma_yy,sigma_xy,sigma1,sigma2,p,q,q_over_p,sin_phi,"
-                     "phi_deg,sigma_top_wall,sigma_side_walls,packing_fraction,Z,Z_star,rattler_fraction,"
+                     "phi_deg,sin_phi_instant,sigma_top_wall,sigma_side_walls,packing_fraction,Z,Z_star,rattler_fraction,"
                      "sliding_fraction,inertial_number,kinetic_energy";
 
 std::string csv(const std::vector<BiaxialRow> &rows)
@@ -93,9 +98,10 @@ std::string csv(const std::vector<BiaxialRow> &rows)
   o << header << "\n";
   for (const BiaxialRow &r : rows)
     o << num(r.eps_a) << "," << num(r.eps_lat) << "," << num(r.eps_v) << "," << num(r.time) << "," << r.step << ","
-      << num(r.obs.sigma(0, 0)) << "," << num(r.obs.sigma(1, 1)) << "," << num(r.obs.sigma(0, 1)) << "," << num(r.obs.sigma1)
-      << "," << num(r.obs.sigma2) << "," << num(r.p) << "," << num(r.q) << "," << num(r.q / r.p) << "," << num(r.sin_phi)
-      << "," << num(std::asin(std::clamp(r.sin_phi, -1., 1.)) * 180. / M_PI) << "," << num(r.sigma_top) << ","
+      << num(r.sigma_mean(0, 0)) << "," << num(r.sigma_mean(1, 1)) << "," << num(r.sigma_mean(0, 1)) << "," << num(r.s1)
+      << "," << num(r.s2) << "," << num(r.p) << "," << num(r.q) << "," << num(r.q / r.p) << "," << num(r.sin_phi)
+      << "," << num(std::asin(std::clamp(r.sin_phi, -1., 1.)) * 180. / M_PI) << "," << num(r.sin_phi_instant) << ","
+      << num(r.sigma_top) << ","
       << num(r.sigma_side) << "," << num(r.obs.phi) << "," << num(r.obs.Z) << "," << num(r.obs.Z_star) << ","
       << num(r.obs.rattler_fraction) << "," << num(r.obs.sliding_fraction) << "," << num(r.inertial) << ","
       << num(r.obs.kinetic_energy) << "\n";
@@ -153,6 +159,10 @@ int BiaxialProtocol::run(const RunParameters &p, bool resume) const
               << " > 1e-3: the shear is not quasi-static (lower 'Axial strain rate')\n";
 
   std::vector<BiaxialRow> rows;
+  Eigen::Matrix2d         sigma_sum = Eigen::Matrix2d::Zero();
+  ObservableSettings      every_step = p.observables; // for the mean stress: no Voronoi cells every step
+  every_step.voronoi                 = false;
+  unsigned long           n_sum     = 0;
   auto measure = [&](double eps_a) {
     drv.box(lo, hi);
     BiaxialRow r;
@@ -163,9 +173,15 @@ int BiaxialProtocol::run(const RunParameters &p, bool resume) const
     r.step    = stepper.steps();
     const double h = stepper.last_step_size();
     r.obs     = measure_state(scene, stepper.contacts(), stepper.node_contacts(), h, lo, hi, P0, p.observables);
-    r.p       = 0.5 * (r.obs.sigma1 + r.obs.sigma2);
-    r.q       = 0.5 * (r.obs.sigma1 - r.obs.sigma2);
+    r.sigma_mean = n_sum > 0 ? Eigen::Matrix2d(sigma_sum / double(n_sum)) : r.obs.sigma;
+    sigma_sum.setZero(), n_sum = 0;
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(0.5 * (r.sigma_mean + r.sigma_mean.transpose()));
+    r.s1      = eig.eigenvalues()(1);
+    r.s2      = eig.eigenvalues()(0);
+    r.p       = 0.5 * (r.s1 + r.s2);
+    r.q       = 0.5 * (r.s1 - r.s2);
     r.sin_phi = r.p > 0. ? r.q / r.p : NAN;
+    r.sin_phi_instant = r.obs.P_sigma > 0. ? 0.5 * (r.obs.sigma1 - r.obs.sigma2) / r.obs.P_sigma : NAN;
     double f_top = 0., f_side = 0.;
     for (const Contact &c : stepper.contacts())
       if (h > 0. && c.b == scene.wall_body(2))
@@ -199,6 +215,10 @@ int BiaxialProtocol::run(const RunParameters &p, bool resume) const
       stepper.step();
       drv.box(lo, hi);
       const double eps_a = (H0 - (hi.y() - lo.y())) / H0;
+      sigma_sum += measure_state(scene, stepper.contacts(), stepper.node_contacts(), stepper.last_step_size(), lo, hi, P0,
+                                 every_step)
+                     .sigma;
+      ++n_sum;
       if (eps_a >= next - 1e-12 * b.output_interval || eps_a >= b.final_strain)
         {
           measure(eps_a);
