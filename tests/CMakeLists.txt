@@ -25,6 +25,7 @@ set(SOFTGRAINS_TESTS
   contact_solver
   scenes
   biaxial
+  peak_strength
 )
 foreach(t ${SOFTGRAINS_TESTS})
   add_executable(test_${t} test_${t}.cc)

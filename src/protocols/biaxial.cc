@@ -5,6 +5,7 @@
 #include <softgrains/io/parameter_helpers.h>
 #include <softgrains/io/parameters.h>
 #include <softgrains/io/run_output.h>
+#include <softgrains/observables/peak_strength.h>
 #include <softgrains/observables/state_observables.h>
 #include <softgrains/protocols/biaxial.h>
 
@@ -140,6 +141,26 @@ int BiaxialProtocol::run(const RunParameters &p, bool resume) const
   Vec2               lo, hi;
   drv.box(lo, hi);
   const double H0 = hi.y() - lo.y(), W0 = hi.x() - lo.x(), A0 = H0 * W0;
+  // The peak friction angle the isotropic contact network predicts (seed 004, Eq. 8/11/12; rigid
+  // disks), before the shear measures it.
+  PeakStrength prediction;
+  if (scene.deformable.empty())
+    {
+      prediction = peak_strength(scene, stepper.contacts(), lo, hi, true, p.observables.force_threshold);
+      std::ostringstream c;
+      c << "a,b,delta,delta_deg,k,mu,sliding,sin_phi_lim\n";
+      for (const ContactStrength &x : prediction.contacts)
+        c << scene.grains[x.a].id << "," << scene.grains[x.b].id << "," << num(x.delta) << "," << num(x.delta * 180. / M_PI)
+          << "," << num(x.k) << "," << num(x.mu) << "," << int(x.sliding) << "," << num(x.sin_phi_lim) << "\n";
+      out.write("contacts_isotropic.csv", c.str());
+      char line[240];
+      std::snprintf(line, sizeof line,
+                    "contact-network prediction (Jerves & Galindo-Torres, Eq. 12): <sin Phi_lim> = %.4f (%.2f deg) over %zu "
+                    "inner contacts (%u sliding, %u rolling)\n",
+                    prediction.mean_sin_phi_lim, std::asin(prediction.mean_sin_phi_lim) * 180. / M_PI,
+                    prediction.contacts.size(), prediction.n_sliding, prediction.n_rolling);
+      out.log() << line;
+    }
   // Walls of add_box_walls: 0 bottom, 1 right, 2 top, 3 left. Bottom held, top driven, sides at p0.
   Wall &bottom = scene.walls[0], &top = scene.walls[2];
   bottom.mode = WallMode::fixed;
@@ -285,6 +306,14 @@ int BiaxialProtocol::run(const RunParameters &p, bool resume) const
                                })->inertial);
   o["peak"]     = {{"sin_phi", value(rows[k_peak].sin_phi)}, {"phi_deg", value(deg(rows[k_peak].sin_phi))},
                    {"eps_a", rows[k_peak].eps_a}, {"sin_psi", value(sin_psi)}, {"psi_deg", value(deg(sin_psi))}};
+  if (scene.deformable.empty())
+    o["contact_network_prediction"] = {{"mean_sin_phi_lim", prediction.mean_sin_phi_lim},
+                                       {"phi_lim_deg", std::asin(prediction.mean_sin_phi_lim) * 180. / M_PI},
+                                       {"inner_contacts", prediction.contacts.size()},
+                                       {"sliding", prediction.n_sliding},
+                                       {"rolling", prediction.n_rolling}};
+  else
+    o["contact_network_prediction"] = nullptr; // rigid disks only (the branch vectors join disk centres)
   o["residual"] = {{"sin_phi", value(residual)}, {"phi_deg", value(deg(residual))}, {"from_eps_a", 0.75 * b.final_strain},
                    {"rows", n_res}};
   o["dilatancy_after_peak"] = value(dgamma_end > 0. ? -(rows.back().eps_v - rows[k_peak].eps_v) / dgamma_end : NAN);
