@@ -287,12 +287,9 @@ void RunOutput::record(const StableState &state, const Scene &scene, const Morea
 void RunOutput::write_state(const char *csv_name, const std::string &csv_text, const std::string &json_text,
                             const Scene &scene, const MoreauJean &stepper)
 {
-  const auto t0 = std::chrono::steady_clock::now();
-  write_file_atomically(dir_ + "/" + csv_name, csv_text);
-  write_file_atomically(dir_ + "/summary.json", json_text);
-  if (snapshots_)
-    snapshots_->write(scene, stepper.contacts(), stepper.node_contacts(), stepper.last_step_size(), stepper.time());
-  output_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  write(csv_name, csv_text);
+  write("summary.json", json_text);
+  snapshot(scene, stepper);
 }
 
 void RunOutput::finish(const std::vector<StableState> &states, const Scene &scene, const MoreauJean &stepper,

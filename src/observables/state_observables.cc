@@ -21,6 +21,21 @@ struct Pair
 };
 } // namespace
 
+std::vector<double> wall_normal_forces(const Scene &scene, const std::vector<Contact> &contacts,
+                                       const std::vector<NodeContact> &node_contacts, double h)
+{
+  std::vector<double> f(scene.walls.size(), 0.);
+  if (!(h > 0.))
+    return f;
+  for (const Contact &c : contacts)
+    if (scene.is_wall(c.b))
+      f[c.b - scene.n_grains()] += c.rn / h;
+  for (const NodeContact &c : node_contacts)
+    if (c.target == NodeContact::Target::rigid && scene.is_wall(c.b))
+      f[c.b - scene.n_grains()] += c.rn / h;
+  return f;
+}
+
 StateObservables measure_state(const Scene &scene, const std::vector<Contact> &contacts,
                                const std::vector<NodeContact> &node_contacts, double h, const Vec2 &lo, const Vec2 &hi,
                                double P, const ObservableSettings &s)

@@ -203,19 +203,9 @@ int BiaxialProtocol::run(const RunParameters &p, bool resume) const
     r.q       = 0.5 * (r.s1 - r.s2);
     r.sin_phi = r.p > 0. ? r.q / r.p : NAN;
     r.sin_phi_instant = r.obs.P_sigma > 0. ? 0.5 * (r.obs.sigma1 - r.obs.sigma2) / r.obs.P_sigma : NAN;
-    double f_top = 0., f_side = 0.;
-    for (const Contact &c : stepper.contacts())
-      if (h > 0. && c.b == scene.wall_body(2))
-        f_top += c.rn / h;
-      else if (h > 0. && (c.b == scene.wall_body(1) || c.b == scene.wall_body(3)))
-        f_side += 0.5 * c.rn / h;
-    for (const NodeContact &c : stepper.node_contacts())
-      if (c.target == NodeContact::Target::rigid && h > 0. && c.b == scene.wall_body(2))
-        f_top += c.rn / h;
-      else if (c.target == NodeContact::Target::rigid && h > 0. && (c.b == scene.wall_body(1) || c.b == scene.wall_body(3)))
-        f_side += 0.5 * c.rn / h;
-    r.sigma_top  = f_top / (hi.x() - lo.x());
-    r.sigma_side = f_side / (hi.y() - lo.y());
+    const std::vector<double> f = wall_normal_forces(scene, stepper.contacts(), stepper.node_contacts(), h);
+    r.sigma_top  = f[2] / (hi.x() - lo.x());
+    r.sigma_side = 0.5 * (f[1] + f[3]) / (hi.y() - lo.y());
     r.inertial   = b.strain_rate * p.sample.mean_diameter * std::sqrt(rho / std::max(r.p, 1e-300));
     rows.push_back(r);
     out.write("biaxial.csv", csv(rows));

@@ -91,22 +91,13 @@ DynamicsRow measure_dynamics(const Scene &scene, const MoreauJean &stepper)
       r.potential -= gr.mass() * g.dot(gr.centroid());
     }
   r.wall_position.resize(scene.walls.size());
-  r.wall_force.assign(scene.walls.size(), 0.);
   for (unsigned w = 0; w < scene.walls.size(); ++w)
     r.wall_position[w] = scene.position(scene.wall_body(w));
-  const double h = stepper.last_step_size();
+  r.wall_force = wall_normal_forces(scene, stepper.contacts(), stepper.node_contacts(), stepper.last_step_size());
   for (const Contact &c : stepper.contacts())
-    {
-      r.contacts += c.rn > 0.;
-      if (h > 0. && scene.is_wall(c.b))
-        r.wall_force[c.b - scene.n_grains()] += c.rn / h;
-    }
+    r.contacts += c.rn > 0.;
   for (const NodeContact &c : stepper.node_contacts())
-    {
-      r.contacts += c.rn > 0.;
-      if (h > 0. && c.target == NodeContact::Target::rigid && scene.is_wall(c.b))
-        r.wall_force[c.b - scene.n_grains()] += c.rn / h;
-    }
+    r.contacts += c.rn > 0.;
   return r;
 }
 

@@ -59,6 +59,11 @@ struct StateObservables
   double              voronoi_total = 0.;
 };
 
+/// The normal force the grains exert on each wall [N/m]: the normal impulses of its contacts
+/// (rigid and node contacts) over the step length h; zeros when h = 0 (before the first step).
+std::vector<double> wall_normal_forces(const Scene &scene, const std::vector<Contact> &contacts,
+                                       const std::vector<NodeContact> &node_contacts, double h);
+
 /// The box is the rectangle [lo, hi] (inner faces of the walls); P the applied pressure.
 /// Deformable grains (numbered after the rigid ones in the counts) enter through their node
 /// contacts: node contacts between the same two bodies form one pair whose force is their sum
