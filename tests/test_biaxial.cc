@@ -10,6 +10,13 @@
 //     0.5 % of axial strain);
 //   - mu = 0.5: the peak is at least 0.1 above the frictionless one and within 0.25-0.5, and the
 //     sample dilates at the peak (sin psi > 0).
+//   - Preparation friction = 0 at mu = 0.5: the isotropic compaction is the frictionless run's
+//     (same sample, same walls), so its packing fraction equals that run's to the settling at p0
+//     after the friction is switched on (1e-3); it is denser than the frictional compaction's
+//     (by > 0.01: friction stops the compaction early; measured 0.791 against 0.809 here, where
+//     the walls of a 150-disk box keep both below the bulk values),
+//     and the shear has the friction (peak 0.1 above the frictionless) and dilates more than the
+//     loose sample.
 #include <softgrains/drivers/case_runner.h>
 #include <softgrains/io/parameters.h>
 
@@ -27,9 +34,9 @@ namespace fs = std::filesystem;
 
 namespace
 {
-boost::property_tree::ptree run_biaxial(double mu)
+boost::property_tree::ptree run_biaxial(double mu, const std::string &preparation = "grains")
 {
-  const fs::path dir = fs::temp_directory_path() / ("softgrains_test_biaxial_" + std::to_string(mu));
+  const fs::path dir = fs::temp_directory_path() / ("softgrains_test_biaxial_" + std::to_string(mu) + "_" + preparation);
   fs::remove_all(dir);
   fs::create_directories(dir);
   const std::string prm = (dir / "case.prm").string();
@@ -39,7 +46,8 @@ boost::property_tree::ptree run_biaxial(double mu)
                      << "subsection Compaction\n set Hold window = 200\n set Ramp steps = 300\n"
                      << " set Kinetic energy tolerance = 1e-5\n end\n"
                      << "subsection Biaxial\n set Confining pressure = 1e-4\n set Axial strain rate = 1\n"
-                     << " set Final axial strain = 0.08\n set Output interval = 0.005\n end\n"
+                     << " set Final axial strain = 0.08\n set Output interval = 0.005\n"
+                     << " set Preparation friction = " << preparation << "\n end\n"
                      << "subsection Output\n set Directory = " << (dir / "run").string()
                      << "\n set Snapshots = false\n set Plots = false\n set Progress interval = 0\n end\n";
   const RunParameters p = read_parameters(prm);
@@ -51,8 +59,8 @@ boost::property_tree::ptree run_biaxial(double mu)
   for (std::string l; std::getline(csv, l);)
     ++lines;
   EXPECT_EQ(lines, 1u + 17u) << "header + rows at eps_a = 0, 0.005, ..., 0.08";
-  std::printf("biaxial mu = %.1f: isotropic phi %.4f, peak sin(phi) %.4f at eps_a %.3f, residual %.4f, sin(psi) at the peak %.3f\n",
-              mu, s.get<double>("isotropic.phi"), s.get<double>("peak.sin_phi"), s.get<double>("peak.eps_a"),
+  std::printf("biaxial mu = %.1f (preparation %s): isotropic phi %.4f, peak sin(phi) %.4f at eps_a %.3f, residual %.4f, sin(psi) at the peak %.3f\n",
+              mu, preparation.c_str(), s.get<double>("isotropic.phi"), s.get<double>("peak.sin_phi"), s.get<double>("peak.eps_a"),
               s.get<double>("residual.sin_phi"), s.get<double>("peak.sin_psi"));
   EXPECT_NEAR(s.get<double>("isotropic.P_sigma_over_P"), 1., 0.01);
   EXPECT_LE(s.get<double>("inertial_number_max"), 1.5e-3);
@@ -69,4 +77,11 @@ TEST(Biaxial, FrictionlessWeakFrictionalStrongAndDilatant)
   EXPECT_GT(s5.get<double>("peak.sin_phi"), 0.25);
   EXPECT_LT(s5.get<double>("peak.sin_phi"), 0.5);
   EXPECT_GT(s5.get<double>("peak.sin_psi"), 0.);
+
+  const auto d5 = run_biaxial(0.5, "0");
+  EXPECT_NEAR(d5.get<double>("isotropic.phi"), s0.get<double>("isotropic.phi"), 1e-3);
+  EXPECT_GT(d5.get<double>("isotropic.phi"), s5.get<double>("isotropic.phi") + 0.01);
+  EXPECT_DOUBLE_EQ(d5.get<double>("grain_friction"), 0.5);
+  EXPECT_GT(d5.get<double>("peak.sin_phi"), s0.get<double>("peak.sin_phi") + 0.1);
+  EXPECT_GT(d5.get<double>("peak.sin_psi"), s5.get<double>("peak.sin_psi"));
 }

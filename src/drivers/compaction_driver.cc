@@ -94,7 +94,7 @@ std::vector<StableState> CompactionDriver::run(const std::function<void(const St
     }
   else
     {
-      pr.P_prev  = 0.01 * settings_.levels.front() * settings_.young_modulus;
+      pr.P_prev  = settings_.initial_pressure_fraction * settings_.levels.front() * settings_.young_modulus;
       pr.phi_ref = phi_now();
     }
   resuming_          = false;

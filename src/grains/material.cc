@@ -1,5 +1,6 @@
 #include <softgrains/grains/material.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace softgrains
@@ -20,6 +21,13 @@ void MaterialTable::set_pair(unsigned a, unsigned b, double mu)
 {
   pair_mu_[a * n_ + b] = mu;
   pair_mu_[b * n_ + a] = mu;
+}
+
+MaterialTable MaterialTable::with_grain_friction(double mu) const
+{
+  MaterialTable t = *this;
+  std::fill(t.pair_mu_.begin(), t.pair_mu_.end(), mu);
+  return t;
 }
 
 bool MaterialTable::any_friction() const

@@ -17,6 +17,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <sstream>
 
@@ -39,6 +40,11 @@ void BiaxialProtocol::declare_parameters(ParameterHandler &prm)
                     "Axial strain (H0 - H) / H0 at which the run ends [-].");
   prm.declare_entry("Output interval", "0.005", Patterns::Double(0.),
                     "Axial strain between two rows of biaxial.csv (and snapshots) [-], > 0.");
+  prm.declare_entry("Preparation friction", "grains", Patterns::Anything(),
+                    "Friction coefficient of every contact (grain pairs and walls) during the isotropic compaction: "
+                    "'grains' (the materials' and walls' own) or a number >= 0. With 0 the sample is compacted frictionless to a dense packing, then the "
+                    "materials' friction is switched on and the sample is held at p0 until it is stable again before "
+                    "the shear (dense, dilative samples; a frictional compaction gives a loose one).");
   prm.leave_subsection();
 }
 
@@ -49,7 +55,22 @@ void BiaxialProtocol::parse_parameters(ParameterHandler &prm, RunParameters &p, 
   p.biaxial.strain_rate      = prm.get_double("Axial strain rate");
   p.biaxial.final_strain     = prm.get_double("Final axial strain");
   p.biaxial.output_interval  = prm.get_double("Output interval");
+  const std::string prep     = prm.get("Preparation friction");
   prm.leave_subsection();
+  p.biaxial.preparation_friction = -1.;
+  if (prep != "grains")
+    {
+      char        *end = nullptr;
+      const double mu  = std::strtod(prep.c_str(), &end);
+      if (end == prep.c_str() || *end != '\0' || !(mu >= 0.) || !std::isfinite(mu))
+        {
+          if (selected)
+            invalid(p.file, "subsection Biaxial, parameter 'Preparation friction'",
+                    "must be 'grains' or one number >= 0, got '" + prep + "'");
+        }
+      else
+        p.biaxial.preparation_friction = mu;
+    }
   if (!selected)
     return;
   const std::string &file = p.file;
@@ -132,7 +153,37 @@ int BiaxialProtocol::run(const RunParameters &p, bool resume) const
             << ", then axial strain at " << b.strain_rate << " /s to " << b.final_strain << "\n  output: " << out.directory()
             << "\n";
   CompactionDriver drv(scene, stepper, iso.compaction, p.observables, out.log());
-  const auto       iso_states = drv.run();
+  std::vector<StableState> iso_states;
+  if (b.preparation_friction >= 0.)
+    {
+      // Dense sample: compacted at the preparation friction, then the materials' friction is
+      // switched on and the sample held at p0 until stable again (the ramp starts at p0).
+      const MaterialTable own = scene.materials;
+      std::vector<double> own_wall(scene.walls.size());
+      scene.materials = own.with_grain_friction(b.preparation_friction);
+      for (unsigned w = 0; w < scene.walls.size(); ++w)
+        own_wall[w] = scene.walls[w].friction, scene.walls[w].friction = b.preparation_friction;
+      stepper.refresh_effects();
+      out.log() << "preparation: isotropic compaction with friction " << b.preparation_friction
+                << " (grains and walls)\n";
+      const auto prep = drv.run();
+      scene.materials = own;
+      for (unsigned w = 0; w < scene.walls.size(); ++w)
+        scene.walls[w].friction = own_wall[w];
+      stepper.refresh_effects();
+      if (prep.empty() || !prep.back().stable)
+        throw NumericalError("biaxial: the preparation at 'Preparation friction' did not reach a stable state (" +
+                             (prep.empty() ? std::string("no state") : prep.back().reason) + ")");
+      out.log() << "preparation: phi " << prep.back().obs.phi << ", Z* " << prep.back().obs.Z_star
+                << "; the materials' friction switched on, held at p0\n";
+      CompactionSettings hold = iso.compaction;
+      hold.initial_pressure_fraction = 1.;
+      hold.ramp_steps = std::min(hold.ramp_steps, hold.hold_window);
+      CompactionDriver settle(scene, stepper, hold, p.observables, out.log());
+      iso_states = settle.run();
+    }
+  else
+    iso_states = drv.run();
   if (iso_states.empty() || !iso_states.back().stable)
     throw NumericalError("biaxial: the isotropic state at the confining pressure is not stable (" +
                          (iso_states.empty() ? std::string("no state") : iso_states.back().reason) +

@@ -18,6 +18,9 @@ struct CompactionSettings
   std::vector<double> levels = {1e-4};  ///< P/E, increasing
   double        young_modulus   = 1e7;  ///< Pa, the unit of the pressure levels
   unsigned      ramp_steps      = 1000; ///< steps to move from one level to the next
+  /// The first level's ramp starts at this fraction of it (1: the level is applied at once, for a
+  /// sample already at that pressure, e.g. after its friction changed).
+  double        initial_pressure_fraction = 0.01;
   unsigned      hold_window     = 500;  ///< steps between two stability checks
   double        stability_tol   = 5e-4; ///< relative change of phi over a window
   /// With > 0, a level is stable only when also the translational KE (centre-of-mass motion of

@@ -33,6 +33,9 @@ public:
   double wall_mu() const { return wall_mu_; }
   const Material &operator[](unsigned i) const { return materials_[i]; }
   unsigned size() const { return n_; }
+  /// A copy in which every grain pair has the coefficient mu (the walls keep theirs): a sample
+  /// prepared frictionless and sheared with friction (Driver = biaxial, 'Preparation friction').
+  MaterialTable with_grain_friction(double mu) const;
   /// True if any grain pair or the walls carry friction: the scene then needs tangential work.
   bool any_friction() const;
 

@@ -144,6 +144,9 @@ public:
   const StepTimings          &timings() const { return timings_; }
   const DetectionDiagnostics &detection_diagnostics() const { return detection_diag_; }
   bool                        friction() const { return effects_.friction; }
+  /// Re-reads the scene's effects after its friction changed (a protocol that prepares a sample
+  /// frictionless and shears it with friction): the step then does tangential work or not.
+  void                        refresh_effects() { effects_ = scene_.effects(); }
   /// Steps whose NLGS hit the sweep cap so far (reported by the drivers).
   unsigned long               capped_steps() const { return capped_; }
   unsigned long               total_sweeps() const { return total_sweeps_; }

@@ -14,6 +14,10 @@ struct BiaxialSettings
   double strain_rate      = 1.;   ///< axial strain rate [1/s]: top wall speed = rate x initial height
   double final_strain     = 0.1;  ///< axial strain (H0 - H) / H0 at which the run ends
   double output_interval  = 0.005; ///< axial strain between two rows
+  /// Friction of every contact (grain pairs and walls) during the isotropic compaction; < 0: the grains' own. With mu = 0 the
+  /// sample is dense (the densest random packing the protocol reaches); the grains' own friction
+  /// is switched on at p0 before the shear.
+  double preparation_friction = -1.;
 };
 
 class BiaxialProtocol : public Protocol

@@ -1,0 +1,225 @@
+#!/usr/bin/python3
+"""Regenerates docs/jerves2021.md and docs/jerves2021/*.png from the biaxial runs of the Jerves &
+Galindo-Torres study (seed 004), next to the paper's numbers.
+
+usage: /usr/bin/python3 scripts/jerves2021_report.py [--docs DIR] DATA_DIR
+       /usr/bin/python3 scripts/jerves2021_report.py --reduce CONTACTS_CSV OUT_CSV
+
+DATA_DIR holds one folder per run, n<N>_mu<mu>/, with summary.json, biaxial.csv and
+contacts_by_angle.csv (scripts/run_jerves2021.sh copies them there from results/). --reduce turns
+a run's contacts_isotropic.csv (one row per inner contact) into contacts_by_angle.csv: per degree
+of branch angle delta, the number of contacts, how many slide, and the mean, minimum and maximum of
+sin(Phi_lim^alpha) (seed 004, Eq. 11).
+
+Error of the prediction, as the paper's: per friction |Phi_pred - Phi_peak| / Phi_peak (angles in
+degrees) and |Phi_pred - Phi_peak| in degrees, averaged over the frictions of a sample size."""
+import csv
+import json
+import math
+import os
+import re
+import sys
+
+import numpy as np
+
+from plot_common import plt, read_columns, save
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+# ../shared/reference/README.md, seed 004: average error of Eq. 12 against the simulated peak.
+PAPER_ERROR = {5752: (6.14, 1.1), 2876: (6.49, None), 1438: (5.80, None)}
+PAPER_FRICTIONS = [0.01, 0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0]
+
+
+def reduce_contacts(src, dst):
+    bins = {}
+    with open(src) as f:
+        for r in csv.DictReader(f):
+            b = min(89, int(float(r["delta_deg"])))
+            s = float(r["sin_phi_lim"])
+            e = bins.setdefault(b, [0, 0, 0., 1., 0.])
+            e[0] += 1
+            e[1] += int(r["sliding"])
+            e[2] += s
+            e[3] = min(e[3], s)
+            e[4] = max(e[4], s)
+    with open(dst, "w") as f:
+        f.write("delta_deg_from,contacts,sliding,mean_sin_phi_lim,min_sin_phi_lim,max_sin_phi_lim\n")
+        for b in range(90):
+            n, sl, tot, lo, hi = bins.get(b, [0, 0, 0., float("nan"), float("nan")])
+            f.write(f"{b},{n},{sl},{tot / n if n else float('nan'):.6g},{lo:.6g},{hi:.6g}\n")
+
+
+def deg(s):
+    return math.degrees(math.asin(min(1., max(-1., s)))) if s is not None and math.isfinite(s) else float("nan")
+
+
+def load(data):
+    runs = {}
+    for name in sorted(os.listdir(data)):
+        m = re.fullmatch(r"n(\d+)_mu([0-9.]+)", name)
+        path = os.path.join(data, name)
+        if not m or not os.path.isfile(os.path.join(path, "summary.json")):
+            continue
+        with open(os.path.join(path, "summary.json")) as f:
+            s = json.load(f)
+        if not s.get("complete"):
+            continue
+        n, mu = int(m.group(1)), float(m.group(2))
+        r = {"n": n, "mu": mu, "summary": s, "rows": read_columns(os.path.join(path, "biaxial.csv")),
+             "bins": read_columns(os.path.join(path, "contacts_by_angle.csv"))}
+        r["peak"] = deg(s["peak"]["sin_phi"])
+        r["pred"] = deg(s["contact_network_prediction"]["mean_sin_phi_lim"])
+        r["residual"] = deg(s["residual"]["sin_phi"])
+        runs.setdefault(n, {})[mu] = r
+    return runs
+
+
+def fig9(runs, out):
+    fig, ax = plt.subplots(figsize=(6, 4.2))
+    for n, by_mu in sorted(runs.items()):
+        mus = sorted(by_mu)
+        line = ax.plot(mus, [by_mu[m]["peak"] for m in mus], "o-", ms=4, label=f"{n} discs: peak (simulation)")[0]
+        ax.plot(mus, [by_mu[m]["pred"] for m in mus], "s--", ms=4, color=line.get_color(),
+                label=f"{n} discs: Eq. 12 (isotropic contact network)")
+    ax.set_xlabel(r"inter-particle friction $\mu$")
+    ax.set_ylabel(r"peak friction angle $\Phi_{lim}$ [deg]")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=7)
+    save(fig, out)
+
+
+def fig7(run, out):
+    b = run["bins"]
+    centre = np.array(b["delta_deg_from"]) + 0.5
+    n = np.array(b["contacts"])
+    deg_of = lambda v: np.degrees(np.arcsin(np.clip(np.array(v), 0., 1.)))
+    fig, (a, h) = plt.subplots(2, 1, figsize=(6, 5.5), sharex=True, gridspec_kw={"height_ratios": [2, 1]})
+    ok = n > 0
+    a.fill_between(centre[ok], deg_of(b["min_sin_phi_lim"])[ok], deg_of(b["max_sin_phi_lim"])[ok], alpha=0.25,
+                   label="min-max over the contacts of each degree")
+    a.plot(centre[ok], deg_of(b["mean_sin_phi_lim"])[ok], "-", label=r"mean of $\sin\Phi^\alpha_{lim}$ per degree")
+    a.axhline(run["pred"], color="C3", ls="--", label=f"Eq. 12: {run['pred']:.1f} deg")
+    a.axhline(run["peak"], color="k", ls=":", label=f"simulated peak: {run['peak']:.1f} deg")
+    a.set_ylabel(r"$\Phi^\alpha_{lim}$ [deg]")
+    a.grid(True, alpha=0.3)
+    a.legend(fontsize=7)
+    h.bar(centre, n, width=1., color="0.6", label="inner contacts")
+    h.bar(centre, n - np.array(b["sliding"]), width=1., color="C1", label="of them rolling")
+    h.set_xlabel(r"branch angle $\delta^\alpha$ [deg] (folded into [0, 90])")
+    h.set_ylabel("contacts")
+    h.legend(fontsize=7)
+    save(fig, out)
+
+
+def curves(by_mu, out):
+    fig, (a, b) = plt.subplots(2, 1, figsize=(6, 6.5), sharex=True)
+    for mu in sorted(by_mu):
+        r = by_mu[mu]["rows"]
+        a.plot(r["eps_a"], r["sin_phi"], "-", lw=1, label=f"mu = {mu:g}")
+        b.plot(r["eps_a"], r["eps_v"], "-", lw=1)
+    a.set_ylabel(r"$\sin\varphi = (\sigma_1-\sigma_2)/(\sigma_1+\sigma_2)$")
+    a.grid(True, alpha=0.3)
+    a.legend(fontsize=6, ncol=3)
+    b.set_xlabel(r"axial strain $\varepsilon_a$")
+    b.set_ylabel(r"volumetric strain $\varepsilon_v$ (compression > 0)")
+    b.grid(True, alpha=0.3)
+    save(fig, out)
+
+
+def report(data, docs):
+    runs = load(data)
+    if not runs:
+        print(f"jerves2021_report: no complete runs in {data}")
+        return 1
+    figs = os.path.join(docs, "jerves2021")
+    os.makedirs(figs, exist_ok=True)
+    fig9(runs, os.path.join(figs, "fig9_peak_friction.png"))
+    largest = max(runs)
+    if 0.5 in runs[largest]:
+        fig7(runs[largest][0.5], os.path.join(figs, "fig7_phi_lim_vs_delta.png"))
+    curves(runs[largest], os.path.join(figs, "stress_strain.png"))
+    any_run = next(iter(runs[largest].values()))["summary"]
+    L = []
+    w = L.append
+    w("# Jerves & Galindo-Torres: peak friction angle from the contact network (seed 004)\n")
+    w("Generated by `scripts/jerves2021_report.py` from `data/jerves2021/` (runs of `scripts/run_jerves2021.sh`,")
+    w("case `cases/jerves2021/biaxial.prm`); do not edit by hand.\n")
+    w("## Current results\n")
+    w("| discs | frictions run | average error of Eq. 12 | average mismatch | paper: error (mismatch) |")
+    w("|---|---|---|---|---|")
+    errors = {}
+    for n, by_mu in sorted(runs.items()):
+        e = [abs(r["pred"] - r["peak"]) / r["peak"] * 100. for r in by_mu.values()]
+        d = [abs(r["pred"] - r["peak"]) for r in by_mu.values()]
+        errors[n] = (np.mean(e), np.mean(d))
+        pe, pd = PAPER_ERROR.get(n, (None, None))
+        paper = "" if pe is None else f"{pe:.2f} %" + (f" ({pd:.1f} deg)" if pd else "")
+        w(f"| {n} | {len(by_mu)} of {len(PAPER_FRICTIONS)} | {errors[n][0]:.1f} % | {errors[n][1]:.1f} deg | {paper} |")
+    w("")
+    w("Error as the paper's: per friction |Phi_pred - Phi_peak| / Phi_peak with the angles in degrees, and the")
+    w("mismatch |Phi_pred - Phi_peak|, averaged over the frictions run. Phi_peak is the highest sin(phi) of the")
+    w("rows of `biaxial.csv` (the Love-Weber stress averaged over each output interval), Phi_pred the Eq. 12 mean")
+    w("over the inner force-carrying contacts of the isotropic state before the shear (docs/design.md, \"Peak")
+    w("strength from the contact network\", for our reading of Eq. 8-12).\n")
+    w("![Fig. 9](jerves2021/fig9_peak_friction.png)\n")
+    w("## Per run\n")
+    w("| discs | mu | phi0 | Z*0 | peak sin phi | Phi_peak [deg] | at eps_a | Eq. 12 Phi_pred [deg] | error | "
+      "residual [deg] | sin psi at peak | inner contacts (rolling) | max I | wall [s] |")
+    w("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    for n, by_mu in sorted(runs.items()):
+        for mu in sorted(by_mu):
+            r = by_mu[mu]
+            s = r["summary"]
+            c = s["contact_network_prediction"]
+            err = abs(r["pred"] - r["peak"]) / r["peak"] * 100.
+            psi = s["peak"]["sin_psi"]
+            w(f"| {n} | {mu:g} | {s['isotropic']['phi']:.4f} | {s['isotropic']['Z_star']:.2f} | "
+              f"{s['peak']['sin_phi']:.3f} | {r['peak']:.1f} | {s['peak']['eps_a']:.4f} | {r['pred']:.1f} | {err:.0f} % | "
+              f"{r['residual']:.1f} | {psi if psi is not None else float('nan'):.2f} | {c['inner_contacts']} ({c['rolling']}) | "
+              f"{s['inertial_number_max']:.1e} | {s['wall_time']['total']:.0f} |")
+    w("")
+    w("## The set-up\n")
+    st = any_run["settings"]
+    w(f"- Rigid discs, mean diameter 0.6, uniform diameters in [0.2, 1.0] (standard deviation 0.23 as the paper's;")
+    w("  the paper does not give the distribution's shape), box aspect ratio set for about 49.8 x 44 at 5752 discs;")
+    w(f"  walls with mu_w = 1e-6, confining pressure p0 = 100, density 1 (the paper gives none).")
+    w("- Preparation: isotropic compaction frictionless to p0 (`Preparation friction = 0`: a dense packing, as the")
+    w("  paper's \"dense (dilative)\" packings), then the grain friction is switched on and the sample held at p0")
+    w("  until stable again; the contact network of that state gives Eq. 12.")
+    w(f"- Shear: bottom wall fixed, top wall at an axial strain rate giving an inertial number I = 1e-3, side walls")
+    w(f"  at p0; time step {any_run['time_step']:g}, rows every 0.25 % of axial strain. The paper used the")
+    w("  contact dynamics of Krabbenhoft et al. (k = 7.5e4, top wall velocity 7.5e-6, backward Euler); ours is")
+    w("  Moreau-Jean NSCD with exact Signorini-Coulomb contacts (no stiffness).")
+    w(f"- Machine of the runs: {any_run.get('machine', '?')}; code {any_run.get('source', '?')}.\n")
+    w("## Fig. 7: local strength against the branch angle\n")
+    if 0.5 in runs[largest]:
+        w(f"{largest} discs, mu = 0.5. Phi_lim^alpha follows from delta^alpha, k^alpha = (L2 / L1) |cot delta^alpha| and mu")
+        w("alone (Eq. 8/11), so for one packing it is a curve of delta (the band is the curve changing within one degree where it is steep, and the rolling contacts at 0);")
+        w("changing nothing within a degree, and the rolling contacts at 0); the histogram is the fabric the")
+        w("trapezoid rule of Eq. 12 integrates over.\n")
+        w("![Fig. 7](jerves2021/fig7_phi_lim_vs_delta.png)\n")
+    w(f"## Stress-strain curves ({largest} discs)\n")
+    w("![curves](jerves2021/stress_strain.png)\n")
+    path = os.path.join(docs, "jerves2021.md")
+    with open(path + ".tmp", "w") as f:
+        f.write("\n".join(L) + "\n")
+    os.replace(path + ".tmp", path)
+    print(f"jerves2021_report: {path} ({sum(len(v) for v in runs.values())} runs)")
+    return 0
+
+
+def main(argv):
+    if len(argv) == 4 and argv[1] == "--reduce":
+        reduce_contacts(argv[2], argv[3])
+        return 0
+    docs = os.path.join(HERE, "..", "docs")
+    if len(argv) == 4 and argv[1] == "--docs":
+        docs, argv = argv[2], [argv[0], argv[3]]
+    if len(argv) != 2:
+        print(__doc__)
+        return 2
+    return report(argv[1], docs)
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
