@@ -173,11 +173,13 @@ def report(data, docs):
             c = s["contact_network_prediction"]
             err = abs(r["pred"] - r["peak"]) / r["peak"] * 100.
             psi = s["peak"]["sin_psi"]
+            at_end = r["rows"] is not None and s["peak"]["eps_a"] >= max(r["rows"]["eps_a"]) - 1e-9
             w(f"| {n} | {mu:g} | {s['isotropic']['phi']:.4f} | {s['isotropic']['Z_star']:.2f} | "
-              f"{s['peak']['sin_phi']:.3f} | {r['peak']:.1f} | {s['peak']['eps_a']:.4f} | {r['pred']:.1f} | {err:.0f} % | "
+              f"{s['peak']['sin_phi']:.3f} | {r['peak']:.1f} | {s['peak']['eps_a']:.4f}{' (end)' if at_end else ''} | {r['pred']:.1f} | {err:.0f} % | "
               f"{r['residual']:.1f} | {psi if psi is not None else float('nan'):.2f} | {c['inner_contacts']} ({c['rolling']}) | "
               f"{s['inertial_number_max']:.1e} | {s['wall_time']['total']:.0f} |")
     w("")
+    w("(end): the highest row is the run's last; the stress may still rise beyond 'Final axial strain'.\n")
     w("## The set-up\n")
     st = any_run["settings"]
     w(f"- Rigid discs, mean diameter 0.6, uniform diameters in [0.2, 1.0] (standard deviation 0.23 as the paper's;")

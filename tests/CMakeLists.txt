@@ -26,6 +26,7 @@ set(SOFTGRAINS_TESTS
   scenes
   biaxial
   peak_strength
+  compaction_cycles
 )
 foreach(t ${SOFTGRAINS_TESTS})
   add_executable(test_${t} test_${t}.cc)
@@ -83,6 +84,11 @@ bad_set(newton_regularisation "Contact solver/Newton regularisation=2" "--set 'C
 bad_set(calibration_rigid "Grain model=rigid" "parameter 'Grain model': Driver = calibration runs one deformable finite-element grain")
 bad_set(calibration_walls "Scene/Walls=none" "subsection Scene, parameter 'Walls': Driver = calibration drives the four walls")
 bad_set(wall_syntax "Scene/Walls=floor: point 0 0" "subsection Scene, parameter 'Walls': wall 'floor' needs 'point x y' and 'normal nx ny'")
+bad_set(unloading_order "Compaction/Unloading levels=1e-5, 1e-4" "subsection Compaction, parameter 'Unloading levels': values must decrease")
+bad_set(unloading_above "Compaction/Unloading levels=1e-3" "subsection Compaction, parameter 'Unloading levels': the first value must be below the last 'Pressure levels' one")
+bad_set(unloading_text "Compaction/Unloading levels=1e-5, low" "subsection Compaction, parameter 'Unloading levels': 'low' is not a number")
+bad_set(cycles_alone "Compaction/Cycles=2" "subsection Compaction, parameter 'Cycles': needs 'Unloading levels'")
+bad_set(preparation_friction "Biaxial/Preparation friction=-1" "subsection Biaxial, parameter 'Preparation friction': must be 'grains' or one number >= 0")
 bad_set(subsection "Time step=3" "--set 'Time step=3': the top level has no parameter 'Time step'; it is a parameter of subsection Time stepping")
 
 # Runs that end without a valid result: exit code 3, never 0 with a state called stable that is

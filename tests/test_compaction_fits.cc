@@ -130,3 +130,61 @@ TEST(CompactionFits, Eq6AndEq7AgreeWithThePapersFormulas)
       EXPECT_NEAR((K7(x) - dropped) / K_exact, 1., 1e-6) << x;
     }
 }
+
+// Göncü & Luding (seed 002) Eq. 1-3, written out here, generate the states of a decompression
+// branch with the paper's frictionless parameters (Table 2, "Extrapolation": v_c = 0.650,
+// Z0 = 5.98, Z1 = 8.71, alpha = 0.572, phi_c = 0.024, phi_v = 37.71, lambda = 0.0430,
+// gamma_p = 0.114) at twelve volume fractions 0.655-0.75 (the paper's range); fit_goncu must
+// recover them, v_c by the extrapolation of Eq. 1 without being told it: to 1e-6 on exact data.
+// With 1 % noise on p and 0.02 on Z* (contact-count noise) v_c comes back within 2e-3 and
+// alpha within 0.1 (the spread of the paper's own two v_c criteria is 1e-3 in v_c and 0.01 in
+// alpha).
+TEST(CompactionFits, GoncuEq1To3RecoverTheGeneratingParameters)
+{
+  const double vc = 0.650, Z0 = 5.98, Z1 = 8.71, alpha = 0.572, pc = 0.024, pv = 37.71, lambda = 0.0430, gp = 0.114;
+  auto Zs = [&](double v) { return Z0 + Z1 * std::pow(v / vc - 1., alpha); };
+  auto fr = [&](double v) { return pc * std::exp(-pv * (v / vc - 1.)); };
+  auto Zc = [&](double v) { return Zs(v) * (1. - fr(v)); }; // Z = Z* (1 - phi_r)
+  auto p1 = [&](double v) {
+    const double x = std::log(v / vc);
+    return lambda * v * Zc(v) / vc * x * (1. - gp * x);
+  };
+  for (double noise : {0., 1.})
+    {
+      std::mt19937_64                  rng(7);
+      std::normal_distribution<double> N(0., 1.);
+      std::vector<double>              v, p, Z, Zstar, r;
+      for (int k = 0; k < 12; ++k)
+        {
+          const double x = 0.75 - k * (0.75 - 0.655) / 11.;
+          v.push_back(x), p.push_back(p1(x) * (1. + 0.01 * noise * N(rng))), Z.push_back(Zc(x));
+          Zstar.push_back(Zs(x) + 0.02 * noise * N(rng)), r.push_back(fr(x));
+        }
+      const GoncuFit f = fit_goncu(v, p, Z, Zstar, r);
+      std::printf("noise %g: v_c %.5f lambda %.5f gamma_p %.4f Z0 %.3f Z1 %.3f alpha %.4f phi_c %.4f phi_v %.2f\n", noise,
+                  f.phi_c, f.lambda, f.gamma_p, f.Z0, f.Z1, f.alpha, f.phi_r_c, f.phi_v);
+      ASSERT_EQ(f.n_p, 12u);
+      ASSERT_EQ(f.n_r, 12u);
+      if (noise == 0.)
+        {
+          EXPECT_NEAR(f.phi_c, vc, 1e-6);
+          EXPECT_NEAR(f.lambda, lambda, 1e-6);
+          EXPECT_NEAR(f.gamma_p, gp, 1e-4);
+          EXPECT_NEAR(f.Z0, Z0, 1e-4);
+          EXPECT_NEAR(f.Z1, Z1, 1e-3);
+          EXPECT_NEAR(f.alpha, alpha, 1e-5);
+          EXPECT_NEAR(f.phi_r_c, pc, 1e-6);
+          EXPECT_NEAR(f.phi_v, pv, 1e-3);
+        }
+      else
+        {
+          EXPECT_NEAR(f.phi_c, vc, 2e-3);
+          EXPECT_NEAR(f.alpha, alpha, 0.1);
+        }
+    }
+  // Too few states (5 < 6): nothing is fitted rather than three parameters and phi_c through five points.
+  EXPECT_EQ(fit_goncu({0.7, 0.71, 0.72, 0.73, 0.74}, {1e-3, 2e-3, 3e-3, 4e-3, 5e-3}, {6, 6.2, 6.5, 6.8, 7},
+                      {6, 6.2, 6.5, 6.8, 7}, {0.01, 0.01, 0.01, 0.01, 0.01})
+              .n_p,
+            0u);
+}

@@ -295,15 +295,17 @@ std::vector<StableState> CompactionDriver::run(const std::function<void(const St
       take_checkpoint();
     }
   std::vector<StableState> states = std::move(pr.states);
-  fill_bulk_modulus(states);
+  fill_bulk_modulus(states, settings_);
   return states;
 }
 
-void fill_bulk_modulus(std::vector<StableState> &states)
+void fill_bulk_modulus(std::vector<StableState> &states, const CompactionSettings &settings)
 {
+  auto branch = [&](std::size_t k) { return settings.branch_of(states[k].level); };
   for (std::size_t k = 0; k < states.size(); ++k)
     {
-      const std::size_t a = k == 0 ? 0 : k - 1, b = k + 1 == states.size() ? k : k + 1;
+      const std::size_t a = k == 0 || branch(k - 1) != branch(k) ? k : k - 1;
+      const std::size_t b = k + 1 == states.size() || branch(k + 1) != branch(k) ? k : k + 1;
       states[k].K_over_E = 0.;
       if (b > a && states[b].eps_v != states[a].eps_v)
         states[k].K_over_E = (states[b].P_over_E - states[a].P_over_E) / (states[b].eps_v - states[a].eps_v);

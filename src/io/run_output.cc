@@ -73,7 +73,7 @@ const char *csv_header =
   "level,P_over_E,P,stable,step,level_steps,time,phi,phi_bulk,Z,Z_star,Z_star_bulk,rattler_fraction,"
   "sigma_xx,sigma_yy,sigma_xy,sigma1,sigma2,P_sigma,P_sigma_over_P,mean_f,mean_l,sigma_l,eq1_ratio,"
   "sliding_fraction,kinetic_energy,max_penetration_over_d,max_cone_excess,nlgs_sweeps,nlgs_quad_norm,"
-  "nlgs_max_norm,nlgs_converged,mean_sweeps,wall_time,eps_v,voronoi_strain,voronoi_strain_weighted,voronoi_strain_sd,voronoi_total_over_box,K_over_E,mass_scale,solid_strain";
+  "nlgs_max_norm,nlgs_converged,mean_sweeps,wall_time,eps_v,voronoi_strain,voronoi_strain_weighted,voronoi_strain_sd,voronoi_total_over_box,K_over_E,mass_scale,solid_strain,branch";
 } // namespace
 
 std::string csv_number(double x, int digits)
@@ -157,7 +157,7 @@ std::string RunOutput::csv() const
                      double(s.nlgs.converged), s.mean_sweeps, s.wall_time, s.eps_v, s.voronoi_strain, s.voronoi_strain_weighted,
                      s.voronoi_strain_sd, b.voronoi_total / (b.box_hi - b.box_lo).prod(), s.K_over_E,
                      s.level < p_.compaction.mass_scale.size() ? p_.compaction.mass_scale[s.level] : 1.,
-                     solid_strain(s, states_.front())});
+                     solid_strain(s, states_.front()), double(p_.compaction.branch_of(s.level))});
     }
   return o.str();
 }
@@ -230,7 +230,8 @@ std::string RunOutput::json(const Scene &scene, const MoreauJean &stepper, doubl
   // excluded), Eq. 6 for phi_max with the single-grain b, and Eq. 2 / Eq. 7 against K.
   std::vector<double> phi, Z, P;
   for (const StableState &s : states_)
-    phi.push_back(s.obs.phi), Z.push_back(s.obs.Z_star), P.push_back(s.P_over_E);
+    if (p_.compaction.branch_of(s.level) == 0) // the first loading (the later branches are cycles)
+      phi.push_back(s.obs.phi), Z.push_back(s.obs.Z_star), P.push_back(s.P_over_E);
   const ZPhiFit z   = fit_z_phi(phi, Z);
   const double  b   = p_.observables.single_grain_b;
   const Eq6Fit  eq6 = b > 0. ? fit_eq6(phi, P, b, z) : Eq6Fit();
@@ -239,12 +240,45 @@ std::string RunOutput::json(const Scene &scene, const MoreauJean &stepper, doubl
                               {"alpha", value(z.alpha)}, {"r2", value(z.r2)}, {"points", z.n}}},
                    {"eq6", {{"b", value(b)}, {"phi_max", value(eq6.phi_max)}, {"r2", value(eq6.r2)}}},
                    {"eq3_eq4", {{"b", value(b)}, {"phi_p_max", value(phi_p_max)}}}};
+  // Göncü & Luding (seed 002) Eq. 1-3 on the last unloading branch so far, from the state it
+  // starts from (the top of the loading before it).
+  unsigned last_unloading = 0;
+  for (const StableState &s : states_)
+    if (p_.compaction.branch_of(s.level) % 2 == 1)
+      last_unloading = std::max(last_unloading, p_.compaction.branch_of(s.level));
+  if (last_unloading > 0)
+    {
+      std::vector<double> uphi, up, uZ, uZs, ur;
+      for (std::size_t k = 0; k < states_.size(); ++k)
+        {
+          const unsigned br   = p_.compaction.branch_of(states_[k].level);
+          const bool     from = k + 1 < states_.size() && br + 1 == last_unloading &&
+                            p_.compaction.branch_of(states_[k + 1].level) == last_unloading;
+          if (br == last_unloading || from)
+            {
+              const StateObservables &m = states_[k].obs;
+              uphi.push_back(m.phi), up.push_back(states_[k].P_over_E), uZ.push_back(m.Z), uZs.push_back(m.Z_star),
+                ur.push_back(m.rattler_fraction);
+            }
+        }
+      const GoncuFit g = fit_goncu(uphi, up, uZ, uZs, ur);
+      o["analysis"]["goncu2010"] = {{"branch", last_unloading},     {"points", uphi.size()},  {"pressure", "P_over_E"},
+                                    {"phi_c", value(g.phi_c)},      {"lambda", value(g.lambda)}, {"gamma_p", value(g.gamma_p)},
+                                    {"r2_p", value(g.r2_p)},        {"Z0", value(g.Z0)},      {"Z1", value(g.Z1)},
+                                    {"alpha", value(g.alpha)},      {"r2_z", value(g.r2_z)},  {"phi_r_c", value(g.phi_r_c)},
+                                    {"phi_v", value(g.phi_v)},      {"rattler_points", g.n_r},
+                                    {"fitted", g.n_p > 0}};
+      if (g.n_p == 0)
+        o["analysis"]["goncu2010"]["why_not"] = uphi.size() < 6 ? "fewer than 6 states on the branch"
+                                                                : "Eq. 1's best lambda is not > 0";
+    }
   Json states = Json::array();
   for (const StableState &s : states_)
     {
       const double K2 = eq6.phi_max > 0. ? eq7_K(s.obs.phi, b, z, eq6.phi_max) : 0.;
       Json         j;
       j["P_over_E"] = value(s.P_over_E);
+      j["branch"]   = p_.compaction.branch_of(s.level);
       j["stable"]   = s.stable;
       if (!s.stable)
         j["reason"] = s.reason;
@@ -280,7 +314,7 @@ std::string RunOutput::json(const Scene &scene, const MoreauJean &stepper, doubl
 void RunOutput::record(const StableState &state, const Scene &scene, const MoreauJean &stepper)
 {
   states_.push_back(state);
-  fill_bulk_modulus(states_); // K of the states so far (the last one one-sided until the next)
+  fill_bulk_modulus(states_, p_.compaction); // K of the states so far (the last one one-sided until the next)
   write_state("compaction.csv", csv(), json(scene, stepper, state.wall_time, false), scene, stepper);
 }
 

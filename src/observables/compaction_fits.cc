@@ -187,3 +187,126 @@ double eq3_K(double eps_v, double phi, double Z, double b, double phi_p_max)
   return Z * phi / (2. * M_PI) * b * phi_p / (phi_p_max - phi_p);
 }
 } // namespace softgrains
+
+namespace softgrains
+{
+namespace
+{
+/// Golden-section minimum of f over [a, c] after a grid of n nodes.
+template <class F>
+double minimise_1d(double a, double c, const F &f, int n = 300)
+{
+  double best = a, best_f = HUGE_VAL;
+  for (int k = 0; k <= n; ++k)
+    {
+      const double x = a + (c - a) * k / n, v = f(x);
+      if (v < best_f)
+        best_f = v, best = x;
+    }
+  double       lo = std::max(a, best - (c - a) / n), hi = std::min(c, best + (c - a) / n);
+  const double g  = 0.5 * (std::sqrt(5.) - 1.);
+  for (int it = 0; it < 100; ++it)
+    {
+      const double x1 = hi - g * (hi - lo), x2 = lo + g * (hi - lo);
+      if (f(x1) < f(x2))
+        hi = x2;
+      else
+        lo = x1;
+    }
+  return 0.5 * (lo + hi);
+}
+
+/// Weighted least squares y ~ c1 u + c2 w (weights q); returns the weighted SSE.
+double two_term_lsq(const std::vector<double> &y, const std::vector<double> &u, const std::vector<double> &w,
+                    const std::vector<double> &q, double &c1, double &c2)
+{
+  double suu = 0., suw = 0., sww = 0., suy = 0., swy = 0.;
+  for (unsigned k = 0; k < y.size(); ++k)
+    suu += q[k] * u[k] * u[k], suw += q[k] * u[k] * w[k], sww += q[k] * w[k] * w[k], suy += q[k] * u[k] * y[k],
+      swy += q[k] * w[k] * y[k];
+  const double det = suu * sww - suw * suw;
+  if (!(std::abs(det) > 1e-300))
+    return c1 = c2 = 0., HUGE_VAL;
+  c1 = (suy * sww - swy * suw) / det;
+  c2 = (swy * suu - suy * suw) / det;
+  double sse = 0.;
+  for (unsigned k = 0; k < y.size(); ++k)
+    sse += q[k] * std::pow(y[k] - c1 * u[k] - c2 * w[k], 2);
+  return sse;
+}
+} // namespace
+
+GoncuFit fit_goncu(const std::vector<double> &phi, const std::vector<double> &p, const std::vector<double> &Z,
+                   const std::vector<double> &Z_star, const std::vector<double> &rattler_fraction)
+{
+  GoncuFit f;
+  const unsigned n = phi.size();
+  if (n < 6 || p.size() != n || Z.size() != n || Z_star.size() != n)
+    return f;
+  const double phi_lo = *std::min_element(phi.begin(), phi.end());
+  const double phi_hi = *std::max_element(phi.begin(), phi.end());
+  if (!(phi_hi > phi_lo) || *std::min_element(p.begin(), p.end()) <= 0.)
+    return f;
+  // Eq. 1: for a fixed phi_c, p = lambda u + (lambda gamma_p) w with u = a x, w = -a x^2.
+  std::vector<double> u(n), w(n), q(n);
+  for (unsigned k = 0; k < n; ++k)
+    q[k] = 1. / (p[k] * p[k]);
+  double lambda = 0., lg = 0.;
+  auto   sse_p = [&](double phi_c) {
+    for (unsigned k = 0; k < n; ++k)
+      {
+        const double x = std::log(phi[k] / phi_c), a = phi[k] * Z[k] / phi_c;
+        u[k] = a * x, w[k] = -a * x * x;
+      }
+    return two_term_lsq(p, u, w, q, lambda, lg);
+  };
+  // phi_c below every state: from 30 % of phi_lo below it (far beyond any jamming fraction) up to
+  // a hair under phi_lo.
+  f.phi_c = minimise_1d(0.7 * phi_lo, phi_lo * (1. - 1e-6), sse_p);
+  const double sse = sse_p(f.phi_c);
+  f.lambda         = lambda;
+  f.gamma_p        = lambda != 0. ? lg / lambda : 0.;
+  double mean = 0., sst = 0.;
+  for (unsigned k = 0; k < n; ++k)
+    mean += p[k] / n;
+  for (unsigned k = 0; k < n; ++k)
+    sst += (p[k] - mean) * (p[k] - mean);
+  double sse_abs = 0.;
+  for (unsigned k = 0; k < n; ++k)
+    sse_abs += std::pow(p[k] - lambda * u[k] - lg * w[k], 2);
+  f.r2_p = sst > 0. ? 1. - sse_abs / sst : 0.;
+  // A pressure law that falls with density is no fit of Eq. 1 (lambda > 0 is its content).
+  f.n_p  = std::isfinite(sse) && f.lambda > 0. ? n : 0;
+  // Eq. 2 with that phi_c: Z* = Z0 + Z1 s^alpha, s = phi / phi_c - 1 > 0.
+  std::vector<double> one(n, 1.), s_a(n), unit(n, 1.);
+  double              Z0 = 0., Z1 = 0.;
+  auto                sse_z = [&](double alpha) {
+    for (unsigned k = 0; k < n; ++k)
+      s_a[k] = std::pow(phi[k] / f.phi_c - 1., alpha);
+    return two_term_lsq(Z_star, one, s_a, unit, Z0, Z1);
+  };
+  f.alpha = minimise_1d(0.05, 3., sse_z);
+  const double sse_zz = sse_z(f.alpha);
+  f.Z0 = Z0, f.Z1 = Z1;
+  mean = sst = 0.;
+  for (double z : Z_star)
+    mean += z / n;
+  for (double z : Z_star)
+    sst += (z - mean) * (z - mean);
+  f.r2_z = sst > 0. ? 1. - sse_zz / sst : 0.;
+  f.n_z  = std::isfinite(sse_zz) ? n : 0;
+  // Eq. 3: ln phi_r = ln phi_r,c - phi_v s over the states with rattlers.
+  std::vector<double> ly, ss, ones, wq;
+  for (unsigned k = 0; k < n && k < rattler_fraction.size(); ++k)
+    if (rattler_fraction[k] > 0.)
+      ly.push_back(std::log(rattler_fraction[k])), ss.push_back(-(phi[k] / f.phi_c - 1.)), ones.push_back(1.),
+        wq.push_back(1.);
+  if (ly.size() >= 2)
+    {
+      double lc = 0., pv = 0.;
+      if (std::isfinite(two_term_lsq(ly, ones, ss, wq, lc, pv)))
+        f.phi_r_c = std::exp(lc), f.phi_v = pv, f.n_r = ly.size();
+    }
+  return f;
+}
+} // namespace softgrains

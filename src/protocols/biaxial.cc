@@ -63,13 +63,9 @@ void BiaxialProtocol::parse_parameters(ParameterHandler &prm, RunParameters &p, 
       char        *end = nullptr;
       const double mu  = std::strtod(prep.c_str(), &end);
       if (end == prep.c_str() || *end != '\0' || !(mu >= 0.) || !std::isfinite(mu))
-        {
-          if (selected)
-            invalid(p.file, "subsection Biaxial, parameter 'Preparation friction'",
-                    "must be 'grains' or one number >= 0, got '" + prep + "'");
-        }
-      else
-        p.biaxial.preparation_friction = mu;
+        invalid(p.file, "subsection Biaxial, parameter 'Preparation friction'",
+                "must be 'grains' or one number >= 0, got '" + prep + "'");
+      p.biaxial.preparation_friction = mu;
     }
   if (!selected)
     return;

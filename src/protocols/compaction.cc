@@ -8,11 +8,13 @@
 #include <softgrains/protocols/compaction.h>
 
 #include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/utilities.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <unistd.h>
 
@@ -26,6 +28,14 @@ void CompactionProtocol::declare_parameters(ParameterHandler &prm)
   prm.enter_subsection("Compaction");
   prm.declare_entry("Pressure levels", "1e-4", Patterns::List(Patterns::Double(0.), 1),
                     "Increasing pressure levels P/E [-], comma separated; each is held until stable.");
+  prm.declare_entry("Unloading levels", "", Patterns::Anything(),
+                    "Empty: none. Otherwise decreasing levels P/E [-], comma separated, all below the last 'Pressure "
+                    "levels' one, applied after it (isotropic decompression; seed 002 fits its Eq. 1-3 to this "
+                    "branch, summary.json 'analysis.goncu2010'). Each is held until stable like the loading levels.");
+  prm.declare_entry("Cycles", "1", Patterns::Integer(1),
+                    "With 'Unloading levels': loading-unloading cycles; cycle 2 and later reload through the "
+                    "'Pressure levels' above the last unloading level, then unload again. compaction.csv's column "
+                    "'branch' numbers them: 0 the first loading, 1 its unloading, 2 the reloading, ...");
   prm.declare_entry("Ramp steps", "500", Patterns::Integer(0), "Steps of the geometric ramp from one level to the next.");
   prm.declare_entry("Hold window", "500", Patterns::Integer(1),
                     "Steps between two stability checks: a level is stable when phi changed by less than "
@@ -82,6 +92,8 @@ void CompactionProtocol::parse_parameters(ParameterHandler &prm, RunParameters &
   const std::string &file = p.file;
   prm.enter_subsection("Compaction");
   p.compaction.levels          = doubles(prm.get("Pressure levels"));
+  const std::string unloading  = prm.get("Unloading levels");
+  const unsigned    cycles     = prm.get_integer("Cycles");
   p.compaction.young_modulus   = p.young_modulus;
   p.compaction.ramp_steps      = prm.get_integer("Ramp steps");
   p.compaction.hold_window     = prm.get_integer("Hold window");
@@ -97,6 +109,41 @@ void CompactionProtocol::parse_parameters(ParameterHandler &prm, RunParameters &
   const double mass_scaling    = prm.get_double("Mass scaling");
   prm.leave_subsection();
   check_increasing(file, "subsection Compaction, parameter 'Pressure levels'", p.compaction.levels, true);
+  p.compaction.branch.assign(p.compaction.levels.size(), 0u);
+  if (!unloading.empty())
+    {
+      const char *where = "subsection Compaction, parameter 'Unloading levels'";
+      std::vector<double> down;
+      for (const std::string &x : dealii::Utilities::split_string_list(unloading))
+        {
+          char        *end = nullptr;
+          const double v   = std::strtod(x.c_str(), &end);
+          if (x.empty() || *end != '\0' || !std::isfinite(v))
+            invalid(file, where, "'" + x + "' is not a number (a comma-separated list of decreasing levels P/E)");
+          down.push_back(v);
+        }
+      for (std::size_t k = 0; k < down.size(); ++k)
+        {
+          if (!(down[k] > 0.))
+            invalid(file, where, "every value must be > 0");
+          if (k > 0 && !(down[k] < down[k - 1]))
+            invalid(file, where, "values must decrease");
+        }
+      const std::vector<double> up = p.compaction.levels;
+      if (!(down.front() < up.back()))
+        invalid(file, where, "the first value must be below the last 'Pressure levels' one (" + std::to_string(up.back()) + ")");
+      for (unsigned c = 0; c < cycles; ++c)
+        {
+          if (c > 0)
+            for (double x : up)
+              if (x > down.back())
+                p.compaction.levels.push_back(x), p.compaction.branch.push_back(2 * c);
+          for (double x : down)
+            p.compaction.levels.push_back(x), p.compaction.branch.push_back(2 * c + 1);
+        }
+    }
+  else if (cycles != 1)
+    invalid(file, "subsection Compaction, parameter 'Cycles'", "needs 'Unloading levels' (without them there is one loading only): leave it at 1");
   if (selected && p.compaction.ramp_steps + p.compaction.hold_window > p.compaction.max_level_steps)
     invalid(file, "subsection Compaction, parameter 'Ramp steps'",
             "with 'Hold window' " + std::to_string(p.compaction.hold_window) + ", " +

@@ -15,7 +15,11 @@ namespace softgrains
 {
 struct CompactionSettings
 {
-  std::vector<double> levels = {1e-4};  ///< P/E, increasing
+  std::vector<double> levels = {1e-4};  ///< P/E, in the order they are applied
+  /// Branch of each level (empty: all 0): 0 the first loading, 1 its unloading, 2 the reloading,
+  /// 3 the second unloading, ... ('Unloading levels' and 'Cycles', compaction protocol).
+  std::vector<unsigned> branch;
+  unsigned branch_of(unsigned level) const { return level < branch.size() ? branch[level] : 0u; }
   double        young_modulus   = 1e7;  ///< Pa, the unit of the pressure levels
   unsigned      ramp_steps      = 1000; ///< steps to move from one level to the next
   /// The first level's ramp starts at this fraction of it (1: the level is applied at once, for a
@@ -81,8 +85,9 @@ inline double solid_strain(const StableState &s, const StableState &ref)
   return S > 0. && S_ref > 0. ? -std::log(S / S_ref) : 0.;
 }
 
-/// K = dP/d eps_v of each state: (P_k+1 - P_k-1) / (eps_k+1 - eps_k-1), one-sided at the ends.
-void fill_bulk_modulus(std::vector<StableState> &states);
+/// K = dP/d eps_v of each state: (P_k+1 - P_k-1) / (eps_k+1 - eps_k-1), one-sided at the ends
+/// of each branch (neighbours on another branch, settings.branch_of, are not used).
+void fill_bulk_modulus(std::vector<StableState> &states, const CompactionSettings &settings);
 
 /// Where a compaction run stands: with the stepper's state (MoreauJean::save_state), enough to
 /// resume it exactly.

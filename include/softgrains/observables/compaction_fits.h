@@ -56,3 +56,29 @@ double eq7_K(double phi, double b, const ZPhiFit &z, double phi_max);
 double eq4_P(double eps_v, double phi, double Z, double b, double phi_p_max);
 double eq3_K(double eps_v, double phi, double Z, double b, double phi_p_max);
 } // namespace softgrains
+
+namespace softgrains
+{
+/// Göncü & Luding (seed 002), Eq. 1-3, fitted to the states of one decompression branch (the
+/// paper fits the expanding branch: the compression one carries dynamical effects):
+///   Eq. 1  p = lambda (phi Z / phi_c) x (1 - gamma_p x),   x = -eps_v = ln(phi / phi_c) > 0,
+///   Eq. 2  Z* = Z0 + Z1 (phi / phi_c - 1)^alpha,
+///   Eq. 3  phi_r = phi_r,c exp(-phi_v (phi / phi_c - 1)).
+/// phi_c by the paper's "Extrapolation": Eq. 1 with phi_c free, least squares on p relative
+/// (each state weighted by 1/p^2: the pressures span decades) over phi_c below the lowest phi
+/// (for a fixed phi_c the model is linear in lambda and lambda gamma_p; grid then golden
+/// section). Eq. 2 with that phi_c: linear in Z0, Z1 for a fixed alpha, minimised over alpha in
+/// [0.05, 3]; Eq. 3 linear in ln phi_r over the states with rattlers. p is the caller's
+/// dimensionless pressure (softgrains: P/E, 2D; the paper: 2<r>/(3 k_n) tr sigma, 3D). A part
+/// that lacks data (fewer than 6 states for Eq. 1-2: three parameters and phi_c; 2 with rattlers
+/// for Eq. 3) keeps n = 0, and so does Eq. 1 when its best lambda is not > 0.
+struct GoncuFit
+{
+  double   phi_c = 0., lambda = 0., gamma_p = 0., r2_p = 0.; ///< Eq. 1; r2 on p
+  double   Z0 = 0., Z1 = 0., alpha = 0., r2_z = 0.;         ///< Eq. 2
+  double   phi_r_c = 0., phi_v = 0.;                        ///< Eq. 3
+  unsigned n_p = 0, n_z = 0, n_r = 0;
+};
+GoncuFit fit_goncu(const std::vector<double> &phi, const std::vector<double> &p, const std::vector<double> &Z,
+                   const std::vector<double> &Z_star, const std::vector<double> &rattler_fraction);
+} // namespace softgrains
