@@ -320,13 +320,13 @@ TEST(Checkpoint, ResumedRunReadsTheRigidPreparation)
   const std::string first_csv = read(dir / "compaction.csv");
 
   DiskSample sample = initial_sample(p), prepared = sample;
-  ASSERT_TRUE(read_preparation(prep, p.fingerprint, prepared));
+  ASSERT_TRUE(read_preparation(prep, preparation_fingerprint(p.fingerprint), prepared));
   double moved = 0.;
   for (std::size_t i = 0; i < sample.centres.size(); ++i)
     moved = std::max(moved, (prepared.centres[i] - sample.centres[i]).norm());
   EXPECT_GT(moved, 0.); // the compacted disks, not the deposit
   const RunParameters other = parameters("prep", deformable_case, {"Materials/Grain friction=0.2"});
-  EXPECT_FALSE(read_preparation(prep, other.fingerprint, prepared)); // then the preparation is repeated
+  EXPECT_FALSE(read_preparation(prep, preparation_fingerprint(other.fingerprint), prepared)); // then the preparation is repeated
 
   // The rigid preparation reads neither the Poisson ratio nor the mass scaling: a case that
   // differs only there starts from the same disks, and --resume without a checkpoint reads
@@ -341,8 +341,8 @@ TEST(Checkpoint, ResumedRunReadsTheRigidPreparation)
   std::filesystem::remove_all(dir2);
   const RunParameters softer = with({"Deformable grains/Poisson ratio=0.49", "Compaction/Mass scaling=1.5",
                                      "Output/Directory=" + dir2.string()});
-  EXPECT_TRUE(read_preparation(prep, softer.fingerprint, prepared));
-  EXPECT_FALSE(read_preparation(prep, with({"Deformable grains/Mesh=meshes/disk_q48.msh"}).fingerprint, prepared));
+  EXPECT_TRUE(read_preparation(prep, preparation_fingerprint(softer.fingerprint), prepared));
+  EXPECT_FALSE(read_preparation(prep, preparation_fingerprint(with({"Deformable grains/Mesh=meshes/disk_q48.msh"}).fingerprint), prepared));
   std::filesystem::create_directories(dir2);
   std::filesystem::copy_file(prep, preparation_path(dir2.string()));
   ASSERT_EQ(run_case(softer, true), 0);
@@ -422,7 +422,7 @@ TEST(Checkpoint, ResumedRunReadsTheRigidPreparation)
 
   const std::string bytes = read(prep);
   std::ofstream(prep, std::ios::binary | std::ios::trunc) << bytes.substr(0, bytes.size() - 5);
-  EXPECT_THROW(read_preparation(prep, p.fingerprint, prepared), InputError);
+  EXPECT_THROW(read_preparation(prep, preparation_fingerprint(p.fingerprint), prepared), InputError);
   std::filesystem::remove_all(dir);
 }
 

@@ -1,4 +1,5 @@
 #include <softgrains/drivers/case_runner.h>
+#include <softgrains/protocols/compaction.h>
 #include <softgrains/drivers/compaction_driver.h>
 #include <softgrains/io/atomic_file.h>
 #include <softgrains/io/checkpoint.h>
@@ -10,6 +11,7 @@
 #include <filesystem>
 #include <iostream>
 #include <random>
+#include <set>
 
 namespace softgrains
 {
@@ -26,6 +28,16 @@ DiskSample initial_sample(const RunParameters &p)
 }
 
 Scene build_scene(const RunParameters &p) { return build_scene(p, initial_sample(p)); }
+
+std::string preparation_fingerprint(const std::string &fingerprint)
+{
+  std::set<std::string> unused = {"Observables/Voronoi cells", "Observables/Single-grain b",
+                                  "Observables/Single-grain phi_max"}; // analysis it never runs
+  for (const std::vector<std::string> &keys : {DeformableGrainSettings::deformable_only(), NewtonSettings::parameter_keys(),
+                                               CompactionProtocol::deformable_only(), NlgsSolver::node_contact_only()})
+    unused.insert(keys.begin(), keys.end());
+  return fingerprint_without(fingerprint, unused);
+}
 
 DiskSample prepare_rigid(const RunParameters &p, const DiskSample &sample, std::ostream &log,
                          const std::string &checkpoint_file, bool resume, double *seconds)
@@ -52,7 +64,7 @@ DiskSample prepare_rigid(const RunParameters &p, const DiskSample &sample, std::
   obs.voronoi            = false;
   // The disks circumscribe the grains' polygons (the template is scaled to the disk's area, so
   // its vertices stand out of the disk): touching disks then leave polygons that do not overlap.
-  const auto mesh = MeshTemplate::load(p.mesh_file);
+  const auto mesh = MeshTemplate::load(p.grain.mesh_file);
   double     r_max = 0.;
   for (unsigned a : mesh->boundary)
     r_max = std::max(r_max, mesh->X[a].norm());
@@ -155,13 +167,13 @@ std::vector<unsigned> add_grains(const RunParameters &p, const DiskSample &sampl
     {
       // One template for all grains, scaled per grain; orientations random (seeded) so that
       // no mesh direction is preferred.
-      const auto                             mesh = MeshTemplate::load(p.mesh_file);
+      const auto                             mesh = MeshTemplate::load(p.grain.mesh_file);
       std::mt19937_64                        rng(p.sample.seed * 104729 + 3);
       std::uniform_real_distribution<double> U(0., 2. * M_PI);
       for (unsigned i = 0; i < N; ++i)
         s.deformable.emplace_back(mesh, i, sample.centres[i], sample.radii[i], material[i],
-                                  NeoHookean::from_young_poisson(p.young_modulus, p.poisson_ratio),
-                                  p.materials[material[i]].density, choose_factorisation(mesh->n_dofs(), p.dense_up_to),
+                                  NeoHookean::from_young_poisson(p.young_modulus, p.grain.poisson_ratio),
+                                  p.materials[material[i]].density, choose_factorisation(mesh->n_dofs(), p.grain.dense_up_to),
                                   U(rng));
     }
   else

@@ -182,7 +182,7 @@ bool read_preparation(const std::string &path, const std::string &fingerprint, D
   if (!opened)
     return false;
   BinaryIn &in = *opened;
-  if (preparation_fingerprint(in.get<std::string>()) != preparation_fingerprint(fingerprint))
+  if (in.get<std::string>() != fingerprint)
     return false;
   DiskSample s;
   in.get(s.centres), in.get(s.radii), in.get(s.width), in.get(s.height);

@@ -65,43 +65,8 @@ void declare(ParameterHandler &prm)
                     "has cores (or OMP_NUM_THREADS). The results do not depend on it, and a checkpoint resumes "
                     "with any value. Give 1 to each of several runs that share a machine.");
 
-  prm.enter_subsection("Deformable grains");
-  prm.declare_entry("Mesh", "meshes/disk_q192.msh", Patterns::Anything(),
-                    "Mesh template (gmsh file, unit-radius disk): absolute, relative to the .prm file, or relative "
-                    "to softgrains' data folder (the source folder, or <prefix>/share/softgrains when installed; "
-                    "meshes/README.md lists them).");
-  prm.declare_entry("Poisson ratio", "0.4999", Patterns::Double(-0.99, 0.49999),
-                    "nu of the neo-Hookean law [-], below 0.5 (nearly incompressible: 0.4999).");
-  prm.declare_entry("Dense factorisation up to", "100", Patterns::Integer(0),
-                    "Grains with at most this many DOFs factorise M + h^2 theta^2 K_t densely (Eigen LLT), larger "
-                    "ones with a sparse LDLT [DOFs].");
-  prm.declare_entry("Newton tolerance", "1e-7", Patterns::Double(0.),
-                    "Newton stops when h theta max|dv| (the position change of one more iteration) is below this "
-                    "times the grain diameter [-].");
-  prm.declare_entry("Newton maximum iterations", "30", Patterns::Integer(1), "Per step; then the step is cut.");
-  prm.declare_entry("Maximum step cuts", "8", Patterns::Integer(0),
-                    "A failing step (inverted element, Newton not converging, K^ not positive definite) is halved at "
-                    "most this many times in a row before the run stops with a message.");
-  prm.declare_entry("Maximum mass shift", "0", Patterns::Double(0.),
-                    "When M + h^2 theta^2 K_t is not positive definite, Newton first iterates with the modified matrix "
-                    "K^ + alpha M, alpha = 1, 4, 16, ... up to this value [-], and cuts the step only if that fails. "
-                    "0 = cut at once. Converges to the same state (docs/design.md); faster under sudden pressure steps, "
-                    "slower on slow ramps (docs/accuracy_vs_cost.md).");
-  prm.declare_entry("Maximum mass boost", "0", Patterns::Double(0.),
-                    "Quasi-static runs (compaction): when a grain's M + h^2 theta^2 K_t is not positive definite, that "
-                    "grain's mass is multiplied by 4 and its velocity divided by 4 (momentum kept, kinetic energy "
-                    "quartered) and the step retried at the same size, up to this factor per grain and pressure level "
-                    "(calibration: increment) [-]; only then is the step cut. 0 = cut at once. The stable states are static, masses do not enter "
-                    "them (docs/design.md, \"Mass boost\"; docs/accuracy_vs_cost.md).");
-  prm.declare_entry("Iteration matrix", "every iteration",
-                    Patterns::Selection("every iteration|once per step|kept across steps"),
-                    "every iteration: full Newton (tangent, factorisation and condensed contact blocks refreshed at "
-                    "each iteration). once per step: those of the step's first iteration are kept (chord method; "
-                    "each later iteration assembles the internal force only). kept across steps: each grain keeps "
-                    "its factorisation from step to step and refreshes it only when its Newton iterates stop "
-                    "contracting (by 4x per iteration), when the step size changes, or at a checkpoint. The same "
-                    "tolerance decides convergence in all three (docs/accuracy_vs_cost.md).");
-  prm.leave_subsection();
+  DeformableGrainSettings::declare_parameters(prm);
+  NewtonSettings::declare_parameters(prm);
 
   prm.enter_subsection("Sample");
   prm.declare_entry("Number of grains", "200", Patterns::Integer(1), "Number of disks N_p.");
@@ -258,24 +223,11 @@ std::string canonical_fingerprint(const std::string &listing)
   return out;
 }
 
-std::string preparation_fingerprint(const std::string &fingerprint)
+std::string fingerprint_without(const std::string &fingerprint, const std::set<std::string> &keys)
 {
-  // What prepare_rigid() does not read: the deformable grains' material and Newton settings
-  // (it keeps only the Mesh, whose polygon sizes the disks), the deformable levels' mass
-  // scaling, the NLGS's pair solve of node contacts (rigid disks have none), and the analysis
-  // it switches off or never runs. Two cases that differ only in
-  // these start their deformable levels from the same prepared disks.
-  static const std::set<std::string> unused = {
-    "Deformable grains/Poisson ratio",         "Deformable grains/Dense factorisation up to",
-    "Deformable grains/Newton tolerance",      "Deformable grains/Newton maximum iterations",
-    "Deformable grains/Maximum step cuts",     "Deformable grains/Maximum mass shift",
-    "Deformable grains/Maximum mass boost",
-    "Deformable grains/Iteration matrix",      "Compaction/Mass scaling",
-    "Observables/Voronoi cells",               "Observables/Single-grain b",
-    "Observables/Single-grain phi_max",        "Contact solver/Mutual pairs"};
   std::string out;
   for_each_setting(canonical_fingerprint(fingerprint), [&](const std::string &key, const std::string &value) {
-    if (!unused.count(key))
+    if (!keys.count(key))
       out += "set " + key + " = " + value + "\n";
   });
   return out;
@@ -328,40 +280,8 @@ RunParameters read_parameters(const std::string &file, const std::vector<std::st
   p.file   = file;
   p.deformable  = prm.get("Grain model") == "deformable";
   p.threads     = prm.get_integer("Threads");
-  prm.enter_subsection("Deformable grains");
-  p.mesh_file         = prm.get("Mesh");
-  p.poisson_ratio     = prm.get_double("Poisson ratio");
-  p.dense_up_to       = prm.get_integer("Dense factorisation up to");
-  p.newton.tolerance      = prm.get_double("Newton tolerance");
-  p.newton.max_iterations = prm.get_integer("Newton maximum iterations");
-  p.newton.max_cuts       = prm.get_integer("Maximum step cuts");
-  p.newton.max_shift      = prm.get_double("Maximum mass shift");
-  p.newton.max_boost      = prm.get_double("Maximum mass boost");
-  {
-    const std::string m = prm.get("Iteration matrix");
-    p.newton.matrix       = m == "once per step"       ? IterationMatrix::once_per_step :
-                            m == "kept across steps" ? IterationMatrix::kept_across_steps :
-                                                         IterationMatrix::every_iteration;
-  }
-  prm.leave_subsection();
-  if (p.deformable)
-    {
-      const std::filesystem::path m(p.mesh_file);
-      std::vector<std::filesystem::path> tried = {m};
-      if (m.is_relative())
-        tried = {std::filesystem::path(file).parent_path() / m, std::filesystem::path(data_directory()) / m};
-      p.mesh_file.clear();
-      for (const auto &t : tried)
-        if (exists_or_invalid(file, "subsection Deformable grains, parameter 'Mesh'", t))
-          {
-            p.mesh_file = t.string();
-            break;
-          }
-      if (p.mesh_file.empty())
-        invalid(file, "subsection Deformable grains, parameter 'Mesh'",
-                quote_value(m.string()) + " not found (relative paths: to the .prm file, then to softgrains' data folder " +
-                  quote_value(data_directory()) + ")");
-    }
+  p.grain  = DeformableGrainSettings::parse_parameters(prm, file, p.deformable);
+  p.newton = NewtonSettings::parse_parameters(prm);
   const std::filesystem::path dir = std::filesystem::path(file).parent_path();
 
   p.walls = SceneWalls::parse_parameters(prm, file);

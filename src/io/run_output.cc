@@ -190,7 +190,7 @@ std::string RunOutput::json(const Scene &scene, const MoreauJean &stepper, doubl
   o["young_modulus"]  = value(p_.young_modulus);
   if (p_.deformable && !scene.deformable.empty())
     o["mesh"] = scene.deformable.front().mesh().name, o["element"] = scene.deformable.front().mesh().element_name(),
-    o["poisson_ratio"] = value(p_.poisson_ratio);
+    o["poisson_ratio"] = value(p_.grain.poisson_ratio);
   o["all_stable"] = std::all_of(states_.begin(), states_.end(), [](const StableState &s) { return s.stable; });
   // Every parameter that shapes the run and differs from its default (the checkpoint
   // fingerprint), so that a summary says how it was made (e.g. Compaction/Mass scaling).
@@ -405,7 +405,7 @@ std::string RunOutput::calibration_json(const Scene &scene, const MoreauJean &st
   o["element"]        = g.mesh().element_name();
   o["cells"]          = g.mesh().cells.size();
   o["dofs"]           = g.n_dofs();
-  o["poisson_ratio"]  = value(p_.poisson_ratio);
+  o["poisson_ratio"]  = value(p_.grain.poisson_ratio);
   o["time_step"]      = value(p_.time.h);
   o["steps"]          = stepper.steps();
   o["step_cuts"]      = stepper.step_cuts();

@@ -188,7 +188,7 @@ namespace
 /// of freedom of a deformable grain; the estimate takes 4 kB and 3 kB.
 void check_memory(const RunParameters &p)
 {
-  const double per_grain = 4096. + (p.deformable ? 3072. * MeshTemplate::load(p.mesh_file)->n_dofs() : 0.);
+  const double per_grain = 4096. + (p.deformable ? 3072. * MeshTemplate::load(p.grain.mesh_file)->n_dofs() : 0.);
   const double need      = 150e6 + per_grain * double(p.sample.n_grains);
   const double have      = double(sysconf(_SC_PHYS_PAGES)) * double(sysconf(_SC_PAGE_SIZE));
   if (have > 0. && need > have)
@@ -228,7 +228,7 @@ int CompactionProtocol::run(const RunParameters &p, bool resume) const
       // case with the same preparation_fingerprint() (e.g. another Poisson ratio).
       const std::string prep     = preparation_path(out.directory());
       DiskSample        prepared = sample;
-      if (resume && read_preparation(prep, p.fingerprint, prepared))
+      if (resume && read_preparation(prep, preparation_fingerprint(p.fingerprint), prepared))
         {
           out.log() << "rigid preparation read from " << prep << "\n";
           scene = build_scene(p, prepared);
@@ -242,7 +242,7 @@ int CompactionProtocol::run(const RunParameters &p, bool resume) const
           prepared = prepare_rigid(p, sample, out.log(), prep_checkpoint, resume, &preparation_seconds);
           earlier_seconds = std::max(
             0., preparation_seconds - std::chrono::duration<double>(std::chrono::steady_clock::now() - t_prep).count());
-          write_preparation(prep, p.fingerprint, prepared);
+          write_preparation(prep, preparation_fingerprint(p.fingerprint), prepared);
           std::filesystem::remove(prep_checkpoint); // the preparation file supersedes it
           scene = build_scene(p, prepared);
         }

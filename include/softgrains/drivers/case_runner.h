@@ -31,6 +31,12 @@ DiskSample initial_sample(const RunParameters &p);
 /// `seconds` receives its wall time (with the processes before a resume).
 DiskSample prepare_rigid(const RunParameters &p, const DiskSample &sample, std::ostream &log,
                          const std::string &checkpoint_file = {}, bool resume = false, double *seconds = nullptr);
+/// The part of a case's fingerprint that the rigid preparation depends on: a stored preparation
+/// is read back by any case whose preparation fingerprint is the same (e.g. another Poisson
+/// ratio). It leaves out what rigid disks never read (each component's list: the deformable
+/// grains' material and Newton loop, the mass scaling of the deformable levels, the pair solve of
+/// node contacts) and the analysis the preparation switches off.
+std::string preparation_fingerprint(const std::string &fingerprint);
 /// The scene a compaction run starts from: build_scene, after the rigid preparation if the
 /// parameters ask for it.
 Scene prepared_scene(const RunParameters &p, const DiskSample &sample, std::ostream &log);

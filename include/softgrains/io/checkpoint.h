@@ -40,11 +40,11 @@ CompactionProgress read_checkpoint(const std::string &path, const std::string &f
 
 /// <run folder>/preparation: the disks as the rigid preparation left them (the deformable
 /// grains' reference positions), written once after the preparation, atomically, with the
-/// parameters' fingerprint. A resumed run reads it instead of repeating the preparation (10-15
+/// fingerprint the caller gives (the preparation's: preparation_fingerprint, case_runner.h). A resumed run reads it instead of repeating the preparation (10-15
 /// minutes at 1500 grains).
 std::string preparation_path(const std::string &run_directory);
 void        write_preparation(const std::string &path, const std::string &fingerprint, const DiskSample &prepared);
-/// False when there is no such file or it was written for other parameters (then the
+/// False when there is no such file or it was written with another fingerprint (then the
 /// preparation is repeated); throws InputError naming the file when it is corrupt.
 bool read_preparation(const std::string &path, const std::string &fingerprint, DiskSample &prepared);
 } // namespace softgrains

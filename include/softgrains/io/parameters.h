@@ -1,10 +1,13 @@
 #pragma once
 // Everything a run reads from its .prm file (deal.II ParameterHandler syntax). Declaration,
 // parsing and validation live in src/io/parameters.cc, except for the components that declare
-// and parse their own parameters: the contact solvers (nscd/contact_solver.h) and the
-// protocols (protocols/protocol.h: subsections Compaction, Calibration).
+// and parse their own parameters: the contact solvers (nscd/contact_solver.h), the protocols
+// (protocols/protocol.h: subsections Compaction, Calibration, Dynamics, Biaxial), the scene's
+// walls (scene/scene_walls.h), the deformable grains (grains/deformable_settings.h) and their
+// Newton loop (NewtonSettings, nscd/moreau_jean.h).
 #include <softgrains/drivers/calibration_driver.h>
 #include <softgrains/drivers/compaction_driver.h>
+#include <softgrains/grains/deformable_settings.h>
 #include <softgrains/grains/material.h>
 #include <softgrains/nscd/moreau_jean.h>
 #include <softgrains/observables/state_observables.h>
@@ -15,6 +18,7 @@
 #include <softgrains/scene/sample_generation.h>
 
 #include <ostream>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -27,10 +31,8 @@ struct RunParameters
   std::shared_ptr<const Protocol> protocol; ///< what the run does (protocols/protocol.h)
   bool        deformable = false; ///< Grain model = deformable
   unsigned    threads    = 0;     ///< Threads (0: OpenMP's default)
-  std::string mesh_file;          ///< resolved path of the mesh template
-  double      poisson_ratio = 0.4999;
-  unsigned    dense_up_to   = 100;
-  NewtonSettings      newton;
+  DeformableGrainSettings grain;  ///< subsection Deformable grains: mesh, Poisson ratio
+  NewtonSettings      newton;     ///< subsection Deformable grains: the Newton loop
   CalibrationSettings calibration;
 
   SceneWalls       walls;    ///< subsection Scene
@@ -73,9 +75,9 @@ struct RunParameters
 /// from the defaults, with their subsection paths.
 std::string canonical_fingerprint(const std::string &listing);
 
-/// The part of a fingerprint that the rigid preparation depends on: a stored preparation is
-/// read back by any case whose preparation fingerprint is the same (e.g. another Poisson ratio).
-std::string preparation_fingerprint(const std::string &fingerprint);
+/// The canonical fingerprint without the settings `keys` ("Subsection/Name"): what a part of a
+/// run depends on when it reads only some parameters (preparation_fingerprint, case_runner.h).
+std::string fingerprint_without(const std::string &fingerprint, const std::set<std::string> &keys);
 
 /// Prints every parameter with its default, allowed values and documentation (units included).
 void print_parameters(std::ostream &out);

@@ -58,6 +58,12 @@ struct NewtonSettings
   /// step at the same size; up to this factor per grain until reset_mass_boosts(), and only then
   /// cut the step (0 or 1: cut at once). docs/design.md, "Mass boost".
   double max_boost = 0.;
+
+  /// Its parameters, in subsection "Deformable grains" (they act on the deformable grains'
+  /// Newton loop; rigid disks never read them).
+  static void                     declare_parameters(dealii::ParameterHandler &prm);
+  static NewtonSettings           parse_parameters(dealii::ParameterHandler &prm);
+  static std::vector<std::string> parameter_keys(); ///< "Deformable grains/Name" of each
 };
 
 /// Whether the detection saw every contact. A pair enters the contact problem of a step only

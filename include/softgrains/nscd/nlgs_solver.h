@@ -71,6 +71,8 @@ public:
   /// Method nlgs-newton: the NLGS parameters and, in the same subsection, Newton correction
   /// interval, Newton corrections per solve, Newton regularisation.
   static void declare_newton_parameters(dealii::ParameterHandler &prm);
+  /// Its parameters that act on node contacts of deformable grains only.
+  static std::vector<std::string> node_contact_only() { return {"Contact solver/Mutual pairs"}; }
   static std::shared_ptr<const ContactSolver> create_newton(dealii::ParameterHandler &prm);
 
 private:

@@ -4,6 +4,9 @@
 // runs the levels), with an optional rigid preparation and checkpoints.
 #include <softgrains/protocols/protocol.h>
 
+#include <string>
+#include <vector>
+
 namespace softgrains
 {
 class CompactionProtocol : public Protocol
@@ -14,6 +17,8 @@ public:
   /// Fills p.compaction and p's rigid preparation settings; `selected`: it is the run's protocol
   /// (then the checks that only a run of it needs are made too).
   static void parse_parameters(dealii::ParameterHandler &prm, RunParameters &p, bool selected);
+  /// Its parameters that only deformable grains read (the mass scaling of their levels).
+  static std::vector<std::string> deformable_only() { return {"Compaction/Mass scaling"}; }
 
   std::string name() const override { return "compaction"; }
   bool        resumable() const override { return true; }
