@@ -126,7 +126,12 @@ def report(gdata, jdata, docs):
               f"{s['peak']['phi_deg']:.1f} | {s['peak']['eps_a']:.4f} | {s['residual']['phi_deg']:.1f} | "
               f"{fmt(pred.get('phi_lim_deg'), '.1f')} |")
         w("")
-    w(f"Machine and code of the runs: in each summary.json (`machine`, `source`).")
+    src = {}
+    for d in (cycles, disp):
+        for path, s in d.values():
+            src[s.get("source", "?")] = src.get(s.get("source", "?"), 0) + 1
+    w("Code of the runs: " + ", ".join(f"{k} ({v} runs)" for k, v in sorted(src.items())) +
+      "; machine in each summary.json (`machine`). Wall times are single runs sharing the machine's two cores.")
     path = os.path.join(docs, "goncu2010.md")
     with open(path + ".tmp", "w") as f:
         f.write("\n".join(L) + "\n")

@@ -192,7 +192,14 @@ def report(data, docs):
     w(f"  at p0; time step {any_run['time_step']:g}, rows every 0.25 % of axial strain. The paper used the")
     w("  contact dynamics of Krabbenhoft et al. (k = 7.5e4, top wall velocity 7.5e-6, backward Euler); ours is")
     w("  Moreau-Jean NSCD with exact Signorini-Coulomb contacts (no stiffness).")
-    w(f"- Machine of the runs: {any_run.get('machine', '?')}; code {any_run.get('source', '?')}.\n")
+    sources = {}
+    for by_mu in runs.values():
+        for r in by_mu.values():
+            sources[r["summary"].get("source", "?")] = sources.get(r["summary"].get("source", "?"), 0) + 1
+    w(f"- Machine of the runs: {any_run.get('machine', '?')}; code: " +
+      ", ".join(f"{k} ({v} runs)" for k, v in sorted(sources.items())) + " (summary.json `source` of each run).")
+    w("- Wall times are single runs, two at a time on the machine's two cores (and sharing them with other work")
+    w("  at times): a measure of the cost, not a benchmark.\n")
     w("## Fig. 7: local strength against the branch angle\n")
     if 0.5 in runs[largest]:
         w(f"{largest} discs, mu = 0.5. Phi_lim^alpha follows from delta^alpha, k^alpha = (L2 / L1) |cot delta^alpha| and mu")

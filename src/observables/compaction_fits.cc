@@ -260,9 +260,11 @@ GoncuFit fit_goncu(const std::vector<double> &phi, const std::vector<double> &p,
       }
     return two_term_lsq(p, u, w, q, lambda, lg);
   };
-  // phi_c below every state: from 30 % of phi_lo below it (far beyond any jamming fraction) up to
-  // a hair under phi_lo.
-  f.phi_c = minimise_1d(0.7 * phi_lo, phi_lo * (1. - 1e-6), sse_p);
+  // phi_c below every state, phi_lo (1 - 10^t) for t in [-8, log10 0.3]: in the logarithm of the
+  // distance, since the best phi_c of a stiff packing lies within 1e-4 of its loosest state
+  // (200 frictionless deformable grains: 5e-5), far below the spacing of a linear grid.
+  auto sse_t = [&](double t) { return sse_p(phi_lo * (1. - std::pow(10., t))); };
+  f.phi_c    = phi_lo * (1. - std::pow(10., minimise_1d(-8., std::log10(0.3), sse_t, 400)));
   const double sse = sse_p(f.phi_c);
   f.lambda         = lambda;
   f.gamma_p        = lambda != 0. ? lg / lambda : 0.;

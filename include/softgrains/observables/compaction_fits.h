@@ -66,8 +66,8 @@ namespace softgrains
 ///   Eq. 3  phi_r = phi_r,c exp(-phi_v (phi / phi_c - 1)).
 /// phi_c by the paper's "Extrapolation": Eq. 1 with phi_c free, least squares on p relative
 /// (each state weighted by 1/p^2: the pressures span decades) over phi_c below the lowest phi
-/// (for a fixed phi_c the model is linear in lambda and lambda gamma_p; grid then golden
-/// section). Eq. 2 with that phi_c: linear in Z0, Z1 for a fixed alpha, minimised over alpha in
+/// (for a fixed phi_c the model is linear in lambda and lambda gamma_p; a grid in log(phi_lo -
+/// phi_c), then golden section). Eq. 2 with that phi_c: linear in Z0, Z1 for a fixed alpha, minimised over alpha in
 /// [0.05, 3]; Eq. 3 linear in ln phi_r over the states with rattlers. p is the caller's
 /// dimensionless pressure (softgrains: P/E, 2D; the paper: 2<r>/(3 k_n) tr sigma, 3D). A part
 /// that lacks data (fewer than 6 states for Eq. 1-2: three parameters and phi_c; 2 with rattlers
