@@ -270,7 +270,7 @@ std::string RunOutput::json(const Scene &scene, const MoreauJean &stepper, doubl
                                     {"fitted", g.n_p > 0}};
       if (g.n_p == 0)
         o["analysis"]["goncu2010"]["why_not"] = uphi.size() < 6 ? "fewer than 6 states on the branch"
-                                                                : "Eq. 1's best lambda is not > 0";
+                                                                : "no phi_c gives Eq. 1 a lambda > 0";
     }
   Json states = Json::array();
   for (const StableState &s : states_)

@@ -258,7 +258,8 @@ GoncuFit fit_goncu(const std::vector<double> &phi, const std::vector<double> &p,
         const double x = std::log(phi[k] / phi_c), a = phi[k] * Z[k] / phi_c;
         u[k] = a * x, w[k] = -a * x * x;
       }
-    return two_term_lsq(p, u, w, q, lambda, lg);
+    const double e = two_term_lsq(p, u, w, q, lambda, lg);
+    return lambda > 0. ? e : HUGE_VAL; // lambda > 0 is Eq. 1's content: p grows with the strain
   };
   // phi_c below every state, phi_lo (1 - 10^t) for t in [-8, log10 0.3]: in the logarithm of the
   // distance, since the best phi_c of a stiff packing lies within 1e-4 of its loosest state
@@ -277,7 +278,7 @@ GoncuFit fit_goncu(const std::vector<double> &phi, const std::vector<double> &p,
   for (unsigned k = 0; k < n; ++k)
     sse_abs += std::pow(p[k] - lambda * u[k] - lg * w[k], 2);
   f.r2_p = sst > 0. ? 1. - sse_abs / sst : 0.;
-  // A pressure law that falls with density is no fit of Eq. 1 (lambda > 0 is its content).
+  // No phi_c with lambda > 0: no fit of Eq. 1.
   f.n_p  = std::isfinite(sse) && f.lambda > 0. ? n : 0;
   // Eq. 2 with that phi_c: Z* = Z0 + Z1 s^alpha, s = phi / phi_c - 1 > 0.
   std::vector<double> one(n, 1.), s_a(n), unit(n, 1.);

@@ -67,11 +67,14 @@ namespace softgrains
 /// phi_c by the paper's "Extrapolation": Eq. 1 with phi_c free, least squares on p relative
 /// (each state weighted by 1/p^2: the pressures span decades) over phi_c below the lowest phi
 /// (for a fixed phi_c the model is linear in lambda and lambda gamma_p; a grid in log(phi_lo -
-/// phi_c), then golden section). Eq. 2 with that phi_c: linear in Z0, Z1 for a fixed alpha, minimised over alpha in
+/// phi_c), then golden section), among the phi_c whose lambda is > 0: frictional deformable
+/// grains unloaded from P/E = 0.057 (mu = 0.5) fit best with lambda < 0 and phi_c 0.09 below
+/// the loosest state, a pressure that falls with the strain near phi_c; with lambda > 0 the
+/// fit puts phi_c 2e-4 below it. Eq. 2 with that phi_c: linear in Z0, Z1 for a fixed alpha, minimised over alpha in
 /// [0.05, 3]; Eq. 3 linear in ln phi_r over the states with rattlers. p is the caller's
 /// dimensionless pressure (softgrains: P/E, 2D; the paper: 2<r>/(3 k_n) tr sigma, 3D). A part
 /// that lacks data (fewer than 6 states for Eq. 1-2: three parameters and phi_c; 2 with rattlers
-/// for Eq. 3) keeps n = 0, and so does Eq. 1 when its best lambda is not > 0.
+/// for Eq. 3) keeps n = 0, and so does Eq. 1 when no phi_c gives lambda > 0.
 struct GoncuFit
 {
   double   phi_c = 0., lambda = 0., gamma_p = 0., r2_p = 0.; ///< Eq. 1; r2 on p
