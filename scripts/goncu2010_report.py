@@ -17,7 +17,7 @@ import sys
 
 import numpy as np
 
-from plot_common import plt, read_columns, save
+from plot_common import plt, read_columns, save, write_text
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 # Seed 002, Table 2, "Extrapolation" rows (3D, polydispersity w = 1.5): mu: (v_c, Z0, Z1, alpha,
@@ -137,9 +137,7 @@ def report(gdata, jdata, docs):
     w("Code of the runs: " + ", ".join(f"{k} ({v} runs)" for k, v in sorted(src.items())) +
       "; machine in each summary.json (`machine`). Wall times are single runs sharing the machine's two cores.")
     path = os.path.join(docs, "goncu2010.md")
-    with open(path + ".tmp", "w") as f:
-        f.write("\n".join(L) + "\n")
-    os.replace(path + ".tmp", path)
+    write_text(path, "\n".join(L) + "\n")
     print(f"goncu2010_report: {path} ({len(cycles)} cycles, {len(disp)} dispersions, {len(jerves)} frictions)")
     return 0
 

@@ -22,7 +22,7 @@ import sys
 
 import numpy as np
 
-from plot_common import plt, read_columns, save
+from plot_common import plt, read_columns, save, write_text
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 # ../shared/reference/README.md, seed 004: average error of Eq. 12 against the simulated peak.
@@ -216,9 +216,7 @@ def report(data, docs):
     w(f"## Stress-strain curves ({largest} discs)\n")
     w("![curves](jerves2021/stress_strain.png)\n")
     path = os.path.join(docs, "jerves2021.md")
-    with open(path + ".tmp", "w") as f:
-        f.write("\n".join(L) + "\n")
-    os.replace(path + ".tmp", path)
+    write_text(path, "\n".join(L) + "\n")
     print(f"jerves2021_report: {path} ({sum(len(v) for v in runs.values())} runs)")
     return 0
 

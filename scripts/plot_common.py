@@ -16,6 +16,13 @@ def save(fig, path):
     plt.close(fig)
 
 
+def write_text(path, text):
+    """Writes text to path under a temporary name, then renames it (no half-written report)."""
+    with open(path + ".tmp", "w") as f:
+        f.write(text)
+    os.replace(path + ".tmp", path)
+
+
 def read_columns(path):
     """The columns of a CSV file by header name, as floats (an empty field is NaN); None without rows."""
     import csv

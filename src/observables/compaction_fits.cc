@@ -269,34 +269,24 @@ GoncuFit fit_goncu(const std::vector<double> &phi, const std::vector<double> &p,
   const double sse = sse_p(f.phi_c);
   f.lambda         = lambda;
   f.gamma_p        = lambda != 0. ? lg / lambda : 0.;
-  double mean = 0., sst = 0.;
-  for (unsigned k = 0; k < n; ++k)
-    mean += p[k] / n;
-  for (unsigned k = 0; k < n; ++k)
-    sst += (p[k] - mean) * (p[k] - mean);
   double sse_abs = 0.;
   for (unsigned k = 0; k < n; ++k)
     sse_abs += std::pow(p[k] - lambda * u[k] - lg * w[k], 2);
-  f.r2_p = sst > 0. ? 1. - sse_abs / sst : 0.;
+  f.r2_p = r_squared(p, sse_abs);
   // No phi_c with lambda > 0: no fit of Eq. 1.
   f.n_p  = std::isfinite(sse) && f.lambda > 0. ? n : 0;
   // Eq. 2 with that phi_c: Z* = Z0 + Z1 s^alpha, s = phi / phi_c - 1 > 0.
-  std::vector<double> one(n, 1.), s_a(n), unit(n, 1.);
+  std::vector<double> one(n, 1.), s_a(n);
   double              Z0 = 0., Z1 = 0.;
   auto                sse_z = [&](double alpha) {
     for (unsigned k = 0; k < n; ++k)
       s_a[k] = std::pow(phi[k] / f.phi_c - 1., alpha);
-    return two_term_lsq(Z_star, one, s_a, unit, Z0, Z1);
+    return two_term_lsq(Z_star, one, s_a, one, Z0, Z1); // unit weights
   };
   f.alpha = minimise_1d(0.05, 3., sse_z);
   const double sse_zz = sse_z(f.alpha);
   f.Z0 = Z0, f.Z1 = Z1;
-  mean = sst = 0.;
-  for (double z : Z_star)
-    mean += z / n;
-  for (double z : Z_star)
-    sst += (z - mean) * (z - mean);
-  f.r2_z = sst > 0. ? 1. - sse_zz / sst : 0.;
+  f.r2_z = r_squared(Z_star, sse_zz);
   f.n_z  = std::isfinite(sse_zz) ? n : 0;
   // Eq. 3: ln phi_r = ln phi_r,c - phi_v s over the states with rattlers.
   std::vector<double> ly, ss, ones, wq;
