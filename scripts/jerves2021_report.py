@@ -4,12 +4,15 @@ Galindo-Torres study (seed 004), next to the paper's numbers.
 
 usage: /usr/bin/python3 scripts/jerves2021_report.py [--docs DIR] DATA_DIR
        /usr/bin/python3 scripts/jerves2021_report.py --reduce CONTACTS_CSV OUT_CSV
+       /usr/bin/python3 scripts/jerves2021_report.py --variants CONTACTS_CSV SUMMARY_JSON OUT_JSON
 
 DATA_DIR holds one folder per run, n<N>_mu<mu>/, with summary.json, biaxial.csv and
 contacts_by_angle.csv (scripts/run_jerves2021.sh copies them there from results/). --reduce turns
 a run's contacts_isotropic.csv (one row per inner contact) into contacts_by_angle.csv: per degree
 of branch angle delta, the number of contacts, how many slide, and the mean, minimum and maximum of
-sin(Phi_lim^alpha) (seed 004, Eq. 11).
+sin(Phi_lim^alpha) (seed 004, Eq. 11). --variants evaluates Eq. 8/11/12 again from the contacts
+(independently of the C++ of src/observables/peak_strength.cc, which it must reproduce to 1e-9, or
+it exits 1) and under other readings of the paper (VARIANTS), into eq12_variants.json.
 
 Error of the prediction, as the paper's: per friction |Phi_pred - Phi_peak| / Phi_peak (angles in
 degrees) and |Phi_pred - Phi_peak| in degrees, averaged over the frictions of a sample size."""
@@ -49,14 +52,73 @@ def reduce_contacts(src, dst):
             f.write(f"{b},{n},{sl},{tot / n if n else float('nan'):.6g},{lo:.6g},{hi:.6g}\n")
 
 
+# Readings of Eq. 8-12 beside ours (docs/jerves2021.md, "Why Eq. 12 overshoots at high mu").
+VARIANTS = {
+    "as_read": "ours (docs/design.md)",
+    "contact_mean": "plain mean over the contacts instead of the trapezoid rule in delta",
+    "k1": "k = 1 (Rowe's regular packing at every contact)",
+    "nc3": "rolling unless both discs have >= 3 inner contacts (ours: >= 2)",
+    "no_rolling": "every inner contact slides (mu everywhere)",
+    "mu0": "every inner contact rolls (mu = 0 everywhere)",
+}
+
+
+def sin_phi_lim(delta, k, mu):
+    """Eq. 8 (load along y) clamped as Eq. 11; k = inf is the limit (1 - c) / (1 + c)."""
+    c = np.cos(2. * delta) - mu * np.sin(2. * delta)
+    with np.errstate(all="ignore"):
+        s = np.where(np.isfinite(k), ((k - 1.) - (k + 1.) * c) / ((k + 1.) - (k - 1.) * c), (1. - c) / (1. + c))
+    return np.clip(np.where(np.isfinite(s), s, 1.), 0., 1.)
+
+
+def eq12(delta, s):
+    """Eq. 12: the trapezoid rule over the contacts sorted by delta (the plain mean if one delta)."""
+    o = np.argsort(delta, kind="stable")
+    d, s = delta[o], s[o]
+    span = d[-1] - d[0]
+    return float(np.mean(s)) if span <= 1e-12 else float(np.sum((s[1:] + s[:-1]) * np.diff(d)) / (2. * span))
+
+
+def eq12_variants(contacts_csv, summary_json, out_json):
+    with open(summary_json) as f:
+        s = json.load(f)
+    mu = s["grain_friction"]
+    with open(contacts_csv) as f:
+        rows = list(csv.DictReader(f))
+    a = np.array([int(r["a"]) for r in rows])
+    b = np.array([int(r["b"]) for r in rows])
+    d = np.array([float(r["delta"]) for r in rows])
+    k = np.array([float(r["k"]) for r in rows])
+    sliding = np.array([r["sliding"] == "1" for r in rows])
+    count = np.bincount(np.concatenate([a, b]))
+    nc3 = (count[a] >= 3) & (count[b] >= 3)
+    ours = np.where(sliding, mu, 0.)
+    v = {"as_read": eq12(d, sin_phi_lim(d, k, ours)),
+         "contact_mean": float(np.mean(sin_phi_lim(d, k, ours))),
+         "k1": eq12(d, sin_phi_lim(d, np.ones_like(k), ours)),
+         "nc3": eq12(d, sin_phi_lim(d, k, np.where(nc3, mu, 0.))),
+         "no_rolling": eq12(d, sin_phi_lim(d, k, np.full_like(d, mu))),
+         "mu0": eq12(d, sin_phi_lim(d, k, np.zeros_like(d)))}
+    ref = s["contact_network_prediction"]["mean_sin_phi_lim"]
+    out = {"grain_friction": mu, "inner_contacts": len(rows), "rolling_nc3": int(np.sum(~nc3)),
+           "mean_sin_phi_lim": v, "summary_mean_sin_phi_lim": ref}
+    if abs(v["as_read"] - ref) > 1e-9:
+        print(f"jerves2021_report: {contacts_csv}: Eq. 12 from the contacts gives {v['as_read']:.12g}, the run's summary "
+              f"{ref:.12g}: the two implementations disagree", file=sys.stderr)
+        return 1
+    write_text(out_json, json.dumps(out, indent=1) + "\n")
+    return 0
+
+
 def deg(s):
     return math.degrees(math.asin(min(1., max(-1., s)))) if s is not None and math.isfinite(s) else float("nan")
 
 
 def load(data):
-    runs = {}
+    """({n: {mu: run}}, the same for the runs with fixed rotations: folders n<N>_mu<mu>_fixed)."""
+    runs, fixed = {}, {}
     for name in sorted(os.listdir(data)):
-        m = re.fullmatch(r"n(\d+)_mu([0-9.]+)", name)
+        m = re.fullmatch(r"n(\d+)_mu([0-9.]+)(_fixed)?", name)
         path = os.path.join(data, name)
         if not m or not os.path.isfile(os.path.join(path, "summary.json")):
             continue
@@ -70,8 +132,10 @@ def load(data):
         r["peak"] = deg(s["peak"]["sin_phi"])
         r["pred"] = deg(s["contact_network_prediction"]["mean_sin_phi_lim"])
         r["residual"] = deg(s["residual"]["sin_phi"])
-        runs.setdefault(n, {})[mu] = r
-    return runs
+        variants = os.path.join(path, "eq12_variants.json")
+        r["variants"] = json.load(open(variants)) if os.path.isfile(variants) else None
+        (fixed if m.group(3) else runs).setdefault(n, {})[mu] = r
+    return runs, fixed
 
 
 def fig9(runs, out):
@@ -126,8 +190,42 @@ def curves(by_mu, out):
     save(fig, out)
 
 
+def overshoot(runs, fixed, w):
+    """The section on the readings of Eq. 8-12 and the runs with fixed rotations."""
+    w("## Why Eq. 12 overshoots at high mu\n")
+    w("Eq. 12 integrates sin Phi_lim^alpha over the branch angle with the trapezoid rule, and Phi_lim^alpha is a")
+    w("function of delta^alpha, the box's L2/L1 and mu (Eq. 8/11, k^alpha = (L2/L1) |cot delta^alpha|). The contact")
+    w("network enters only through which contacts roll (mu = 0 in Eq. 8) and the span of delta, which is 0-90 deg in")
+    w("every run here. So the prediction is close to a fixed curve of mu whatever the packing, and no reading of the")
+    w("paper's rules that we could find brings it down to the simulated peaks at mu >= 0.5. Each column is Eq. 12")
+    w("evaluated again from the run's contacts (`--variants`, a second implementation that reproduces the C++")
+    w("value to 1e-9 or the report is not written):\n")
+    for key, text in VARIANTS.items():
+        w(f"- `{key}`: {text}")
+    w("")
+    for n, by_mu in sorted(runs.items()):
+        have = [mu for mu in sorted(by_mu) if by_mu[mu]["variants"]]
+        if not have:
+            continue
+        fx = fixed.get(n, {})
+        w(f"{n} discs, angles in degrees (rolling contacts of `nc3` in brackets):\n")
+        w("| mu | simulated peak | peak, rotations fixed | " + " | ".join(f"`{k}`" for k in VARIANTS) + " |")
+        w("|---|---|---|" + "---|" * len(VARIANTS))
+        for mu in have:
+            r, v = by_mu[mu], by_mu[mu]["variants"]
+            cells = [f"{deg(v['mean_sin_phi_lim'][k]):.1f}" + (f" ({v['rolling_nc3']})" if k == "nc3" else "")
+                     for k in VARIANTS]
+            f = f"{fx[mu]['peak']:.1f}" if mu in fx else "-"
+            w(f"| {mu:g} | {r['peak']:.1f} | {f} | " + " | ".join(cells) + " |")
+        w("")
+    w("The simulated peak saturates because free discs roll: with `Sample/Grain rotations = fixed` (the same")
+    w("dense sample, the discs translate only, as the no-rolling assumption behind Rowe's Eq. 2 and the")
+    w("paper's sliding contacts), the column \"rotations fixed\" gives the peak of that material. The paper's")
+    w("Krabbenhoft contact dynamics let discs turn, so this is an explanation of our gap, not of theirs.\n")
+
+
 def report(data, docs):
-    runs = load(data)
+    runs, fixed = load(data)
     if not runs:
         print(f"jerves2021_report: no complete runs in {data}")
         return 1
@@ -209,10 +307,11 @@ def report(data, docs):
     w("## Fig. 7: local strength against the branch angle\n")
     if 0.5 in runs[largest]:
         w(f"{largest} discs, mu = 0.5. Phi_lim^alpha follows from delta^alpha, k^alpha = (L2 / L1) |cot delta^alpha| and mu")
-        w("alone (Eq. 8/11), so for one packing it is a curve of delta (the band is the curve changing within one degree where it is steep, and the rolling contacts at 0);")
-        w("changing nothing within a degree, and the rolling contacts at 0); the histogram is the fabric the")
-        w("trapezoid rule of Eq. 12 integrates over.\n")
+        w("alone (Eq. 8/11), so for one packing it is a curve of delta: the band is that curve's change within one")
+        w("degree where it is steep, and the rolling contacts at 0. The histogram is the fabric; the trapezoid rule")
+        w("of Eq. 12 weights every degree of delta alike, however many contacts it holds.\n")
         w("![Fig. 7](jerves2021/fig7_phi_lim_vs_delta.png)\n")
+    overshoot(runs, fixed, w)
     w(f"## Stress-strain curves ({largest} discs)\n")
     w("![curves](jerves2021/stress_strain.png)\n")
     path = os.path.join(docs, "jerves2021.md")
@@ -225,6 +324,8 @@ def main(argv):
     if len(argv) == 4 and argv[1] == "--reduce":
         reduce_contacts(argv[2], argv[3])
         return 0
+    if len(argv) == 5 and argv[1] == "--variants":
+        return eq12_variants(argv[2], argv[3], argv[4])
     docs = os.path.join(HERE, "..", "docs")
     if len(argv) == 4 and argv[1] == "--docs":
         docs, argv = argv[2], [argv[0], argv[3]]

@@ -34,14 +34,16 @@ namespace fs = std::filesystem;
 
 namespace
 {
-boost::property_tree::ptree run_biaxial(double mu, const std::string &preparation = "grains")
+boost::property_tree::ptree run_biaxial(double mu, const std::string &preparation = "grains", const std::string &rotations = "free")
 {
-  const fs::path dir = fs::temp_directory_path() / ("softgrains_test_biaxial_" + std::to_string(mu) + "_" + preparation);
+  const fs::path dir =
+    fs::temp_directory_path() / ("softgrains_test_biaxial_" + std::to_string(mu) + "_" + preparation + "_" + rotations);
   fs::remove_all(dir);
   fs::create_directories(dir);
   const std::string prm = (dir / "case.prm").string();
   std::ofstream(prm) << "set Driver = biaxial\n"
-                     << "subsection Sample\n set Number of grains = 150\n set Size dispersion = 0.2\n end\n"
+                     << "subsection Sample\n set Number of grains = 150\n set Size dispersion = 0.2\n"
+                     << " set Grain rotations = " << rotations << "\n end\n"
                      << "subsection Materials\n set Grain friction = " << mu << "\n end\n"
                      << "subsection Compaction\n set Hold window = 200\n set Ramp steps = 300\n"
                      << " set Kinetic energy tolerance = 1e-5\n end\n"
@@ -51,7 +53,10 @@ boost::property_tree::ptree run_biaxial(double mu, const std::string &preparatio
                      << "subsection Output\n set Directory = " << (dir / "run").string()
                      << "\n set Snapshots = false\n set Plots = false\n set Progress interval = 0\n end\n";
   const RunParameters p = read_parameters(prm);
-  EXPECT_EQ(run_case(p), 0);
+  if (rotations == "free")
+    EXPECT_EQ(run_case(p), 0);
+  else
+    EXPECT_THROW(run_case(p), NumericalError) << "a locked sample is no result";
   boost::property_tree::ptree s;
   boost::property_tree::read_json((dir / "run" / "summary.json").string(), s);
   std::ifstream csv(dir / "run" / "biaxial.csv");
@@ -59,11 +64,12 @@ boost::property_tree::ptree run_biaxial(double mu, const std::string &preparatio
   for (std::string l; std::getline(csv, l);)
     ++lines;
   EXPECT_EQ(lines, 1u + 17u) << "header + rows at eps_a = 0, 0.005, ..., 0.08";
-  std::printf("biaxial mu = %.1f (preparation %s): isotropic phi %.4f, peak sin(phi) %.4f at eps_a %.3f, residual %.4f, sin(psi) at the peak %.3f\n",
-              mu, preparation.c_str(), s.get<double>("isotropic.phi"), s.get<double>("peak.sin_phi"), s.get<double>("peak.eps_a"),
+  std::printf("biaxial mu = %.1f (preparation %s, rotations %s): isotropic phi %.4f, peak sin(phi) %.4f at eps_a %.3f, residual %.4f, sin(psi) at the peak %.3f\n",
+              mu, preparation.c_str(), rotations.c_str(), s.get<double>("isotropic.phi"), s.get<double>("peak.sin_phi"), s.get<double>("peak.eps_a"),
               s.get<double>("residual.sin_phi"), s.get<double>("peak.sin_psi"));
   EXPECT_NEAR(s.get<double>("isotropic.P_sigma_over_P"), 1., 0.01);
-  EXPECT_LE(s.get<double>("inertial_number_max"), 1.5e-3);
+  if (rotations == "free")
+    EXPECT_LE(s.get<double>("inertial_number_max"), 1.5e-3);
   return s;
 }
 } // namespace
@@ -84,4 +90,20 @@ TEST(Biaxial, FrictionlessWeakFrictionalStrongAndDilatant)
   EXPECT_DOUBLE_EQ(d5.get<double>("grain_friction"), 0.5);
   EXPECT_GT(d5.get<double>("peak.sin_phi"), s0.get<double>("peak.sin_phi") + 0.1);
   EXPECT_GT(d5.get<double>("peak.sin_psi"), s5.get<double>("peak.sin_psi"));
+}
+
+TEST(Biaxial, DenseDiscsThatCannotTurnLockAndTheRunSaysSo)
+{
+  // Discs that cannot turn (Sample/Grain rotations = fixed) lose rolling, the mechanism that
+  // lets free discs yield: the dense 150-disc sample at mu = 0.5 locks against the kinematic top
+  // wall (measured: sigma_yy up to 2000 p0, sin phi 0.84 between the locks, and above 1 where
+  // the Love-Weber tensor of grains out of moment balance has sigma2 < 0). The rows are written,
+  // but the run is no result: exit code 3, summary.json complete = false with the reason.
+  const auto free_discs = run_biaxial(0.5, "0"), fixed = run_biaxial(0.5, "0", "fixed");
+  EXPECT_NEAR(fixed.get<double>("isotropic.phi"), free_discs.get<double>("isotropic.phi"), 1e-3)
+    << "frictionless preparation: no torque on a disc, rotations do not matter";
+  EXPECT_FALSE(fixed.get<bool>("complete"));
+  EXPECT_NE(fixed.get<std::string>("not_valid").find("the sample locked"), std::string::npos);
+  EXPECT_TRUE(free_discs.get<bool>("complete"));
+  EXPECT_GT(fixed.get<double>("peak.sin_phi"), 0.95);
 }

@@ -3,6 +3,9 @@
 //   - a disk on an inclined fixed wall (any orientation, its own friction) rolls without
 //     slipping at a = 2/3 g sin(theta) when mu >= tan(theta)/3, and slides at
 //     a = g (sin(theta) - mu cos(theta)) when mu < tan(theta)/3;
+//   - with Grain rotations = fixed it cannot roll: it slides at g (sin(theta) - mu cos(theta))
+//     with omega = 0 when mu < tan(theta) (a block on a slope), and stays at rest when
+//     mu > tan(theta); a spin in the positions file is then an input error;
 //   - a spinning disk in free flight keeps its linear and angular momentum (about the origin)
 //     and its kinetic energy to round-off (no force acts);
 //   - the velocities and materials of a positions file are applied (the first row's momentum
@@ -79,7 +82,7 @@ std::string num(double x)
 }
 
 /// Acceleration along the slope (downhill positive) and omega R / v of a disk on an incline.
-std::pair<double, double> incline(double theta, double mu, const std::string &name)
+std::pair<double, double> incline(double theta, double mu, const std::string &name, bool fixed_rotations = false)
 {
   const double R = 5e-3, rho = 2500., T = 0.05;
   const Vec2   m(-std::sin(theta), std::cos(theta)); // the plane's normal, into the domain
@@ -89,7 +92,8 @@ std::pair<double, double> incline(double theta, double mu, const std::string &na
     num(mu) + "\n end\n" + "subsection Materials\n set Density = 2500\n set Grain friction = " + num(mu) +
     "\n end\nsubsection Gravity\n set Gravity = 0, -9.81\n end\n" +
     "subsection Time stepping\n set Time step = 1e-4\n set Theta = 0.5\n set Alert distance = 0.01\n end\n" +
-    "subsection Sample\n set Mean diameter = 0.01\n end\n" +
+    "subsection Sample\n set Mean diameter = 0.01\n set Grain rotations = " + (fixed_rotations ? "fixed" : "free") +
+    "\n end\n" +
     "subsection Contact solver\n set Tolerance = 1e-12\n set Maximum norm tolerance = 1e-12\n end\n" +
     "subsection Dynamics\n set Duration = " + num(T) + "\n set Time series interval = 0.01\n end\n";
   const auto   rows = run_dynamics(name, body, num(x.x()) + " " + num(x.y()) + " " + num(R) + "\n");
@@ -103,9 +107,9 @@ std::pair<double, double> incline(double theta, double mu, const std::string &na
   const double s = v * T / 2.;
   const Vec2   xc = x + s * down;
   const double omega = (end.at("angular_momentum") - mass * cross(xc, v * down)) / (0.5 * mass * R * R);
-  std::printf("scene incline theta = %.1f deg, mu = %.3f: a = %.6f m/s^2, omega R / v = %.6f\n", theta * 180. / M_PI, mu,
-              v / T, std::abs(omega) * R / v);
-  return {v / T, std::abs(omega) * R / v};
+  std::printf("scene incline theta = %.1f deg, mu = %.3f%s: a = %.6g m/s^2, omega R = %.6g m/s, v = %.6g m/s\n",
+              theta * 180. / M_PI, mu, fixed_rotations ? ", rotations fixed" : "", v / T, std::abs(omega) * R, v);
+  return {v / T, v != 0. ? std::abs(omega) * R / v : std::abs(omega) * R};
 }
 } // namespace
 
@@ -123,6 +127,47 @@ TEST(Scenes, DiskSlidesWhenFrictionIsBelowTanThetaOverThree)
   const auto [a, roll] = incline(th, mu, "slide");
   EXPECT_NEAR(a / (g * (std::sin(th) - mu * std::cos(th))), 1., 0.01);
   EXPECT_LT(roll, 0.9) << "it slips: omega R < v";
+}
+
+TEST(Scenes, DiskWithFixedRotationSlidesAsABlock)
+{
+  // mu = 0.3 would roll (above tan(30 deg)/3 = 0.19); without rotation it slides as a block.
+  const double th = M_PI / 6, g = 9.81, mu = 0.3;
+  const auto [a, roll] = incline(th, mu, "fixed_slide", true);
+  EXPECT_NEAR(a / (g * (std::sin(th) - mu * std::cos(th))), 1., 0.01);
+  EXPECT_LT(roll, 1e-9) << "omega stays 0";
+}
+
+TEST(Scenes, DiskWithFixedRotationStaysAtRestAboveTanTheta)
+{
+  // mu = 0.7 > tan(30 deg) = 0.577: static friction holds it (it would roll if it could turn).
+  const auto [a, roll] = incline(M_PI / 6, 0.7, "fixed_rest", true);
+  EXPECT_LT(std::abs(a), 1e-6 * 9.81);
+  EXPECT_LT(roll, 1e-12);
+}
+
+TEST(Scenes, SpinWithFixedRotationsIsAnInputError)
+{
+  const fs::path dir = fs::temp_directory_path() / "softgrains_test_scenes_fixed_spin";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "grains.txt") << "# x y radius vx vy omega\n0 0 0.005 0 0 3\n";
+  const std::string prm = (dir / "case.prm").string();
+  std::ofstream(prm) << "set Driver = dynamics\nsubsection Scene\n set Walls = none\n end\n"
+                     << "subsection Sample\n set Positions file = grains.txt\n set Mean diameter = 0.01\n"
+                     << " set Grain rotations = fixed\n end\nsubsection Output\n set Directory = " << (dir / "run").string()
+                     << "\n set Snapshots = false\n set Plots = false\n end\n";
+  const RunParameters p = read_parameters(prm);
+  try
+    {
+      run_case(p);
+      ADD_FAILURE() << "a spin with fixed rotations ran";
+    }
+  catch (const InputError &e)
+    {
+      EXPECT_NE(std::string(e.what()).find("parameter 'Positions file': grain 1 has a spin"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("'Grain rotations' is 'fixed'"), std::string::npos) << e.what();
+    }
 }
 
 TEST(Scenes, SpinningFreeDiskKeepsItsMomenta)

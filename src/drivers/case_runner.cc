@@ -179,15 +179,22 @@ std::vector<unsigned> add_grains(const RunParameters &p, const DiskSample &sampl
   else
     for (unsigned i = 0; i < N; ++i)
       s.add_grain(i, sample.centres[i], sample.radii[i], material[i]);
+  s.fixed_rotations = p.fixed_rotations;
   return material;
 }
 
-void apply_initial_velocities(const DiskSample &sample, Scene &s)
+void apply_initial_velocities(const RunParameters &p, const DiskSample &sample, Scene &s)
 {
   if (sample.velocities.empty())
     return;
   for (unsigned i = 0; i < s.n_grains(); ++i)
-    s.v[i] = sample.velocities[i];
+    {
+      if (s.fixed_rotations && sample.velocities[i].z() != 0.)
+        throw InputError(p.file + ": subsection Sample, parameter 'Positions file': grain " + std::to_string(i + 1) +
+                         " has a spin (" + std::to_string(sample.velocities[i].z()) +
+                         " rad/s) but 'Grain rotations' is 'fixed': give 0 or set 'Grain rotations = free'");
+      s.v[i] = sample.velocities[i];
+    }
   for (unsigned i = 0; i < s.deformable.size(); ++i)
     {
       // The rigid motion V + omega e_z x (x - c) at every node, c the grain's centroid.
@@ -213,7 +220,7 @@ Scene build_scene(const RunParameters &p, const DiskSample &sample)
   const double wall_mass = p.compaction.wall_mass > 0. ? p.compaction.wall_mass : mass / std::sqrt(double(N));
   add_box_walls(s, sample.width, sample.height, WallMode::force, wall_mass);
   s.finalize();
-  apply_initial_velocities(sample, s);
+  apply_initial_velocities(p, sample, s);
   return s;
 }
 

@@ -87,6 +87,11 @@ void declare(ParameterHandler &prm)
                     "per line [m] ('#' starts a comment); relative paths are relative to the .prm file.");
   prm.declare_entry("Box width", "0", Patterns::Double(0.), "Box width [m] for a positions file (the box is [0, width] x [0, height]).");
   prm.declare_entry("Box height", "0", Patterns::Double(0.), "Box height [m] for a positions file.");
+  prm.declare_entry("Grain rotations", "free", Patterns::Selection("free|fixed"),
+                    "Rigid disks only. free: the disks turn (rolling). fixed: they translate only, as with an "
+                    "infinite rolling resistance: the no-rolling limit that Rowe's and Jerves & Galindo-Torres' "
+                    "strength of a packing assume (docs/jerves2021.md, 'Why Eq. 12 overshoots'). A positions "
+                    "file may then give no spins.");
   prm.leave_subsection();
 
   SceneWalls::declare_parameters(prm);
@@ -297,7 +302,11 @@ RunParameters read_parameters(const std::string &file, const std::vector<std::st
   p.positions_file        = prm.get("Positions file");
   p.box_width             = prm.get_double("Box width");
   p.box_height            = prm.get_double("Box height");
+  p.fixed_rotations       = prm.get("Grain rotations") == "fixed";
   prm.leave_subsection();
+  if (p.fixed_rotations && p.deformable)
+    invalid(file, "subsection Sample, parameter 'Grain rotations'",
+            "'fixed' is for rigid disks only (Grain model = rigid); deformable grains take 'free'");
   if (!(p.sample.mean_diameter > 0.))
     invalid(file, "subsection Sample, parameter 'Mean diameter'", "must be > 0 (a diameter in m)");
   if (!p.positions_file.empty())

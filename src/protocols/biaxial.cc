@@ -89,6 +89,9 @@ void BiaxialProtocol::parse_parameters(ParameterHandler &prm, RunParameters &p, 
 namespace
 {
 std::string num(double x) { return csv_number(x); }
+/// Above this sin(phi) (phi > 72 deg) a row is no frictional state but a locked sample: granular
+/// materials, angular ones included, stay far below it.
+constexpr double kLockedSinPhi = 0.95;
 
 /// One row of biaxial.csv. Strains are positive in compression; stresses compression positive.
 struct BiaxialRow
@@ -292,6 +295,23 @@ int BiaxialProtocol::run(const RunParameters &p, bool resume) const
                           false);
     }
 
+  // A sample that locks: rigid grains with no mechanism to yield (dense discs that cannot turn)
+  // hold the kinematic top wall with whatever force it takes, and the averaged stress is then no
+  // frictional state: sin(phi) near 1, or a principal value <= 0 (the Love-Weber tensor of grains
+  // not in moment balance). The rows are written, but the run is no result (exit code 3).
+  std::string locked;
+  for (const BiaxialRow &r : rows)
+    if (!(r.s2 > 0.) || r.sin_phi > kLockedSinPhi)
+      {
+        locked = "the sample locked at axial strain " + num(r.eps_a) + ": the mean stress reached sigma1 = " +
+                 num(r.s1 / P0) + " p0 with sigma2 = " + num(r.s2 / P0) + " p0 (sin phi " + num(r.sin_phi) +
+                 " > " + num(kLockedSinPhi) +
+                 " or sigma2 <= 0): the rigid grains find no mechanism to yield against the kinematic top wall" +
+                 (p.fixed_rotations ? " (with 'Grain rotations = fixed' dense discs cannot roll)" : "") +
+                 "; the peak friction angle is not a frictional strength here";
+        break;
+      }
+
   // Peak and residual (mean over the last quarter of the strain) friction; dilatancy at the peak,
   // sin psi = -d eps_v / d gamma with gamma = eps_a - eps_lat.
   unsigned k_peak = 0;
@@ -324,7 +344,9 @@ int BiaxialProtocol::run(const RunParameters &p, bool resume) const
   Json   o;
   o["parameter_file"] = p.file;
   o["driver"]         = "biaxial";
-  o["complete"]       = true;
+  o["complete"]       = locked.empty();
+  if (!locked.empty())
+    o["not_valid"] = locked;
   o["source"]         = source_version();
   o["grain_model"]    = p.deformable ? "deformable" : "rigid";
   o["machine"]        = machine_description();
@@ -367,6 +389,8 @@ int BiaxialProtocol::run(const RunParameters &p, bool resume) const
   out.plot("plot_biaxial.py", "biaxial.png");
   out.log() << "results: " << out.directory() << "/biaxial.csv, summary.json" << (p.snapshots ? ", snapshots.pvd (ParaView)" : "")
             << "\n";
+  if (!locked.empty())
+    throw NumericalError("biaxial: NOT VALID: " + locked);
   return 0;
 }
 } // namespace softgrains

@@ -149,7 +149,7 @@ Scene dynamics_scene(const RunParameters &p, const DiskSample &sample)
                            " m): every grain must lie on the side its normal points to");
       }
   s.finalize();
-  apply_initial_velocities(sample, s);
+  apply_initial_velocities(p, sample, s);
   return s;
 }
 } // namespace

@@ -37,8 +37,8 @@ void Scene::finalize()
       const double r = grains[i].radius;
       const double m = mass_scale_ * materials[grains[i].material].density * M_PI * r * r;
       mass[i]        = m;
-      // Disk: M = diag(m, m, m R^2 / 2).
-      inv_mass[i].diagonal() = Vec3(1. / m, 1. / m, 2. / (m * r * r));
+      // Disk: M = diag(m, m, m R^2 / 2); with fixed rotations the moment of inertia is infinite.
+      inv_mass[i].diagonal() = Vec3(1. / m, 1. / m, fixed_rotations ? 0. : 2. / (m * r * r));
     }
   for (unsigned w = 0; w < walls.size(); ++w)
     {

@@ -14,7 +14,7 @@ namespace softgrains
 std::vector<unsigned> add_grains(const RunParameters &p, const DiskSample &sample, Scene &s);
 /// The sample's initial velocities (if it has any) given to the grains of s (after finalize()):
 /// a rigid disk its (v_x, v_y, omega), a deformable grain the rigid motion they describe.
-void apply_initial_velocities(const DiskSample &sample, Scene &s);
+void apply_initial_velocities(const RunParameters &p, const DiskSample &sample, Scene &s);
 /// Sample (deposited or read), materials assigned by number fractions (deterministic for the
 /// seed), the four walls of the box pressure-driven (compaction), gravity, initial velocities.
 Scene build_scene(const RunParameters &p);

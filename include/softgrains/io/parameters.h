@@ -41,6 +41,7 @@ struct RunParameters
   SampleSpec  sample;
   std::string positions_file;
   double      box_width = 0., box_height = 0.;
+  bool        fixed_rotations = false; ///< Sample/Grain rotations = fixed: rigid disks translate only
 
   double                young_modulus = 1e7;
   std::vector<Material> materials;

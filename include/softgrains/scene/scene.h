@@ -62,6 +62,9 @@ public:
   std::vector<Vec3> q, v;     ///< state of every body
   std::vector<Mat3> inv_mass; ///< M^-1 of every body (3x3)
   std::vector<double> mass;   ///< grain mass (walls: their mass, 0 if not force-driven)
+  /// The rigid disks translate only: their inverse mass has no rotational entry (finalize()), so
+  /// no contact torque turns them (Sample/Grain rotations = fixed).
+  bool fixed_rotations = false;
 
   unsigned add_grain(std::uint64_t id, const Vec2 &x, double radius, unsigned material);
   unsigned add_wall(const Wall &wall, const Vec2 &point);
