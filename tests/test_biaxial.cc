@@ -107,3 +107,71 @@ TEST(Biaxial, DenseDiscsThatCannotTurnLockAndTheRunSaysSo)
   EXPECT_TRUE(free_discs.get<bool>("complete"));
   EXPECT_GT(fixed.get<double>("peak.sin_phi"), 0.95);
 }
+
+namespace
+{
+/// A 150-disc dense biaxial case (frictionless preparation) with 'Preparation file' = prep; the
+/// folder of its run.
+fs::path run_with_preparation_file(const std::string &tag, double mu, const fs::path &prep, unsigned n = 150)
+{
+  const fs::path dir = fs::temp_directory_path() / ("softgrains_test_biaxial_prepfile_" + tag);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string prm = (dir / "case.prm").string();
+  std::ofstream(prm) << "set Driver = biaxial\n"
+                     << "subsection Sample\n set Number of grains = " << n << "\n set Size dispersion = 0.2\n end\n"
+                     << "subsection Materials\n set Grain friction = " << mu << "\n end\n"
+                     << "subsection Compaction\n set Hold window = 200\n set Ramp steps = 300\n"
+                     << " set Kinetic energy tolerance = 1e-5\n end\n"
+                     << "subsection Biaxial\n set Confining pressure = 1e-4\n set Axial strain rate = 1\n"
+                     << " set Final axial strain = 0.02\n set Output interval = 0.005\n"
+                     << " set Preparation friction = 0\n set Preparation file = " << prep.string() << "\n end\n"
+                     << "subsection Output\n set Directory = " << (dir / "run").string()
+                     << "\n set Snapshots = false\n set Plots = false\n set Progress interval = 0\n end\n";
+  const RunParameters p = read_parameters(prm);
+  EXPECT_EQ(run_case(p), 0);
+  return dir / "run";
+}
+
+std::string read_all(const fs::path &f)
+{
+  std::ifstream      in(f);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+} // namespace
+
+TEST(Biaxial, PreparationFileIsSharedAndExact)
+{
+  // A friction sweep compacts once: the first run writes the state after the frictionless
+  // compaction, the others read it. The checkpoint restores the stepper exactly (warm start
+  // included), so a run that reads it repeats the run that wrote it step for step: the same
+  // biaxial.csv to the last digit. A run of another friction reads it too; a case with another
+  // sample is refused with the parameter named, and the file is left as it was.
+  const fs::path prep = fs::temp_directory_path() / "softgrains_test_biaxial_prepfile.state";
+  fs::remove(prep);
+  const fs::path a = run_with_preparation_file("write", 0.5, prep);
+  ASSERT_TRUE(fs::exists(prep));
+  EXPECT_NE(read_all(a / "log").find("preparation: written to"), std::string::npos);
+  const fs::path b = run_with_preparation_file("read", 0.5, prep);
+  EXPECT_NE(read_all(b / "log").find("read from"), std::string::npos);
+  EXPECT_EQ(read_all(b / "log").find("isotropic compaction with friction 0 (grains and walls)"), std::string::npos)
+    << "the run that reads the file does not compact";
+  EXPECT_EQ(read_all(a / "biaxial.csv"), read_all(b / "biaxial.csv"));
+  const fs::path c = run_with_preparation_file("other_mu", 0.2, prep);
+  EXPECT_NE(read_all(c / "log").find("read from"), std::string::npos);
+  EXPECT_NE(read_all(a / "biaxial.csv"), read_all(c / "biaxial.csv")) << "another friction, another shear";
+  const auto before = fs::last_write_time(prep);
+  try
+    {
+      run_with_preparation_file("other_sample", 0.5, prep, 120);
+      ADD_FAILURE() << "a preparation of 150 discs was used for 120";
+    }
+  catch (const InputError &e)
+    {
+      EXPECT_NE(std::string(e.what()).find("parameter 'Preparation file'"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("Number of grains"), std::string::npos) << e.what();
+    }
+  EXPECT_EQ(fs::last_write_time(prep), before);
+}

@@ -18,6 +18,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <sstream>
 
@@ -45,6 +46,14 @@ void BiaxialProtocol::declare_parameters(ParameterHandler &prm)
                     "'grains' (the materials' and walls' own) or a number >= 0. With 0 the sample is compacted frictionless to a dense packing, then the "
                     "materials' friction is switched on and the sample is held at p0 until it is stable again before "
                     "the shear (dense, dilative samples; a frictional compaction gives a loose one).");
+  prm.declare_entry("Preparation file", "", Patterns::Anything(),
+                    "With a number for 'Preparation friction': a file for the state the compaction at that friction "
+                    "ends in (before the materials' friction is switched on). Read when it was written for the same "
+                    "preparation (every parameter but the grains' and walls' friction, the shear's and Threads), "
+                    "when it does not exist the compaction runs and writes it (atomically): the runs of a friction "
+                    "sweep compact once and each continues step for step as if it had compacted itself. A file of "
+                    "another preparation is an input error (it is not overwritten). Empty: none. Relative paths "
+                    "are relative to the .prm file's folder.");
   prm.leave_subsection();
 }
 
@@ -56,7 +65,10 @@ void BiaxialProtocol::parse_parameters(ParameterHandler &prm, RunParameters &p, 
   p.biaxial.final_strain     = prm.get_double("Final axial strain");
   p.biaxial.output_interval  = prm.get_double("Output interval");
   const std::string prep     = prm.get("Preparation friction");
+  p.biaxial.preparation_file = prm.get("Preparation file");
   prm.leave_subsection();
+  if (!p.biaxial.preparation_file.empty() && std::filesystem::path(p.biaxial.preparation_file).is_relative())
+    p.biaxial.preparation_file = (std::filesystem::path(p.file).parent_path() / p.biaxial.preparation_file).string();
   p.biaxial.preparation_friction = -1.;
   if (prep != "grains")
     {
@@ -70,6 +82,10 @@ void BiaxialProtocol::parse_parameters(ParameterHandler &prm, RunParameters &p, 
   if (!selected)
     return;
   const std::string &file = p.file;
+  if (!p.biaxial.preparation_file.empty() && p.biaxial.preparation_friction < 0.)
+    invalid(file, "subsection Biaxial, parameter 'Preparation file'",
+            "needs a number for 'Preparation friction' (with 'grains' the compaction depends on the friction and "
+            "is not shared)");
   if (!(p.biaxial.confining_over_E > 0.))
     invalid(file, "subsection Biaxial, parameter 'Confining pressure'", "must be > 0 (p0 / E)");
   if (!(p.biaxial.strain_rate > 0.))
@@ -130,6 +146,17 @@ std::string csv(const std::vector<BiaxialRow> &rows)
 }
 } // namespace
 
+std::string BiaxialProtocol::preparation_fingerprint(const std::string &fingerprint)
+{
+  // What the compaction at 'Preparation friction' does not read: it sets every contact's
+  // friction itself, and the shear and the thread count come after it (or change nothing).
+  return fingerprint_without(fingerprint, {"Materials/Grain friction", "Materials/Material friction",
+                                           "Materials/Friction mixing rule", "Materials/Friction table",
+                                           "Materials/Wall friction", "Biaxial/Axial strain rate",
+                                           "Biaxial/Final axial strain", "Biaxial/Output interval",
+                                           "Biaxial/Preparation file", "Threads"});
+}
+
 int BiaxialProtocol::run(const RunParameters &p, bool resume) const
 {
   if (resume)
@@ -163,9 +190,39 @@ int BiaxialProtocol::run(const RunParameters &p, bool resume) const
       for (unsigned w = 0; w < scene.walls.size(); ++w)
         own_wall[w] = scene.walls[w].friction, scene.walls[w].friction = b.preparation_friction;
       stepper.refresh_effects();
-      out.log() << "preparation: isotropic compaction with friction " << b.preparation_friction
-                << " (grains and walls)\n";
-      const auto prep = drv.run();
+      std::vector<StableState> prep;
+      bool                     read = false;
+      const std::string        prep_fp = preparation_fingerprint(p.fingerprint);
+      if (!b.preparation_file.empty() && std::filesystem::exists(b.preparation_file))
+        {
+          try
+            {
+              prep = read_checkpoint(b.preparation_file, prep_fp, stepper).states;
+              read = true;
+              out.log() << "preparation: the isotropic compaction with friction " << b.preparation_friction
+                        << " read from " << b.preparation_file << "\n";
+            }
+          catch (const InputError &e)
+            {
+              // Another preparation's file (or a damaged one) is not overwritten: it may be another
+              // sweep's. A clear stop instead.
+              throw InputError(p.file + ": subsection Biaxial, parameter 'Preparation file': " + e.what() +
+                               ". Delete the file to compact again, or give another path");
+            }
+        }
+      if (!read)
+        {
+          out.log() << "preparation: isotropic compaction with friction " << b.preparation_friction
+                    << " (grains and walls)\n";
+          prep = drv.run();
+          if (!b.preparation_file.empty() && !prep.empty() && prep.back().stable)
+            {
+              CompactionProgress done;
+              done.states = prep;
+              write_checkpoint(b.preparation_file, prep_fp, stepper, done);
+              out.log() << "preparation: written to " << b.preparation_file << "\n";
+            }
+        }
       scene.materials = own;
       for (unsigned w = 0; w < scene.walls.size(); ++w)
         scene.walls[w].friction = own_wall[w];

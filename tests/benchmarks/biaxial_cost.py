@@ -6,12 +6,23 @@ import json
 import os
 import sys
 
-ORDER = ["finer", "reference", "study", "seed2", "rate_x2", "step_x2", "strain_4pc", "rate_x2_step_x2", "rate_half",
-         "rate_half_step_x2", "step_half"]
-LABEL = {"reference": "I 5e-4, h/2 (reference)", "study": "I 1e-3, h, 6 % (the study)",
-         "seed2": "the study, another sample (Seed 2)", "rate_x2": "I 2e-3", "step_x2": "h x 2",
-         "strain_4pc": "final strain 4 %", "rate_x2_step_x2": "I 2e-3 and h x 2", "rate_half": "I 5e-4",
-         "rate_half_step_x2": "I 5e-4 and h x 2", "step_half": "h/2", "finer": "I 2.5e-4, h/2 (convergence of the reference)"}
+ORDER = ["I2.5e-4_h6e-4", "I5e-4_h6e-4", "I1e-3_h6e-4", "I1e-3_h1.2e-3", "I1e-3_h1.2e-3_seed2", "I5e-4_h1.2e-3",
+         "I2e-3_h1.2e-3", "I1e-3_h1.2e-3_4pc", "I5e-4_h2.4e-3", "I1e-3_h2.4e-3", "I2e-3_h2.4e-3"]
+REFERENCE = "I5e-4_h6e-4"
+
+
+def label(v):
+    parts = v.split("_")
+    text = f"I {parts[0][1:]}, h {parts[1][1:]}"
+    extra = {"seed2": ", another sample (Seed 2)", "4pc": ", to 4 % strain"}
+    text += "".join(extra[p] for p in parts[2:])
+    if v == REFERENCE:
+        text += " (reference)"
+    if v == "I2.5e-4_h6e-4":
+        text += " (convergence)"
+    if v == "I1e-3_h6e-4":
+        text += " (the study)"
+    return text
 
 
 def load(root, variant, mu):
@@ -25,7 +36,7 @@ def load(root, variant, mu):
 def main(root, frictions):
     for mu in frictions:
         runs = {v: load(root, v, mu) for v in ORDER}
-        ref = runs["reference"]
+        ref = runs[REFERENCE]
         print(f"\nmu = {mu}\n")
         print("| settings | steps | wall time, s | I max | peak phi, deg (difference) | residual phi, deg (difference) "
               "| dilatancy psi at peak, deg (difference) |")
@@ -36,12 +47,12 @@ def main(root, frictions):
                 continue
 
             def cell(value, ref_value):
-                if ref is None or v == "reference":
+                if ref is None or v == REFERENCE:
                     return f"{value:.2f}"
                 return f"{value:.2f} ({value - ref_value:+.2f})"
             peak, res = s["peak"], s["residual"]
             r = ref or s
-            print(f"| {LABEL[v]} | {s['steps']} | {s['wall_time']['total']:.0f} | {s['inertial_number_max']:.1e} "
+            print(f"| {label(v)} | {s['steps']} | {s['wall_time']['total']:.0f} | {s['inertial_number_max']:.1e} "
                   f"| {cell(peak['phi_deg'], r['peak']['phi_deg'])} | {cell(res['phi_deg'], r['residual']['phi_deg'])} "
                   f"| {cell(peak['psi_deg'], r['peak']['psi_deg'])} |")
     return 0

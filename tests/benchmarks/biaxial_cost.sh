@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # Accuracy against cost of the Jerves study's biaxial runs (issue #24; docs/accuracy_vs_cost.md,
 # "Biaxial compression of the Jerves study"): cases/jerves2021/biaxial.prm (1438 dense discs) at
-# mu = 0.5 and 0.01 with the knobs that cost time changed one at a time, against a reference run
-# at half the inertial number and half the time step (and a finer run at a quarter of the
-# inertial number, to show how far the reference is converged); a second sample (Seed = 2) at the
-# study's settings gives the sample-to-sample scatter the errors are to be read against.
+# mu = 0.5 and 0.01 with the inertial number I, the time step h and the final strain changed,
+# against a reference run at I = 5e-4, h = 6e-4 (and a finer run at I = 2.5e-4, to show how far
+# the reference is converged); a second sample (Seed = 2) gives the sample-to-sample scatter the
+# differences are to be read against.
 #   tests/benchmarks/biaxial_cost.sh [variants, default all] [frictions, default "0.5 0.01"]
 # Runs two at a time (the two frictions of a variant side by side, one core each), into
 # results/biaxial_cost/<variant>_mu<mu>/, then prints the markdown table (biaxial_cost.py).
@@ -12,20 +12,26 @@
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 cd "$here"
+# Every variant sets the strain rate and the time step itself (rate = I / (d sqrt(rho / p0)) =
+# I / 0.06; 0.01666 is the case's I = 1e-3, a hair below), so that the table does not move with
+# the case file; the names say I, h and what else differs.
+r25=0.004165; r5=0.00833; r1=0.01666; r2=0.03332
 declare -A sets=(
-  [reference]="Biaxial/Axial strain rate=0.00833;Time stepping/Time step=6e-4"
-  [study]=""
-  [seed2]="Sample/Seed=2"
-  [rate_x2]="Biaxial/Axial strain rate=0.03332"
-  [step_x2]="Time stepping/Time step=2.4e-3"
-  [strain_4pc]="Biaxial/Final axial strain=0.04"
-  [rate_x2_step_x2]="Biaxial/Axial strain rate=0.03332;Time stepping/Time step=2.4e-3"
-  [rate_half]="Biaxial/Axial strain rate=0.00833"
-  [rate_half_step_x2]="Biaxial/Axial strain rate=0.00833;Time stepping/Time step=2.4e-3"
-  [step_half]="Time stepping/Time step=6e-4"
-  [finer]="Biaxial/Axial strain rate=0.004165;Time stepping/Time step=6e-4"
+  [I5e-4_h6e-4]="Biaxial/Axial strain rate=$r5;Time stepping/Time step=6e-4"
+  [I2.5e-4_h6e-4]="Biaxial/Axial strain rate=$r25;Time stepping/Time step=6e-4"
+  [I1e-3_h6e-4]="Biaxial/Axial strain rate=$r1;Time stepping/Time step=6e-4"
+  [I1e-3_h1.2e-3]="Biaxial/Axial strain rate=$r1;Time stepping/Time step=1.2e-3"
+  [I1e-3_h1.2e-3_seed2]="Biaxial/Axial strain rate=$r1;Time stepping/Time step=1.2e-3;Sample/Seed=2"
+  [I1e-3_h1.2e-3_4pc]="Biaxial/Axial strain rate=$r1;Time stepping/Time step=1.2e-3;Biaxial/Final axial strain=0.04"
+  [I5e-4_h1.2e-3]="Biaxial/Axial strain rate=$r5;Time stepping/Time step=1.2e-3"
+  [I2e-3_h1.2e-3]="Biaxial/Axial strain rate=$r2;Time stepping/Time step=1.2e-3"
+  [I5e-4_h2.4e-3]="Biaxial/Axial strain rate=$r5;Time stepping/Time step=2.4e-3"
+  [I1e-3_h2.4e-3]="Biaxial/Axial strain rate=$r1;Time stepping/Time step=2.4e-3"
+  [I2e-3_h2.4e-3]="Biaxial/Axial strain rate=$r2;Time stepping/Time step=2.4e-3"
 )
-variants="${1:-study seed2 rate_x2 step_x2 strain_4pc rate_x2_step_x2 rate_half rate_half_step_x2 step_half reference finer}"
+all="I1e-3_h6e-4 I1e-3_h1.2e-3 I1e-3_h1.2e-3_seed2 I2e-3_h1.2e-3 I1e-3_h2.4e-3 I1e-3_h1.2e-3_4pc I2e-3_h2.4e-3"
+all="$all I5e-4_h1.2e-3 I5e-4_h2.4e-3 I5e-4_h6e-4 I2.5e-4_h6e-4"
+variants="${1:-$all}"
 frictions="${2:-0.5 0.01}"
 for v in $variants; do [ -n "${sets[$v]+x}" ] || { echo "$0: unknown variant '$v' (valid: ${!sets[*]})" >&2; exit 2; }; done
 [ -x build/softgrains ] || { echo "$0: build/softgrains missing: run scripts/setup.sh first" >&2; exit 1; }

@@ -18,6 +18,9 @@ struct BiaxialSettings
   /// sample is dense (the densest random packing the protocol reaches); the grains' own friction
   /// is switched on at p0 before the shear.
   double preparation_friction = -1.;
+  /// With preparation_friction >= 0: the stepper's state after that compaction, shared by the
+  /// runs of a friction sweep (read if written for the same preparation, else written). Empty: none.
+  std::string preparation_file;
 };
 
 class BiaxialProtocol : public Protocol
@@ -26,6 +29,9 @@ public:
   /// Subsection "Biaxial".
   static void declare_parameters(dealii::ParameterHandler &prm);
   static void parse_parameters(dealii::ParameterHandler &prm, RunParameters &p, bool selected);
+  /// The part of a case's fingerprint that the compaction at 'Preparation friction' depends on:
+  /// all but the grains' and walls' friction, the shear's parameters and the threads.
+  static std::string preparation_fingerprint(const std::string &fingerprint);
 
   std::string name() const override { return "biaxial"; }
   bool        resumable() const override { return false; }
