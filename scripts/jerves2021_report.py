@@ -124,11 +124,12 @@ def load(data):
             continue
         with open(os.path.join(path, "summary.json")) as f:
             s = json.load(f)
-        if not s.get("complete"):
+        if not s.get("complete") and not (m.group(3) and s.get("not_valid")):
             continue
         n, mu = int(m.group(1)), float(m.group(2))
         r = {"n": n, "mu": mu, "summary": s, "rows": read_columns(os.path.join(path, "biaxial.csv")),
              "bins": read_columns(os.path.join(path, "contacts_by_angle.csv"))}
+        r["locked"] = s.get("not_valid")
         r["peak"] = deg(s["peak"]["sin_phi"])
         r["pred"] = deg(s["contact_network_prediction"]["mean_sin_phi_lim"])
         r["residual"] = deg(s["residual"]["sin_phi"])
@@ -138,13 +139,17 @@ def load(data):
     return runs, fixed
 
 
-def fig9(runs, out):
+def fig9(runs, fixed, out):
     fig, ax = plt.subplots(figsize=(6, 4.2))
     for n, by_mu in sorted(runs.items()):
         mus = sorted(by_mu)
         line = ax.plot(mus, [by_mu[m]["peak"] for m in mus], "o-", ms=4, label=f"{n} discs: peak (simulation)")[0]
         ax.plot(mus, [by_mu[m]["pred"] for m in mus], "s--", ms=4, color=line.get_color(),
                 label=f"{n} discs: Eq. 12 (isotropic contact network)")
+        ok = sorted(m for m, r in fixed.get(n, {}).items() if not r["locked"])
+        if ok:
+            ax.plot(ok, [fixed[n][m]["peak"] for m in ok], "^:", ms=5, color=line.get_color(),
+                    label=f"{n} discs: peak, rotations fixed (others locked)")
     ax.set_xlabel(r"inter-particle friction $\mu$")
     ax.set_ylabel(r"peak friction angle $\Phi_{lim}$ [deg]")
     ax.grid(True, alpha=0.3)
@@ -190,6 +195,43 @@ def curves(by_mu, out):
     save(fig, out)
 
 
+def variant_ranges(runs):
+    """'name min to max' of Phi_pred(variant) - Phi_pred(ours) over every run with eq12_variants.json."""
+    diffs = {k: [] for k in VARIANTS if k not in ("as_read", "mu0")}
+    for by_mu in runs.values():
+        for r in by_mu.values():
+            v = r["variants"]
+            if v:
+                for k in diffs:
+                    diffs[k].append(deg(v["mean_sin_phi_lim"][k]) - deg(v["mean_sin_phi_lim"]["as_read"]))
+    return ", ".join(f"`{k}` {min(d):+.1f} to {max(d):+.1f}" for k, d in diffs.items() if d)
+
+
+def locked_list(fixed):
+    """' (N discs mu = ..: sigma1 = .. p0 at eps_a ..; ...)' for the locked runs, from their summaries."""
+    out = []
+    for n in sorted(fixed):
+        for mu in sorted(fixed[n]):
+            r = fixed[n][mu]
+            if r["locked"]:
+                m = re.search(r"axial strain ([0-9.e-]+): the mean stress reached sigma1 = ([0-9.e+]+) p0", r["locked"])
+                out.append(f"{n} discs, mu = {mu:g}" + (f": sigma1 = {float(m.group(2)):.0f} p0 at eps_a {float(m.group(1)):.4f}"
+                                                       if m else ""))
+    return " (" + "; ".join(out) + ")" if out else " (none of the runs here)"
+
+
+def both_sides(runs, fixed):
+    """One sentence with the numbers of the largest friction that has free, fixed and Eq. 12 values."""
+    for n in sorted(fixed):
+        common = [mu for mu in fixed[n] if mu in runs.get(n, {}) and not fixed[n][mu]["locked"]]
+        if common:
+            mu = max(common)
+            r, f = runs[n][mu], fixed[n][mu]
+            return (f" At mu = {mu:g} ({n} discs): free {r['peak']:.1f} deg, fixed {f['peak']:.1f} deg, Eq. 12"
+                    f" {r['pred']:.1f} deg.")
+    return ""
+
+
 def overshoot(runs, fixed, w):
     """The section on the readings of Eq. 8-12 and the runs with fixed rotations."""
     w("## Why Eq. 12 overshoots at high mu\n")
@@ -215,13 +257,20 @@ def overshoot(runs, fixed, w):
             r, v = by_mu[mu], by_mu[mu]["variants"]
             cells = [f"{deg(v['mean_sin_phi_lim'][k]):.1f}" + (f" ({v['rolling_nc3']})" if k == "nc3" else "")
                      for k in VARIANTS]
-            f = f"{fx[mu]['peak']:.1f}" if mu in fx else "-"
+            f = ("locked" if fx[mu]["locked"] else f"{fx[mu]['peak']:.1f}") if mu in fx else "-"
             w(f"| {mu:g} | {r['peak']:.1f} | {f} | " + " | ".join(cells) + " |")
         w("")
-    w("The simulated peak saturates because free discs roll: with `Sample/Grain rotations = fixed` (the same")
-    w("dense sample, the discs translate only, as the no-rolling assumption behind Rowe's Eq. 2 and the")
-    w("paper's sliding contacts), the column \"rotations fixed\" gives the peak of that material. The paper's")
-    w("Krabbenhoft contact dynamics let discs turn, so this is an explanation of our gap, not of theirs.\n")
+    w("- Change of each reading against ours, over all runs (deg): " + variant_ranges(runs) + ". None")
+    w("  closes the gap at high mu: the fabric's weighting and the sliding/rolling rule are not where it comes")
+    w("  from. Rolling everywhere (`mu0`) gives the geometric floor, the same for every mu.")
+    w("- \"rotations fixed\": the same case with `Sample/Grain rotations = fixed` (the discs translate only, the")
+    w("  no-rolling limit that Rowe's Eq. 2 assumes; the frictionless preparation does not depend on it, but the")
+    w("  run is another realisation of it). Free discs yield by rolling, and their peak saturates; discs that")
+    w("  cannot turn keep gaining strength with mu and end far above Eq. 12." + both_sides(runs, fixed))
+    w("  So Eq. 12, as we read it, lies between the rolling and the non-rolling material, and matches neither at")
+    w("  high mu; the paper's Krabbenhoft contact dynamics let discs turn, and the paper finds its error")
+    w("  negligible there. Dense samples that cannot turn may also lock: the run then stops NOT VALID (exit")
+    w("  code 3) with the rows written, and the table says \"locked\"" + locked_list(fixed) + ".\n")
 
 
 def report(data, docs):
@@ -231,7 +280,7 @@ def report(data, docs):
         return 1
     figs = os.path.join(docs, "jerves2021")
     os.makedirs(figs, exist_ok=True)
-    fig9(runs, os.path.join(figs, "fig9_peak_friction.png"))
+    fig9(runs, fixed, os.path.join(figs, "fig9_peak_friction.png"))
     largest = max(runs)
     if 0.5 in runs[largest]:
         fig7(runs[largest][0.5], os.path.join(figs, "fig7_phi_lim_vs_delta.png"))
@@ -243,8 +292,8 @@ def report(data, docs):
     w("Generated by `scripts/jerves2021_report.py` from `data/jerves2021/` (runs of `scripts/run_jerves2021.sh`,")
     w("case `cases/jerves2021/biaxial.prm`); do not edit by hand.\n")
     w("## Current results\n")
-    w("| discs | frictions run | average error of Eq. 12 | average mismatch | error, mu < 0.5 | error, mu >= 0.5 | paper: error (mismatch) |")
-    w("|---|---|---|---|---|---|---|")
+    w("| discs | frictions run | time step | average error of Eq. 12 | average mismatch | error, mu < 0.5 | error, mu >= 0.5 | paper: error (mismatch) |")
+    w("|---|---|---|---|---|---|---|---|")
     errors = {}
     for n, by_mu in sorted(runs.items()):
         e = [abs(r["pred"] - r["peak"]) / r["peak"] * 100. for r in by_mu.values()]
@@ -255,11 +304,14 @@ def report(data, docs):
         part = lambda keep: [abs(r["pred"] - r["peak"]) / r["peak"] * 100. for m, r in by_mu.items() if keep(m)]
         lo, hi = part(lambda m: m < 0.5), part(lambda m: m >= 0.5)
         cell = lambda e: f"{np.mean(e):.1f} % ({len(e)})" if e else "-"
-        w(f"| {n} | {len(by_mu)} of {len(PAPER_FRICTIONS)} | {errors[n][0]:.1f} % | {errors[n][1]:.1f} deg | {cell(lo)} | "
+        steps = ", ".join(f"{h:g}" for h in sorted({r["summary"]["time_step"] for r in by_mu.values()}))
+        w(f"| {n} | {len(by_mu)} of {len(PAPER_FRICTIONS)} | {steps} | {errors[n][0]:.1f} % | {errors[n][1]:.1f} deg | {cell(lo)} | "
           f"{cell(hi)} | {paper} |")
     w("")
     w("(n): the number of frictions in the average. The paper reports the error largest at small mu and")
-    w("negligible for mu >= 0.5; the per-run table below shows where ours lies.\n")
+    w("negligible for mu >= 0.5; the per-run table below shows where ours lies. Time step 6e-4 puts the peak")
+    w("within 0.5 deg of converged runs; 1.2e-3 puts it 1.2-2.1 deg higher at I = 1e-3 (measured on 1438 discs,")
+    w("docs/accuracy_vs_cost.md, \"Biaxial compression of the Jerves study\"): runs at 1.2e-3 are to be read so.\n")
     w("Error as the paper's: per friction |Phi_pred - Phi_peak| / Phi_peak with the angles in degrees, and the")
     w("mismatch |Phi_pred - Phi_peak|, averaged over the frictions run. Phi_peak is the highest sin(phi) of the")
     w("rows of `biaxial.csv` (the Love-Weber stress averaged over each output interval), Phi_pred the Eq. 12 mean")
@@ -268,8 +320,8 @@ def report(data, docs):
     w("![Fig. 9](jerves2021/fig9_peak_friction.png)\n")
     w("## Per run\n")
     w("| discs | mu | phi0 | Z*0 | peak sin phi | Phi_peak [deg] | at eps_a | Eq. 12 Phi_pred [deg] | error | "
-      "residual [deg] | sin psi at peak | inner contacts (rolling) | max I | wall [s] |")
-    w("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+      "residual [deg] | sin psi at peak | inner contacts (rolling) | max I | h | wall [s] |")
+    w("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for n, by_mu in sorted(runs.items()):
         for mu in sorted(by_mu):
             r = by_mu[mu]
@@ -281,7 +333,7 @@ def report(data, docs):
             w(f"| {n} | {mu:g} | {s['isotropic']['phi']:.4f} | {s['isotropic']['Z_star']:.2f} | "
               f"{s['peak']['sin_phi']:.3f} | {r['peak']:.1f} | {s['peak']['eps_a']:.4f}{' (end)' if at_end else ''} | {r['pred']:.1f} | {err:.0f} % | "
               f"{r['residual']:.1f} | {psi if psi is not None else float('nan'):.2f} | {c['inner_contacts']} ({c['rolling']}) | "
-              f"{s['inertial_number_max']:.1e} | {s['wall_time']['total']:.0f} |")
+              f"{s['inertial_number_max']:.1e} | {s['time_step']:g} | {s['wall_time']['total']:.0f} |")
     w("")
     w("(end): the highest row is the run's last; the stress may still rise beyond 'Final axial strain'.\n")
     w("## The set-up\n")
@@ -293,7 +345,7 @@ def report(data, docs):
     w("  paper's \"dense (dilative)\" packings), then the grain friction is switched on and the sample held at p0")
     w("  until stable again; the contact network of that state gives Eq. 12.")
     w(f"- Shear: bottom wall fixed, top wall at an axial strain rate giving an inertial number I = 1e-3, side walls")
-    w(f"  at p0; time step {any_run['time_step']:g}, rows every 0.25 % of axial strain. The paper used the")
+    w(f"  at p0; the time step of each run is in the tables, rows every 0.25 % of axial strain. The paper used the")
     w("  contact dynamics of Krabbenhoft et al. (k = 7.5e4, top wall velocity 7.5e-6, backward Euler); ours is")
     w("  Moreau-Jean NSCD with exact Signorini-Coulomb contacts (no stiffness).")
     sources = {}

@@ -11,6 +11,9 @@
 # data/jerves2021/n<N>_mu<mu>/ (a few kB, in git), from
 # which scripts/jerves2021_report.py writes the report. Complete runs are skipped (delete the
 # folder to run one again); biaxial runs take no checkpoints, so an interrupted run starts over.
+# The frictions of a size share one frictionless compaction (Biaxial/Preparation file:
+# results/jerves2021/n<N>[_fixed].preparation, written by the first runs, read by the others, which
+# then repeat step for step what they would have computed; about half of each run's steps).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 paper_frictions="0.01 0.05 0.1 0.2 0.3 0.4 0.5 0.6 0.7 0.8 0.9 1"
@@ -32,6 +35,8 @@ mkdir -p "$here/results"
 "$here/scripts/setup.sh" > "$here/results/setup.log" 2>&1 || { cat "$here/results/setup.log"; exit 1; }
 cd "$here"
 complete() { [ -f "$1/summary.json" ] && grep -q '"complete": true' "$1/summary.json"; }
+# A run that ended NOT VALID (a locked sample, exit code 3) is a finding too: archived, not rerun.
+not_valid() { [ -f "$1/summary.json" ] && grep -q '"not_valid":' "$1/summary.json"; }
 archive() {
   local from="$1" to="data/jerves2021/$(basename "$1")" f
   mkdir -p "$to"
@@ -47,20 +52,25 @@ run_one() {
   local n="${1% *}" mu="${1#* }" name out rc=0 t0
   name="n${n}_mu${mu}${suffix}"
   out="results/jerves2021/$name"
-  if complete "data/jerves2021/$name"; then echo "jerves2021: data/jerves2021/$name is complete, skipped"; return 0; fi
-  if ! complete "$out"; then
+  if complete "data/jerves2021/$name" || not_valid "data/jerves2021/$name"; then
+    echo "jerves2021: data/jerves2021/$name is complete, skipped"; return 0
+  fi
+  if ! complete "$out" && ! not_valid "$out"; then
     echo "jerves2021: running N = $n, mu = $mu -> $out"
     mkdir -p "$out"
     echo "$(date -u +%FT%TZ) $(build/softgrains --version | cut -d' ' -f2-), $(nproc) cores" > "$out/provenance.txt"
     t0="$(date +%s)"
     build/softgrains cases/jerves2021/biaxial.prm --set "Sample/Number of grains=$n" --set "Materials/Grain friction=$mu" \
-      --set "Sample/Grain rotations=$rotations" --set "Output/Directory=$out" > /dev/null || rc=$?
-    if [ "$rc" -ne 0 ]; then echo "jerves2021: N = $n, mu = $mu FAILED (exit code $rc; see $out/log)"; return 1; fi
+      --set "Sample/Grain rotations=$rotations" --set "Biaxial/Preparation file=$PWD/results/jerves2021/n${n}${suffix}.preparation" \
+      --set "Output/Directory=$out" > /dev/null || rc=$?
+    if [ "$rc" -eq 3 ] && not_valid "$out"; then
+      echo "jerves2021: N = $n, mu = $mu NOT VALID (see $out/log): archived as such"
+    elif [ "$rc" -ne 0 ]; then echo "jerves2021: N = $n, mu = $mu FAILED (exit code $rc; see $out/log)"; return 1; fi
     echo "jerves2021: N = $n, mu = $mu done in $(( $(date +%s) - t0 )) s"
   fi
   archive "$out"
 }
-export -f complete archive run_one
+export -f complete not_valid archive run_one
 status=0
 for n in $sizes; do for mu in $frictions; do echo "$n $mu"; done; done | xargs -P "$jobs" -I{} bash -c 'run_one "{}"' || status=$?
 /usr/bin/python3 scripts/jerves2021_report.py data/jerves2021
