@@ -24,6 +24,7 @@
 #include <boost/property_tree/ptree.hpp>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -63,10 +64,13 @@ boost::property_tree::ptree run_biaxial(double mu, const std::string &preparatio
   unsigned      lines = 0;
   for (std::string l; std::getline(csv, l);)
     ++lines;
-  EXPECT_EQ(lines, 1u + 17u) << "header + rows at eps_a = 0, 0.005, ..., 0.08";
+  if (rotations == "free")
+    EXPECT_EQ(lines, 1u + 17u) << "header + rows at eps_a = 0, 0.005, ..., 0.08";
+  else
+    EXPECT_LT(lines, 1u + 17u) << "a locked sample stops at its first locked row";
   std::printf("biaxial mu = %.1f (preparation %s, rotations %s): isotropic phi %.4f, peak sin(phi) %.4f at eps_a %.3f, residual %.4f, sin(psi) at the peak %.3f\n",
               mu, preparation.c_str(), rotations.c_str(), s.get<double>("isotropic.phi"), s.get<double>("peak.sin_phi"), s.get<double>("peak.eps_a"),
-              s.get<double>("residual.sin_phi"), s.get<double>("peak.sin_psi"));
+              s.get<double>("residual.sin_phi", NAN), s.get<double>("peak.sin_psi", NAN)); // null: NaN
   EXPECT_NEAR(s.get<double>("isotropic.P_sigma_over_P"), 1., 0.01);
   if (rotations == "free")
     EXPECT_LE(s.get<double>("inertial_number_max"), 1.5e-3);
@@ -96,9 +100,11 @@ TEST(Biaxial, DenseDiscsThatCannotTurnLockAndTheRunSaysSo)
 {
   // Discs that cannot turn (Sample/Grain rotations = fixed) lose rolling, the mechanism that
   // lets free discs yield: the dense 150-disc sample at mu = 0.5 locks against the kinematic top
-  // wall (measured: sigma_yy up to 2000 p0, sin phi 0.84 between the locks, and above 1 where
-  // the Love-Weber tensor of grains out of moment balance has sigma2 < 0). The rows are written,
-  // but the run is no result: exit code 3, summary.json complete = false with the reason.
+  // wall (measured, run to the end: sigma_yy up to 2000 p0, sin phi 0.84 between the locks, and
+  // above 1 where the Love-Weber tensor of grains out of moment balance has sigma2 < 0; the first
+  // locked row, at 0.5 % strain, has sin phi 0.998 and sigma_yy 870 p0). The rows are written,
+  // but the run is no result: it stops at the first locked row, exit code 3, summary.json
+  // complete = false with the reason.
   const auto free_discs = run_biaxial(0.5, "0"), fixed = run_biaxial(0.5, "0", "fixed");
   EXPECT_NEAR(fixed.get<double>("isotropic.phi"), free_discs.get<double>("isotropic.phi"), 1e-3)
     << "frictionless preparation: no torque on a disc, rotations do not matter";

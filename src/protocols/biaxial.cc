@@ -125,6 +125,9 @@ struct BiaxialRow
   double        inertial = 0.;                   ///< rate d sqrt(rho / p)
 };
 
+/// A row of a locked sample: sin(phi) above any granular material's, or a principal value <= 0.
+bool locked_row(const BiaxialRow &r) { return !(r.s2 > 0.) || r.sin_phi > kLockedSinPhi; }
+
 const char *header = "eps_a,eps_lat,eps_v,time,step,sigma_xx,sigma_yy,sigma_xy,sigma1,sigma2,p,q,q_over_p,sin_phi,"
                      "phi_deg,sin_phi_instant,sigma_top_wall,sigma_side_walls,packing_fraction,Z,Z_star,rattler_fraction,"
                      "sliding_fraction,inertial_number,kinetic_energy";
@@ -341,6 +344,11 @@ int BiaxialProtocol::run(const RunParameters &p, bool resume) const
         {
           measure(eps_a);
           next += b.output_interval;
+          if (locked_row(rows.back()))
+            {
+              out.log() << "the sample locked at axial strain " << eps_a << ": the shear stops (NOT VALID)\n";
+              break;
+            }
         }
       if (eps_a >= b.final_strain - 1e-12 * b.output_interval)
         break;
@@ -358,7 +366,7 @@ int BiaxialProtocol::run(const RunParameters &p, bool resume) const
   // not in moment balance). The rows are written, but the run is no result (exit code 3).
   std::string locked;
   for (const BiaxialRow &r : rows)
-    if (!(r.s2 > 0.) || r.sin_phi > kLockedSinPhi)
+    if (locked_row(r))
       {
         locked = "the sample locked at axial strain " + num(r.eps_a) + ": the mean stress reached sigma1 = " +
                  num(r.s1 / P0) + " p0 with sigma2 = " + num(r.s2 / P0) + " p0 (sin phi " + num(r.sin_phi) +
@@ -380,7 +388,7 @@ int BiaxialProtocol::run(const RunParameters &p, bool resume) const
   for (const BiaxialRow &r : rows)
     if (r.eps_a >= 0.75 * b.final_strain)
       residual += r.sin_phi, ++n_res;
-  residual /= std::max(1u, n_res);
+  residual = n_res > 0 ? residual / n_res : NAN; // none when a locked run stopped early
   // The slope by least squares over the five rows around the peak (a two-row difference is as
   // noisy as the stick-slip of a small sample).
   const unsigned ka = k_peak > 1 ? k_peak - 2 : 0, kb = std::min<unsigned>(rows.size() - 1, ka + 4);
