@@ -24,6 +24,8 @@
 #include <boost/property_tree/ptree.hpp>
 #include <gtest/gtest.h>
 
+#include "file_text.h"
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -35,25 +37,46 @@ namespace fs = std::filesystem;
 
 namespace
 {
-boost::property_tree::ptree run_biaxial(double mu, const std::string &preparation = "grains", const std::string &rotations = "free")
+/// The tests' biaxial case: n polydisperse disks (s = 0.2) compacted to p0/E = 1e-4 (KE tolerance
+/// 1e-5), sheared at rate 1 to final_strain with a row every 0.5 %, in a fresh folder dir; its
+/// parameters, read as a user's .prm would be.
+struct BiaxialCase
 {
-  const fs::path dir =
-    fs::temp_directory_path() / ("softgrains_test_biaxial_" + std::to_string(mu) + "_" + preparation + "_" + rotations);
+  double      mu          = 0.;
+  std::string preparation = "grains"; ///< Biaxial/Preparation friction
+  std::string rotations   = "free";   ///< Sample/Grain rotations
+  double      final_strain = 0.08;
+  unsigned    n            = 150;
+  std::string preparation_file;       ///< Biaxial/Preparation file (empty: none)
+};
+
+RunParameters biaxial_case(const fs::path &dir, const BiaxialCase &c)
+{
   fs::remove_all(dir);
   fs::create_directories(dir);
   const std::string prm = (dir / "case.prm").string();
   std::ofstream(prm) << "set Driver = biaxial\n"
-                     << "subsection Sample\n set Number of grains = 150\n set Size dispersion = 0.2\n"
-                     << " set Grain rotations = " << rotations << "\n end\n"
-                     << "subsection Materials\n set Grain friction = " << mu << "\n end\n"
+                     << "subsection Sample\n set Number of grains = " << c.n << "\n set Size dispersion = 0.2\n"
+                     << " set Grain rotations = " << c.rotations << "\n end\n"
+                     << "subsection Materials\n set Grain friction = " << c.mu << "\n end\n"
                      << "subsection Compaction\n set Hold window = 200\n set Ramp steps = 300\n"
                      << " set Kinetic energy tolerance = 1e-5\n end\n"
                      << "subsection Biaxial\n set Confining pressure = 1e-4\n set Axial strain rate = 1\n"
-                     << " set Final axial strain = 0.08\n set Output interval = 0.005\n"
-                     << " set Preparation friction = " << preparation << "\n end\n"
+                     << " set Final axial strain = " << c.final_strain << "\n set Output interval = 0.005\n"
+                     << " set Preparation friction = " << c.preparation << "\n"
+                     << " set Preparation file = " << c.preparation_file << "\n end\n"
                      << "subsection Output\n set Directory = " << (dir / "run").string()
                      << "\n set Snapshots = false\n set Plots = false\n set Progress interval = 0\n end\n";
-  const RunParameters p = read_parameters(prm);
+  return read_parameters(prm);
+}
+
+boost::property_tree::ptree run_biaxial(double mu, const std::string &preparation = "grains", const std::string &rotations = "free")
+{
+  const fs::path dir =
+    fs::temp_directory_path() / ("softgrains_test_biaxial_" + std::to_string(mu) + "_" + preparation + "_" + rotations);
+  BiaxialCase c;
+  c.mu = mu, c.preparation = preparation, c.rotations = rotations;
+  const RunParameters p = biaxial_case(dir, c);
   if (rotations == "free")
     EXPECT_EQ(run_case(p), 0);
   else
@@ -121,30 +144,11 @@ namespace
 fs::path run_with_preparation_file(const std::string &tag, double mu, const fs::path &prep, unsigned n = 150)
 {
   const fs::path dir = fs::temp_directory_path() / ("softgrains_test_biaxial_prepfile_" + tag);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  const std::string prm = (dir / "case.prm").string();
-  std::ofstream(prm) << "set Driver = biaxial\n"
-                     << "subsection Sample\n set Number of grains = " << n << "\n set Size dispersion = 0.2\n end\n"
-                     << "subsection Materials\n set Grain friction = " << mu << "\n end\n"
-                     << "subsection Compaction\n set Hold window = 200\n set Ramp steps = 300\n"
-                     << " set Kinetic energy tolerance = 1e-5\n end\n"
-                     << "subsection Biaxial\n set Confining pressure = 1e-4\n set Axial strain rate = 1\n"
-                     << " set Final axial strain = 0.02\n set Output interval = 0.005\n"
-                     << " set Preparation friction = 0\n set Preparation file = " << prep.string() << "\n end\n"
-                     << "subsection Output\n set Directory = " << (dir / "run").string()
-                     << "\n set Snapshots = false\n set Plots = false\n set Progress interval = 0\n end\n";
-  const RunParameters p = read_parameters(prm);
+  BiaxialCase    c;
+  c.mu = mu, c.preparation = "0", c.final_strain = 0.02, c.n = n, c.preparation_file = prep.string();
+  const RunParameters p = biaxial_case(dir, c);
   EXPECT_EQ(run_case(p), 0);
   return dir / "run";
-}
-
-std::string read_all(const fs::path &f)
-{
-  std::ifstream      in(f);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 } // namespace
 
@@ -159,15 +163,15 @@ TEST(Biaxial, PreparationFileIsSharedAndExact)
   fs::remove(prep);
   const fs::path a = run_with_preparation_file("write", 0.5, prep);
   ASSERT_TRUE(fs::exists(prep));
-  EXPECT_NE(read_all(a / "log").find("preparation: written to"), std::string::npos);
+  EXPECT_NE(file_text(a / "log").find("preparation: written to"), std::string::npos);
   const fs::path b = run_with_preparation_file("read", 0.5, prep);
-  EXPECT_NE(read_all(b / "log").find("read from"), std::string::npos);
-  EXPECT_EQ(read_all(b / "log").find("isotropic compaction with friction 0 (grains and walls)"), std::string::npos)
+  EXPECT_NE(file_text(b / "log").find("read from"), std::string::npos);
+  EXPECT_EQ(file_text(b / "log").find("isotropic compaction with friction 0 (grains and walls)"), std::string::npos)
     << "the run that reads the file does not compact";
-  EXPECT_EQ(read_all(a / "biaxial.csv"), read_all(b / "biaxial.csv"));
+  EXPECT_EQ(file_text(a / "biaxial.csv"), file_text(b / "biaxial.csv"));
   const fs::path c = run_with_preparation_file("other_mu", 0.2, prep);
-  EXPECT_NE(read_all(c / "log").find("read from"), std::string::npos);
-  EXPECT_NE(read_all(a / "biaxial.csv"), read_all(c / "biaxial.csv")) << "another friction, another shear";
+  EXPECT_NE(file_text(c / "log").find("read from"), std::string::npos);
+  EXPECT_NE(file_text(a / "biaxial.csv"), file_text(c / "biaxial.csv")) << "another friction, another shear";
   const auto before = fs::last_write_time(prep);
   try
     {

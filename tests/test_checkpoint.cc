@@ -14,6 +14,8 @@
 #include <softgrains/io/parameters.h>
 
 #include <gtest/gtest.h>
+
+#include "file_text.h"
 #include <omp.h>
 
 #include <filesystem>
@@ -220,13 +222,7 @@ TEST(Checkpoint, BadCheckpointsStopWithAMessage)
       EXPECT_NE(m.find("Grain friction = 0.2"), std::string::npos);
     }
 
-  std::string bytes;
-  {
-    std::ifstream     in(path, std::ios::binary);
-    std::stringstream b;
-    b << in.rdbuf();
-    bytes = b.str();
-  }
+  const std::string bytes = file_text(path);
   std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes.substr(0, bytes.size() / 2);
   EXPECT_THROW(
     {
@@ -311,12 +307,7 @@ TEST(Checkpoint, ResumedRunReadsTheRigidPreparation)
   ASSERT_EQ(run_case(p), 0);
   const std::string prep = preparation_path(dir.string());
   ASSERT_TRUE(std::filesystem::exists(prep));
-  const auto read = [](const std::filesystem::path &f) {
-    std::ifstream     in(f, std::ios::binary);
-    std::stringstream b;
-    b << in.rdbuf();
-    return b.str();
-  };
+  const auto read = file_text;
   const std::string first_csv = read(dir / "compaction.csv");
 
   DiskSample sample = initial_sample(p), prepared = sample;

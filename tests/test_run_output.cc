@@ -12,6 +12,8 @@
 #include <boost/property_tree/json_parser.hpp>
 #include <boost/property_tree/ptree.hpp>
 #include <gtest/gtest.h>
+
+#include "file_text.h"
 #include <hdf5.h>
 
 #include <algorithm>
@@ -36,13 +38,6 @@ hsize_t rows(const std::string &file, const char *set)
   H5Dclose(d);
   H5Fclose(f);
   return dims[0];
-}
-std::string slurp(const std::string &f)
-{
-  std::ifstream     in(f);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 } // namespace
 
@@ -74,7 +69,7 @@ TEST(RunOutput, FolderIsCompleteAndConsistent)
     ++n;
   EXPECT_EQ(n, 1u + 2u) << "header + one row per level";
 
-  const std::string json = slurp((run / "summary.json").string());
+  const std::string json = file_text((run / "summary.json").string());
   EXPECT_NE(json.find("\"complete\": true"), std::string::npos);
   EXPECT_NE(json.find("\"n_grains\": 80"), std::string::npos);
   // It is valid JSON, and "settings" lists the case's non-default parameters (how it was made).
@@ -94,7 +89,7 @@ TEST(RunOutput, FolderIsCompleteAndConsistent)
       EXPECT_EQ(rows((run / snap).string(), "/walls/lines"), 4u);
       EXPECT_GT(rows((run / snap).string(), "/contacts/lines"), 80u) << "a compacted sample has > N contacts";
     }
-  const std::string pvd = slurp((run / "snapshots.pvd").string());
+  const std::string pvd = file_text((run / "snapshots.pvd").string());
   for (const char *block : {"grains", "contacts", "walls"})
     EXPECT_NE(pvd.find(std::string("file=\"snapshots/snapshot_0001_") + block + ".vtu\""), std::string::npos) << block;
   for (const char *f : {"snapshots/snapshot_0001_grains.vtu", "snapshots/snapshot_0001_contacts.vtu"})
@@ -120,7 +115,7 @@ TEST(RunOutput, SnapshotIndexNamesOnlyTheFilesPresent)
     w.write(s, {}, {}, 1e-5, 1e-5);
     w.save_state(state);
   }
-  const std::string both = slurp((dir / "snapshots.pvd").string());
+  const std::string both = file_text((dir / "snapshots.pvd").string());
   EXPECT_NE(both.find("snapshots/snapshot_0000_grains.vtu"), std::string::npos);
   EXPECT_NE(both.find("snapshots/snapshot_0001_grains.vtu"), std::string::npos);
   fs::remove(dir / "snapshots/snapshot_0000.h5"); // deleted by the user before the resume
@@ -128,7 +123,7 @@ TEST(RunOutput, SnapshotIndexNamesOnlyTheFilesPresent)
   BinaryIn       in(state.bytes(), "test");
   resumed.load_state(in);
   resumed.write(s, {}, {}, 1e-5, 2e-5);
-  const std::string index = slurp((dir / "snapshots.pvd").string());
+  const std::string index = file_text((dir / "snapshots.pvd").string());
   EXPECT_EQ(index.find("snapshot_0000_"), std::string::npos);
   EXPECT_NE(index.find("snapshots/snapshot_0001_grains.vtu"), std::string::npos);
   EXPECT_NE(index.find("snapshots/snapshot_0002_grains.vtu"), std::string::npos);

@@ -325,11 +325,17 @@ int BiaxialProtocol::run(const RunParameters &p, bool resume) const
                   r.eps_a, r.eps_v, r.sin_phi, r.obs.phi, r.obs.Z_star, r.obs.sliding_fraction, r.inertial, r.step);
     out.log() << line;
   };
+  // A sample that locks: rigid grains with no mechanism to yield (dense discs that cannot turn)
+  // hold the kinematic top wall with whatever force it takes, and the averaged stress is then no
+  // frictional state: sin(phi) near 1, or a principal value <= 0 (the Love-Weber tensor of grains
+  // not in moment balance). The shear stops at that row; the rows are written, but the run is no
+  // result (exit code 3).
   measure(0.);
+  bool locked = locked_row(rows.back());
   const unsigned long max_steps =
     (unsigned long)(2. * b.final_strain / (b.strain_rate * p.time.h)) + 1000; // the top wall is kinematic
   double next = b.output_interval;
-  for (unsigned long k = 0;; ++k)
+  for (unsigned long k = 0; !locked; ++k)
     {
       drv.box(lo, hi);
       scene.walls[1].force = scene.walls[3].force = P0 * (hi.y() - lo.y());
@@ -344,7 +350,7 @@ int BiaxialProtocol::run(const RunParameters &p, bool resume) const
         {
           measure(eps_a);
           next += b.output_interval;
-          if (locked_row(rows.back()))
+          if ((locked = locked_row(rows.back())))
             {
               out.log() << "the sample locked at axial strain " << eps_a << ": the shear stops (NOT VALID)\n";
               break;
@@ -360,22 +366,17 @@ int BiaxialProtocol::run(const RunParameters &p, bool resume) const
                           false);
     }
 
-  // A sample that locks: rigid grains with no mechanism to yield (dense discs that cannot turn)
-  // hold the kinematic top wall with whatever force it takes, and the averaged stress is then no
-  // frictional state: sin(phi) near 1, or a principal value <= 0 (the Love-Weber tensor of grains
-  // not in moment balance). The rows are written, but the run is no result (exit code 3).
-  std::string locked;
-  for (const BiaxialRow &r : rows)
-    if (locked_row(r))
-      {
-        locked = "the sample locked at axial strain " + num(r.eps_a) + ": the mean stress reached sigma1 = " +
-                 num(r.s1 / P0) + " p0 with sigma2 = " + num(r.s2 / P0) + " p0 (sin phi " + num(r.sin_phi) +
-                 " > " + num(kLockedSinPhi) +
-                 " or sigma2 <= 0): the rigid grains find no mechanism to yield against the kinematic top wall" +
-                 (p.fixed_rotations ? " (with 'Grain rotations = fixed' dense discs cannot roll)" : "") +
-                 "; the peak friction angle is not a frictional strength here";
-        break;
-      }
+  std::string not_valid;
+  if (locked)
+    {
+      const BiaxialRow &r = rows.back();
+      not_valid = "the sample locked at axial strain " + num(r.eps_a) + ": the mean stress reached sigma1 = " +
+                  num(r.s1 / P0) + " p0 with sigma2 = " + num(r.s2 / P0) + " p0 (sin phi " + num(r.sin_phi) + " > " +
+                  num(kLockedSinPhi) +
+                  " or sigma2 <= 0): the rigid grains find no mechanism to yield against the kinematic top wall" +
+                  (p.fixed_rotations ? " (with 'Grain rotations = fixed' dense discs cannot roll)" : "") +
+                  "; the peak friction angle is not a frictional strength here";
+    }
 
   // Peak and residual (mean over the last quarter of the strain) friction; dilatancy at the peak,
   // sin psi = -d eps_v / d gamma with gamma = eps_a - eps_lat.
@@ -409,9 +410,9 @@ int BiaxialProtocol::run(const RunParameters &p, bool resume) const
   Json   o;
   o["parameter_file"] = p.file;
   o["driver"]         = "biaxial";
-  o["complete"]       = locked.empty();
-  if (!locked.empty())
-    o["not_valid"] = locked;
+  o["complete"]       = !locked;
+  if (locked)
+    o["not_valid"] = not_valid;
   o["source"]         = source_version();
   o["grain_model"]    = p.deformable ? "deformable" : "rigid";
   o["machine"]        = machine_description();
@@ -454,8 +455,8 @@ int BiaxialProtocol::run(const RunParameters &p, bool resume) const
   out.plot("plot_biaxial.py", "biaxial.png");
   out.log() << "results: " << out.directory() << "/biaxial.csv, summary.json" << (p.snapshots ? ", snapshots.pvd (ParaView)" : "")
             << "\n";
-  if (!locked.empty())
-    throw NumericalError("biaxial: NOT VALID: " + locked);
+  if (locked)
+    throw NumericalError("biaxial: NOT VALID: " + not_valid);
   return 0;
 }
 } // namespace softgrains
