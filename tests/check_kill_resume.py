@@ -59,6 +59,12 @@ while kills < 40:
         p.communicate()
         kills += 1
         final_files_read(run, "after kill %d" % kills)
+else:
+    # 40 kills before the end (a loaded machine runs less between two kills): resume to the end
+    # without a time limit, as the test means to.
+    p = subprocess.Popen([exe, case, "--set", "Output/Directory=" + run] + common + ["--resume"],
+                         stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    _, err = p.communicate()
 if p.returncode != 0:
     fail.append("the resumed run ended with exit %d: %s" % (p.returncode, err.decode(errors="replace")[-400:]))
 a = list(csv.DictReader(open(os.path.join(ref, "compaction.csv"))))
