@@ -26,6 +26,7 @@
 
 #include "file_text.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -48,6 +49,10 @@ struct BiaxialCase
   double      final_strain = 0.08;
   unsigned    n            = 150;
   std::string preparation_file;       ///< Biaxial/Preparation file (empty: none)
+  /// Deformable grains (disk_q20, nearly incompressible, from a rigid preparation), 1e-5 s steps
+  /// and the deformable tests' contact tolerances; confining pressure p0/E.
+  bool        deformable   = false;
+  double      confining    = 1e-4;
 };
 
 RunParameters biaxial_case(const fs::path &dir, const BiaxialCase &c)
@@ -56,12 +61,17 @@ RunParameters biaxial_case(const fs::path &dir, const BiaxialCase &c)
   fs::create_directories(dir);
   const std::string prm = (dir / "case.prm").string();
   std::ofstream(prm) << "set Driver = biaxial\n"
+                     << (c.deformable ? "set Grain model = deformable\n"
+                                        "subsection Deformable grains\n set Mesh = " SOFTGRAINS_SOURCE_DIR "/meshes/disk_q20.msh\n end\n"
+                                        "subsection Time stepping\n set Time step = 1e-5\n set Alert distance = 0.02\n end\n"
+                                        "subsection Contact solver\n set Tolerance = 1e-5\n set Maximum norm tolerance = 1e-4\n end\n"
+                                      : "")
                      << "subsection Sample\n set Number of grains = " << c.n << "\n set Size dispersion = 0.2\n"
                      << " set Grain rotations = " << c.rotations << "\n end\n"
                      << "subsection Materials\n set Grain friction = " << c.mu << "\n end\n"
-                     << "subsection Compaction\n set Hold window = 200\n set Ramp steps = 300\n"
-                     << " set Kinetic energy tolerance = 1e-5\n end\n"
-                     << "subsection Biaxial\n set Confining pressure = 1e-4\n set Axial strain rate = 1\n"
+                     << "subsection Compaction\n set Hold window = 200\n set Ramp steps = " << (c.deformable ? 200 : 300)
+                     << "\n set Kinetic energy tolerance = 1e-5\n" << (c.deformable ? " set Preparation = rigid\n" : "") << " end\n"
+                     << "subsection Biaxial\n set Confining pressure = " << c.confining << "\n set Axial strain rate = 1\n"
                      << " set Final axial strain = " << c.final_strain << "\n set Output interval = 0.005\n"
                      << " set Preparation friction = " << c.preparation << "\n"
                      << " set Preparation file = " << c.preparation_file << "\n end\n"
@@ -184,4 +194,85 @@ TEST(Biaxial, PreparationFileIsSharedAndExact)
       EXPECT_NE(std::string(e.what()).find("Number of grains"), std::string::npos) << e.what();
     }
   EXPECT_EQ(fs::last_write_time(prep), before);
+}
+
+TEST(Biaxial, DeformableGrainsDenseFrictionalDilateAndShareTheirPreparation)
+{
+  // 80 deformable grains (disk_q20, neo-Hookean, nu = 0.4999) at p0/E = 1e-3, compacted frictionless
+  // from a rigid preparation at the same friction, then sheared to 4 % at I ~ 3e-4. References:
+  //   - the preparation is the same state whatever the grains' friction (a frictionless
+  //     compaction, rigid preparation included: before 2026-12-22 the rigid one ran at the grains'
+  //     friction, and 30 grains at mu = 0 and 0.5 started from phi 0.770 and 0.794): the run that
+  //     reads the file starts from the writer's packing fraction to the settling of the hold (1e-4);
+  //   - the checkpoint restores deformable grains exactly: a reading run at the writer's friction
+  //     repeats its rows to the last digit (a 1 % run: its rows are the writer's first three);
+  //   - the servo keeps the lateral stress: the side walls carry p0 within 2 % at every row (the
+  //     wall force is set to p0 H before each step; what differs is the grains' inertia);
+  //   - dense grains with friction (mu = 0.5) are stronger than frictionless ones and dilate at the
+  //     peak, as rigid discs do (measured: peak sin phi 0.61 against 0.25, sin psi 0.37; another
+  //     sample, Seed 5: 0.63 against 0.32, sin psi 0.38);
+  //     the polygonal q20 grains, frictionless, still reach sin phi ~0.3 (angular shapes
+  //     interlock: frictionless polygons have a macroscopic friction, e.g. Azema et al. 2007).
+  const fs::path prep = fs::temp_directory_path() / "softgrains_test_biaxial_deformable_prep.state";
+  fs::remove(prep);
+  auto run = [&](const std::string &tag, double mu, double strain) {
+    const fs::path dir = fs::temp_directory_path() / ("softgrains_test_biaxial_deformable_" + tag);
+    BiaxialCase    c;
+    c.mu = mu, c.preparation = "0", c.final_strain = strain, c.n = 80, c.preparation_file = prep.string();
+    c.deformable = true, c.confining = 1e-3;
+    EXPECT_EQ(run_case(biaxial_case(dir, c)), 0);
+    boost::property_tree::ptree s;
+    boost::property_tree::read_json((dir / "run" / "summary.json").string(), s);
+    return std::make_pair(dir / "run", s);
+  };
+  const auto [a_dir, a] = run("write", 0.5, 0.04);
+  const auto [b_dir, b] = run("read", 0.5, 0.01);
+  const auto [c_dir, c] = run("frictionless", 0., 0.04);
+  EXPECT_NE(file_text(a_dir / "log").find("preparation: written to"), std::string::npos);
+  EXPECT_NE(file_text(b_dir / "log").find("read from"), std::string::npos);
+  EXPECT_NE(file_text(c_dir / "log").find("read from"), std::string::npos);
+  {
+    std::istringstream       wa(file_text(a_dir / "biaxial.csv")), rb(file_text(b_dir / "biaxial.csv"));
+    std::vector<std::string> la, lb;
+    for (std::string l; std::getline(wa, l);)
+      la.push_back(l);
+    for (std::string l; std::getline(rb, l);)
+      lb.push_back(l);
+    ASSERT_EQ(la.size(), 1u + 9u);
+    ASSERT_EQ(lb.size(), 1u + 3u);
+    for (unsigned k = 0; k < lb.size(); ++k)
+      EXPECT_EQ(la[k], lb[k]) << "row " << k;
+  }
+  const double P0 = a.get<double>("confining_pressure");
+  for (const auto &[dir, s] : {std::make_pair(a_dir, a), std::make_pair(c_dir, c)})
+    {
+      EXPECT_EQ(s.get<std::string>("grain_model"), "deformable");
+      EXPECT_TRUE(s.get<bool>("complete"));
+      EXPECT_NEAR(s.get<double>("isotropic.P_sigma_over_P"), 1., 0.01);
+      EXPECT_LE(s.get<double>("inertial_number_max"), 1e-3);
+      EXPECT_EQ(s.get<unsigned>("shear_contact_solve.steps_at_sweep_cap"), 0u);
+      std::istringstream csv(file_text(dir / "biaxial.csv"));
+      std::string        line;
+      std::getline(csv, line);
+      std::vector<std::string> head;
+      for (std::stringstream h(line); std::getline(h, line, ',');)
+        head.push_back(line);
+      const long side = std::find(head.begin(), head.end(), "sigma_side_walls") - head.begin();
+      ASSERT_LT(side, long(head.size()));
+      while (std::getline(csv, line))
+        {
+          std::vector<std::string> f;
+          for (std::stringstream r(line); std::getline(r, line, ',');)
+            f.push_back(line);
+          EXPECT_NEAR(std::stod(f[side]) / P0, 1., 0.02) << dir << " row at eps_a " << f[0];
+        }
+    }
+  std::printf("deformable biaxial: isotropic phi %.5f / %.5f; peak sin(phi) mu 0.5: %.4f at %.3f (sin psi %.3f), "
+              "frictionless: %.4f at %.3f\n",
+              a.get<double>("isotropic.phi"), c.get<double>("isotropic.phi"), a.get<double>("peak.sin_phi"),
+              a.get<double>("peak.eps_a"), a.get<double>("peak.sin_psi"), c.get<double>("peak.sin_phi"),
+              c.get<double>("peak.eps_a"));
+  EXPECT_NEAR(a.get<double>("isotropic.phi"), c.get<double>("isotropic.phi"), 1e-4);
+  EXPECT_GT(a.get<double>("peak.sin_phi"), c.get<double>("peak.sin_phi") + 0.15);
+  EXPECT_GT(a.get<double>("peak.sin_psi"), 0.);
 }

@@ -49,9 +49,12 @@ void BiaxialProtocol::declare_parameters(ParameterHandler &prm)
   prm.declare_entry("Preparation file", "", Patterns::Anything(),
                     "With a number for 'Preparation friction': a file for the state the compaction at that friction "
                     "ends in (before the materials' friction is switched on). Read when it was written for the same "
-                    "preparation (every parameter but the grains' and walls' friction, the shear's and Threads), "
+                    "preparation (every parameter but the grains' and walls' friction, the shear's, the contact solver's "
+                    "Tolerance, Maximum norm tolerance and Maximum sweeps, and Threads), "
                     "when it does not exist the compaction runs and writes it (atomically): the runs of a friction "
-                    "sweep compact once and each continues step for step as if it had compacted itself. A file of "
+                    "sweep compact once and each continues step for step as if it had compacted itself. A run that "
+                    "reads it with other contact solver tolerances shears the same isotropic state with its own "
+                    "(they apply to its shear only: accuracy against cost from one sample). A file of "
                     "another preparation is an input error (it is not overwritten). Empty: none. Relative paths "
                     "are relative to the .prm file's folder.");
   prm.leave_subsection();
@@ -123,6 +126,10 @@ struct BiaxialRow
   double        sin_phi_instant = 0.;           ///< of obs.sigma
   double        sigma_top = 0., sigma_side = 0.; ///< wall forces over the side they load, Pa
   double        inertial = 0.;                   ///< rate d sqrt(rho / p)
+  /// The contact solve since the previous row: mean sweeps per step, steps stopped at
+  /// 'Maximum sweeps' (not converged to the tolerances).
+  double        sweeps_per_step = 0.;
+  unsigned long capped_steps    = 0;
 };
 
 /// A row of a locked sample: sin(phi) above any granular material's, or a principal value <= 0.
@@ -130,7 +137,7 @@ bool locked_row(const BiaxialRow &r) { return !(r.s2 > 0.) || r.sin_phi > kLocke
 
 const char *header = "eps_a,eps_lat,eps_v,time,step,sigma_xx,sigma_yy,sigma_xy,sigma1,sigma2,p,q,q_over_p,sin_phi,"
                      "phi_deg,sin_phi_instant,sigma_top_wall,sigma_side_walls,packing_fraction,Z,Z_star,rattler_fraction,"
-                     "sliding_fraction,inertial_number,kinetic_energy";
+                     "sliding_fraction,inertial_number,kinetic_energy,sweeps_per_step,steps_at_sweep_cap";
 
 std::string csv(const std::vector<BiaxialRow> &rows)
 {
@@ -144,7 +151,7 @@ std::string csv(const std::vector<BiaxialRow> &rows)
       << num(r.sigma_top) << ","
       << num(r.sigma_side) << "," << num(r.obs.phi) << "," << num(r.obs.Z) << "," << num(r.obs.Z_star) << ","
       << num(r.obs.rattler_fraction) << "," << num(r.obs.sliding_fraction) << "," << num(r.inertial) << ","
-      << num(r.obs.kinetic_energy) << "\n";
+      << num(r.obs.kinetic_energy) << "," << num(r.sweeps_per_step) << "," << r.capped_steps << "\n";
   return o.str();
 }
 } // namespace
@@ -152,12 +159,17 @@ std::string csv(const std::vector<BiaxialRow> &rows)
 std::string BiaxialProtocol::preparation_fingerprint(const std::string &fingerprint)
 {
   // What the compaction at 'Preparation friction' does not read: it sets every contact's
-  // friction itself, and the shear and the thread count come after it (or change nothing).
+  // friction itself, and the shear and the thread count come after it (or change nothing). The
+  // contact solver's tolerances and sweep cap shape the compaction too, but a file written at one
+  // tolerance is the isotropic state that runs at another shear from (the shear's accuracy
+  // against cost measured on one sample, without the sample-to-sample scatter).
   return fingerprint_without(fingerprint, {"Materials/Grain friction", "Materials/Material friction",
                                            "Materials/Friction mixing rule", "Materials/Friction table",
                                            "Materials/Wall friction", "Biaxial/Axial strain rate",
                                            "Biaxial/Final axial strain", "Biaxial/Output interval",
-                                           "Biaxial/Preparation file", "Threads"});
+                                           "Biaxial/Preparation file", "Contact solver/Tolerance",
+                                           "Contact solver/Maximum norm tolerance", "Contact solver/Maximum sweeps",
+                                           "Threads"});
 }
 
 int BiaxialProtocol::run(const RunParameters &p, bool resume) const
@@ -175,7 +187,18 @@ int BiaxialProtocol::run(const RunParameters &p, bool resume) const
   const DiskSample sample = initial_sample(p);
   RunOutput        out(p);
   install_interrupt_handlers();
-  Scene            scene = prepared_scene(iso, sample, out.log());
+  // Deformable grains start from a rigid preparation: for a dense sample it compacts at the
+  // preparation friction too (the fingerprint of a Preparation file leaves the grain friction out).
+  RunParameters rigid_prep = iso;
+  if (b.preparation_friction >= 0.)
+    {
+      for (Material &m : rigid_prep.materials)
+        m.friction = b.preparation_friction;
+      rigid_prep.friction_table.clear();
+      rigid_prep.wall_friction = b.preparation_friction;
+    }
+  Scene scene = p.deformable && p.rigid_preparation ? build_scene(iso, prepare_rigid(rigid_prep, sample, out.log()))
+                                                    : build_scene(iso, sample);
   MoreauJean       stepper(scene, p.time, p.contact_solver, p.newton);
   out.log() << "softgrains " << source_version() << ": " << p.file << "\n  biaxial: " << scene.n_grains() << " rigid grains, "
             << scene.deformable.size() << " deformable grains; isotropic compaction to p0/E = " << b.confining_over_E
@@ -294,6 +317,9 @@ int BiaxialProtocol::run(const RunParameters &p, bool resume) const
   ObservableSettings      every_step = p.observables; // for the mean stress: no Voronoi cells every step
   every_step.voronoi                 = false;
   unsigned long           n_sum     = 0;
+  const unsigned long     steps_before = stepper.steps(), sweeps_before = stepper.total_sweeps(),
+                          capped_before = stepper.capped_steps();
+  unsigned long           row_steps = stepper.steps(), row_sweeps = stepper.total_sweeps(), row_capped = stepper.capped_steps();
   auto measure = [&](double eps_a) {
     drv.box(lo, hi);
     BiaxialRow r;
@@ -317,12 +343,18 @@ int BiaxialProtocol::run(const RunParameters &p, bool resume) const
     r.sigma_top  = f[2] / (hi.x() - lo.x());
     r.sigma_side = 0.5 * (f[1] + f[3]) / (hi.y() - lo.y());
     r.inertial   = b.strain_rate * p.sample.mean_diameter * std::sqrt(rho / std::max(r.p, 1e-300));
+    if (stepper.steps() > row_steps)
+      r.sweeps_per_step = double(stepper.total_sweeps() - row_sweeps) / double(stepper.steps() - row_steps);
+    r.capped_steps = stepper.capped_steps() - row_capped;
+    row_steps = stepper.steps(), row_sweeps = stepper.total_sweeps(), row_capped = stepper.capped_steps();
     rows.push_back(r);
     out.write("biaxial.csv", csv(rows));
     out.snapshot(scene, stepper);
     char line[240];
-    std::snprintf(line, sizeof line, "eps_a %.4f  eps_v %+.5f  q/p %.4f  phi %.5f  Z* %.3f  sliding %.3f  I %.2e  step %lu\n",
-                  r.eps_a, r.eps_v, r.sin_phi, r.obs.phi, r.obs.Z_star, r.obs.sliding_fraction, r.inertial, r.step);
+    std::snprintf(line, sizeof line,
+                  "eps_a %.4f  eps_v %+.5f  q/p %.4f  phi %.5f  Z* %.3f  sliding %.3f  I %.2e  step %lu  sweeps/step %.0f%s\n",
+                  r.eps_a, r.eps_v, r.sin_phi, r.obs.phi, r.obs.Z_star, r.obs.sliding_fraction, r.inertial, r.step,
+                  r.sweeps_per_step, r.capped_steps > 0 ? ("  at the sweep cap: " + std::to_string(r.capped_steps)).c_str() : "");
     out.log() << line;
   };
   // A sample that locks: rigid grains with no mechanism to yield (dense discs that cannot turn)
@@ -424,6 +456,12 @@ int BiaxialProtocol::run(const RunParameters &p, bool resume) const
   o["time_step"]      = p.time.h;
   o["steps"]          = stepper.steps();
   o["step_cuts"]      = stepper.step_cuts();
+  const unsigned long shear_steps = stepper.steps() - steps_before;
+  o["shear_contact_solve"] = {{"steps", shear_steps},
+                              {"sweeps_per_step", value(shear_steps > 0 ? double(stepper.total_sweeps() - sweeps_before) / shear_steps : NAN)},
+                              {"steps_at_sweep_cap", stepper.capped_steps() - capped_before},
+                              {"method", p.contact_solver->name()},
+                              {"tolerance", p.contact_solver->tolerance()}};
   o["isotropic"]      = {{"phi", iso_state.obs.phi}, {"Z_star", iso_state.obs.Z_star}, {"P_sigma_over_P", iso_state.obs.P_sigma / P0},
                          {"width", W0}, {"height", H0}};
   o["inertial_number_max"] = value(std::max_element(rows.begin(), rows.end(), [](const BiaxialRow &x, const BiaxialRow &y) {
@@ -451,6 +489,11 @@ int BiaxialProtocol::run(const RunParameters &p, bool resume) const
                 "dilatancy sin(psi) %.3f at the peak\n",
                 stepper.steps(), wall, rows[k_peak].sin_phi, deg(rows[k_peak].sin_phi), rows[k_peak].eps_a, residual,
                 deg(residual), sin_psi);
+  out.log() << line;
+  std::snprintf(line, sizeof line, "  shear contact solve (%s): %.0f sweeps per step, %lu of %lu steps at 'Maximum sweeps'\n",
+                p.contact_solver->name().c_str(),
+                shear_steps > 0 ? double(stepper.total_sweeps() - sweeps_before) / shear_steps : 0., stepper.capped_steps() - capped_before,
+                shear_steps);
   out.log() << line;
   out.plot("plot_biaxial.py", "biaxial.png");
   out.log() << "results: " << out.directory() << "/biaxial.csv, summary.json" << (p.snapshots ? ", snapshots.pvd (ParaView)" : "")

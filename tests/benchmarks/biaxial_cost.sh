@@ -5,7 +5,10 @@
 # against a reference run at I = 5e-4, h = 6e-4 (and a finer run at I = 2.5e-4, to show how far
 # the reference is converged); a second sample (Seed = 2) gives the sample-to-sample scatter the
 # differences are to be read against.
-#   tests/benchmarks/biaxial_cost.sh [variants, default all] [frictions, default "0.5 0.01"]
+# The tolerance variants (*_tol*) shear one isotropic state (Biaxial/Preparation file
+# results/biaxial_cost/n1438.preparation, written by the first of them) with the contact solver's
+# tolerances and sweep cap changed, against a reference at 2.5e-5 / 2.5e-4 without the cap.
+#   tests/benchmarks/biaxial_cost.sh [variants, default all; "tolerances" for the tolerance ones] [frictions, default "0.5 0.01"]
 # Runs two at a time (the two frictions of a variant side by side, one core each), into
 # results/biaxial_cost/<variant>_mu<mu>/, then prints the markdown table (biaxial_cost.py).
 # A variant whose summary.json is complete is not run again (delete its folder to rerun).
@@ -16,6 +19,7 @@ cd "$here"
 # I / 0.06; 0.01666 is the case's I = 1e-3, a hair below), so that the table does not move with
 # the case file; the names say I, h and what else differs.
 r25=0.004165; r5=0.00833; r1=0.01666; r2=0.03332
+prep="Biaxial/Preparation file=$here/results/biaxial_cost/n1438.preparation"
 declare -A sets=(
   [I5e-4_h6e-4]="Biaxial/Axial strain rate=$r5;Time stepping/Time step=6e-4"
   [I2.5e-4_h6e-4]="Biaxial/Axial strain rate=$r25;Time stepping/Time step=6e-4"
@@ -28,10 +32,19 @@ declare -A sets=(
   [I5e-4_h2.4e-3]="Biaxial/Axial strain rate=$r5;Time stepping/Time step=2.4e-3"
   [I1e-3_h2.4e-3]="Biaxial/Axial strain rate=$r1;Time stepping/Time step=2.4e-3"
   [I2e-3_h2.4e-3]="Biaxial/Axial strain rate=$r2;Time stepping/Time step=2.4e-3"
+  # The contact solver's tolerances (quadratic / maximum norm) and sweep cap, on one isotropic
+  # state: the study's settings, all reading the preparation file the first one writes.
+  [I1e-3_h6e-4_tol1e-4]="Biaxial/Axial strain rate=$r1;Time stepping/Time step=6e-4;$prep"
+  [I1e-3_h6e-4_tol2.5e-5_cap3e4]="Biaxial/Axial strain rate=$r1;Time stepping/Time step=6e-4;$prep;Contact solver/Tolerance=2.5e-5;Contact solver/Maximum norm tolerance=2.5e-4;Contact solver/Maximum sweeps=30000"
+  [I1e-3_h6e-4_tol1e-4_cap3e4]="Biaxial/Axial strain rate=$r1;Time stepping/Time step=6e-4;$prep;Contact solver/Maximum sweeps=30000"
+  [I1e-3_h6e-4_tol1e-3]="Biaxial/Axial strain rate=$r1;Time stepping/Time step=6e-4;$prep;Contact solver/Tolerance=1e-3;Contact solver/Maximum norm tolerance=1e-2"
+  [I1e-3_h6e-4_tol1e-2]="Biaxial/Axial strain rate=$r1;Time stepping/Time step=6e-4;$prep;Contact solver/Tolerance=1e-2;Contact solver/Maximum norm tolerance=1e-1"
 )
+tolerances="I1e-3_h6e-4_tol1e-4 I1e-3_h6e-4_tol2.5e-5_cap3e4 I1e-3_h6e-4_tol1e-4_cap3e4 I1e-3_h6e-4_tol1e-3 I1e-3_h6e-4_tol1e-2"
 all="I1e-3_h6e-4 I1e-3_h1.2e-3 I1e-3_h1.2e-3_seed2 I2e-3_h1.2e-3 I1e-3_h2.4e-3 I1e-3_h1.2e-3_4pc I2e-3_h2.4e-3"
-all="$all I5e-4_h1.2e-3 I5e-4_h2.4e-3 I5e-4_h6e-4 I2.5e-4_h6e-4"
+all="$all I5e-4_h1.2e-3 I5e-4_h2.4e-3 I5e-4_h6e-4 I2.5e-4_h6e-4 $tolerances"
 variants="${1:-$all}"
+[ "$variants" = tolerances ] && variants="$tolerances"
 frictions="${2:-0.5 0.01}"
 for v in $variants; do [ -n "${sets[$v]+x}" ] || { echo "$0: unknown variant '$v' (valid: ${!sets[*]})" >&2; exit 2; }; done
 [ -x build/softgrains ] || { echo "$0: build/softgrains missing: run scripts/setup.sh first" >&2; exit 1; }
