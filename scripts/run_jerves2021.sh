@@ -52,9 +52,8 @@ run_one() {
   local n="${1% *}" mu="${1#* }" name out rc=0 t0
   name="n${n}_mu${mu}${suffix}"
   out="results/jerves2021/$name"
-  if complete "data/jerves2021/$name" || not_valid "data/jerves2021/$name"; then
-    echo "jerves2021: data/jerves2021/$name is complete, skipped"; return 0
-  fi
+  if complete "data/jerves2021/$name"; then echo "jerves2021: data/jerves2021/$name is complete, skipped"; return 0; fi
+  if not_valid "data/jerves2021/$name"; then echo "jerves2021: data/jerves2021/$name is archived NOT VALID, skipped"; return 0; fi
   if ! complete "$out" && ! not_valid "$out"; then
     echo "jerves2021: running N = $n, mu = $mu -> $out"
     mkdir -p "$out"
@@ -64,9 +63,9 @@ run_one() {
       --set "Sample/Grain rotations=$rotations" --set "Biaxial/Preparation file=$PWD/results/jerves2021/n${n}${suffix}.preparation" \
       --set "Output/Directory=$out" > /dev/null || rc=$?
     if [ "$rc" -eq 3 ] && not_valid "$out"; then
-      echo "jerves2021: N = $n, mu = $mu NOT VALID (see $out/log): archived as such"
-    elif [ "$rc" -ne 0 ]; then echo "jerves2021: N = $n, mu = $mu FAILED (exit code $rc; see $out/log)"; return 1; fi
-    echo "jerves2021: N = $n, mu = $mu done in $(( $(date +%s) - t0 )) s"
+      echo "jerves2021: N = $n, mu = $mu NOT VALID after $(( $(date +%s) - t0 )) s (see $out/log): archived as such"
+    elif [ "$rc" -ne 0 ]; then echo "jerves2021: N = $n, mu = $mu FAILED (exit code $rc; see $out/log)"; return 1
+    else echo "jerves2021: N = $n, mu = $mu done in $(( $(date +%s) - t0 )) s"; fi
   fi
   archive "$out"
 }
