@@ -25,21 +25,13 @@ import sys
 
 import numpy as np
 
-from plot_common import plt, read_columns, save, write_text
+from plot_common import plt, read_columns, save, tolerance, write_text
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 # ../shared/reference/README.md, seed 004: average error of Eq. 12 against the simulated peak.
 PAPER_ERROR = {5752: (6.14, 1.1), 2876: (6.49, None), 1438: (5.80, None)}
 PAPER_FRICTIONS = [0.01, 0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0]
 
-
-
-def tolerance(summary):
-    """The run's NLGS tolerance (Contact solver/Tolerance; the default 1e-4 is not in `settings`)."""
-    for x in summary.get("settings", []):
-        if x.startswith("Contact solver/Tolerance ="):
-            return float(x.split("=")[1])
-    return 1e-4
 
 def reduce_contacts(src, dst):
     bins = {}

@@ -33,6 +33,14 @@ def read_columns(path):
     return {k: [float(r[k]) if r[k] != "" else float("nan") for r in rows] for k in rows[0]}
 
 
+def tolerance(summary):
+    """A run summary's NLGS tolerance (Contact solver/Tolerance; the default 1e-4 is not in `settings`)."""
+    for x in summary.get("settings", []):
+        if x.startswith("Contact solver/Tolerance ="):
+            return float(x.split("=")[1])
+    return 1e-4
+
+
 def cli(main, doc):
     """The scripts' command line: one argument, RUN_DIR; otherwise print the usage (doc)."""
     if len(sys.argv) != 2:
