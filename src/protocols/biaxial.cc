@@ -132,6 +132,21 @@ struct BiaxialRow
   unsigned long capped_steps    = 0;
 };
 
+/// The stepper's contact-solve counters, and their change between two moments (a row, the shear).
+struct SolveCounters
+{
+  unsigned long steps = 0, sweeps = 0, capped = 0;
+  SolveCounters() = default;
+  explicit SolveCounters(const MoreauJean &m) : steps(m.steps()), sweeps(m.total_sweeps()), capped(m.capped_steps()) {}
+  SolveCounters operator-(const SolveCounters &o) const
+  {
+    SolveCounters d;
+    d.steps = steps - o.steps, d.sweeps = sweeps - o.sweeps, d.capped = capped - o.capped;
+    return d;
+  }
+  double sweeps_per_step() const { return steps > 0 ? double(sweeps) / double(steps) : 0.; }
+};
+
 /// A row of a locked sample: sin(phi) above any granular material's, or a principal value <= 0.
 bool locked_row(const BiaxialRow &r) { return !(r.s2 > 0.) || r.sin_phi > kLockedSinPhi; }
 
@@ -189,16 +204,20 @@ int BiaxialProtocol::run(const RunParameters &p, bool resume) const
   install_interrupt_handlers();
   // Deformable grains start from a rigid preparation: for a dense sample it compacts at the
   // preparation friction too (the fingerprint of a Preparation file leaves the grain friction out).
-  RunParameters rigid_prep = iso;
-  if (b.preparation_friction >= 0.)
-    {
-      for (Material &m : rigid_prep.materials)
-        m.friction = b.preparation_friction;
-      rigid_prep.friction_table.clear();
-      rigid_prep.wall_friction = b.preparation_friction;
-    }
-  Scene scene = p.deformable && p.rigid_preparation ? build_scene(iso, prepare_rigid(rigid_prep, sample, out.log()))
-                                                    : build_scene(iso, sample);
+  auto at_preparation_friction = [&] {
+    RunParameters r = iso;
+    if (b.preparation_friction >= 0.)
+      {
+        for (Material &m : r.materials)
+          m.friction = b.preparation_friction;
+        r.friction_table.clear();
+        r.wall_friction = b.preparation_friction;
+      }
+    return r;
+  };
+  Scene scene = p.deformable && p.rigid_preparation
+                  ? build_scene(iso, prepare_rigid(at_preparation_friction(), sample, out.log()))
+                  : build_scene(iso, sample);
   MoreauJean       stepper(scene, p.time, p.contact_solver, p.newton);
   out.log() << "softgrains " << source_version() << ": " << p.file << "\n  biaxial: " << scene.n_grains() << " rigid grains, "
             << scene.deformable.size() << " deformable grains; isotropic compaction to p0/E = " << b.confining_over_E
@@ -317,9 +336,8 @@ int BiaxialProtocol::run(const RunParameters &p, bool resume) const
   ObservableSettings      every_step = p.observables; // for the mean stress: no Voronoi cells every step
   every_step.voronoi                 = false;
   unsigned long           n_sum     = 0;
-  const unsigned long     steps_before = stepper.steps(), sweeps_before = stepper.total_sweeps(),
-                          capped_before = stepper.capped_steps();
-  unsigned long           row_steps = stepper.steps(), row_sweeps = stepper.total_sweeps(), row_capped = stepper.capped_steps();
+  const SolveCounters     shear_start(stepper);
+  SolveCounters           row_start(stepper);
   auto measure = [&](double eps_a) {
     drv.box(lo, hi);
     BiaxialRow r;
@@ -343,10 +361,10 @@ int BiaxialProtocol::run(const RunParameters &p, bool resume) const
     r.sigma_top  = f[2] / (hi.x() - lo.x());
     r.sigma_side = 0.5 * (f[1] + f[3]) / (hi.y() - lo.y());
     r.inertial   = b.strain_rate * p.sample.mean_diameter * std::sqrt(rho / std::max(r.p, 1e-300));
-    if (stepper.steps() > row_steps)
-      r.sweeps_per_step = double(stepper.total_sweeps() - row_sweeps) / double(stepper.steps() - row_steps);
-    r.capped_steps = stepper.capped_steps() - row_capped;
-    row_steps = stepper.steps(), row_sweeps = stepper.total_sweeps(), row_capped = stepper.capped_steps();
+    const SolveCounters since_row = SolveCounters(stepper) - row_start;
+    r.sweeps_per_step = since_row.sweeps_per_step();
+    r.capped_steps    = since_row.capped;
+    row_start         = SolveCounters(stepper);
     rows.push_back(r);
     out.write("biaxial.csv", csv(rows));
     out.snapshot(scene, stepper);
@@ -456,10 +474,10 @@ int BiaxialProtocol::run(const RunParameters &p, bool resume) const
   o["time_step"]      = p.time.h;
   o["steps"]          = stepper.steps();
   o["step_cuts"]      = stepper.step_cuts();
-  const unsigned long shear_steps = stepper.steps() - steps_before;
-  o["shear_contact_solve"] = {{"steps", shear_steps},
-                              {"sweeps_per_step", value(shear_steps > 0 ? double(stepper.total_sweeps() - sweeps_before) / shear_steps : NAN)},
-                              {"steps_at_sweep_cap", stepper.capped_steps() - capped_before},
+  const SolveCounters shear = SolveCounters(stepper) - shear_start;
+  o["shear_contact_solve"] = {{"steps", shear.steps},
+                              {"sweeps_per_step", value(shear.steps > 0 ? shear.sweeps_per_step() : NAN)},
+                              {"steps_at_sweep_cap", shear.capped},
                               {"method", p.contact_solver->name()},
                               {"tolerance", p.contact_solver->tolerance()}};
   o["isotropic"]      = {{"phi", iso_state.obs.phi}, {"Z_star", iso_state.obs.Z_star}, {"P_sigma_over_P", iso_state.obs.P_sigma / P0},
@@ -491,9 +509,7 @@ int BiaxialProtocol::run(const RunParameters &p, bool resume) const
                 deg(residual), sin_psi);
   out.log() << line;
   std::snprintf(line, sizeof line, "  shear contact solve (%s): %.0f sweeps per step, %lu of %lu steps at 'Maximum sweeps'\n",
-                p.contact_solver->name().c_str(),
-                shear_steps > 0 ? double(stepper.total_sweeps() - sweeps_before) / shear_steps : 0., stepper.capped_steps() - capped_before,
-                shear_steps);
+                p.contact_solver->name().c_str(), shear.sweeps_per_step(), shear.capped, shear.steps);
   out.log() << line;
   out.plot("plot_biaxial.py", "biaxial.png");
   out.log() << "results: " << out.directory() << "/biaxial.csv, summary.json" << (p.snapshots ? ", snapshots.pvd (ParaView)" : "")
