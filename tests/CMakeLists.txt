@@ -89,6 +89,7 @@ bad_set(unloading_above "Compaction/Unloading levels=1e-3" "subsection Compactio
 bad_set(unloading_text "Compaction/Unloading levels=1e-5, low" "subsection Compaction, parameter 'Unloading levels': 'low' is not a number")
 bad_set(cycles_alone "Compaction/Cycles=2" "subsection Compaction, parameter 'Cycles': needs 'Unloading levels'")
 bad_set(preparation_friction "Biaxial/Preparation friction=-1" "subsection Biaxial, parameter 'Preparation friction': must be 'grains' or one number >= 0")
+bad_set(isotropic_tolerance "Biaxial/Isotropic tolerance=0" "subsection Biaxial, parameter 'Isotropic tolerance': must be 'contact solver' or one number > 0")
 bad_set(rotations_deformable "Sample/Grain rotations=fixed" "subsection Sample, parameter 'Grain rotations': 'fixed' is for rigid disks only")
 bad_set(subsection "Time step=3" "--set 'Time step=3': the top level has no parameter 'Time step'; it is a parameter of subsection Time stepping")
 

@@ -53,6 +53,8 @@ struct BiaxialCase
   /// and the deformable tests' contact tolerances; confining pressure p0/E.
   bool        deformable   = false;
   double      confining    = 1e-4;
+  std::string tolerance;               ///< Contact solver/Tolerance of a rigid case (empty: the default)
+  std::string isotropic_tolerance = "contact solver"; ///< Biaxial/Isotropic tolerance
 };
 
 RunParameters biaxial_case(const fs::path &dir, const BiaxialCase &c)
@@ -66,6 +68,10 @@ RunParameters biaxial_case(const fs::path &dir, const BiaxialCase &c)
                                         "subsection Time stepping\n set Time step = 1e-5\n set Alert distance = 0.02\n end\n"
                                         "subsection Contact solver\n set Tolerance = 1e-5\n set Maximum norm tolerance = 1e-4\n end\n"
                                       : "")
+                     << (!c.deformable && !c.tolerance.empty()
+                           ? "subsection Contact solver\n set Tolerance = " + c.tolerance + "\n set Maximum norm tolerance = " +
+                               std::to_string(10. * std::stod(c.tolerance)) + "\n end\n"
+                           : std::string())
                      << "subsection Sample\n set Number of grains = " << c.n << "\n set Size dispersion = 0.2\n"
                      << " set Grain rotations = " << c.rotations << "\n end\n"
                      << "subsection Materials\n set Grain friction = " << c.mu << "\n end\n"
@@ -74,7 +80,8 @@ RunParameters biaxial_case(const fs::path &dir, const BiaxialCase &c)
                      << "subsection Biaxial\n set Confining pressure = " << c.confining << "\n set Axial strain rate = 1\n"
                      << " set Final axial strain = " << c.final_strain << "\n set Output interval = 0.005\n"
                      << " set Preparation friction = " << c.preparation << "\n"
-                     << " set Preparation file = " << c.preparation_file << "\n end\n"
+                     << " set Preparation file = " << c.preparation_file << "\n"
+                     << " set Isotropic tolerance = " << c.isotropic_tolerance << "\n end\n"
                      << "subsection Output\n set Directory = " << (dir / "run").string()
                      << "\n set Snapshots = false\n set Plots = false\n set Progress interval = 0\n end\n";
   return read_parameters(prm);
@@ -194,6 +201,48 @@ TEST(Biaxial, PreparationFileIsSharedAndExact)
       EXPECT_NE(std::string(e.what()).find("Number of grains"), std::string::npos) << e.what();
     }
   EXPECT_EQ(fs::last_write_time(prep), before);
+}
+
+TEST(Biaxial, IsotropicToleranceHoldsTightShearsLoose)
+{
+  // 'Isotropic tolerance' solves the compaction and the hold at p0 after friction-on at its own
+  // tolerance, the shear at the Contact solver's. Two runs from one Preparation file (150 discs,
+  // mu = 0.5): the solver at 1e-4 throughout, and the solver at 1e-2 with the isotropic stages at
+  // 1e-4. Their isotropic states are the same state step for step (the first row of biaxial.csv,
+  // the state before the shear, to the last digit); the shears differ, and the loose one costs
+  // fewer sweeps per step (measured: 32 against 735 per shear step).
+  const fs::path prep = fs::temp_directory_path() / "softgrains_test_biaxial_isotol.state";
+  fs::remove(prep);
+  auto run = [&](const std::string &tag, const std::string &tol, const std::string &iso) {
+    const fs::path dir = fs::temp_directory_path() / ("softgrains_test_biaxial_isotol_" + tag);
+    BiaxialCase    c;
+    c.mu = 0.5, c.preparation = "0", c.final_strain = 0.02, c.preparation_file = prep.string();
+    c.tolerance = tol, c.isotropic_tolerance = iso;
+    EXPECT_EQ(run_case(biaxial_case(dir, c)), 0);
+    boost::property_tree::ptree s;
+    boost::property_tree::read_json((dir / "run" / "summary.json").string(), s);
+    return std::make_pair(dir / "run", s);
+  };
+  const auto [tight, st] = run("tight", "1e-4", "contact solver");
+  const auto [loose, sl] = run("loose", "1e-2", "1e-4");
+  auto row = [](const fs::path &d, unsigned k) {
+    std::istringstream in(file_text(d / "biaxial.csv"));
+    std::string        l;
+    for (unsigned i = 0; i <= k + 1 && std::getline(in, l); ++i)
+      ;
+    return l;
+  };
+  EXPECT_EQ(row(tight, 0), row(loose, 0)) << "the same isotropic state";
+  EXPECT_NE(row(tight, 4), row(loose, 4)) << "another shear";
+  EXPECT_DOUBLE_EQ(sl.get<double>("isotropic.contact_solver_tolerance"), 1e-4);
+  EXPECT_DOUBLE_EQ(sl.get<double>("shear_contact_solve.tolerance"), 1e-2);
+  EXPECT_DOUBLE_EQ(st.get<double>("isotropic.contact_solver_tolerance"), 1e-4);
+  EXPECT_EQ(sl.get<unsigned long>("steps") - sl.get<unsigned long>("shear_contact_solve.steps"),
+            st.get<unsigned long>("steps") - st.get<unsigned long>("shear_contact_solve.steps"))
+    << "the same hold";
+  EXPECT_LT(sl.get<double>("shear_contact_solve.sweeps_per_step"), 0.5 * st.get<double>("shear_contact_solve.sweeps_per_step"));
+  std::printf("shear sweeps per step: %.0f at 1e-4, %.0f at 1e-2\n", st.get<double>("shear_contact_solve.sweeps_per_step"),
+              sl.get<double>("shear_contact_solve.sweeps_per_step"));
 }
 
 TEST(Biaxial, DeformableGrainsDenseFrictionalDilateAndShareTheirPreparation)

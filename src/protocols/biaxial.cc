@@ -57,6 +57,13 @@ void BiaxialProtocol::declare_parameters(ParameterHandler &prm)
                     "(they apply to its shear only: accuracy against cost from one sample). A file of "
                     "another preparation is an input error (it is not overwritten). Empty: none. Relative paths "
                     "are relative to the .prm file's folder.");
+  prm.declare_entry("Isotropic tolerance", "contact solver", Patterns::Anything(),
+                    "The contact solver's 'Tolerance' for the isotropic compaction and the hold at p0 after the "
+                    "friction is switched on (its 'Maximum norm tolerance' scaled by the same factor): 'contact "
+                    "solver' (the subsection's own, as the shear) or a number > 0. The holds' stress balance (the "
+                    "Love-Weber mean stress within 'Stress balance tolerance' of p0) needs converged impulses: a "
+                    "shear at a loose tolerance can start from a state held at a tight one. Left out of a "
+                    "Preparation file's fingerprint, like the solver's tolerances.");
   prm.leave_subsection();
 }
 
@@ -69,7 +76,18 @@ void BiaxialProtocol::parse_parameters(ParameterHandler &prm, RunParameters &p, 
   p.biaxial.output_interval  = prm.get_double("Output interval");
   const std::string prep     = prm.get("Preparation friction");
   p.biaxial.preparation_file = prm.get("Preparation file");
+  const std::string iso_tol  = prm.get("Isotropic tolerance");
   prm.leave_subsection();
+  p.biaxial.isotropic_tolerance = -1.;
+  if (iso_tol != "contact solver")
+    {
+      char        *end = nullptr;
+      const double t   = std::strtod(iso_tol.c_str(), &end);
+      if (end == iso_tol.c_str() || *end != '\0' || !(t > 0.) || !std::isfinite(t))
+        invalid(p.file, "subsection Biaxial, parameter 'Isotropic tolerance'",
+                "must be 'contact solver' or one number > 0, got '" + iso_tol + "'");
+      p.biaxial.isotropic_tolerance = t;
+    }
   if (!p.biaxial.preparation_file.empty() && std::filesystem::path(p.biaxial.preparation_file).is_relative())
     p.biaxial.preparation_file = (std::filesystem::path(p.file).parent_path() / p.biaxial.preparation_file).string();
   p.biaxial.preparation_friction = -1.;
@@ -182,7 +200,7 @@ std::string BiaxialProtocol::preparation_fingerprint(const std::string &fingerpr
                                            "Materials/Friction mixing rule", "Materials/Friction table",
                                            "Materials/Wall friction", "Biaxial/Axial strain rate",
                                            "Biaxial/Final axial strain", "Biaxial/Output interval",
-                                           "Biaxial/Preparation file", "Contact solver/Tolerance",
+                                           "Biaxial/Preparation file", "Biaxial/Isotropic tolerance", "Contact solver/Tolerance",
                                            "Contact solver/Maximum norm tolerance", "Contact solver/Maximum sweeps",
                                            "Threads"});
 }
@@ -199,6 +217,8 @@ int BiaxialProtocol::run(const RunParameters &p, bool resume) const
   iso.compaction.levels = {b.confining_over_E};
   iso.compaction.mass_scale.clear();
   iso.compaction.checkpoint_seconds = 0.;
+  if (b.isotropic_tolerance > 0.)
+    iso.contact_solver = p.contact_solver->with_tolerance(b.isotropic_tolerance);
   const DiskSample sample = initial_sample(p);
   RunOutput        out(p);
   install_interrupt_handlers();
@@ -218,11 +238,12 @@ int BiaxialProtocol::run(const RunParameters &p, bool resume) const
   Scene scene = p.deformable && p.rigid_preparation
                   ? build_scene(iso, prepare_rigid(at_preparation_friction(), sample, out.log()))
                   : build_scene(iso, sample);
-  MoreauJean       stepper(scene, p.time, p.contact_solver, p.newton);
+  MoreauJean       stepper(scene, p.time, iso.contact_solver, p.newton);
   out.log() << "softgrains " << source_version() << ": " << p.file << "\n  biaxial: " << scene.n_grains() << " rigid grains, "
             << scene.deformable.size() << " deformable grains; isotropic compaction to p0/E = " << b.confining_over_E
-            << ", then axial strain at " << b.strain_rate << " /s to " << b.final_strain << "\n  output: " << out.directory()
-            << "\n";
+            << ", then axial strain at " << b.strain_rate << " /s to " << b.final_strain << "\n  contact solver: "
+            << p.contact_solver->name() << ", tolerance " << iso.contact_solver->tolerance() << " isotropic, "
+            << p.contact_solver->tolerance() << " shear\n  output: " << out.directory() << "\n";
   CompactionDriver drv(scene, stepper, iso.compaction, p.observables, out.log());
   std::vector<StableState> iso_states;
   if (b.preparation_friction >= 0.)
@@ -290,6 +311,7 @@ int BiaxialProtocol::run(const RunParameters &p, bool resume) const
                          (iso_states.empty() ? std::string("no state") : iso_states.back().reason) +
                          "): the shear would start from a moving sample");
   const StableState &iso_state = iso_states.back();
+  stepper.set_contact_solver(p.contact_solver); // the shear at the solver's own tolerance
   Vec2               lo, hi;
   drv.box(lo, hi);
   const double H0 = hi.y() - lo.y(), W0 = hi.x() - lo.x(), A0 = H0 * W0;
@@ -481,7 +503,7 @@ int BiaxialProtocol::run(const RunParameters &p, bool resume) const
                               {"method", p.contact_solver->name()},
                               {"tolerance", p.contact_solver->tolerance()}};
   o["isotropic"]      = {{"phi", iso_state.obs.phi}, {"Z_star", iso_state.obs.Z_star}, {"P_sigma_over_P", iso_state.obs.P_sigma / P0},
-                         {"width", W0}, {"height", H0}};
+                         {"width", W0}, {"height", H0}, {"contact_solver_tolerance", iso.contact_solver->tolerance()}};
   o["inertial_number_max"] = value(std::max_element(rows.begin(), rows.end(), [](const BiaxialRow &x, const BiaxialRow &y) {
                                  return x.inertial < y.inertial;
                                })->inertial);

@@ -50,6 +50,9 @@ public:
   virtual std::string  name() const = 0;
   /// The stopping tolerance in the quadratic norm (for summaries).
   virtual double tolerance() const = 0;
+  /// The same method stopping at `tolerance` in the quadratic norm, its other stopping criteria
+  /// scaled by the same factor (a protocol that needs one stage solved tighter than another).
+  virtual std::shared_ptr<const ContactSolver> with_tolerance(double tolerance) const = 0;
 };
 
 /// The registered methods, by their `Method` name.

@@ -8,6 +8,7 @@
 #include <softgrains/nscd/nlgs_solver.h>
 
 #include <memory>
+#include <stdexcept>
 #include <softgrains/scene/scene.h>
 
 #include <vector>
@@ -153,6 +154,15 @@ public:
   /// Re-reads the scene's effects after its friction changed (a protocol that prepares a sample
   /// frictionless and shears it with friction): the step then does tangential work or not.
   void                        refresh_effects() { effects_ = scene_.effects(); }
+  /// The contact solver of the next steps (a protocol whose stages need other tolerances). Not
+  /// part of a checkpoint: the solver is built from the parameters.
+  void set_contact_solver(std::shared_ptr<const ContactSolver> solver)
+  {
+    if (!solver)
+      throw std::logic_error("MoreauJean: no contact solver");
+    solver_ = std::move(solver);
+  }
+  const ContactSolver &contact_solver() const { return *solver_; }
   /// Steps whose NLGS hit the sweep cap so far (reported by the drivers).
   unsigned long               capped_steps() const { return capped_; }
   unsigned long               total_sweeps() const { return total_sweeps_; }

@@ -58,6 +58,14 @@ public:
   }
   std::string         name() const override { return settings_.newton ? "nlgs-newton" : "nlgs"; }
   double              tolerance() const override { return settings_.tolerance; }
+  /// The maximum-norm tolerance keeps its ratio to the quadratic one.
+  std::shared_ptr<const ContactSolver> with_tolerance(double tolerance) const override
+  {
+    NlgsSettings s  = settings_;
+    s.max_tolerance = settings_.max_tolerance * (tolerance / settings_.tolerance);
+    s.tolerance     = tolerance;
+    return std::make_shared<NlgsSolver>(s);
+  }
   const NlgsSettings &settings() const { return settings_; }
 
   /// In subsection "Contact solver": Tolerance, Maximum norm tolerance, Maximum sweeps, Mutual

@@ -21,6 +21,9 @@ struct BiaxialSettings
   /// With preparation_friction >= 0: the stepper's state after that compaction, shared by the
   /// runs of a friction sweep (read if written for the same preparation, else written). Empty: none.
   std::string preparation_file;
+  /// The contact solver's quadratic-norm tolerance for the isotropic stages (the compaction and
+  /// the hold at p0 after the friction is switched on); <= 0: the solver's own, as the shear.
+  double isotropic_tolerance = -1.;
 };
 
 class BiaxialProtocol : public Protocol
