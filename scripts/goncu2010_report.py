@@ -17,7 +17,7 @@ import sys
 
 import numpy as np
 
-from plot_common import plt, read_columns, save, tolerance, write_text
+from plot_common import plt, read_columns, save, tolerances, write_text
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 # Seed 002, Table 2, "Extrapolation" rows (3D, polydispersity w = 1.5): mu: (v_c, Z0, Z1, alpha,
@@ -112,23 +112,23 @@ def report(gdata, jdata, docs):
         w("## Biaxial peak friction angle against mu (2D, 1438 dense discs)\n")
         w("The Jerves study's runs (docs/jerves2021.md). The paper's 3D triaxial peak rises quickly and saturates")
         w("around 21 degrees for mu >= 1 (its Fig. 8a).\n")
-        w("| mu | peak phi [deg] | at eps_a | sliding fraction at the peak | Z at the peak | h / NLGS tolerance |")
+        w("| mu | peak phi [deg] | at eps_a | sliding fraction at the peak | Z at the peak | h / NLGS tolerance (isotropic / shear) |")
         w("|---|---|---|---|---|---|")
         for mu, (path, s) in sorted(jerves.items()):
             r = read_columns(os.path.join(path, "biaxial.csv"))
             k = int(np.argmax(r["sin_phi"]))
-            w(f"| {mu:g} | {s['peak']['phi_deg']:.1f} | {s['peak']['eps_a']:.4f} | {r['sliding_fraction'][k]:.3f} | {r['Z'][k]:.2f} | {s['time_step']:g} / {tolerance(s):g} |")
+            w(f"| {mu:g} | {s['peak']['phi_deg']:.1f} | {s['peak']['eps_a']:.4f} | {r['sliding_fraction'][k]:.3f} | {r['Z'][k]:.2f} | {s['time_step']:g} / {tolerances(s)} |")
         w("")
     if disp:
         w("## Biaxial peak friction angle against the size dispersion (2D, 1438 dense discs, mu = 0.5)\n")
         w("Diameters uniform in [d(1 - s), d(1 + s)]; the paper's w = d_max/d_min = (1 + s)/(1 - s).\n")
-        w("| s | w | phi0 | Z*0 | peak phi [deg] | at eps_a | residual [deg] | Eq. 12 [deg] | h / NLGS tolerance |")
+        w("| s | w | phi0 | Z*0 | peak phi [deg] | at eps_a | residual [deg] | Eq. 12 [deg] | h / NLGS tolerance (isotropic / shear) |")
         w("|---|---|---|---|---|---|---|---|---|")
         for sd, (path, s) in sorted(disp.items()):
             pred = s.get("contact_network_prediction") or {}
             w(f"| {sd:g} | {(1 + sd) / (1 - sd):.2f} | {s['isotropic']['phi']:.4f} | {s['isotropic']['Z_star']:.2f} | "
               f"{s['peak']['phi_deg']:.1f} | {s['peak']['eps_a']:.4f} | {s['residual']['phi_deg']:.1f} | "
-              f"{fmt(pred.get('phi_lim_deg'), '.1f')} | {s['time_step']:g} / {tolerance(s):g} |")
+              f"{fmt(pred.get('phi_lim_deg'), '.1f')} | {s['time_step']:g} / {tolerances(s)} |")
         w("")
     src = {}
     for d in (cycles, disp):

@@ -41,6 +41,14 @@ def tolerance(summary):
     return 1e-4
 
 
+def tolerances(summary):
+    """A biaxial run's NLGS tolerances as text: "shear" or, when the isotropic stages (compaction
+    and hold, Biaxial/Isotropic tolerance) had their own, "isotropic / shear"."""
+    shear = summary.get("shear_contact_solve", {}).get("tolerance", tolerance(summary))
+    iso = summary.get("isotropic", {}).get("contact_solver_tolerance", shear)
+    return f"{shear:g}" if iso == shear else f"{iso:g} / {shear:g}"
+
+
 def cli(main, doc):
     """The scripts' command line: one argument, RUN_DIR; otherwise print the usage (doc)."""
     if len(sys.argv) != 2:

@@ -9,6 +9,7 @@
 //    al. arXiv 0907.3451; +-0.3 accepted) in the bulk; with mu = 0.8, lower phi and Z* towards
 //    d + 1 = 3 (generalised isostaticity).
 #include <softgrains/drivers/compaction_driver.h>
+#include <softgrains/observables/state_observables.h>
 
 #include <gtest/gtest.h>
 
@@ -85,6 +86,61 @@ TEST(RigidCompaction, FrictionlessAndFrictionalBidisperse)
   EXPECT_NEAR(a.Z_star_bulk, 4., 0.3);
   EXPECT_LT(b.phi_bulk, a.phi_bulk);
   EXPECT_LT(std::abs(b.Z_star_bulk - 3.), std::abs(a.Z_star_bulk - 3.));
+}
+
+TEST(RigidCompaction, RattlersKineticEnergyIsTheirCageMotion)
+{
+  // StateObservables::rattler_translational_kinetic_energy, which 'Kinetic energy of =
+  // non-rattlers' leaves out of the stability test, is the 1/2 m v^2 of the rattlers only: at a
+  // stable frictionless state (150 bidisperse disks, P/E = 1e-4) every grain at rest but one
+  // rattler moving at v_r and one network grain at v_n gives exactly 1/2 m_r v_r^2, and the
+  // scene's per-grain energies sum to the total.
+  SampleSpec spec;
+  spec.n_grains = 150, spec.distribution = SizeDistribution::bidisperse, spec.diameter_ratio = 1.4;
+  spec.deposition_gap = 0.02, spec.seed = 11;
+  const DiskSample sample = deposit(spec);
+  Scene            s;
+  s.materials = MaterialTable({Material{1000., 0.}}, FrictionRule::geometric, 0.);
+  double m = 0.;
+  for (unsigned i = 0; i < spec.n_grains; ++i)
+    s.add_grain(i, sample.centres[i], sample.radii[i], 0), m += 1000. * M_PI * sample.radii[i] * sample.radii[i];
+  add_box_walls(s, sample.width, sample.height, WallMode::force, m / std::sqrt(double(spec.n_grains)));
+  s.finalize();
+  MoreauJean         mj(s, TimeSettings{2e-5, 1., 0.05 * spec.mean_diameter}, NlgsSettings{1e-4, 1e-3, 3000});
+  CompactionSettings cs;
+  cs.levels = {1e-4}, cs.young_modulus = 1e7, cs.ramp_steps = 500, cs.hold_window = 500;
+  ObservableSettings os;
+  os.mean_diameter = spec.mean_diameter;
+  CompactionDriver drv(s, mj, cs, os, std::cout);
+  const auto       states = drv.run();
+  ASSERT_TRUE(states.back().stable);
+  Vec2 lo, hi;
+  drv.box(lo, hi);
+  // The rattlers as the observables define them: grains with fewer than 3 force-carrying
+  // contacts; find one by giving each grain in turn a velocity.
+  for (Vec3 &v : s.v)
+    v.setZero();
+  const StableState &st = states.back();
+  ASSERT_GT(st.obs.rattler_fraction, 0.) << "the test needs a rattler";
+  int rattler = -1, network = -1;
+  for (unsigned i = 0; i < s.n_grains() && (rattler < 0 || network < 0); ++i)
+    {
+      s.v[i] = Vec3(0.3, -0.4, 2.);
+      const StateObservables o = measure_state(s, mj.contacts(), mj.node_contacts(), mj.last_step_size(), lo, hi, st.P, os);
+      if (o.rattler_translational_kinetic_energy > 0.)
+        rattler = rattler < 0 ? int(i) : rattler;
+      else
+        network = network < 0 ? int(i) : network;
+      s.v[i].setZero();
+    }
+  ASSERT_GE(rattler, 0);
+  ASSERT_GE(network, 0);
+  s.v[rattler] = Vec3(0.3, -0.4, 2.), s.v[network] = Vec3(-0.1, 0.2, 1.);
+  const StateObservables o = measure_state(s, mj.contacts(), mj.node_contacts(), mj.last_step_size(), lo, hi, st.P, os);
+  const double mr = s.mass[rattler], mn = s.mass[network];
+  EXPECT_NEAR(o.rattler_translational_kinetic_energy, 0.5 * mr * 0.25, 1e-14 * mr) << "0.3^2 + 0.4^2 = 0.25";
+  EXPECT_NEAR(s.translational_kinetic_energy(), 0.5 * mr * 0.25 + 0.5 * mn * 0.05, 1e-14 * (mr + mn));
+  std::printf("rattler fraction %.3f: grain %d a rattler, grain %d in the network\n", st.obs.rattler_fraction, rattler, network);
 }
 
 TEST(RigidCompaction, StressBalanceCriterion)

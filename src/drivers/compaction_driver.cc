@@ -78,6 +78,21 @@ std::vector<StableState> CompactionDriver::run(const std::function<void(const St
       a += g.state().area;
     return a / (hi - lo).prod();
   };
+  // Translation only: a rattler spinning in its cage keeps its rotational energy for ever
+  // (nothing dissipates it without friction) and changes neither phi nor the stress
+  // (docs/design.md); with kinetic_non_rattlers the rattlers' translation is left out too.
+  auto tested_kinetic_energy = [&]() {
+    const double all = scene_.translational_kinetic_energy();
+    if (!settings_.kinetic_non_rattlers)
+      return all;
+    Vec2 lo, hi;
+    box(lo, hi);
+    ObservableSettings o = obs_;
+    o.voronoi            = false;
+    const StateObservables m = measure_state(scene_, stepper_.contacts(), stepper_.node_contacts(), stepper_.last_step_size(),
+                                             lo, hi, settings_.young_modulus, o);
+    return all - m.rattler_translational_kinetic_energy;
+  };
 
   CompactionProgress pr;
   if (resuming_)
@@ -143,7 +158,7 @@ std::vector<StableState> CompactionDriver::run(const std::function<void(const St
           pr.sweeps += pr.rep.sweeps;
           ++n;
           if (window_mean && n > settings_.ramp_steps)
-            pr.ke_window_sum += scene_.translational_kinetic_energy();
+            pr.ke_window_sum += tested_kinetic_energy();
           if (settings_.progress_every && stepper_.steps() % settings_.progress_every == 0)
             {
               Vec2 lo, hi;
@@ -171,10 +186,7 @@ std::vector<StableState> CompactionDriver::run(const std::function<void(const St
                 throw NumericalError("compaction: phi is not finite at step " + std::to_string(stepper_.steps()));
               Vec2 lo, hi;
               box(lo, hi);
-              // Translation only: a rattler spinning in its cage keeps its rotational energy for
-              // ever (nothing dissipates it without friction) and changes neither phi nor the
-              // stress (docs/design.md).
-              const double ke = window_mean ? pr.ke_window_sum / settings_.hold_window : scene_.translational_kinetic_energy();
+              const double ke = window_mean ? pr.ke_window_sum / settings_.hold_window : tested_kinetic_energy();
               pr.ke_window_sum = 0.;
               const bool quiet = !(settings_.kinetic_tol > 0.) || ke <= settings_.kinetic_tol * P_target * (hi - lo).prod();
               // The criteria in order of cost; the first that fails is the reason a level that
@@ -186,8 +198,20 @@ std::vector<StableState> CompactionDriver::run(const std::function<void(const St
                 std::snprintf(why, sizeof why, "phi still changing by %.2e (relative) over a hold window",
                               std::abs(phi - pr.phi_ref) / phi);
               else if (!quiet)
-                std::snprintf(why, sizeof why, "translational kinetic energy%s %.2e x P V, above 'Kinetic energy tolerance'",
-                              window_mean ? " (window mean)" : "", ke / (P_target * (hi - lo).prod()));
+                {
+                  // Where the energy is: in the rattlers (cage motion) or in the force network.
+                  ObservableSettings o = obs_;
+                  o.voronoi            = false;
+                  const StateObservables m = measure_state(scene_, stepper_.contacts(), stepper_.node_contacts(),
+                                                           stepper_.last_step_size(), lo, hi, P_target, o);
+                  const double all = scene_.translational_kinetic_energy();
+                  std::snprintf(why, sizeof why,
+                                "translational kinetic energy%s%s %.2e x P V, above 'Kinetic energy tolerance' (rattlers "
+                                "%.0f %% of all grains' at the check)",
+                                settings_.kinetic_non_rattlers ? " of the non-rattlers" : "", window_mean ? " (window mean)" : "",
+                                ke / (P_target * (hi - lo).prod()),
+                                all > 0. ? 100. * m.rattler_translational_kinetic_energy / all : 0.);
+                }
               else
                 {
                   ObservableSettings o = obs_;

@@ -240,6 +240,12 @@ StateObservables measure_state(const Scene &scene, const std::vector<Contact> &c
   o.eq1_ratio        = P > 0. ? o.phi * o.Z * o.sigma_l / (M_PI * P) : 0.;
   o.sliding_fraction = n_frictional ? double(n_sliding) / n_frictional : 0.;
   o.kinetic_energy   = scene.kinetic_energy();
+  {
+    const std::vector<double> ke = scene.translational_kinetic_energies();
+    for (unsigned i = 0; i < N; ++i)
+      if (rattler[i])
+        o.rattler_translational_kinetic_energy += ke[i];
+  }
   if (s.voronoi)
     {
       std::vector<double> radius(N);

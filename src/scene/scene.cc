@@ -1,6 +1,7 @@
 #include <softgrains/scene/scene.h>
 
 #include <cmath>
+#include <numeric>
 #include <stdexcept>
 
 namespace softgrains
@@ -110,11 +111,12 @@ double Scene::kinetic_energy() const
   return e;
 }
 
-double Scene::translational_kinetic_energy() const
+std::vector<double> Scene::translational_kinetic_energies() const
 {
-  double e = 0.;
+  std::vector<double> e;
+  e.reserve(grains.size() + deformable.size());
   for (unsigned i = 0; i < grains.size(); ++i)
-    e += 0.5 * mass[i] * v[i].head<2>().squaredNorm();
+    e.push_back(0.5 * mass[i] * v[i].head<2>().squaredNorm());
   for (const DeformableGrain &g : deformable)
     {
       // Momentum p = sum over the x (y) rows of M v; KE of the centroid = |p|^2 / (2 m).
@@ -122,8 +124,14 @@ double Scene::translational_kinetic_energy() const
       Vec2                  p  = Vec2::Zero();
       for (unsigned a = 0; a < g.mesh().n_nodes(); ++a)
         p += Mv.segment<2>(2 * a);
-      e += 0.5 * p.squaredNorm() / g.mass();
+      e.push_back(0.5 * p.squaredNorm() / g.mass());
     }
   return e;
+}
+
+double Scene::translational_kinetic_energy() const
+{
+  const std::vector<double> e = translational_kinetic_energies();
+  return std::accumulate(e.begin(), e.end(), 0.);
 }
 } // namespace softgrains

@@ -34,6 +34,9 @@ struct CompactionSettings
   /// Measure tested against kinetic_tol: false, the translational KE at the check; true, its
   /// mean over the hold window just done (an instant can fall in a trough of an oscillation).
   bool          kinetic_window_mean = false;
+  /// true: the kinetic energy tested is that of the grains that are not rattlers (an undamped
+  /// elastic rattler bounces in its cage for ever and neither phi nor the stress notices).
+  bool          kinetic_non_rattlers = false;
   /// With > 0, a level is stable only when also the granular stress balances the walls:
   /// |P_sigma / P - 1| <= this (on by default: a state whose contacts do not carry the applied
   /// load is not static, whatever phi does). A slow stress relaxation changes phi too little to see at low

@@ -49,6 +49,8 @@ struct StateObservables
   double eq1_ratio = 0.;        ///< phi Z sigma_l / (pi P) (Cantor 2020, Eq. 1; 1 if it holds)
   double sliding_fraction = 0.; ///< of force-carrying grain contacts with mu > 0
   double kinetic_energy = 0.;
+  /// The translational kinetic energy of the rattlers (cage motion: no force network moves).
+  double rattler_translational_kinetic_energy = 0.;
   double max_penetration = 0.;  ///< m, over all contacts, at the current positions
   double max_cone_excess = 0.;  ///< max (|f_t| - mu f_n) / <f_n>, <= 0 when Coulomb holds
   Vec2   box_lo = Vec2::Zero(), box_hi = Vec2::Zero();

@@ -97,6 +97,8 @@ public:
   double  kinetic_energy() const;
   /// The part of it in the grains' centre-of-mass motion: no rotation, no vibration.
   double  translational_kinetic_energy() const;
+  /// Per grain (rigid first, then deformable): 1/2 m |v_centre|^2.
+  std::vector<double> translational_kinetic_energies() const;
 
 private:
   double mass_scale_ = 1.;
