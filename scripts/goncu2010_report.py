@@ -83,14 +83,18 @@ def report(gdata, jdata, docs):
               f"{fmt(g['lambda'], '.3g')} | {fmt(t[6], '.4f')} | {fmt(g['gamma_p'], '.3f')} | {fmt(t[7], '.3f')} | "
               f"{fmt(g['r2_p'], '.3f')}, {fmt(g['r2_z'], '.3f')} | {g['points']} | {s['wall_time']['total']:.0f} |")
         w("")
-        missing = [m for m in (0.0, 0.01, 0.1, 0.5, 1.0) if m not in cycles]
+        missing = [m for m in sorted(PAPER_TABLE2) if m not in cycles]
         if missing:
             w("Not in the data (no complete run): mu = " + ", ".join(f"{m:g}" for m in missing) +
               " (a run that stops with a level NOT STABLE is not archived; its log in results/ says why).\n")
         w("2D: phi_c by extrapolating Eq. 1 to p = 0 (the paper's \"Extrapolation\" rows; a pressure-driven box")
         w("cannot reach p = 0), Z* and the rattler fraction with fewer than 3 (frictionless) or 2 (frictional)")
         w("force-carrying contacts, as in compaction.csv; 2D isostatic Z0 is 4 frictionless and 3 at high friction")
-        w("(3D: 6 and 4). lambda is per P/E here and per 2<r>tr(sigma)/(3 k_n) in the paper: not comparable.\n")
+        w("(3D: 6 and 4). lambda is per P/E here and per 2<r>tr(sigma)/(3 k_n) in the paper: not comparable.")
+        w("The paper's \"Energy\" rows take v_c where the mean elastic energy per particle drops below a threshold")
+        w("during decompression, which its strain-controlled periodic box reaches; the pressure-driven box stops at")
+        w("the lowest level (P/E = 2.06e-5, still jammed), so that crossing is not in our data and only the")
+        w("extrapolation is given.\n")
         fig, axs = plt.subplots(1, 3, figsize=(13, 4))
         for mu, (path, s) in sorted(cycles.items()):
             c = read_columns(os.path.join(path, "compaction.csv"))

@@ -2,7 +2,7 @@
 # Göncü & Luding (seed 002) in 2D (issue #24): isotropic compression-decompression cycles of
 # deformable grains with the Eq. 1-3 fits, and the biaxial peak friction angle against the size
 # dispersion; then docs/goncu2010.md.
-#   scripts/run_goncu2010.sh [parallel jobs, default 1] [frictions, default "0 0.01 0.1 0.5 1"] [dispersions, default "0.1 0.3 0.5 0.9"]
+#   scripts/run_goncu2010.sh [parallel jobs, default 1] [frictions, default "0 0.01 0.1 0.5 1 10"] [dispersions, default "0.1 0.3 0.5 0.9"]
 # (an empty list, "", runs none of that kind)
 # Cycles: cases/goncu2010/cycles.prm per friction -> results/goncu2010/cycles_mu<mu>/.
 # Dispersion: cases/jerves2021/biaxial.prm (1438 dense rigid discs, mu = 0.5) with
@@ -14,7 +14,7 @@
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 jobs="${1:-1}"
-frictions="${2-0 0.01 0.1 0.5 1}"
+frictions="${2-0 0.01 0.1 0.5 1 10}"
 dispersions="${3-0.1 0.3 0.5 0.9}"
 [[ "$jobs" =~ ^[1-9][0-9]*$ ]] || { echo "$0: jobs must be a positive integer, got '$jobs'" >&2; exit 2; }
 for x in $frictions $dispersions; do

@@ -16,6 +16,8 @@
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
+#include <memory>
+#include <sstream>
 
 using namespace softgrains;
 
@@ -88,46 +90,64 @@ TEST(RigidCompaction, FrictionlessAndFrictionalBidisperse)
   EXPECT_LT(std::abs(b.Z_star_bulk - 3.), std::abs(a.Z_star_bulk - 3.));
 }
 
-TEST(RigidCompaction, RattlersKineticEnergyIsTheirCageMotion)
+namespace
 {
-  // StateObservables::rattler_translational_kinetic_energy, which 'Kinetic energy of =
-  // non-rattlers' leaves out of the stability test, is the 1/2 m v^2 of the rattlers only: at a
-  // stable frictionless state (150 bidisperse disks, P/E = 1e-4) every grain at rest but one
-  // rattler moving at v_r and one network grain at v_n gives exactly 1/2 m_r v_r^2, and the
-  // scene's per-grain energies sum to the total.
-  SampleSpec spec;
-  spec.n_grains = 150, spec.distribution = SizeDistribution::bidisperse, spec.diameter_ratio = 1.4;
-  spec.deposition_gap = 0.02, spec.seed = 11;
-  const DiskSample sample = deposit(spec);
-  Scene            s;
-  s.materials = MaterialTable({Material{1000., 0.}}, FrictionRule::geometric, 0.);
-  double m = 0.;
-  for (unsigned i = 0; i < spec.n_grains; ++i)
-    s.add_grain(i, sample.centres[i], sample.radii[i], 0), m += 1000. * M_PI * sample.radii[i] * sample.radii[i];
-  add_box_walls(s, sample.width, sample.height, WallMode::force, m / std::sqrt(double(spec.n_grains)));
-  s.finalize();
-  MoreauJean         mj(s, TimeSettings{2e-5, 1., 0.05 * spec.mean_diameter}, NlgsSettings{1e-4, 1e-3, 3000});
-  CompactionSettings cs;
-  cs.levels = {1e-4}, cs.young_modulus = 1e7, cs.ramp_steps = 500, cs.hold_window = 500;
+/// 150 frictionless bidisperse disks in a box of four force-driven walls, compacted to P/E = 1e-4.
+struct Packing150
+{
+  SampleSpec         spec;
+  Scene              s;
+  std::unique_ptr<MoreauJean> mj;
   ObservableSettings os;
-  os.mean_diameter = spec.mean_diameter;
-  CompactionDriver drv(s, mj, cs, os, std::cout);
-  const auto       states = drv.run();
-  ASSERT_TRUE(states.back().stable);
-  Vec2 lo, hi;
-  drv.box(lo, hi);
-  // The rattlers as the observables define them: grains with fewer than 3 force-carrying
-  // contacts; find one by giving each grain in turn a velocity.
+  CompactionSettings cs;
+  StableState        state;
+  Packing150()
+  {
+    spec.n_grains = 150, spec.distribution = SizeDistribution::bidisperse, spec.diameter_ratio = 1.4;
+    spec.deposition_gap = 0.02, spec.seed = 11;
+    const DiskSample sample = deposit(spec);
+    s.materials = MaterialTable({Material{1000., 0.}}, FrictionRule::geometric, 0.);
+    double m = 0.;
+    for (unsigned i = 0; i < spec.n_grains; ++i)
+      s.add_grain(i, sample.centres[i], sample.radii[i], 0), m += 1000. * M_PI * sample.radii[i] * sample.radii[i];
+    add_box_walls(s, sample.width, sample.height, WallMode::force, m / std::sqrt(double(spec.n_grains)));
+    s.finalize();
+    mj = std::make_unique<MoreauJean>(s, TimeSettings{2e-5, 1., 0.05 * spec.mean_diameter}, NlgsSettings{1e-4, 1e-3, 3000});
+    cs.levels = {1e-4}, cs.young_modulus = 1e7, cs.ramp_steps = 500, cs.hold_window = 500, cs.kinetic_tol = 1e-5;
+    os.mean_diameter = spec.mean_diameter;
+    CompactionDriver drv(s, *mj, cs, os, std::cout);
+    state = drv.run().back();
+  }
+  StateObservables measure()
+  {
+    CompactionDriver drv(s, *mj, cs, os, std::cout);
+    Vec2             lo, hi;
+    drv.box(lo, hi);
+    return measure_state(s, mj->contacts(), mj->node_contacts(), mj->last_step_size(), lo, hi, state.P, os);
+  }
+};
+} // namespace
+
+TEST(RigidCompaction, RattlersAndDriftKineticEnergy)
+{
+  // The kinetic energies a NOT STABLE level's reason splits out, against 1/2 m v^2 by hand at a
+  // stable frictionless state (150 disks, P/E = 1e-4) with every grain at rest but two:
+  //   - StateObservables::rattler_translational_kinetic_energy: one rattler moving at v_r and one
+  //     network grain at v_n give exactly 1/2 m_r |v_r|^2;
+  //   - the centre-of-mass frame ('Kinetic energy frame'): every grain at one velocity V gives
+  //     V as the centre-of-mass velocity and no relative energy; one grain k faster by dv gives
+  //     1/2 m_k |dv|^2 (1 - m_k / M).
+  Packing150 p;
+  ASSERT_TRUE(p.state.stable);
+  ASSERT_GT(p.state.obs.rattler_fraction, 0.) << "the test needs a rattler";
+  Scene &s = p.s;
   for (Vec3 &v : s.v)
     v.setZero();
-  const StableState &st = states.back();
-  ASSERT_GT(st.obs.rattler_fraction, 0.) << "the test needs a rattler";
-  int rattler = -1, network = -1;
+  int rattler = -1, network = -1; // the observables' rattlers: found by moving each grain in turn
   for (unsigned i = 0; i < s.n_grains() && (rattler < 0 || network < 0); ++i)
     {
       s.v[i] = Vec3(0.3, -0.4, 2.);
-      const StateObservables o = measure_state(s, mj.contacts(), mj.node_contacts(), mj.last_step_size(), lo, hi, st.P, os);
-      if (o.rattler_translational_kinetic_energy > 0.)
+      if (p.measure().rattler_translational_kinetic_energy > 0.)
         rattler = rattler < 0 ? int(i) : rattler;
       else
         network = network < 0 ? int(i) : network;
@@ -136,11 +156,57 @@ TEST(RigidCompaction, RattlersKineticEnergyIsTheirCageMotion)
   ASSERT_GE(rattler, 0);
   ASSERT_GE(network, 0);
   s.v[rattler] = Vec3(0.3, -0.4, 2.), s.v[network] = Vec3(-0.1, 0.2, 1.);
-  const StateObservables o = measure_state(s, mj.contacts(), mj.node_contacts(), mj.last_step_size(), lo, hi, st.P, os);
-  const double mr = s.mass[rattler], mn = s.mass[network];
-  EXPECT_NEAR(o.rattler_translational_kinetic_energy, 0.5 * mr * 0.25, 1e-14 * mr) << "0.3^2 + 0.4^2 = 0.25";
+  const double mr = s.mass[rattler], mn = s.mass[network], M = s.total_grain_mass();
+  EXPECT_NEAR(p.measure().rattler_translational_kinetic_energy, 0.5 * mr * 0.25, 1e-14 * mr) << "0.3^2 + 0.4^2 = 0.25";
   EXPECT_NEAR(s.translational_kinetic_energy(), 0.5 * mr * 0.25 + 0.5 * mn * 0.05, 1e-14 * (mr + mn));
-  std::printf("rattler fraction %.3f: grain %d a rattler, grain %d in the network\n", st.obs.rattler_fraction, rattler, network);
+
+  for (unsigned i = 0; i < s.n_grains(); ++i)
+    s.v[i] = Vec3(0.05, -0.02, 0.);
+  EXPECT_NEAR((s.centre_of_mass_velocity() - Vec2(0.05, -0.02)).norm(), 0., 1e-15);
+  EXPECT_NEAR(s.relative_translational_kinetic_energy(), 0., 1e-15 * s.translational_kinetic_energy());
+  s.v[network] += Vec3(0.3, 0.4, 0.);
+  EXPECT_NEAR(s.relative_translational_kinetic_energy(), 0.5 * mn * 0.25 * (1. - mn / M), 1e-12 * mn);
+  std::printf("rattler fraction %.3f: grain %d a rattler, grain %d in the network\n", p.state.obs.rattler_fraction, rattler,
+              network);
+}
+
+TEST(RigidCompaction, DriftingSampleIsStaticInItsOwnFrame)
+{
+  // Four force-driven walls hold the sample nowhere: a stable packing given one velocity along
+  // x, grains and side walls alike, drifts so for ever (nothing acts on the total momentum; the
+  // frictionless top and bottom walls let it slide). Held at the same pressure its kinetic
+  // energy stays 1/2 M V^2 = 1.0e-3 P V, 100 times the Kinetic energy tolerance: in the box
+  // frame the level runs to its step cap NOT STABLE, the reason naming the drift; in the
+  // centre-of-mass frame it is stable at the first check, at the packing fraction it had.
+  double phi[2] = {0., 0.};
+  for (const bool com : {false, true})
+    {
+      Packing150 p;
+      ASSERT_TRUE(p.state.stable);
+      const Vec2 V(0.05, 0.);
+      for (unsigned i = 0; i < p.s.n_grains(); ++i)
+        p.s.v[i] = Vec3(V.x(), V.y(), 0.);
+      for (unsigned w = 0; w < p.s.walls.size(); ++w)
+        if (std::abs(p.s.walls[w].normal.x()) > 0.5)
+          p.s.v[p.s.wall_body(w)].head<2>() = V;
+      CompactionSettings hold = p.cs;
+      hold.initial_pressure_fraction = 1., hold.ramp_steps = 100, hold.max_level_steps = 2100;
+      hold.kinetic_centre_of_mass_frame = com;
+      std::ostringstream log;
+      CompactionDriver   drv(p.s, *p.mj, hold, p.os, log);
+      const StableState  st = drv.run().back();
+      std::printf("%s frame: %s after %lu steps, phi %.5f (before %.5f)%s%s\n", com ? "centre-of-mass" : "box",
+                  st.stable ? "stable" : "NOT STABLE", st.level_steps, st.obs.phi, p.state.obs.phi, st.stable ? "" : ": ",
+                  st.reason.c_str());
+      EXPECT_EQ(st.stable, com);
+      if (!com)
+        EXPECT_NE(st.reason.find("centre-of-mass motion 100 %"), std::string::npos) << st.reason;
+      else
+        EXPECT_EQ(st.level_steps, 600u) << "the first check: ramp 100 + hold 500";
+      EXPECT_NEAR(st.obs.phi, p.state.obs.phi, 1e-4);
+      phi[com] = st.obs.phi;
+    }
+  EXPECT_NEAR(phi[0], phi[1], 1e-4);
 }
 
 TEST(RigidCompaction, StressBalanceCriterion)

@@ -80,18 +80,10 @@ std::vector<StableState> CompactionDriver::run(const std::function<void(const St
   };
   // Translation only: a rattler spinning in its cage keeps its rotational energy for ever
   // (nothing dissipates it without friction) and changes neither phi nor the stress
-  // (docs/design.md); with kinetic_non_rattlers the rattlers' translation is left out too.
+  // (docs/design.md); in the centre-of-mass frame without the sample's drift.
   auto tested_kinetic_energy = [&]() {
-    const double all = scene_.translational_kinetic_energy();
-    if (!settings_.kinetic_non_rattlers)
-      return all;
-    Vec2 lo, hi;
-    box(lo, hi);
-    ObservableSettings o = obs_;
-    o.voronoi            = false;
-    const StateObservables m = measure_state(scene_, stepper_.contacts(), stepper_.node_contacts(), stepper_.last_step_size(),
-                                             lo, hi, settings_.young_modulus, o);
-    return all - m.rattler_translational_kinetic_energy;
+    return settings_.kinetic_centre_of_mass_frame ? scene_.relative_translational_kinetic_energy()
+                                                  : scene_.translational_kinetic_energy();
   };
 
   CompactionProgress pr;
@@ -193,7 +185,7 @@ std::vector<StableState> CompactionDriver::run(const std::function<void(const St
               // runs out of steps is NOT STABLE. A state without force-carrying contacts is
               // never stable (a step so short that nothing moved keeps phi constant), nor one
               // whose contact stress does not carry the applied pressure.
-              char why[200] = "";
+              char why[320] = "";
               if (!(std::abs(phi - pr.phi_ref) / phi < settings_.stability_tol))
                 std::snprintf(why, sizeof why, "phi still changing by %.2e (relative) over a hold window",
                               std::abs(phi - pr.phi_ref) / phi);
@@ -205,12 +197,15 @@ std::vector<StableState> CompactionDriver::run(const std::function<void(const St
                   const StateObservables m = measure_state(scene_, stepper_.contacts(), stepper_.node_contacts(),
                                                            stepper_.last_step_size(), lo, hi, P_target, o);
                   const double all = scene_.translational_kinetic_energy();
+                  const double drift = 0.5 * scene_.total_grain_mass() * scene_.centre_of_mass_velocity().squaredNorm();
                   std::snprintf(why, sizeof why,
-                                "translational kinetic energy%s%s %.2e x P V, above 'Kinetic energy tolerance' (rattlers "
-                                "%.0f %% of all grains' at the check)",
-                                settings_.kinetic_non_rattlers ? " of the non-rattlers" : "", window_mean ? " (window mean)" : "",
+                                "translational kinetic energy%s%s %.2e x P V, above 'Kinetic energy tolerance' (at the "
+                                "check: rattlers %.0f %%, the sample's centre-of-mass motion %.0f %%)",
+                                settings_.kinetic_centre_of_mass_frame ? " relative to the centre of mass" : "",
+                                window_mean ? " (window mean)" : "",
                                 ke / (P_target * (hi - lo).prod()),
-                                all > 0. ? 100. * m.rattler_translational_kinetic_energy / all : 0.);
+                                all > 0. ? 100. * m.rattler_translational_kinetic_energy / all : 0.,
+                                all > 0. ? 100. * drift / all : 0.);
                 }
               else
                 {

@@ -49,12 +49,13 @@ void CompactionProtocol::declare_parameters(ParameterHandler &prm)
                     "What 'Kinetic energy tolerance' is compared with: instant, the translational kinetic energy "
                     "at the step of the check; window mean, its mean over the hold window just done (not caught "
                     "by a trough of an oscillation). docs/accuracy_vs_cost.md, \"Kinetic energy criterion\".");
-  prm.declare_entry("Kinetic energy of", "all grains", Patterns::Selection("all grains|non-rattlers"),
-                    "Which grains' translational kinetic energy 'Kinetic energy tolerance' tests: all grains, or the "
-                    "non-rattlers (the grains of the force network, the rattler criterion of the observables). "
-                    "Deformable grains without damping: a rattler that bounces in its cage keeps its energy for ever "
-                    "(elastic impacts) and would keep a level from ever being stable, though neither phi nor the "
-                    "stress moves. A NOT STABLE level's reason gives the rattlers' share.");
+  prm.declare_entry("Kinetic energy frame", "box", Patterns::Selection("box|centre of mass"),
+                    "The frame of the translational kinetic energy that 'Kinetic energy tolerance' tests: box (the "
+                    "grains' velocities as they are) or centre of mass (relative to the grains' common centre of "
+                    "mass). Four pressure-driven walls hold the sample nowhere: a net momentum drifts grains and walls "
+                    "together for ever (measured: all of the 1.4e-5 P V that kept a 200-grain unloading level from "
+                    "being stable), and a drifting sample is static in its own frame. A NOT STABLE level's reason "
+                    "gives the share of that drift and of the rattlers.");
   prm.declare_entry("Stress balance tolerance", "1e-2", Patterns::Double(0.),
                     "A level is stable only when also the granular (Love-Weber) pressure of the contact forces "
                     "matches the applied one: |P_sigma / P - 1| below this [-]. 0 = not checked (not advised: "
@@ -107,7 +108,7 @@ void CompactionProtocol::parse_parameters(ParameterHandler &prm, RunParameters &
   p.compaction.max_level_steps = prm.get_integer("Maximum steps per level");
   p.compaction.kinetic_tol     = prm.get_double("Kinetic energy tolerance");
   p.compaction.kinetic_window_mean = prm.get("Kinetic energy measure") == "window mean";
-  p.compaction.kinetic_non_rattlers = prm.get("Kinetic energy of") == "non-rattlers";
+  p.compaction.kinetic_centre_of_mass_frame = prm.get("Kinetic energy frame") == "centre of mass";
   p.compaction.stress_tol      = prm.get_double("Stress balance tolerance");
   p.compaction.wall_mass       = prm.get_double("Wall mass");
   p.rigid_preparation          = prm.get("Preparation") == "rigid";

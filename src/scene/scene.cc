@@ -111,21 +111,53 @@ double Scene::kinetic_energy() const
   return e;
 }
 
-std::vector<double> Scene::translational_kinetic_energies() const
+namespace
 {
-  std::vector<double> e;
-  e.reserve(grains.size() + deformable.size());
-  for (unsigned i = 0; i < grains.size(); ++i)
-    e.push_back(0.5 * mass[i] * v[i].head<2>().squaredNorm());
-  for (const DeformableGrain &g : deformable)
+/// Each grain's mass and momentum (rigid first, then deformable).
+std::vector<std::pair<double, Vec2>> grain_momenta(const Scene &s)
+{
+  std::vector<std::pair<double, Vec2>> m;
+  m.reserve(s.grains.size() + s.deformable.size());
+  for (unsigned i = 0; i < s.grains.size(); ++i)
+    m.emplace_back(s.mass[i], s.mass[i] * s.v[i].head<2>());
+  for (const DeformableGrain &g : s.deformable)
     {
-      // Momentum p = sum over the x (y) rows of M v; KE of the centroid = |p|^2 / (2 m).
+      // Momentum p = sum over the x (y) rows of M v.
       const Eigen::VectorXd Mv = g.mass_times(g.v);
       Vec2                  p  = Vec2::Zero();
       for (unsigned a = 0; a < g.mesh().n_nodes(); ++a)
         p += Mv.segment<2>(2 * a);
-      e.push_back(0.5 * p.squaredNorm() / g.mass());
+      m.emplace_back(g.mass(), p);
     }
+  return m;
+}
+} // namespace
+
+std::vector<double> Scene::translational_kinetic_energies() const
+{
+  const std::vector<std::pair<double, Vec2>> m = grain_momenta(*this);
+  std::vector<double>                        e(m.size());
+  for (unsigned i = 0; i < m.size(); ++i)
+    e[i] = i < grains.size() ? 0.5 * mass[i] * v[i].head<2>().squaredNorm()
+                             : 0.5 * m[i].second.squaredNorm() / m[i].first; // KE of the centre: |p|^2 / (2 m)
+  return e;
+}
+
+Vec2 Scene::centre_of_mass_velocity() const
+{
+  double M = 0.;
+  Vec2   P = Vec2::Zero();
+  for (const auto &[m, p] : grain_momenta(*this))
+    M += m, P += p;
+  return M > 0. ? Vec2(P / M) : Vec2::Zero();
+}
+
+double Scene::relative_translational_kinetic_energy() const
+{
+  const Vec2 V = centre_of_mass_velocity();
+  double     e = 0.;
+  for (const auto &[m, p] : grain_momenta(*this))
+    e += 0.5 * m * (p / m - V).squaredNorm();
   return e;
 }
 

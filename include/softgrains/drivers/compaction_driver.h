@@ -34,9 +34,10 @@ struct CompactionSettings
   /// Measure tested against kinetic_tol: false, the translational KE at the check; true, its
   /// mean over the hold window just done (an instant can fall in a trough of an oscillation).
   bool          kinetic_window_mean = false;
-  /// true: the kinetic energy tested is that of the grains that are not rattlers (an undamped
-  /// elastic rattler bounces in its cage for ever and neither phi nor the stress notices).
-  bool          kinetic_non_rattlers = false;
+  /// true: the kinetic energy tested is that of the grains' motion relative to their common
+  /// centre of mass. Four force-driven walls hold the sample nowhere: a net momentum drifts
+  /// grains and walls together for ever, and a drifting sample is static in its own frame.
+  bool          kinetic_centre_of_mass_frame = false;
   /// With > 0, a level is stable only when also the granular stress balances the walls:
   /// |P_sigma / P - 1| <= this (on by default: a state whose contacts do not carry the applied
   /// load is not static, whatever phi does). A slow stress relaxation changes phi too little to see at low

@@ -99,6 +99,12 @@ public:
   double  translational_kinetic_energy() const;
   /// Per grain (rigid first, then deformable): 1/2 m |v_centre|^2.
   std::vector<double> translational_kinetic_energies() const;
+  /// Velocity of the grains' common centre of mass (sum of m v_centre over the total mass). In a
+  /// box whose four walls are force-driven nothing holds the sample in place: a net momentum
+  /// left by the ramp drifts grains and walls together for ever.
+  Vec2 centre_of_mass_velocity() const;
+  /// The translational kinetic energy in the frame of that centre of mass: sum 1/2 m |v - V|^2.
+  double relative_translational_kinetic_energy() const;
 
 private:
   double mass_scale_ = 1.;
