@@ -51,7 +51,10 @@ def tolerances(summary):
 
 def cli(main, doc):
     """The scripts' command line: one argument, RUN_DIR; otherwise print the usage (doc)."""
-    if len(sys.argv) != 2:
+    if len(sys.argv) != 2 or sys.argv[1] in ("-h", "--help"):
         print(doc)
+        sys.exit(0 if len(sys.argv) == 2 else 2)
+    if not os.path.isdir(sys.argv[1]):
+        print(f"{sys.argv[0]}: {sys.argv[1]} is not a run folder\n\n{doc}", file=sys.stderr)
         sys.exit(2)
     sys.exit(main(sys.argv[1]))
