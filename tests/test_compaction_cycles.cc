@@ -113,3 +113,28 @@ TEST(CompactionCycles, UnloadingKeepsTheDensificationAndFitsSeed002)
   EXPECT_FALSE(s.get<bool>("analysis.goncu2010.fitted"));
   EXPECT_EQ(s.get<std::string>("analysis.goncu2010.why_not"), "fewer than 6 states on the branch");
 }
+
+TEST(CompactionCycles, MassScalingCoversTheRampOfAnUnloadingLevel)
+{
+  // Compaction/Mass scaling sets a level's masses from the highest pressure its ramp sees, s =
+  // max(1, 4 c^2 P h^2 / (rho R^2)) (the step limit of a grain pre-stressed at P is R sqrt(s rho /
+  // (4 P)) = c h): a loading level's target, an unloading level's start, the level before it. By
+  // hand for c = 1.5, h = 1e-5 s, rho = 1000, R = 5e-4 m, E = 1e7: s = max(1, 36 P/E), so the
+  // levels 0.01, 0.05, 0.1 and the unloading 0.05, 0.01 get 1, 1.8, 3.6, then 3.6 (its ramp starts
+  // at 0.1) and 1.8 (from 0.05; at its own target it would be 1).
+  const fs::path dir = fs::temp_directory_path() / "softgrains_test_cycles_mass_scaling";
+  fs::create_directories(dir);
+  const std::string prm = (dir / "case.prm").string();
+  std::ofstream(prm) << "set Grain model = deformable\n"
+                     << "subsection Deformable grains\n set Mesh = " SOFTGRAINS_SOURCE_DIR "/meshes/disk_q20.msh\n end\n"
+                     << "subsection Sample\n set Mean diameter = 1e-3\n end\n"
+                     << "subsection Materials\n set Density = 1000\n set Young modulus = 1e7\n end\n"
+                     << "subsection Time stepping\n set Time step = 1e-5\n end\n"
+                     << "subsection Compaction\n set Pressure levels = 0.01, 0.05, 0.1\n set Unloading levels = 0.05, 0.01\n"
+                     << " set Mass scaling = 1.5\n end\n";
+  const RunParameters p = read_parameters(prm);
+  const std::vector<double> expected = {1., 1.8, 3.6, 3.6, 1.8};
+  ASSERT_EQ(p.compaction.mass_scale.size(), expected.size());
+  for (std::size_t k = 0; k < expected.size(); ++k)
+    EXPECT_NEAR(p.compaction.mass_scale[k], expected[k], 1e-9 * expected[k]) << "level " << k;
+}

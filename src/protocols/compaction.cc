@@ -66,7 +66,8 @@ void CompactionProtocol::declare_parameters(ParameterHandler &prm)
   prm.declare_entry("Wall mass", "0", Patterns::Double(0.),
                     "Mass of each force-driven wall [kg/m]; 0: total grain mass / sqrt(N_p).");
   prm.declare_entry("Mass scaling", "0", Patterns::Double(0.),
-                    "Deformable grains only. 0: off. c > 0: at each pressure level P, the masses of the grains and "
+                    "Deformable grains only. 0: off. c > 0: at each pressure level, with P the highest pressure of "
+                    "its ramp (its own when loading, the previous level's when unloading), the masses of the grains and "
                     "walls are the materials' times s = max(1, 4 c^2 P h^2 / (rho R^2)) (R the mean radius, rho "
                     "the lowest density, h the time step), so that the step limit of a pre-stressed grain, "
                     "R sqrt(s rho / (4 P)), is c times the time step. The stable states are static and do not "
@@ -176,9 +177,15 @@ void CompactionProtocol::parse_parameters(ParameterHandler &prm, RunParameters &
       for (const Material &m : p.materials)
         rho = std::min(rho, m.density);
       const double R = 0.5 * p.sample.mean_diameter;
-      for (double level : p.compaction.levels)
-        p.compaction.mass_scale.push_back(
-          std::max(1., 4. * mass_scaling * mass_scaling * level * p.young_modulus * p.time.h * p.time.h / (rho * R * R)));
+      // The highest pressure of the level's ramp: its target when loading, the previous level when
+      // unloading (a ramp down from P/E 0.0574 at the scale of its target 0.0279 left the grains
+      // at their step limit and Newton failed at every step cut, seed 002 at mu = 10).
+      for (std::size_t k = 0; k < p.compaction.levels.size(); ++k)
+        {
+          const double level = std::max(p.compaction.levels[k], k > 0 ? p.compaction.levels[k - 1] : 0.);
+          p.compaction.mass_scale.push_back(
+            std::max(1., 4. * mass_scaling * mass_scaling * level * p.young_modulus * p.time.h * p.time.h / (rho * R * R)));
+        }
     }
   if (selected && p.walls.kind != SceneWalls::Kind::box)
     invalid(file, "subsection Scene, parameter 'Walls'",
