@@ -81,6 +81,12 @@ std::vector<StableState> CompactionDriver::run(const std::function<void(const St
   // Translation only: a rattler spinning in its cage keeps its rotational energy for ever
   // (nothing dissipates it without friction) and changes neither phi nor the stress
   // (docs/design.md); in the centre-of-mass frame without the sample's drift.
+  // The observables without Voronoi cells, for the stability checks.
+  auto measure_now = [&](const Vec2 &lo, const Vec2 &hi, double P) {
+    ObservableSettings o = obs_;
+    o.voronoi            = false;
+    return measure_state(scene_, stepper_.contacts(), stepper_.node_contacts(), stepper_.last_step_size(), lo, hi, P, o);
+  };
   auto tested_kinetic_energy = [&]() {
     return settings_.kinetic_centre_of_mass_frame ? scene_.relative_translational_kinetic_energy()
                                                   : scene_.translational_kinetic_energy();
@@ -192,10 +198,7 @@ std::vector<StableState> CompactionDriver::run(const std::function<void(const St
               else if (!quiet)
                 {
                   // Where the energy is: in the rattlers (cage motion) or in the force network.
-                  ObservableSettings o = obs_;
-                  o.voronoi            = false;
-                  const StateObservables m = measure_state(scene_, stepper_.contacts(), stepper_.node_contacts(),
-                                                           stepper_.last_step_size(), lo, hi, P_target, o);
+                  const StateObservables m = measure_now(lo, hi, P_target);
                   const double all = scene_.translational_kinetic_energy();
                   const double drift = 0.5 * scene_.total_grain_mass() * scene_.centre_of_mass_velocity().squaredNorm();
                   std::snprintf(why, sizeof why,
@@ -209,10 +212,7 @@ std::vector<StableState> CompactionDriver::run(const std::function<void(const St
                 }
               else
                 {
-                  ObservableSettings o = obs_;
-                  o.voronoi            = false;
-                  const StateObservables m = measure_state(scene_, stepper_.contacts(), stepper_.node_contacts(),
-                                                           stepper_.last_step_size(), lo, hi, P_target, o);
+                  const StateObservables m = measure_now(lo, hi, P_target);
                   if (!(m.Z > 0.))
                     std::snprintf(why, sizeof why, "no force-carrying contacts (Z = 0): the grains do not carry the load");
                   // Frictionless walls: the grains' stress must carry the applied P. With wall
