@@ -68,14 +68,20 @@ extern "C" int softgrains_main(int argc, char **argv)
       std::cerr << usage_text;
       return 2;
     }
+  std::string run_directory;
   try
     {
-      return run_case(read_parameters(argv[1], overrides), resume);
+      const RunParameters p = read_parameters(argv[1], overrides);
+      run_directory         = p.output_directory;
+      return run_case(p, resume);
     }
   catch (const Interrupted &e)
     {
       std::cerr << "softgrains: " << e.what() << "\n";
-      if (e.resumable())
+      // A step dropped inside the contact solve (core/interrupt.h) leaves the last checkpoint, if
+      // the run has written one: the hint only when there is one to resume.
+      namespace fs = std::filesystem;
+      if (e.resumable() && (fs::exists(checkpoint_path(run_directory)) || fs::exists(preparation_checkpoint_path(run_directory))))
         std::cerr << "  to continue: softgrains " << argv[1] << " [the same --set options] --resume\n";
       return 130;
     }

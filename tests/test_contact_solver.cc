@@ -4,6 +4,9 @@
 //    tolerance, for omega = 0.7, 1 and 1.5;
 //  * a capped solve is reported, never silent: with a sweep cap far below what the problem
 //    needs, the report says not converged and the stepper counts the step;
+//  * a SIGINT/SIGTERM during a solve lets a short step finish (the driver answers the signal
+//    after it) and drops a step still solving interrupt_grace_seconds later (the reference: the
+//    wall clock; core/interrupt.h);
 //  * the adaptive alert distance: at a step long enough that bodies close by far more than the
 //    alert distance, the fixed distance misses contacts (found penetrating when first detected,
 //    the reference: geometry) and the adaptive one misses none and keeps penetrations at the
@@ -21,6 +24,7 @@
 //    isostatic bulk Z* = 4 within 0.05 (Henkes et al. arXiv 0907.3451). The 0.05 is what the
 //    measurement shows at this protocol (3.96-4.00 over three seeds, docs/accuracy_vs_cost.md,
 //    "Rigid compaction: time step"); the long step is what makes this test cheap.
+#include <softgrains/core/interrupt.h>
 #include <softgrains/drivers/compaction_driver.h>
 #include <softgrains/nscd/moreau_jean.h>
 
@@ -28,6 +32,7 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <iostream>
 #include <omp.h>
@@ -207,4 +212,50 @@ TEST(ContactSolver, ColouredOrderingIndependentOfThreads)
   EXPECT_EQ(one.state.obs.P_sigma, two.state.obs.P_sigma);
   EXPECT_EQ(one.state.nlgs.sweeps, two.state.nlgs.sweeps);
   EXPECT_TRUE(one.state.stable);
+}
+
+TEST(ContactSolver, SignalDropsAStepThatKeepsSolving)
+{
+  SampleSpec spec;
+  spec.n_grains = 200;
+  const DiskSample sample = deposit(spec);
+  auto scene = [&] {
+    Scene s;
+    s.materials = MaterialTable({Material{1000., 0.4}}, FrictionRule::geometric, 0.);
+    s.gravity   = Vec2(0., -9.81);
+    for (unsigned i = 0; i < spec.n_grains; ++i)
+      s.add_grain(i, sample.centres[i], sample.radii[i], 0);
+    add_box_walls(s, sample.width, sample.height, WallMode::fixed, 1.);
+    s.finalize();
+    return s;
+  };
+  // Settled for 300 steps (contacts carry the weight), then a short solve with the flag raised
+  // returns as usual.
+  Scene      a = scene();
+  MoreauJean mj(a, TimeSettings{1e-4, 1., 0.05e-3}, NlgsSettings{1e-4, 1e-3, 100});
+  for (int k = 0; k < 300; ++k)
+    mj.step();
+  ASSERT_GT(mj.contacts().size(), 100u);
+  set_interrupt_requested(true);
+  EXPECT_NO_THROW(mj.step());
+  const unsigned long steps = mj.steps();
+  // A tolerance no sweep can meet (< 0) and no cap: only the signal ends the solve.
+  mj.set_contact_solver(std::make_shared<NlgsSolver>(NlgsSettings{-1., -1., 2000000000u}));
+  MoreauJean &endless = mj;
+  const auto t0 = std::chrono::steady_clock::now();
+  try
+    {
+      endless.step();
+      ADD_FAILURE() << "the endless solve returned";
+    }
+  catch (const Interrupted &e)
+    {
+      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      std::printf("dropped after %.2f s: %s\n", s, e.what());
+      EXPECT_GE(s, interrupt_grace_seconds);
+      EXPECT_LT(s, interrupt_grace_seconds + 3.);
+      EXPECT_NE(std::string(e.what()).find("still running 5 s after the signal"), std::string::npos);
+      EXPECT_EQ(endless.steps(), steps) << "the dropped step is not counted";
+    }
+  set_interrupt_requested(false);
 }

@@ -14,6 +14,10 @@
 //     F/m (theta = 1/2 integrates a constant force exactly);
 //   - a disk at rest in the corner of a frictionless incline and a stop wall loads them with
 //     m g cos(theta) and m g sin(theta);
+//   - a segment (issue #24: walls as lines or segments) is two-sided and has ends: a disk slides
+//     off its end and falls as a projectile (on a line it does not), rests on an end with the
+//     end's normal (statics by hand), passes an outlet between two segments when small and
+//     settles on both ends when big;
 //   - the wall list's syntax errors and a grain behind a wall are input errors naming the
 //     parameter.
 // Tolerances: 1 % for the incline (the first step's impact, as tests/test_rigid_incline.cc);
@@ -324,4 +328,150 @@ TEST(Scenes, WallForcesOfADiskAtRestInACorner)
   EXPECT_NEAR(end.at("wall_stop_force") / (m * g * std::sin(th)), 1., 1e-9);
   EXPECT_LT(end.at("kinetic_energy"), 1e-20);
   EXPECT_EQ(end.at("contacts"), 2.);
+}
+
+// ---- Segments (two-sided walls with ends) --------------------------------------------------
+
+namespace
+{
+/// The mass of a disk of the default density 1000 kg/m^3 (per metre of thickness).
+double disk_mass(double R) { return 1000. * M_PI * R * R; }
+
+const std::string segment_common = "subsection Gravity\n set Gravity = 0, -9.81\n end\n"
+                                   "subsection Time stepping\n set Time step = 1e-4\n set Alert distance = 0.01\n end\n"
+                                   "subsection Contact solver\n set Tolerance = 1e-12\n set Maximum norm tolerance = 1e-12\n end\n";
+} // namespace
+
+TEST(Scenes, SegmentSyntax)
+{
+  const auto w = SceneWalls::parse_list("ledge: from 0 0 to 2 0, pressure 10, mass 1; wall: from 1 1 to 1 3, velocity 0.5");
+  ASSERT_EQ(w.size(), 2u);
+  EXPECT_TRUE(w[0].wall.is_segment());
+  EXPECT_NEAR((w[0].point - Vec2(1., 0.)).norm(), 0., 1e-15) << "the midpoint";
+  EXPECT_NEAR((w[0].wall.normal - Vec2(0., 1.)).norm(), 0., 1e-15) << "from -> to turned anticlockwise";
+  EXPECT_EQ(w[0].wall.half_length, 1.);
+  EXPECT_NEAR(w[0].wall.force, 20., 1e-12) << "P times the segment's own length";
+  EXPECT_NEAR((w[1].wall.normal - Vec2(-1., 0.)).norm(), 0., 1e-15);
+  EXPECT_NEAR((w[1].wall.tangent() - Vec2(0., -1.)).norm(), 0., 1e-15);
+  EXPECT_FALSE(SceneWalls::parse_list("a: point 0 0, normal 0 1")[0].wall.is_segment());
+  auto message = [](const std::string &text) {
+    try
+      {
+        SceneWalls::parse_list(text);
+      }
+    catch (const InputError &e)
+      {
+        return std::string(e.what());
+      }
+    return std::string("no error");
+  };
+  EXPECT_NE(message("a: from 1 1 to 1 1").find("two ends must differ"), std::string::npos);
+  EXPECT_NE(message("a: from 0 0 to 1").find("is not 'from x0 y0 to x1 y1'"), std::string::npos);
+  EXPECT_NE(message("a: from 0 0 to 1 0, normal 0 1").find("not both"), std::string::npos);
+  EXPECT_NE(message("a: point 0 0, normal 0 1, pressure 3, mass 1").find("needs 'length L' on a line"), std::string::npos);
+}
+
+TEST(Scenes, DiskSlidesOffASegmentEndAndFalls)
+{
+  // A frictionless floor from x = -0.05 to 0; the disk (R = 5 mm) slides at v0 = 0.5 m/s from
+  // x = -0.02. Past the end at t_e = 0.04 s it is a projectile (v0^2 > g R: the end's gap opens
+  // as (v0^2 - g R) t^2 / 2R), so at T = 0.1 s p_y = -m g (T - t_e). On the infinite line with the
+  // same first point and normal it never falls: p_y = 0. Tolerance 0.4 %: two steps of the
+  // 0.06 s of flight (1e-4 s each, 0.17 % per step; the step that carries the centre past the end).
+  const double R = 5e-3, v0 = 0.5, g = 9.81, T = 0.1, m = disk_mass(R);
+  const std::string disk = "-0.02 " + num(R) + " " + num(R) + " " + num(v0) + " 0 0\n";
+  const std::string dyn  = "subsection Dynamics\n set Duration = " + num(T) + "\n set Time series interval = 0.01\n end\n";
+  const auto seg  = run_dynamics("segment_end", "subsection Scene\n set Walls = floor: from -0.05 0 to 0 0\n end\n" +
+                                                 segment_common + dyn, disk);
+  const auto line = run_dynamics("segment_line", "subsection Scene\n set Walls = floor: point -0.05 0, normal 0 1\n end\n" +
+                                                  segment_common + dyn, disk);
+  const double py = seg.back().at("momentum_y"), expected = -m * g * (T - 0.02 / v0);
+  std::printf("disk off a segment's end: p_y / (-m g (T - t_e)) = %.6f; on the line p_y / (m g T) = %.2e\n", py / expected,
+              line.back().at("momentum_y") / (m * g * T));
+  EXPECT_NEAR(py / expected, 1., 0.004);
+  EXPECT_NEAR(seg.back().at("momentum_x") / (m * v0), 1., 0.004);
+  EXPECT_EQ(seg.back().at("contacts"), 0.);
+  EXPECT_NEAR(line.back().at("momentum_y") / (m * g * T), 0., 1e-9);
+  EXPECT_NEAR(line.back().at("momentum_x") / (m * v0), 1., 1e-12);
+  // On the segment, before the end: the floor carries m g along its normal.
+  EXPECT_NEAR(seg[2].at("wall_floor_force") / (m * g), 1., 1e-9) << "t = " << seg[2].at("time");
+}
+
+TEST(Scenes, DiskRestingOnASegmentEndTakesTheEndsNormal)
+{
+  // A frictionless floor ending at the origin and a vertical stop line at x = 1.6 R: the disk
+  // touching both has its centre at (0.6 R, 0.8 R), so the end pushes along n = (0.6, 0.8) (from
+  // the end to the centre, not the floor's normal). Statics by hand: F n_y = m g, F n_x = the
+  // stop's force: the floor reports m g along its normal (0, 1), the stop 0.75 m g.
+  const double R = 2e-3, g = 9.81, m = disk_mass(R);
+  const std::string walls = "floor: from -0.05 0 to 0 0; stop: point " + num(1.6 * R) + " 0, normal -1 0";
+  const auto rows = run_dynamics("segment_rest", "subsection Scene\n set Walls = " + walls + "\n end\n" + segment_common +
+                                                   "subsection Dynamics\n set Duration = 0.01\n end\n",
+                                 num(0.6 * R) + " " + num(0.8 * R) + " " + num(R) + "\n");
+  const Row &end = rows.back();
+  std::printf("disk on a segment's end: floor force / (m g) - 1 = %.2e, stop force / (0.75 m g) - 1 = %.2e\n",
+              end.at("wall_floor_force") / (m * g) - 1., end.at("wall_stop_force") / (0.75 * m * g) - 1.);
+  EXPECT_NEAR(end.at("wall_floor_force") / (m * g), 1., 1e-9);
+  EXPECT_NEAR(end.at("wall_stop_force") / (0.75 * m * g), 1., 1e-9);
+  EXPECT_LT(end.at("kinetic_energy"), 1e-20);
+  EXPECT_EQ(end.at("contacts"), 2.);
+}
+
+TEST(Scenes, HopperOutletPassesASmallDiskAndStopsABigOne)
+{
+  // Two floor segments leave an outlet 10 mm wide around x = 0. A disk of radius 4 mm dropped
+  // over it never touches an end (|centre - end| >= 5 mm > r): free fall, p_y = -m g T. One of
+  // radius 6 mm settles on the two ends with its centre at height sqrt(6^2 - 5^2) mm: at rest,
+  // two contacts, each floor carrying m g / 2 along its normal (symmetric statics).
+  const double g = 9.81, T = 0.05;
+  const std::string walls = "subsection Scene\n set Walls = left: from -0.05 0 to -0.005 0; right: from 0.005 0 to 0.05 0\n end\n";
+  const std::string dyn   = "subsection Dynamics\n set Duration = " + num(T) + "\n set Time series interval = 0.01\n end\n";
+  const double      rs = 4e-3, rb = 6e-3, yb = std::sqrt(rb * rb - 25e-6) + 1e-3;
+  const auto small = run_dynamics("hopper_small", walls + segment_common + dyn, "0 0.01 " + num(rs) + "\n");
+  const auto big   = run_dynamics("hopper_big", walls + segment_common + dyn, "0 " + num(yb) + " " + num(rb) + "\n");
+  const double ms = disk_mass(rs), mb = disk_mass(rb);
+  std::printf("hopper outlet: small disk p_y / (-m g T) = %.12f; big disk KE = %.2e J/m, floors %.6f and %.6f m g / 2\n",
+              small.back().at("momentum_y") / (-ms * g * T), big.back().at("kinetic_energy"),
+              big.back().at("wall_left_force") / (0.5 * mb * g), big.back().at("wall_right_force") / (0.5 * mb * g));
+  EXPECT_NEAR(small.back().at("momentum_y") / (-ms * g * T), 1., 1e-12);
+  EXPECT_EQ(small.back().at("contacts"), 0.);
+  EXPECT_EQ(big.back().at("contacts"), 2.);
+  EXPECT_LT(big.back().at("kinetic_energy"), 1e-20);
+  EXPECT_NEAR(big.back().at("wall_left_force") / (0.5 * mb * g), 1., 1e-9);
+  EXPECT_NEAR(big.back().at("wall_right_force") / (0.5 * mb * g), 1., 1e-9);
+}
+
+TEST(Scenes, SegmentIsTwoSided)
+{
+  // No gravity: a disk below a segment whose normal points up moves up at 0.1 m/s and hits its
+  // underside at t = 0.01 s (restitution 0: it stops, p_y = 0; touching without a load). The line with the same point and
+  // normal would be an input error (the disk behind it, Scenes.GrainBehindAWallIsAnInputError).
+  const double R = 2e-3;
+  const auto   rows = run_dynamics("segment_below",
+                                   "subsection Scene\n set Walls = roof: from -0.01 0 to 0.01 0\n end\n"
+                                   "subsection Time stepping\n set Time step = 1e-4\n end\n"
+                                   "subsection Dynamics\n set Duration = 0.02\n set Time series interval = 0.01\n end\n",
+                                   "0.003 " + num(-R - 1e-3) + " " + num(R) + " 0 0.1 0\n");
+  const double m = disk_mass(R);
+  EXPECT_NEAR(rows.front().at("momentum_y") / (m * 0.1), 1., 1e-12);
+  EXPECT_NEAR(rows.back().at("momentum_y") / (m * 0.1), 0., 1e-9);
+  EXPECT_LT(rows.back().at("kinetic_energy"), 1e-20);
+}
+
+TEST(Scenes, SegmentWithDeformableGrainsIsAnInputError)
+{
+  // Node contacts need a side; segments touch rigid grains only, and say so.
+  try
+    {
+      run_dynamics("segment_deformable",
+                   "set Grain model = deformable\nsubsection Scene\n set Walls = ledge: from -0.01 0 to 0.01 0\n end\n",
+                   "0 0.002 0.001\n");
+      ADD_FAILURE() << "a segment with a deformable grain ran";
+    }
+  catch (const InputError &e)
+    {
+      EXPECT_NE(std::string(e.what()).find("parameter 'Walls': wall 'ledge' is a segment, and segments touch rigid grains only"),
+                std::string::npos)
+        << e.what();
+    }
 }

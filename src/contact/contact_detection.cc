@@ -98,7 +98,8 @@ void ContactDetector::detect(const Scene &scene, std::vector<Contact> &out)
         Contact ct;
         ct.a = i;
         ct.b = scene.wall_body(w);
-        set_frame(ct, scene.walls[w].normal);
+        // A line's normal; a segment's from its closest point to the centre (a face or an end).
+        set_frame(ct, scene.wall_contact_normal(w, scene.position(i)));
         ct.point = scene.position(i) - ct.n * scene.grains[i].radius;
         ct.gap   = gap;
         ct.mu    = scene.wall_mu(w);

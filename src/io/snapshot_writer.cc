@@ -18,17 +18,22 @@ namespace
 {
 void push3(std::vector<double> &v, const Vec2 &x) { v.insert(v.end(), {x.x(), x.y(), 0.}); }
 
-/// The segment of wall w that closes the box: between its intersections with the other walls'
+/// The drawn piece of wall w: a segment itself; a line between its intersections with the other
 /// lines (the corners of a box), or, with none, across the bodies' extent.
 void wall_segment(const Scene &scene, unsigned w, Vec2 &a, Vec2 &b)
 {
-  const Vec2 p = scene.position(scene.wall_body(w)), n = scene.walls[w].normal, t(-n.y(), n.x());
-  double     lo = HUGE_VAL, hi = -HUGE_VAL;
+  const Vec2 p = scene.position(scene.wall_body(w)), t = scene.walls[w].tangent();
+  if (scene.walls[w].is_segment())
+    {
+      a = p - scene.walls[w].half_length * t, b = p + scene.walls[w].half_length * t;
+      return;
+    }
+  double lo = HUGE_VAL, hi = -HUGE_VAL;
   for (unsigned v = 0; v < scene.walls.size(); ++v)
     {
       const Vec2   q = scene.position(scene.wall_body(v)), m = scene.walls[v].normal;
       const double tm = t.dot(m);
-      if (v == w || std::abs(tm) < 1e-12)
+      if (v == w || scene.walls[v].is_segment() || std::abs(tm) < 1e-12)
         continue;
       const double s = m.dot(q - p) / tm; // p + s t on the line of wall v
       lo = std::min(lo, s), hi = std::max(hi, s);

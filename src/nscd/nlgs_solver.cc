@@ -1,12 +1,15 @@
 #include <softgrains/contact/signorini_coulomb.h>
+#include <softgrains/core/interrupt.h>
 #include <softgrains/nscd/nlgs_solver.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
 #include <numeric>
+#include <optional>
 #include <type_traits>
 
 #include <deal.II/base/parameter_handler.h>
@@ -351,8 +354,23 @@ SolverReport NlgsSolver::solve(std::vector<Contact> &contacts, std::vector<NodeC
   std::unique_ptr<NewtonCorrection> newton;
   if (settings_.newton && !friction && !rigid.empty())
     newton = std::make_unique<NewtonCorrection>(settings_.newton_settings);
+  std::optional<std::chrono::steady_clock::time_point> signal_seen; // a SIGINT/SIGTERM during this solve
   for (rep.sweeps = 1; rep.sweeps <= settings_.max_sweeps; ++rep.sweeps)
     {
+      if (interrupt_requested())
+        {
+          // The driver answers the signal after the step; a step still solving long after it
+          // is dropped (core/interrupt.h), the state as of the last checkpoint.
+          const auto now = std::chrono::steady_clock::now();
+          if (!signal_seen)
+            signal_seen = now;
+          else if (std::chrono::duration<double>(now - *signal_seen).count() > interrupt_grace_seconds)
+            throw Interrupted("interrupted: a step's contact solve (" + std::to_string(contacts.size() + node_contacts.size()) +
+                                " contacts) was still running " + std::to_string(int(interrupt_grace_seconds)) +
+                                " s after the signal, at sweep " + std::to_string(rep.sweeps) +
+                                "; that step is dropped (the outputs so far are complete; a checkpoint, if the run "
+                                "wrote one, holds the state before it)");
+        }
       if (newton && rep.sweeps > 1 && (rep.sweeps - 1) % settings_.newton_settings.interval == 0 &&
           newton->stats().tried < settings_.newton_settings.max_corrections)
         newton->correct(rigid, v);

@@ -29,7 +29,12 @@ std::vector<double> wall_normal_forces(const Scene &scene, const std::vector<Con
     return f;
   for (const Contact &c : contacts)
     if (scene.is_wall(c.b))
-      f[c.b - scene.n_grains()] += c.rn / h;
+      {
+        // A line: the contacts' normal forces. A segment (two-sided, touched at its ends too): the
+        // total contact force on the grains along its normal, friction included.
+        const Wall &W = scene.walls[c.b - scene.n_grains()];
+        f[c.b - scene.n_grains()] += (W.is_segment() ? (c.rn * c.n + c.rt * c.t).dot(W.normal) : c.rn) / h;
+      }
   for (const NodeContact &c : node_contacts)
     if (c.target == NodeContact::Target::rigid && scene.is_wall(c.b))
       f[c.b - scene.n_grains()] += c.rn / h;

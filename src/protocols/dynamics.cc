@@ -137,17 +137,25 @@ Scene dynamics_scene(const RunParameters &p, const DiskSample &sample)
   else
     for (const WallSpec &w : p.walls.list)
       s.add_wall(w.wall, w.point);
-  // An infinite line has one side: a grain behind it would be pushed through at once.
+  // An infinite line has one side: a grain behind it would be pushed through at once. A segment
+  // has two; a grain must not overlap it.
   for (unsigned w = 0; w < s.walls.size(); ++w)
-    for (unsigned i = 0; i < sample.radii.size(); ++i)
-      {
-        const double gap = s.wall_distance(w, sample.centres[i]) - sample.radii[i];
-        if (gap < -1e-6 * sample.radii[i]) // a rounding of the input is pushed out at the first step
-          throw InputError(p.file + ": subsection Scene, parameter 'Walls': grain " + std::to_string(i + 1) + " at (" +
-                           num(sample.centres[i].x()) + ", " + num(sample.centres[i].y()) + ") overlaps wall '" +
-                           s.walls[w].name + "' or lies behind it (gap " + num(gap) +
-                           " m): every grain must lie on the side its normal points to");
-      }
+    {
+      const bool segment = s.walls[w].is_segment();
+      if (segment && !s.deformable.empty())
+        throw InputError(p.file + ": subsection Scene, parameter 'Walls': wall '" + s.walls[w].name +
+                         "' is a segment, and segments touch rigid grains only: give the deformable grains lines "
+                         "('point x y, normal nx ny')");
+      for (unsigned i = 0; i < sample.radii.size(); ++i)
+        {
+          const double gap = s.wall_distance(w, sample.centres[i]) - sample.radii[i];
+          if (gap < -1e-6 * sample.radii[i]) // a rounding of the input is pushed out at the first step
+            throw InputError(p.file + ": subsection Scene, parameter 'Walls': grain " + std::to_string(i + 1) + " at (" +
+                             num(sample.centres[i].x()) + ", " + num(sample.centres[i].y()) + ") overlaps wall '" +
+                             s.walls[w].name + (segment ? "'" : "' or lies behind it") + " (gap " + num(gap) + " m)" +
+                             (segment ? std::string() : std::string(": every grain must lie on the side its normal points to")));
+        }
+    }
   s.finalize();
   apply_initial_velocities(p, sample, s);
   return s;

@@ -29,9 +29,10 @@ std::vector<std::string> split(const std::string &s, char sep)
   return out;
 }
 
-const char *syntax = "each wall is 'name: point x y, normal nx ny' followed by at most one of 'fixed' (the default), "
-                     "'velocity v' [m/s along the normal], 'force F' [N/m along the normal], 'pressure P length L' "
-                     "[Pa, m: force P L], and optionally 'mass m' [kg/m, required with force or pressure] and "
+const char *syntax = "each wall is 'name: point x y, normal nx ny' (a line) or 'name: from x0 y0 to x1 y1' (a "
+                     "segment) followed by at most one of 'fixed' (the default), 'velocity v' [m/s along the normal], "
+                     "'force F' [N/m along the normal], 'pressure P length L' [Pa, m: force P L; a segment's own length "
+                     "if L is left out], and optionally 'mass m' [kg/m, required with force or pressure] and "
                      "'friction mu' [-, default: Materials/Wall friction]; walls separated by ';'";
 
 /// The numbers after the keyword of an item, exactly n of them, finite.
@@ -68,8 +69,8 @@ std::vector<WallSpec> SceneWalls::parse_list(const std::string &text)
       if (!names.insert(name).second)
         throw InputError("two walls are named '" + name + "'");
       w.wall.name = name;
-      bool   has_point = false, has_normal = false, has_mode = false, has_mass = false;
-      double length    = 0.;
+      bool   has_point = false, has_normal = false, has_mode = false, has_mass = false, has_from = false;
+      double pressure = NAN, length = NAN; // 'pressure P [length L]': the force once the wall's length is known
       for (const std::string &item : split(entry.substr(colon + 1), ','))
         {
           std::istringstream in(item);
@@ -85,6 +86,23 @@ std::vector<WallSpec> SceneWalls::parse_list(const std::string &text)
               once(has_point);
               const auto v = numbers(name, item, in, 2);
               w.point      = Vec2(v[0], v[1]);
+            }
+          else if (key == "from")
+            {
+              once(has_from);
+              double      x0, y0, x1, y1;
+              std::string word;
+              if (!(in >> x0 >> y0) || !(in >> word) || word != "to" || !(in >> x1 >> y1) || (in >> word) ||
+                  !std::isfinite(x0) || !std::isfinite(y0) || !std::isfinite(x1) || !std::isfinite(y1))
+                throw InputError("wall '" + name + "': '" + item + "' is not 'from x0 y0 to x1 y1' with finite numbers [m]");
+              const Vec2 a(x0, y0), b(x1, y1), d = b - a;
+              if (!(d.norm() > 0.))
+                throw InputError("wall '" + name + "': a segment's two ends must differ");
+              // The segment's normal: its direction turned a quarter turn anticlockwise (a floor
+              // 'from 0 0 to 1 0' has the normal 0 1); velocity and force act along it.
+              w.point            = 0.5 * (a + b);
+              w.wall.normal      = Vec2(-d.y(), d.x()).normalized();
+              w.wall.half_length = 0.5 * d.norm();
             }
           else if (key == "normal")
             {
@@ -116,13 +134,14 @@ std::vector<WallSpec> SceneWalls::parse_list(const std::string &text)
           else if (key == "pressure")
             {
               once(has_mode);
-              double      P;
               std::string word;
-              if (!(in >> P) || !(in >> word) || word != "length" || !(in >> length) || (in >> word) || !std::isfinite(P) ||
-                  !(length > 0.) || !std::isfinite(length))
-                throw InputError("wall '" + name + "': '" + item + "' is not 'pressure P length L' with L > 0 [Pa, m]");
-              w.wall.mode  = WallMode::force;
-              w.wall.force = P * length;
+              bool        ok = bool(in >> pressure) && std::isfinite(pressure);
+              if (ok && (in >> word))
+                ok = word == "length" && (in >> length) && length > 0. && std::isfinite(length) && !(in >> word);
+              if (!ok)
+                throw InputError("wall '" + name + "': '" + item + "' is not 'pressure P length L' with L > 0 [Pa, m] "
+                                 "(or 'pressure P' on a segment)");
+              w.wall.mode = WallMode::force;
             }
           else if (key == "mass")
             {
@@ -140,8 +159,18 @@ std::vector<WallSpec> SceneWalls::parse_list(const std::string &text)
           else
             throw InputError("wall '" + name + "': '" + item.substr(0, 60) + "' is not understood; " + syntax);
         }
-      if (!has_point || !has_normal)
-        throw InputError("wall '" + name + "' needs 'point x y' and 'normal nx ny'");
+      if (has_from && (has_point || has_normal))
+        throw InputError("wall '" + name + "': a segment is given by 'from x0 y0 to x1 y1' alone, a line by 'point x y' "
+                         "and 'normal nx ny': not both");
+      if (!has_from && (!has_point || !has_normal))
+        throw InputError("wall '" + name + "' needs 'point x y' and 'normal nx ny' (a line) or 'from x0 y0 to x1 y1' (a "
+                         "segment)");
+      if (!std::isnan(pressure))
+        {
+          if (std::isnan(length) && !has_from)
+            throw InputError("wall '" + name + "': 'pressure P' needs 'length L' on a line (a segment's is its own)");
+          w.wall.force = pressure * (std::isnan(length) ? 2. * w.wall.half_length : length);
+        }
       if (w.wall.mode == WallMode::force && !has_mass)
         throw InputError("wall '" + name + "' is force or pressure driven: it needs 'mass m' [kg/m]");
       if (w.wall.mode != WallMode::force && has_mass)
@@ -158,14 +187,17 @@ void SceneWalls::declare_parameters(dealii::ParameterHandler &prm)
   prm.declare_entry("Walls", "box", dealii::Patterns::Anything(),
                     "box: the four walls of the sample's box [0, W] x [0, H] (bottom, right, top, left), driven as "
                     "the protocol drives them (compaction: pressure; calibration: strain; dynamics: fixed). none: "
-                    "no walls. Otherwise a list of lines, each 'name: point x y, normal nx ny' (a point of the line "
-                    "[m] and the normal pointing into the domain, any orientation) followed by at most one of "
-                    "'fixed' (default), 'velocity v' (moves along its normal at v [m/s]), 'force F' (a mass pushed "
-                    "along its normal by F [N/m]), 'pressure P length L' (force P L), then 'mass m' [kg/m] for force "
-                    "or pressure walls and optionally 'friction mu' (default: Materials/Wall friction); walls "
-                    "separated by ';'. Example: 'floor: point 0 0, normal 0 1, friction 0.5; piston: point 0 0.02, "
-                    "normal 0 -1, pressure 1e4 length 0.02, mass 0.1'. Walls are infinite lines that only translate "
-                    "along their normal.");
+                    "no walls. Otherwise a list of walls separated by ';'. A line is 'name: point x y, normal nx ny' "
+                    "(a point of the line [m] and the normal pointing into the domain, any orientation; one-sided: "
+                    "grains stay on the side its normal points to). A segment is 'name: from x0 y0 to x1 y1' "
+                    "(two-sided: grains touch either face or an end; its normal is the direction from the first end "
+                    "to the second turned a quarter turn anticlockwise; rigid grains only). Each is followed by at "
+                    "most one of 'fixed' (default), 'velocity v' (moves along its normal at v [m/s]), 'force F' (a "
+                    "mass pushed along its normal by F [N/m]), 'pressure P length L' (force P L; a segment's own "
+                    "length if L is left out), then 'mass m' [kg/m] for force or pressure walls and optionally "
+                    "'friction mu' (default: Materials/Wall friction). Walls only translate along their normal. "
+                    "Example: 'floor: point 0 0, normal 0 1, friction 0.5; piston: point 0 0.02, normal 0 -1, "
+                    "pressure 1e4 length 0.02, mass 0.1; ledge: from 0.01 0.01 to 0.02 0.01'.");
   prm.leave_subsection();
 }
 

@@ -4,6 +4,7 @@
 // progress (level, steps into it, recorded states) and the output's bookkeeping (snapshot
 // list). It is written atomically (checkpoint.tmp, then rename): an interrupted write leaves the
 // previous checkpoint. A resumed run repeats the uninterrupted one step for step.
+#include <softgrains/core/interrupt.h>
 #include <softgrains/drivers/compaction_driver.h>
 
 #include <string>
@@ -18,10 +19,8 @@ struct DiskSample;
 /// process; the compaction driver checks it after every step, writes a checkpoint and stops.
 /// A second signal kills as usual. Unblocks both (the launcher blocks them until the handlers
 /// are in place).
+/// (interrupt_requested() and set_interrupt_requested() are in core/interrupt.h.)
 void install_interrupt_handlers();
-bool interrupt_requested();
-/// For tests: raise or clear the flag by hand.
-void set_interrupt_requested(bool on);
 
 std::string checkpoint_path(const std::string &run_directory);
 /// <run folder>/preparation.checkpoint: the rigid preparation's own checkpoint while it runs

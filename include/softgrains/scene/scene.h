@@ -4,6 +4,8 @@
 #include <softgrains/grains/deformable_grain.h>
 #include <softgrains/grains/material.h>
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -24,16 +26,24 @@ enum class WallMode
   force     ///< has a mass and moves along its normal under an applied force
 };
 
-/// A rigid line. It can only translate along its own normal (which points into the domain).
+/// A rigid line or segment. It can only translate along its own normal. A line (infinite
+/// half_length) is one-sided: its normal points into the domain and a grain's gap is its signed
+/// distance along it. A segment, centred at the wall body's point and spanning half_length either
+/// way along the tangent t = (-n_y, n_x), is two-sided: a grain touches it at the segment's point
+/// closest to its centre (a face or an end) along the line joining the two.
 struct Wall
 {
   std::string name;
   Vec2        normal = Vec2(0., 1.);
+  double      half_length = HUGE_VAL; ///< m; HUGE_VAL: an infinite line
   WallMode    mode   = WallMode::fixed;
   double      mass   = 0.; ///< kg per metre of thickness, force mode only
   double      speed  = 0.; ///< m/s along +normal, velocity mode only
   double      force  = 0.; ///< N per metre along +normal (pushing into the domain), force mode only
   double      friction = -1.; ///< grain-wall mu; < 0: the material table's wall friction
+
+  bool is_segment() const { return std::isfinite(half_length); }
+  Vec2 tangent() const { return Vec2(-normal.y(), normal.x()); }
 };
 
 /// Which effects a scene calls for; the step loop runs only these (DESIGN.md "Scenes call for
@@ -81,10 +91,34 @@ public:
   unsigned wall_body(unsigned w) const { return grains.size() + w; }
   bool     is_wall(unsigned body) const { return body >= grains.size(); }
   Vec2     position(unsigned body) const { return q[body].head<2>(); }
-  /// Signed distance of a point from wall w (positive inside the domain).
-  double   wall_distance(unsigned w, const Vec2 &x) const
+  /// The point of wall w closest to x: x's projection on a line, clamped to the ends on a segment.
+  Vec2 wall_closest_point(unsigned w, const Vec2 &x) const
   {
-    return walls[w].normal.dot(x - position(wall_body(w)));
+    const Wall &W = walls[w];
+    const Vec2  p = position(wall_body(w)), t = W.tangent();
+    const double s = t.dot(x - p);
+    return p + (W.is_segment() ? std::clamp(s, -W.half_length, W.half_length) : s) * t;
+  }
+  /// Distance of a point from wall w: a line's signed distance (positive inside the domain), a
+  /// segment's distance from its closest point (never negative).
+  double wall_distance(unsigned w, const Vec2 &x) const
+  {
+    if (!walls[w].is_segment())
+      return walls[w].normal.dot(x - position(wall_body(w)));
+    return (x - wall_closest_point(w, x)).norm();
+  }
+  /// The unit contact normal from wall w towards x: a line's normal; for a segment the direction
+  /// from its closest point to x (the segment's normal on the side of x if x lies on it).
+  Vec2 wall_contact_normal(unsigned w, const Vec2 &x) const
+  {
+    const Wall &W = walls[w];
+    if (!W.is_segment())
+      return W.normal;
+    const Vec2   d = x - wall_closest_point(w, x);
+    const double l = d.norm();
+    if (l > 0.)
+      return d / l;
+    return W.normal.dot(x - position(wall_body(w))) < 0. ? Vec2(-W.normal) : W.normal;
   }
 
   /// Friction coefficient between any grain and wall w.

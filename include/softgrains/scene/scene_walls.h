@@ -1,6 +1,6 @@
 #pragma once
 // The walls a scene's .prm gives (subsection Scene, parameter `Walls`): the sample's box, none,
-// or a list of lines at any position and orientation, each fixed, moving at an imposed speed, or
+// or a list of lines and segments at any position and orientation, each fixed, moving at an imposed speed, or
 // pushed by an imposed force or pressure, with its own friction. Declared and parsed here
 // (ASPECT style); io/ only calls the two functions.
 #include <softgrains/core/types.h>
