@@ -39,7 +39,7 @@ int main(int argc, char **argv)
   for (const char *w : where)
     {
       std::snprintf(path, sizeof path, "%s%slibsoftgrains_app.so", dir, w);
-      lib = dlopen(path, RTLD_NOW);
+      lib = dlopen(path, RTLD_NOW | RTLD_GLOBAL); // global: Open MPI's plugins resolve libmpi's symbols
       if (lib)
         break;
       const std::size_t used = std::strlen(errors);

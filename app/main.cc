@@ -8,16 +8,21 @@
 // valid); 2 bad command line; 3 the run stopped (numerical failure, out of memory, an output
 // that cannot be written); 130 interrupted (SIGINT/SIGTERM, after the checkpoint); 4 an
 // internal error (a bug: please report it with the message).
+#include <softgrains/core/parallel.h>
 #include <softgrains/drivers/case_runner.h>
 #include <softgrains/io/atomic_file.h>
 #include <softgrains/io/checkpoint.h>
 #include <softgrains/drivers/compaction_driver.h>
 #include <softgrains/io/parameters.h>
 
+#include <mpi.h>
+
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <new>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -29,10 +34,75 @@ const char *usage_text = "usage: softgrains <case.prm> [--set Subsection/Name=va
                          "       softgrains --help\n"
                          "exit codes: 0 done, 1 input error, 2 bad command line, 3 run stopped (numerical failure, "
                          "out of memory, output not writable), 130 interrupted, 4 internal error\n";
+/// MPI for a start by mpirun or a batch system's launcher (Open MPI, PMI and PMIx set these);
+/// a plain start stays one process without MPI (core/parallel.h), as before.
+bool started_by_mpi_launcher()
+{
+  return std::getenv("OMPI_COMM_WORLD_SIZE") || std::getenv("PMI_SIZE") || std::getenv("PMIX_RANK");
+}
+
+struct MpiSession
+{
+  bool on = false;
+  MpiSession(int &argc, char **&argv)
+  {
+    if (!started_by_mpi_launcher())
+      return;
+    int provided = 0; // OpenMP threads inside a process; only the main thread calls MPI
+    MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
+    on = true;
+  }
+  ~MpiSession()
+  {
+    if (on)
+      MPI_Finalize();
+  }
+};
+
+/// Discards what is written to it: std::cout of the processes other than the root.
+class NullBuffer : public std::streambuf
+{
+protected:
+  int overflow(int c) override { return c; }
+};
 } // namespace
+
+namespace
+{
+int run_program(int argc, char **argv);
+}
 
 /// Called by the launcher (app/launcher.cc) with SIGINT and SIGTERM blocked.
 extern "C" int softgrains_main(int argc, char **argv)
+{
+  using namespace softgrains;
+  MpiSession         mpi(argc, argv);
+  static NullBuffer  quiet;
+  std::ostringstream errors; // another process's messages, printed only if it fails
+  std::streambuf    *cerr_buffer = std::cerr.rdbuf();
+  if (!parallel::is_root())
+    {
+      std::cout.rdbuf(&quiet); // the root prints the progress and the results
+      std::cerr.rdbuf(errors.rdbuf());
+    }
+  const int code = run_program(argc, argv);
+  std::cerr.rdbuf(cerr_buffer);
+  if (code != 0 && code != 130 && !parallel::is_root() && !errors.str().empty()) // 130: the root says it
+    std::cerr << "softgrains (process " << parallel::rank() << " of " << parallel::size() << "): " << errors.str();
+  // A failure only some processes saw (an output error is the root's alone) would leave the
+  // others waiting in the next exchange: the job stops as a whole, with this exit code. An
+  // interrupt (130) is agreed by all (interrupt_requested), and they stop together.
+  if (code != 0 && code != 130 && parallel::size() > 1)
+    {
+      std::cerr.flush();
+      parallel::abort_all(code);
+    }
+  return code;
+}
+
+namespace
+{
+int run_program(int argc, char **argv)
 {
   using namespace softgrains;
   // First of all: a SIGINT/SIGTERM while the case is read or the scene built is seen by the run
@@ -117,3 +187,4 @@ extern "C" int softgrains_main(int argc, char **argv)
       return 4;
     }
 }
+} // namespace

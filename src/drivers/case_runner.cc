@@ -87,7 +87,7 @@ DiskSample prepare_rigid(const RunParameters &p, const DiskSample &sample, std::
   else
     {
       if (!checkpoint_file.empty())
-        std::filesystem::remove(checkpoint_file); // a stale one must not be resumed later
+        remove_file(checkpoint_file); // a stale one must not be resumed later
       log << "rigid preparation: " << s.n_grains() << " rigid disks to P/E = " << r.compaction.levels[0] << "\n";
     }
   drv.count_setup_time(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());

@@ -1,4 +1,5 @@
 #include <softgrains/drivers/compaction_driver.h>
+#include <softgrains/core/parallel.h>
 #include <softgrains/io/checkpoint.h>
 
 #include <chrono>
@@ -242,7 +243,9 @@ std::vector<StableState> CompactionDriver::run(const std::function<void(const St
                                 (checkpoints ? "; the checkpoint resumes it" : "; no checkpoint (Checkpoint interval = 0)"),
                                 checkpoints);
             }
-          if (checkpoints && wall() - last_checkpoint >= settings_.checkpoint_seconds)
+          // Under MPI the processes agree on the moment (a checkpoint gathers the grains'
+          // kept matrices from their owners): the slowest clock decides.
+          if (checkpoints && parallel::max(wall() - last_checkpoint) >= settings_.checkpoint_seconds)
             take_checkpoint();
         }
       StableState st;

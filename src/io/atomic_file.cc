@@ -1,4 +1,5 @@
 #include <softgrains/io/atomic_file.h>
+#include <softgrains/core/parallel.h>
 #include <softgrains/core/types.h>
 
 #include <filesystem>
@@ -31,8 +32,19 @@ void discard_temporary(const std::string &path)
   std::filesystem::remove(temporary_name(path), ec);
 }
 
+void remove_file(const std::string &path)
+{
+  if (!parallel::is_root())
+    return;
+  std::error_code ec;
+  std::filesystem::remove(path, ec);
+}
+
 void write_file_atomically(const std::string &path, const std::string &content)
 {
+  // Under MPI the processes hold the same state (core/parallel.h): the root writes every file.
+  if (!parallel::is_root())
+    return;
   // POSIX calls rather than a stream: a full disk shows as ENOSPC from write() or close(),
   // and then the temporary is removed (the previous complete file stays under its name).
   const std::string tmp = temporary_name(path);

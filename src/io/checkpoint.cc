@@ -1,6 +1,7 @@
 #include <softgrains/io/atomic_file.h>
 #include <softgrains/io/binary_stream.h>
 #include <softgrains/io/checkpoint.h>
+#include <softgrains/core/parallel.h>
 #include <softgrains/io/parameters.h>
 #include <softgrains/scene/sample_generation.h>
 
@@ -103,7 +104,14 @@ void install_interrupt_handlers()
   sigaddset(&s, SIGTERM);
   sigprocmask(SIG_UNBLOCK, &s, nullptr);
 }
-bool interrupt_requested() { return interrupt_flag != 0; }
+bool interrupt_requested()
+{
+  // Under MPI the processes agree: the signal may reach them at different steps, and one that
+  // stopped alone would leave the others waiting in the next step's exchange. Every caller
+  // (the drivers after each step, the contact solver per sweep) runs in step on all processes.
+  const bool here = interrupt_flag != 0;
+  return parallel::size() > 1 ? parallel::max(here ? 1. : 0.) > 0. : here;
+}
 void set_interrupt_requested(bool on) { interrupt_flag = on ? 1 : 0; }
 
 std::string checkpoint_path(const std::string &run_directory) { return run_directory + "/checkpoint"; }

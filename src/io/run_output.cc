@@ -2,6 +2,7 @@
 #include <softgrains/io/binary_stream.h>
 #include <softgrains/io/prm_reader.h>
 #include <softgrains/io/run_output.h>
+#include <softgrains/core/parallel.h>
 #include <softgrains/observables/compaction_fits.h>
 
 #include <nlohmann/json.hpp>
@@ -97,6 +98,14 @@ std::vector<std::string> fingerprint_settings(const std::string &fingerprint)
 
 RunOutput::RunOutput(const RunParameters &p, bool resume) : p_(p), dir_(p.output_directory)
 {
+  if (!parallel::is_root())
+    {
+      // Under MPI the root writes the run folder (core/parallel.h); the others' log goes nowhere.
+      log_ = std::make_unique<std::ostream>(nullptr);
+      if (p.snapshots)
+        snapshots_ = std::make_unique<SnapshotWriter>(dir_); // its bookkeeping (checkpoints), no files
+      return;
+    }
   std::error_code ec;
   std::filesystem::create_directories(dir_, ec);
   if (ec)
@@ -184,6 +193,7 @@ std::string RunOutput::json(const Scene &scene, const MoreauJean &stepper, doubl
   o["grain_model"]    = p_.deformable ? "deformable" : "rigid";
   o["complete"]       = final;
   o["machine"]        = machine_description();
+  o["processes"]        = parallel::size(); // MPI processes (core/parallel.h)
   o["source"]         = source_version();
   o["n_grains"]       = scene.n_grains() + scene.deformable.size();
   o["mean_diameter"]  = value(p_.sample.mean_diameter);
@@ -365,7 +375,7 @@ void RunOutput::write(const std::string &name, const std::string &text)
 
 void RunOutput::plot(const char *script, const char *outputs)
 {
-  if (!p_.plots)
+  if (!p_.plots || !parallel::is_root())
     return;
   const std::string path = data_directory() + "/scripts/" + script;
   const std::string cmd  = "/usr/bin/python3 '" + path + "' '" + dir_ + "' > '" + dir_ + "/plot.log' 2>&1";
@@ -400,6 +410,7 @@ std::string RunOutput::calibration_json(const Scene &scene, const MoreauJean &st
   o["driver"]         = "calibration";
   o["complete"]       = final;
   o["machine"]        = machine_description();
+  o["processes"]        = parallel::size(); // MPI processes (core/parallel.h)
   o["source"]         = source_version();
   o["mesh"]           = g.mesh().name;
   o["element"]        = g.mesh().element_name();

@@ -1,6 +1,7 @@
 #include <softgrains/io/atomic_file.h>
 #include <softgrains/io/binary_stream.h>
 #include <softgrains/io/snapshot_writer.h>
+#include <softgrains/core/parallel.h>
 
 #include <hdf5.h>
 
@@ -398,6 +399,8 @@ std::vector<SnapshotBlock> snapshot_blocks(const Scene &scene, const std::vector
 
 SnapshotWriter::SnapshotWriter(const std::string &run_directory) : directory_(run_directory)
 {
+  if (!parallel::is_root()) // the root writes the files (core/parallel.h)
+    return;
   std::error_code ec;
   std::filesystem::create_directories(directory_ + "/snapshots", ec);
   if (ec)

@@ -1,13 +1,17 @@
 #include <softgrains/io/binary_stream.h>
 #include <softgrains/nscd/moreau_jean.h>
+#include <softgrains/core/parallel.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
 #include <functional>
+#include <new>
+#include <stdexcept>
 #include <string>
 
 namespace softgrains
@@ -115,6 +119,145 @@ void for_each_grain(unsigned n, const F &f)
     for (const std::exception_ptr &e : errors)
       if (e)
         std::rethrow_exception(e);
+}
+
+/// The grains this process does the finite-element work of (core/parallel.h), in index order.
+std::vector<unsigned> owned_grains(unsigned n)
+{
+  std::vector<unsigned> own;
+  for (unsigned g = 0; g < n; ++g)
+    if (parallel::owner(g, n) == parallel::rank())
+      own.push_back(g);
+  return own;
+}
+
+/// f(g) for the grains of `own` (for_each_grain). Under MPI every process stops with the
+/// failure of the lowest grain that failed on any of them (its type and message sent by its
+/// owner), so that they all take the same step cut or stop with the same message.
+template <class F>
+void for_owned_grains(const std::vector<unsigned> &own, unsigned n, const F &f)
+{
+  std::vector<std::exception_ptr> errors(own.size());
+  bool                            failed = false;
+#pragma omp parallel for schedule(dynamic, 2) if (own.size() >= 8) reduction(|| : failed)
+  for (int k = 0; k < int(own.size()); ++k)
+    try
+      {
+        f(own[k]);
+      }
+    catch (...)
+      {
+        errors[k] = std::current_exception();
+        failed    = true;
+      }
+  std::uint64_t first = UINT64_MAX;
+  std::size_t   at    = 0;
+  for (std::size_t k = 0; k < own.size() && first == UINT64_MAX; ++k)
+    if (errors[k])
+      first = own[k], at = k;
+  if (parallel::size() == 1)
+    {
+      if (first != UINT64_MAX)
+        std::rethrow_exception(errors[at]);
+      return;
+    }
+  const std::uint64_t lowest = parallel::min(first);
+  if (lowest == UINT64_MAX)
+    return;
+  // "<kind> <grain id>\n<message>": kind 0 NumericalError, 1 IndefiniteIterationMatrix, 2 out
+  // of memory, 3 anything else (a bug).
+  std::string text;
+  if (lowest == first)
+    try
+      {
+        std::rethrow_exception(errors[at]);
+      }
+    catch (const IndefiniteIterationMatrix &e)
+      {
+        text = "1 " + std::to_string(e.grain) + "\n" + e.what();
+      }
+    catch (const NumericalError &e)
+      {
+        text = "0 0\n" + std::string(e.what());
+      }
+    catch (const std::bad_alloc &)
+      {
+        text = "2 0\n";
+      }
+    catch (const std::exception &e)
+      {
+        text = "3 0\n" + std::string(e.what());
+      }
+  parallel::broadcast(text, parallel::owner(unsigned(lowest), n));
+  if (lowest == first)
+    std::rethrow_exception(errors[at]);
+  const std::size_t   eol  = text.find('\n');
+  const std::string   what = text.substr(eol + 1);
+  int                 kind = 3;
+  unsigned long long  id   = 0;
+  std::sscanf(text.c_str(), "%d %llu", &kind, &id);
+  if (kind == 1)
+    throw IndefiniteIterationMatrix(what, id);
+  if (kind == 0)
+    throw NumericalError(what);
+  if (kind == 2)
+    throw std::bad_alloc();
+  throw std::runtime_error(what);
+}
+
+/// After each process has changed its own grains' entries: everyone's values of
+/// x[g] (vectors of a length every process knows) for every grain, in the owners' order.
+void share_vectors(std::vector<Eigen::VectorXd> &x, const std::vector<unsigned> &own, unsigned n)
+{
+  if (parallel::size() == 1)
+    return;
+  std::vector<double> mine;
+  for (unsigned g : own)
+    mine.insert(mine.end(), x[g].data(), x[g].data() + x[g].size());
+  const std::vector<double> all = parallel::all_gather(mine);
+  std::size_t               k   = 0;
+  for (unsigned g = 0; g < n; ++g) // owners are contiguous blocks in rank order: index order
+    {
+      std::copy(all.begin() + k, all.begin() + k + x[g].size(), x[g].data());
+      k += x[g].size();
+    }
+}
+
+/// After each process has condensed its own grains: every grain's u (and W where `fresh_w`:
+/// condensed anew rather than updated) on every process, r = 0 as condense/update_free leave
+/// it. The rows are built by every process alike (build_node_relations), so their sizes are
+/// known. G stays with the owner: only it turns impulses into velocities.
+void share_blocks(std::vector<ContactBlock> &blocks, const std::vector<char> &fresh_w, const std::vector<unsigned> &own,
+                  unsigned n)
+{
+  if (parallel::size() == 1)
+    return;
+  std::vector<double> mine;
+  for (unsigned g : own)
+    {
+      const ContactBlock &b = blocks[g];
+      const bool          w = fresh_w[g] && !b.rows.empty(); // without rows condense leaves W as it was
+      mine.push_back(w ? 1. : 0.);
+      if (w)
+        mine.insert(mine.end(), b.W.data(), b.W.data() + b.W.size());
+      mine.insert(mine.end(), b.u.data(), b.u.data() + b.u.size());
+    }
+  const std::vector<double> all = parallel::all_gather(mine);
+  std::size_t               k   = 0;
+  for (unsigned g = 0; g < n; ++g)
+    {
+      ContactBlock  &b = blocks[g];
+      const Eigen::Index m = 2 * Eigen::Index(b.rows.size());
+      const bool     w = all[k++] != 0.;
+      if (w)
+        {
+          b.W = Eigen::Map<const Eigen::MatrixXd>(all.data() + k, m, m);
+          k += std::size_t(m * m);
+        }
+      b.u = Eigen::Map<const Eigen::VectorXd>(all.data() + k, m);
+      k += std::size_t(m);
+      b.r = Eigen::VectorXd::Zero(m);
+    }
 }
 
 /// IterationMatrix::kept_across_steps: a grain's kept K^ is refreshed when one Newton iteration
@@ -340,9 +483,20 @@ SolverReport MoreauJean::attempt(double h)
   // grain's velocity change of the previous iteration (to see whether it contracts).
   std::vector<char>   stale(G, 0);
   std::vector<double> last_change(G, 0.);
-  std::vector<char>   fresh(G, 0); // refreshed at this iteration
+  std::vector<char>   fresh(G, 0);   // refreshed at this iteration
+  std::vector<char>   fresh_w(G, 0); // W condensed anew at this iteration (shared under MPI)
+  // Under MPI this process does the finite-element work of its own grains only (core/parallel.h).
+  const std::vector<unsigned> own = owned_grains(G);
+  // Factorisations of this attempt, by this process; the total adds every process's, also
+  // when the attempt fails (all processes leave it together: for_owned_grains).
+  unsigned long factorised = 0;
+  struct AddOnExit
+  {
+    unsigned long &local, &total;
+    ~AddOnExit() { total += parallel::sum(local); }
+  } add_factorisations{factorised, total_factorisations_};
   if (kept)
-    for (unsigned g = 0; g < G; ++g)
+    for (unsigned g : own)
       stale[g] = !scene_.deformable[g].has_iteration_matrix(h);
   for (unsigned it = 0; it < std::max(1u, newton_.max_iterations); ++it)
     {
@@ -350,11 +504,12 @@ SolverReport MoreauJean::attempt(double h)
       ++total_newton_its_;
       const auto tf = Clock::now();
       if (kept)
-        total_factorisations_ += std::count(stale.begin(), stale.end(), 1);
+        factorised += std::count(stale.begin(), stale.end(), 1);
       else if (it == 0 || newton_.matrix == IterationMatrix::every_iteration)
-        total_factorisations_ += G;
-      for_each_grain(G, [&](unsigned g) {
+        factorised += own.size();
+      for_owned_grains(own, G, [&](unsigned g) {
           DeformableGrain &grain = scene_.deformable[g];
+          fresh_w[g]             = 0;
           if (kept)
             {
               if (stale[g])
@@ -369,7 +524,7 @@ SolverReport MoreauJean::attempt(double h)
                   v_free[g] = grain.chord_free_velocity(v_k[g]);
                 }
               if (it == 0 || stale[g]) // new rows (a new step) or a new matrix
-                blocks_[g].condense_boundary(grain, v_free[g]);
+                blocks_[g].condense_boundary(grain, v_free[g]), fresh_w[g] = 1;
               else
                 blocks_[g].update_free(v_free[g]);
               fresh[g] = stale[g];
@@ -379,6 +534,7 @@ SolverReport MoreauJean::attempt(double h)
             {
               v_free[g] = grain.newton_free_velocity(v_k[g]);
               blocks_[g].condense(grain, v_free[g]);
+              fresh_w[g] = 1;
             }
           else
             {
@@ -386,6 +542,7 @@ SolverReport MoreauJean::attempt(double h)
               blocks_[g].update_free(v_free[g]);
             }
         });
+      share_blocks(blocks_, fresh_w, own, G);
       for (NodeContact &c : node_contacts_)
         {
           const ContactBlock &A = blocks_[c.ga];
@@ -436,13 +593,13 @@ SolverReport MoreauJean::attempt(double h)
       if (G > 0 && it > 0)
         {
           double residual = 0.;
-          std::vector<Eigen::VectorXd> v_fe(G);
-          std::vector<double>          r(G);
-          for_each_grain(G, [&](unsigned g) {
+          std::vector<Eigen::VectorXd> v_fe(v_k); // the sizes; this process fills its own grains
+          std::vector<double>          r(G, 0.);
+          for_owned_grains(own, G, [&](unsigned g) {
             v_fe[g] = blocks_[g].velocity(v_free[g]);
             r[g]    = h * theta * (v_fe[g] - v_k[g]).cwiseAbs().maxCoeff() / (2. * scene_.deformable[g].radius());
           });
-          for (unsigned g = 0; g < G; ++g)
+          for (unsigned g : own)
             {
               const double r_g = r[g];
               residual         = std::max(residual, r_g);
@@ -460,10 +617,12 @@ SolverReport MoreauJean::attempt(double h)
                                  blocks_[g].rows.size(), r_g, last_change[g]);
                 }
             }
+          residual = parallel::max(residual);
           if (residual <= newton_.tolerance && rep.converged)
             {
               newton_history_.push_back(residual);
               v_k.swap(v_fe);
+              share_vectors(v_k, own, G);
               converged = true;
               break;
             }
@@ -478,14 +637,19 @@ SolverReport MoreauJean::attempt(double h)
       if (G == 0)
         break;
 
-      for_each_grain(G, [&](unsigned g) {
+      for_owned_grains(own, G, [&](unsigned g) {
         const Eigen::VectorXd v_new = blocks_[g].velocity(v_free[g]);
         last_change[g] = h * theta * (v_new - v_k[g]).cwiseAbs().maxCoeff() / (2. * scene_.deformable[g].radius());
         v_k[g]         = v_new;
       });
       double change = 0.;
-      for (const double c_g : last_change)
-        change = std::isnan(c_g) ? c_g : std::max(change, c_g); // a NaN must not be lost in the max
+      for (unsigned g : own)
+        {
+          const double c_g = last_change[g];
+          change = std::isnan(c_g) ? c_g : std::max(change, c_g); // a NaN must not be lost in the max
+        }
+      if (parallel::size() > 1) // MPI_MAX drops a NaN: send it as infinity
+        change = parallel::max(std::isnan(change) ? HUGE_VAL : change);
       if (!std::isfinite(change))
         throw NumericalError("Newton: non-finite velocity");
       newton_history_.push_back(change);
@@ -498,6 +662,7 @@ SolverReport MoreauJean::attempt(double h)
       if (change <= newton_.tolerance)
         {
           converged = true;
+          share_vectors(v_k, own, G);
           break;
         }
     }
@@ -619,17 +784,52 @@ void MoreauJean::reset_mass_boosts()
       }
 }
 
+std::vector<DeformableGrain::KeptMatrix> MoreauJean::kept_matrices() const
+{
+  const unsigned                           G = scene_.deformable.size();
+  std::vector<DeformableGrain::KeptMatrix> k(G);
+  for (unsigned g = 0; g < G; ++g)
+    k[g] = scene_.deformable[g].kept_matrix();
+  if (parallel::size() == 1)
+    return k;
+  // Each grain's from its owner, the only process that factorises it: [h, theta, u if h > 0].
+  std::vector<double> mine;
+  for (unsigned g : owned_grains(G))
+    {
+      mine.push_back(k[g].h), mine.push_back(k[g].theta);
+      if (k[g].h > 0.)
+        mine.insert(mine.end(), k[g].u.data(), k[g].u.data() + k[g].u.size());
+    }
+  const std::vector<double> all = parallel::all_gather(mine);
+  std::size_t               i   = 0;
+  for (unsigned g = 0; g < G; ++g)
+    {
+      k[g].h     = all[i++];
+      k[g].theta = all[i++];
+      k[g].u.resize(0);
+      if (k[g].h > 0.)
+        {
+          const unsigned n = scene_.deformable[g].n_dofs();
+          k[g].u           = Eigen::Map<const Eigen::VectorXd>(all.data() + i, n);
+          i += n;
+        }
+    }
+  return k;
+}
+
 void MoreauJean::save_state(BinaryOut &out) const
 {
   out.put(std::uint32_t(scene_.n_bodies())), out.put(std::uint32_t(scene_.deformable.size()));
   out.put(scene_.q), out.put(scene_.v);
   out.put(scene_.mass_scale()); // format 5: before the grains, whose kept matrices hold M
   out.put(boost_), out.put(boosts_); // format 9: the grains' mass boosts, the same reason
-  for (const DeformableGrain &g : scene_.deformable)
+  const std::vector<DeformableGrain::KeptMatrix> kept = kept_matrices();
+  for (unsigned g = 0; g < scene_.deformable.size(); ++g)
     {
-      out.put(g.reference(0)), out.put(g.u), out.put(g.v);
+      const DeformableGrain &grain = scene_.deformable[g];
+      out.put(grain.reference(0)), out.put(grain.u), out.put(grain.v);
       // Format 3: the kept iteration matrix (kept_across_steps), rebuilt on load.
-      const DeformableGrain::KeptMatrix k = g.kept_matrix();
+      const DeformableGrain::KeptMatrix &k = kept[g];
       out.put(k.h), out.put(k.theta), out.put(k.h > 0. ? k.u : Eigen::VectorXd());
     }
   out.put(t_), out.put(n_steps_), out.put(level_), out.put(clean_steps_), out.put(cuts_), out.put(capped_);

@@ -1,5 +1,6 @@
 #include <softgrains/contact/signorini_coulomb.h>
 #include <softgrains/core/interrupt.h>
+#include <softgrains/core/parallel.h>
 #include <softgrains/nscd/nlgs_solver.h>
 
 #include <algorithm>
@@ -364,7 +365,7 @@ SolverReport NlgsSolver::solve(std::vector<Contact> &contacts, std::vector<NodeC
           const auto now = std::chrono::steady_clock::now();
           if (!signal_seen)
             signal_seen = now;
-          else if (std::chrono::duration<double>(now - *signal_seen).count() > interrupt_grace_seconds)
+          else if (parallel::max(std::chrono::duration<double>(now - *signal_seen).count()) > interrupt_grace_seconds)
             throw Interrupted("interrupted: a step's contact solve (" + std::to_string(contacts.size() + node_contacts.size()) +
                                 " contacts) was still running " + std::to_string(int(interrupt_grace_seconds)) +
                                 " s after the signal, at sweep " + std::to_string(rep.sweeps) +

@@ -1,3 +1,4 @@
+#include <softgrains/core/parallel.h>
 #include <softgrains/drivers/case_runner.h>
 #include <softgrains/drivers/compaction_driver.h>
 #include <softgrains/io/atomic_file.h>
@@ -488,6 +489,7 @@ int BiaxialProtocol::run(const RunParameters &p, bool resume) const
   o["source"]         = source_version();
   o["grain_model"]    = p.deformable ? "deformable" : "rigid";
   o["machine"]        = machine_description();
+  o["processes"]        = parallel::size(); // MPI processes (core/parallel.h)
   o["settings"]       = fingerprint_settings(p.fingerprint);
   o["n_grains"]       = scene.n_grains() + scene.deformable.size();
   o["grain_friction"] = p.materials.empty() ? 0. : p.materials[0].friction;

@@ -258,7 +258,7 @@ int CompactionProtocol::run(const RunParameters &p, bool resume) const
           earlier_seconds = std::max(
             0., preparation_seconds - std::chrono::duration<double>(std::chrono::steady_clock::now() - t_prep).count());
           write_preparation(prep, preparation_fingerprint(p.fingerprint), prepared);
-          std::filesystem::remove(prep_checkpoint); // the preparation file supersedes it
+          remove_file(prep_checkpoint); // the preparation file supersedes it
           scene = build_scene(p, prepared);
         }
     }
@@ -274,7 +274,7 @@ int CompactionProtocol::run(const RunParameters &p, bool resume) const
       wall_before += progress.wall_time;
     }
   else
-    std::filesystem::remove(checkpoint); // a stale one from an earlier run must not be resumed later
+    remove_file(checkpoint); // a stale one from an earlier run must not be resumed later
   if (preparation_seconds >= 0. && !resuming) // a resumed run has its own from the checkpoint
     out.set_preparation_seconds(preparation_seconds);
   const Effects e = scene.effects();

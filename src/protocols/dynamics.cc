@@ -1,3 +1,4 @@
+#include <softgrains/core/parallel.h>
 #include <softgrains/drivers/case_runner.h>
 #include <softgrains/io/atomic_file.h>
 #include <softgrains/io/checkpoint.h>
@@ -243,6 +244,7 @@ int DynamicsProtocol::run(const RunParameters &p, bool resume) const
   o["source"]          = source_version();
   o["grain_model"]     = p.deformable ? "deformable" : "rigid";
   o["machine"]         = machine_description();
+  o["processes"]         = parallel::size(); // MPI processes (core/parallel.h)
   o["threads"]         = p.threads;
   o["settings"]        = fingerprint_settings(p.fingerprint);
   o["n_grains"]        = scene.n_grains() + scene.deformable.size();

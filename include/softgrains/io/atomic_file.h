@@ -16,6 +16,9 @@ std::string temporary_name(const std::string &path);
 void        commit_file(const std::string &path);
 /// Removes temporary_name(path) if it exists (after a failed write).
 void        discard_temporary(const std::string &path);
+/// Removes path if it exists (a stale checkpoint). Under MPI only the root touches the run
+/// folder (core/parallel.h), as with write_file_atomically.
+void        remove_file(const std::string &path);
 /// "hostname, CPU model, N cores" of this machine, for the records of timed runs.
 std::string machine_description();
 /// The folder that holds softgrains' shipped data (meshes/, scripts/, cases/): $SOFTGRAINS_DATA_DIR

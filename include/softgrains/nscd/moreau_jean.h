@@ -177,6 +177,9 @@ public:
   /// subdivision, the counters and timings, and the last step's impulses (the next step's warm
   /// start), so that a resumed run repeats the uninterrupted one step for step.
   void save_state(BinaryOut &out) const;
+  /// Every deformable grain's kept iteration matrix description (kept_across_steps); under MPI
+  /// gathered from the grains' owners (a collective call: every process calls it).
+  std::vector<DeformableGrain::KeptMatrix> kept_matrices() const;
   /// Restores what save_state wrote into a stepper built from the same parameters.
   void load_state(BinaryIn &in);
 

@@ -1,0 +1,176 @@
+#!/usr/bin/python3
+"""MPI runs (issue #23) against the serial run of the same case, which is the reference:
+  - a deformable compaction (kept iteration matrices, friction, step cuts) at np = 2 and 3 and a
+    rigid one at np = 2 write the serial run's compaction.csv field for field (wall times
+    excepted) and the same step, Newton and factorisation counts: the finite-element work is
+    split by grain ownership and shared exactly, the contact solve is the same on every process
+    (docs/design.md, "MPI"); summary.json records the processes;
+  - the np = 2 run's HDF5 snapshots read back;
+  - SIGTERM to an np = 2 job stops it with exit code 130 and a checkpoint, which a serial
+    --resume continues to the serial run's results;
+  - a process killed with SIGKILL stops the whole job (no hang), and the last checkpoint
+    resumes, serially, to the same results.
+usage: check_mpi.py SOFTGRAINS SOURCE_DIR WORK_DIR"""
+import csv
+import glob
+import json
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+
+import h5py
+
+exe, src, work = sys.argv[1:4]
+shutil.rmtree(work, ignore_errors=True)
+os.makedirs(work)
+mpirun = ["mpirun", "--allow-run-as-root", "--oversubscribe", "--bind-to", "none"]
+deformable = os.path.join(src, "tests", "input", "mpi_deformable.prm")
+rigid = os.path.join(src, "cases", "quickstart.prm")
+rigid_set = ["--set", "Sample/Number of grains=120", "--set", "Output/Plots=false", "--set", "Output/Progress interval=0"]
+fail = []
+
+
+def run(case, out, np=1, extra=(), timeout=600):
+    cmd = ([] if np == 1 else mpirun + ["-np", str(np)]) + [exe, case, "--set", "Output/Directory=" + out, "--set",
+                                                            "Threads=1"] + list(extra)
+    return subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
+
+
+def rows(folder):
+    with open(os.path.join(folder, "compaction.csv")) as f:
+        return [{k: v for k, v in r.items() if "wall_time" not in k} for r in csv.DictReader(f)]
+
+
+def summary(folder):
+    return json.load(open(os.path.join(folder, "summary.json")))
+
+
+def same(ref, other, what):
+    a, b = rows(ref), rows(other)
+    if a != b:
+        for i, (x, y) in enumerate(zip(a, b)):
+            d = [k for k in x if x[k] != y.get(k)]
+            if d:
+                fail.append("%s: row %d differs from the serial run in %s (%s against %s)" % (what, i + 1, d[:4], x[d[0]], y[d[0]]))
+                return
+        fail.append("%s: %d rows, the serial run %d" % (what, len(b), len(a)))
+        return
+    sa, sb = summary(ref), summary(other)
+    for k in ("steps", "step_cuts", "newton_iterations", "factorisations", "mass_boosts"):
+        if k in sa and sa[k] != sb.get(k):
+            fail.append("%s: summary %s %s, the serial run %s" % (what, k, sb.get(k), sa[k]))
+    print("%s: %d rows equal to the serial run's" % (what, len(a)))
+
+
+def ok(r, what):
+    if r.returncode != 0:
+        fail.append("%s: exit %d: %s" % (what, r.returncode, r.stderr.strip()[-400:]))
+        return False
+    return True
+
+
+# Serial references.
+ref_d, ref_r = os.path.join(work, "deformable_serial"), os.path.join(work, "rigid_serial")
+t0 = time.time()
+if not ok(run(deformable, ref_d), "serial deformable") or not ok(run(rigid, ref_r, extra=rigid_set), "serial rigid"):
+    sys.exit("\n".join(fail))
+print("serial runs: %.1f s" % (time.time() - t0))
+
+for np in (2, 3):
+    out = os.path.join(work, "deformable_np%d" % np)
+    if ok(run(deformable, out, np), "deformable np %d" % np):
+        same(ref_d, out, "deformable np %d" % np)
+        if summary(out).get("processes") != np:
+            fail.append("deformable np %d: summary.json processes = %s" % (np, summary(out).get("processes")))
+out = os.path.join(work, "rigid_np2")
+if ok(run(rigid, out, 2, rigid_set), "rigid np 2"):
+    same(ref_r, out, "rigid np 2")
+
+# The snapshots of an MPI run read back.
+snaps = sorted(glob.glob(os.path.join(work, "deformable_np2", "snapshots", "*.h5")))
+if not snaps:
+    fail.append("deformable np 2: no HDF5 snapshot")
+for f in snaps:
+    try:
+        with h5py.File(f, "r") as h5:
+            h5.visititems(lambda name, obj: obj[()] if isinstance(obj, h5py.Dataset) else None)
+            if "deformable" not in h5:
+                raise ValueError("no deformable group")
+    except Exception as e:
+        fail.append("%s does not read: %s" % (f, e))
+
+
+def start(out, np, extra=()):
+    cmd = mpirun + ["-np", str(np), exe, deformable, "--set", "Output/Directory=" + out, "--set", "Threads=1",
+                    "--set", "Output/Checkpoint interval=0.01"] + list(extra)
+    return subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+
+
+def resume_serially(out, what):
+    if not os.path.exists(os.path.join(out, "checkpoint")):
+        fail.append("%s: no checkpoint left" % what)
+        return
+    if ok(run(deformable, out, 1, ["--resume"]), what + ", resumed at np = 1"):
+        same(ref_d, out, what + ", resumed at np = 1")
+
+
+def rank_pid(parent, rank):
+    """The pid of the process of `rank` among the children of mpirun."""
+    for d in glob.glob("/proc/[0-9]*"):
+        try:
+            if int(open(d + "/stat").read().split(")")[1].split()[1]) != parent:
+                continue
+            env = open(d + "/environ", "rb").read().split(b"\0")
+        except (OSError, ValueError, IndexError):
+            continue
+        if b"OMPI_COMM_WORLD_RANK=%d" % rank in env:
+            return int(os.path.basename(d))
+    return None
+
+
+# SIGTERM to every process, as a batch system's time limit sends it (SLURM signals the tasks).
+out = os.path.join(work, "term")
+p = start(out, 2)
+time.sleep(3.)
+pids = [rank_pid(p.pid, r) for r in (0, 1)]
+if None in pids:
+    fail.append("could not find the np = 2 job's processes")
+    p.kill()
+for pid in pids:
+    if pid is not None:
+        os.kill(pid, signal.SIGTERM)
+_, err = p.communicate(timeout=60)
+if p.returncode != 130:
+    fail.append("SIGTERM at np = 2: exit %d, not 130: %s" % (p.returncode, err.strip()[-400:]))
+elif "softgrains: interrupted" not in err or "process 1" in err:
+    fail.append("SIGTERM at np = 2: the root's message once, expected: %s" % err.strip()[-400:])
+else:
+    resume_serially(out, "SIGTERM at np = 2")
+
+# A process that dies: the job stops as a whole.
+out = os.path.join(work, "killed")
+p = start(out, 2)
+time.sleep(3.)
+pid = rank_pid(p.pid, 1)
+if pid is None:
+    fail.append("could not find the np = 2 job's process of rank 1")
+    p.kill()
+    p.communicate()
+else:
+    os.kill(pid, signal.SIGKILL)
+    try:
+        _, err = p.communicate(timeout=60)
+        if p.returncode == 0:
+            fail.append("a killed process: the job exited 0")
+        print("a killed process: the job stopped with exit %d" % p.returncode)
+        resume_serially(out, "a killed process at np = 2")
+    except subprocess.TimeoutExpired:
+        p.kill()
+        p.communicate()
+        fail.append("a killed process: the job did not stop within 60 s")
+
+print("\n".join(fail) if fail else "all MPI checks passed")
+sys.exit(1 if fail else 0)
