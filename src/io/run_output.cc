@@ -230,6 +230,7 @@ std::string RunOutput::json(const Scene &scene, const MoreauJean &stepper, doubl
   w["total"]    = value(wall_time);
   w["step_loop"] = value(t.total);
   w["fe"]        = value(t.fe);
+  w["fe_exchange"] = value(stepper.exchange_seconds()); // MPI: the root's wait for the others' FE results
   w["detection"] = value(t.detection);
   w["nlgs"]      = value(t.nlgs);
   w["analysis"]  = value(analysis);

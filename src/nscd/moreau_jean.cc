@@ -487,6 +487,11 @@ SolverReport MoreauJean::attempt(double h)
   std::vector<char>   fresh_w(G, 0); // W condensed anew at this iteration (shared under MPI)
   // Under MPI this process does the finite-element work of its own grains only (core/parallel.h).
   const std::vector<unsigned> own = owned_grains(G);
+  auto exchange = [&](auto &&f) { // timed: the MPI share of the FE time
+    const auto te = Clock::now();
+    f();
+    exchange_seconds_ += seconds_since(te);
+  };
   // Factorisations of this attempt, by this process; the total adds every process's, also
   // when the attempt fails (all processes leave it together: for_owned_grains).
   unsigned long factorised = 0;
@@ -542,7 +547,7 @@ SolverReport MoreauJean::attempt(double h)
               blocks_[g].update_free(v_free[g]);
             }
         });
-      share_blocks(blocks_, fresh_w, own, G);
+      exchange([&] { share_blocks(blocks_, fresh_w, own, G); });
       for (NodeContact &c : node_contacts_)
         {
           const ContactBlock &A = blocks_[c.ga];
@@ -617,12 +622,12 @@ SolverReport MoreauJean::attempt(double h)
                                  blocks_[g].rows.size(), r_g, last_change[g]);
                 }
             }
-          residual = parallel::max(residual);
+          exchange([&] { residual = parallel::max(residual); });
           if (residual <= newton_.tolerance && rep.converged)
             {
               newton_history_.push_back(residual);
               v_k.swap(v_fe);
-              share_vectors(v_k, own, G);
+              exchange([&] { share_vectors(v_k, own, G); });
               converged = true;
               break;
             }
@@ -649,7 +654,7 @@ SolverReport MoreauJean::attempt(double h)
           change = std::isnan(c_g) ? c_g : std::max(change, c_g); // a NaN must not be lost in the max
         }
       if (parallel::size() > 1) // MPI_MAX drops a NaN: send it as infinity
-        change = parallel::max(std::isnan(change) ? HUGE_VAL : change);
+        exchange([&] { change = parallel::max(std::isnan(change) ? HUGE_VAL : change); });
       if (!std::isfinite(change))
         throw NumericalError("Newton: non-finite velocity");
       newton_history_.push_back(change);
@@ -662,7 +667,7 @@ SolverReport MoreauJean::attempt(double h)
       if (change <= newton_.tolerance)
         {
           converged = true;
-          share_vectors(v_k, own, G);
+          exchange([&] { share_vectors(v_k, own, G); });
           break;
         }
     }

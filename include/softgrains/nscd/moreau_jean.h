@@ -172,6 +172,9 @@ public:
   unsigned long               total_newton_iterations() const { return total_newton_its_; }
   /// Assemblies and factorisations of a grain's iteration matrix, summed over the grains.
   unsigned long               total_factorisations() const { return total_factorisations_; }
+  /// Wall time of this process in the MPI exchanges of the FE results (inside StepTimings::fe;
+  /// 0 with one process). Not checkpointed: a resumed run counts its own.
+  double                      exchange_seconds() const { return exchange_seconds_; }
 
   /// Checkpoint: the scene's state (bodies, deformable grains' u and v), the clock, the step
   /// subdivision, the counters and timings, and the last step's impulses (the next step's warm
@@ -217,6 +220,7 @@ private:
   double               t_ = 0.;
   unsigned long        n_steps_ = 0, capped_ = 0, total_sweeps_ = 0, total_updates_ = 0, total_newton_its_ = 0;
   unsigned long        total_factorisations_ = 0;
+  double               exchange_seconds_     = 0.;
   StepTimings          timings_;
   DetectionDiagnostics detection_diag_;
 };
