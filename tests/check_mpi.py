@@ -4,7 +4,7 @@
     rigid one at np = 2 write the serial run's compaction.csv field for field (wall times
     excepted) and the same step, Newton and factorisation counts: the finite-element work is
     split by grain ownership and shared exactly, the contact solve is the same on every process
-    (docs/design.md, "MPI"); summary.json records the processes;
+    (docs/design.md, "MPI"); summary.json and the log record the processes;
   - the np = 2 run's HDF5 snapshots read back;
   - SIGTERM to an np = 2 job stops it with exit code 130 and a checkpoint, which a serial
     --resume continues to the serial run's results;
@@ -85,6 +85,8 @@ for np in (2, 3):
         same(ref_d, out, "deformable np %d" % np)
         if summary(out).get("processes") != np:
             fail.append("deformable np %d: summary.json processes = %s" % (np, summary(out).get("processes")))
+        if "MPI: %d processes x 1 thread each" % np not in open(os.path.join(out, "log")).read():
+            fail.append("deformable np %d: the log does not record the processes and threads" % np)
 out = os.path.join(work, "rigid_np2")
 if ok(run(rigid, out, 2, rigid_set), "rigid np 2"):
     same(ref_r, out, "rigid np 2")

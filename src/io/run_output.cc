@@ -96,6 +96,15 @@ std::vector<std::string> fingerprint_settings(const std::string &fingerprint)
   return list;
 }
 
+std::string mpi_log_line()
+{
+  if (parallel::size() == 1)
+    return "";
+  const int t = omp_get_max_threads();
+  return "\n  MPI: " + std::to_string(parallel::size()) + " processes x " + std::to_string(t) + (t == 1 ? " thread" : " threads") +
+         " each";
+}
+
 RunOutput::RunOutput(const RunParameters &p, bool resume) : p_(p), dir_(p.output_directory)
 {
   if (!parallel::is_root())

@@ -240,7 +240,7 @@ int BiaxialProtocol::run(const RunParameters &p, bool resume) const
                   ? build_scene(iso, prepare_rigid(at_preparation_friction(), sample, out.log()))
                   : build_scene(iso, sample);
   MoreauJean       stepper(scene, p.time, iso.contact_solver, p.newton);
-  out.log() << "softgrains " << source_version() << ": " << p.file << "\n  biaxial: " << scene.n_grains() << " rigid grains, "
+  out.log() << "softgrains " << source_version() << ": " << p.file << mpi_log_line() << "\n  biaxial: " << scene.n_grains() << " rigid grains, "
             << scene.deformable.size() << " deformable grains; isotropic compaction to p0/E = " << b.confining_over_E
             << ", then axial strain at " << b.strain_rate << " /s to " << b.final_strain << "\n  contact solver: "
             << p.contact_solver->name() << ", tolerance " << iso.contact_solver->tolerance() << " isotropic, "

@@ -94,7 +94,7 @@ int CalibrationProtocol::run(const RunParameters &p, bool resume) const
   add_box_walls(scene, 2. * R, 2. * R, WallMode::velocity, 0.);
   scene.finalize();
   RunOutput out(p);
-  out.log() << "softgrains " << source_version() << ": " << p.file << "\n  calibration: one deformable grain, mesh " << mesh->name << " ("
+  out.log() << "softgrains " << source_version() << ": " << p.file << mpi_log_line() << "\n  calibration: one deformable grain, mesh " << mesh->name << " ("
             << mesh->cells.size() << " " << mesh->element_name() << " cells, " << mesh->n_dofs() << " DOFs), nu = " << p.grain.poisson_ratio
             << "\n  output: " << out.directory() << "\n  data: " << data_directory() << "\n";
   MoreauJean        stepper(scene, p.time, p.contact_solver, p.newton);

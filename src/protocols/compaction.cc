@@ -278,7 +278,7 @@ int CompactionProtocol::run(const RunParameters &p, bool resume) const
   if (preparation_seconds >= 0. && !resuming) // a resumed run has its own from the checkpoint
     out.set_preparation_seconds(preparation_seconds);
   const Effects e = scene.effects();
-  out.log() << "softgrains " << source_version() << ": " << p.file << (resuming ? " (resumed from " + checkpoint + ")" : std::string()) << "\n  "
+  out.log() << "softgrains " << source_version() << ": " << p.file << (resuming ? " (resumed from " + checkpoint + ")" : std::string()) << mpi_log_line() << "\n  "
             << scene.n_grains() << " rigid grains, " << scene.deformable.size() << " deformable grains, effects: "
             << (e.friction ? "friction" : "frictionless") << (e.gravity ? ", gravity" : "")
             << (p.snapshots ? ", snapshots" : "") << (p.plots ? ", plots" : "") << "\n  output: " << out.directory()

@@ -175,7 +175,7 @@ int DynamicsProtocol::run(const RunParameters &p, bool resume) const
   MoreauJean        stepper(scene, p.time, p.contact_solver, p.newton);
   const DynamicsSettings &d = p.dynamics;
   const Effects     e      = scene.effects();
-  out.log() << "softgrains " << source_version() << ": " << p.file << "\n  dynamics: " << scene.n_grains() << " rigid grains, "
+  out.log() << "softgrains " << source_version() << ": " << p.file << mpi_log_line() << "\n  dynamics: " << scene.n_grains() << " rigid grains, "
             << scene.deformable.size() << " deformable grains, " << scene.walls.size() << " walls, " << d.duration
             << " s in steps of " << p.time.h << " s; effects: " << (e.friction ? "friction" : "frictionless")
             << (e.gravity ? ", gravity" : "") << (e.deformable ? ", deformable" : "") << "\n  output: " << out.directory()

@@ -12,6 +12,10 @@
 
 namespace softgrains
 {
+/// "\n  MPI: N processes x T threads each" under MPI, empty for one process: the log's record of
+/// how the run was spread (summary.json has `processes` and `threads`).
+std::string mpi_log_line();
+
 class BinaryOut;
 class BinaryIn;
 
