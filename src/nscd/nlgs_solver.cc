@@ -358,7 +358,9 @@ SolverReport NlgsSolver::solve(std::vector<Contact> &contacts, std::vector<NodeC
   std::optional<std::chrono::steady_clock::time_point> signal_seen; // a SIGINT/SIGTERM during this solve
   for (rep.sweeps = 1; rep.sweeps <= settings_.max_sweeps; ++rep.sweeps)
     {
-      if (interrupt_requested())
+      // Every 16 sweeps: under MPI the flag is a collective (interrupt_requested), and the
+      // processes sweep alike, so they all ask at the same sweeps.
+      if (rep.sweeps % 16 == 1 && interrupt_requested())
         {
           // The driver answers the signal after the step; a step still solving long after it
           // is dropped (core/interrupt.h), the state as of the last checkpoint.
