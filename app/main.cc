@@ -54,6 +54,7 @@ struct MpiSession
   }
   ~MpiSession()
   {
+    softgrains::parallel::run_before_finalize(); // PETSc, if a grain used it
     if (on)
       MPI_Finalize();
   }

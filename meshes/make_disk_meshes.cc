@@ -1,6 +1,7 @@
 // Regenerates the unit-radius disk mesh templates of this folder (Q1 quadrilaterals, gmsh v2
 // format, read by softgrains with deal.II's GridIn):
 //   build/make_disk_meshes meshes/
+//   build/make_disk_meshes DIR --balanced R   (one finer template, refinement R, e.g. 6 or 7)
 // Two families, both with boundary vertices on the circle (the spherical manifold is used while
 // refining, so interior vertices are placed by transfinite interpolation):
 //   disk_q48, disk_q192, disk_q768, disk_q3072: GridGenerator::hyper_ball_balanced (12 cells)
@@ -19,6 +20,7 @@
 #include <deal.II/grid/tria.h>
 
 #include <array>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <string>
@@ -64,6 +66,22 @@ void write_split(const Triangulation<2> &tria, const std::string &dir, const std
 int main(int argc, char **argv)
 {
   const std::string dir = argc > 1 ? argv[1] : ".";
+  if (argc > 3 && std::string(argv[2]) == "--balanced")
+    {
+      // One finer template of the first family, not kept in the repository (large):
+      //   build/make_disk_meshes DIR --balanced 7   -> DIR/disk_q196608.msh (394k DOFs)
+      const int r = std::atoi(argv[3]);
+      if (r < 1 || r > 9)
+        {
+          std::cerr << "make_disk_meshes: --balanced takes a refinement level from 1 to 9\n";
+          return 1;
+        }
+      Triangulation<2> tria;
+      GridGenerator::hyper_ball_balanced(tria, Point<2>(), 1.);
+      tria.refine_global(unsigned(r));
+      write(tria, dir, "disk_q" + std::to_string(tria.n_active_cells()));
+      return 0;
+    }
   for (unsigned r = 1; r <= 4; ++r)
     {
       Triangulation<2> tria;

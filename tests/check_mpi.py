@@ -9,7 +9,11 @@
   - SIGTERM to an np = 2 job stops it with exit code 130 and a checkpoint, which a serial
     --resume continues to the serial run's results;
   - a process killed with SIGKILL stops the whole job (no hang), and the last checkpoint
-    resumes, serially, to the same results.
+    resumes, serially, to the same results;
+  - one grain on both processes (PETSc + MUMPS, `MUMPS from`): the single-grain calibration
+    on disk_q768 at np = 2 gives the serial Eigen LDLT run's curve to 1e-6 relative (two direct
+    factorisations of the same matrices: they differ by round-off, amplified by the Newton and
+    contact tolerances of 1e-7 to 1e-6 at most).
 usage: check_mpi.py SOFTGRAINS SOURCE_DIR WORK_DIR"""
 import csv
 import glob
@@ -173,6 +177,33 @@ else:
         p.kill()
         p.communicate()
         fail.append("a killed process: the job did not stop within 60 s")
+
+# One large grain on all processes: MUMPS at np = 2 against Eigen's LDLT serially.
+calibration = os.path.join(src, "cases", "single_grain_calibration.prm")
+cal_set = ["--set", "Deformable grains/Mesh=meshes/disk_q768.msh", "--set", "Calibration/Packing fractions=0.80, 0.84, 0.88",
+           "--set", "Calibration/Ramp steps=10", "--set", "Calibration/Hold window=5", "--set", "Output/Plots=false"]
+ref_c, out_c = os.path.join(work, "calibration_eigen"), os.path.join(work, "calibration_mumps_np2")
+if ok(run(calibration, ref_c, 1, cal_set), "calibration, Eigen, serial") and \
+        ok(run(calibration, out_c, 2, cal_set + ["--set", "Deformable grains/MUMPS from=1000"]), "calibration, MUMPS, np 2"):
+    def cal_rows(folder):
+        with open(os.path.join(folder, "calibration.csv")) as f:
+            return list(csv.DictReader(f))
+    a, b = cal_rows(ref_c), cal_rows(out_c)
+    worst = 0.
+    if len(a) != len(b) or not a:
+        fail.append("calibration MUMPS np 2: %d increments, Eigen %d" % (len(b), len(a)))
+    for x, y in zip(a, b):
+        for k in ("phi_p", "P_p", "eps_v", "K_p_over_E", "J_min", "J_max"):
+            ref = float(x[k])
+            worst = max(worst, abs(float(y[k]) - ref) / max(abs(ref), 1e-300) if ref != 0. else abs(float(y[k])))
+        if x["steps"] != y["steps"]:
+            fail.append("calibration MUMPS np 2: increment %s took %s steps, Eigen %s" % (x["increment"], y["steps"], x["steps"]))
+    if worst > 1e-6:
+        fail.append("calibration MUMPS np 2: largest relative difference from Eigen %.2e > 1e-6" % worst)
+    print("calibration, one grain on 2 processes (MUMPS) against serial Eigen: %d increments, largest relative "
+          "difference %.1e" % (len(b), worst))
+    if "MUMPS" not in open(os.path.join(out_c, "log")).read():
+        fail.append("calibration MUMPS np 2: the log does not say the grain is factorised by MUMPS")
 
 print("\n".join(fail) if fail else "all MPI checks passed")
 sys.exit(1 if fail else 0)

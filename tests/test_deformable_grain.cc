@@ -237,3 +237,58 @@ TEST_P(Grain, AreaPreservingModesCountTheElementsConstraints)
   // assembly, e.g. 4 points per Q1 cell, or a rank-deficient one, changes the count).
   EXPECT_EQ(free_modes, bound);
 }
+
+class Factorisations : public ::testing::TestWithParam<const char *>
+{
+};
+
+TEST_P(Factorisations, MumpsEqualsEigenLdltAndSeesTheSameIndefiniteness)
+{
+  // The one-large-grain path (PETSc + MUMPS, grains/distributed_factorisation.h) against the
+  // sparse LDLT: two direct factorisations of the same K^ = M + h^2 K_t. On a strained,
+  // perturbed state the Newton free velocity and the boundary compliance agree to 1e-9
+  // relative (K^ at h = 1e-5 s is mass-dominated, condition about 1e3: round-off is ~1e-13).
+  // The positive-definiteness test (MUMPS' inertia against the LDLT's pivots) switches at the
+  // same step size as the prestressed rotation mode of PrestressedRotationModeLimitsTheStep.
+  const NeoHookean law = NeoHookean::from_young_poisson(1e7, 0.4999);
+  DeformableGrain  a(mesh(GetParam()), 0, Vec2(0.1, -0.2), 1e-3, 0, law, 1000., Factorisation::sparse);
+  DeformableGrain  b(mesh(GetParam()), 0, Vec2(0.1, -0.2), 1e-3, 0, law, 1000., Factorisation::mumps);
+  ASSERT_TRUE(b.distributed());
+  Mat2 F;
+  F << 1.01, 0.01, 0., 1. / 1.01; // isochoric: a volumetric strain would load it far past h* at nu = 0.4999
+  std::mt19937                           rng(7);
+  std::uniform_real_distribution<double> U(-1., 1.);
+  Eigen::VectorXd                        du(a.n_dofs()), v(a.n_dofs());
+  for (Eigen::Index k = 0; k < du.size(); ++k)
+    du[k] = 1e-10 * U(rng), v[k] = 1e-3 * U(rng);
+  a.u = b.u = affine(a, F, Vec2::Zero()) + du;
+  a.v = b.v = v;
+  a.begin_step(1e-5, 1., Vec2(0., -9.81));
+  b.begin_step(1e-5, 1., Vec2(0., -9.81));
+  const Eigen::VectorXd va = a.newton_free_velocity(v), vb = b.newton_free_velocity(v);
+  const double          dv = (va - vb).norm() / va.norm();
+  a.keep_iteration_matrix();
+  b.keep_iteration_matrix();
+  const double dc = (a.boundary_compliance() - b.boundary_compliance()).norm() / a.boundary_compliance().norm();
+  std::printf("%s: MUMPS against LDLT: free velocity %.2e, boundary compliance %.2e (relative)\n", GetParam(), dv, dc);
+  EXPECT_LT(dv, 1e-9);
+  EXPECT_LT(dc, 1e-9);
+  EXPECT_EQ(b.boundary_compliance().cols(), 2 * Eigen::Index(b.mesh().boundary.size()));
+
+  // The same threshold as the sparse path (h* of the prestressed rotation mode).
+  const double eps = 3e-5;
+  a.u = b.u = affine(a, (1. - eps) * Mat2::Identity(), Vec2::Zero());
+  a.v.setZero(), b.v.setZero();
+  const double J = (1. - eps) * (1. - eps);
+  const Mat2   Fc = (1. - eps) * Mat2::Identity();
+  const Mat2   P  = law.P_iso(Fc) + law.kappa * NeoHookean::dU(J) * J * Fc.inverse().transpose();
+  const double sigma_m = 0.5 * (P * Fc.transpose() / J).trace();
+  const double h_star  = 1e-3 * std::sqrt(1000. / (4. * std::abs(sigma_m)));
+  for (double f : {0.9, 1.1, 10.})
+    EXPECT_EQ(b.iteration_matrix_positive_definite(f * h_star, 1.), a.iteration_matrix_positive_definite(f * h_star, 1.))
+      << "h = " << f << " h*";
+  EXPECT_TRUE(b.iteration_matrix_positive_definite(0.9 * h_star, 1.));
+  EXPECT_FALSE(b.iteration_matrix_positive_definite(1.1 * h_star, 1.));
+}
+
+INSTANTIATE_TEST_SUITE_P(Elements, Factorisations, ::testing::Values("disk_q192", "disk_t384"));

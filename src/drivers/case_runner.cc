@@ -173,7 +173,7 @@ std::vector<unsigned> add_grains(const RunParameters &p, const DiskSample &sampl
       for (unsigned i = 0; i < N; ++i)
         s.deformable.emplace_back(mesh, i, sample.centres[i], sample.radii[i], material[i],
                                   NeoHookean::from_young_poisson(p.young_modulus, p.grain.poisson_ratio),
-                                  p.materials[material[i]].density, choose_factorisation(mesh->n_dofs(), p.grain.dense_up_to),
+                                  p.materials[material[i]].density, choose_factorisation(mesh->n_dofs(), p.grain.dense_up_to, p.grain.mumps_from),
                                   U(rng));
     }
   else

@@ -1,5 +1,7 @@
 #include <softgrains/grains/deformable_grain.h>
 
+#include <softgrains/grains/distributed_factorisation.h>
+
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cstdio>
@@ -52,7 +54,8 @@ DeformableGrain::Evaluation DeformableGrain::evaluate(const Eigen::VectorXd &uu,
 
 template <unsigned NV, unsigned NQ>
 DeformableGrain::Evaluation DeformableGrain::evaluate_cells(const Eigen::VectorXd &uu, Eigen::VectorXd *f_int,
-                                                            Eigen::MatrixXd *K_dense, std::vector<double> *K_sparse) const
+                                                            Eigen::MatrixXd *K_dense, std::vector<double> *K_sparse,
+                                                            const DistributedFactorisation *part) const
 {
   // NV nodes and NQ points per cell (Q1/P0: 4, 4; P1: 3, 1). With one point the mean
   // dilatation is the pointwise J and this is the plain displacement formulation.
@@ -72,10 +75,11 @@ DeformableGrain::Evaluation DeformableGrain::evaluate_cells(const Eigen::VectorX
     K_sparse->assign(m.pattern.nonZeros(), 0.);
   static const Mat4 D2J = d2J();
   const Mat2        QT_s   = Q_.transpose() * inv_s;
-  const bool        need_K = K_dense || K_sparse;
+  const bool        any_K = K_dense || K_sparse;
 
   for (unsigned c = 0; c < m.cells.size(); ++c)
     {
+      const bool need_K = any_K && (!part || part->assembles(c));
       const auto &nodes = m.cells[c];
       Eigen::Matrix<double, 2, NV> x;
       for (unsigned a = 0; a < NV; ++a)
@@ -158,7 +162,7 @@ DeformableGrain::Evaluation DeformableGrain::evaluate_cells(const Eigen::VectorX
       if (f_int)
         for (unsigned a = 0; a < NV; ++a)
           f_int->segment<2>(2 * nodes[a]) += fe.col(a);
-      if (K_sparse)
+      if (K_sparse && need_K)
         {
           const auto &entry = m.cell_entry[c];
           double     *val   = K_sparse->data();
@@ -166,7 +170,7 @@ DeformableGrain::Evaluation DeformableGrain::evaluate_cells(const Eigen::VectorX
             for (unsigned q = 0; q < 2 * NV; ++q)
               val[entry[8 * r + q]] += Ke(r, q);
         }
-      if (K_dense)
+      if (K_dense && need_K)
         for (unsigned a = 0; a < NV; ++a)
           for (unsigned b = 0; b < NV; ++b)
             K_dense->template block<2, 2>(2 * nodes[a], 2 * nodes[b]) += Ke.template block<2, 2>(2 * a, 2 * b);
@@ -281,6 +285,42 @@ Eigen::VectorXd DeformableGrain::factorise(const Eigen::VectorXd &uk)
                   for (unsigned i = 0; i < 2; ++i)
                     K_dense_(2 * it.row() + i, 2 * it.col() + i) += add * it.value();
               llt_.compute(K_dense_);
+              ++shifted_;
+            }
+        }
+    }
+  else if (factorisation_ == Factorisation::mumps)
+    {
+      // All processes: each assembles the tangent of its cells; MUMPS factorises K^ on all.
+      std::shared_ptr<DistributedFactorisation> &part = *mumps_;
+      if (!part)
+        {
+          const unsigned                      nv = mesh_->element == MeshTemplate::Element::p1 ? 3 : 4;
+          std::vector<std::vector<unsigned>> dofs(mesh_->cells.size());
+          for (std::size_t c = 0; c < dofs.size(); ++c)
+            for (unsigned a = 0; a < nv; ++a)
+              dofs[c].push_back(2 * mesh_->cells[c][a]), dofs[c].push_back(2 * mesh_->cells[c][a] + 1);
+          part = std::make_shared<DistributedFactorisation>(mesh_->pattern, dofs);
+        }
+      std::vector<double> values;
+      ev = mesh_->element == MeshTemplate::Element::p1 ? evaluate_cells<3, 1>(uk, &f, nullptr, &values, part.get()) :
+                                                          evaluate_cells<4, 4>(uk, &f, nullptr, &values, part.get());
+      if (!ev.inverted) // every process saw every cell's J: they agree
+        {
+          for (double &x : values)
+            x *= c;
+          double              mass_coef = mf;
+          std::vector<double> mass(values.size());
+          auto                factorise_with = [&] {
+            for (std::size_t k = 0; k < mass.size(); ++k)
+              mass[k] = mass_coef * mesh_->pattern_mass[k];
+            return part->factorise(values, mass);
+          };
+          for (double alpha = 1.; !factorise_with(); alpha *= 4.)
+            {
+              if (alpha > max_shift_)
+                throw_indefinite(uk);
+              mass_coef += (alpha == 1. ? 1. : 0.75 * alpha) * mf;
               ++shifted_;
             }
         }
@@ -468,6 +508,8 @@ Eigen::VectorXd DeformableGrain::solve(const Eigen::VectorXd &x) const
   auto raw = [&](const Eigen::VectorXd &y) -> Eigen::VectorXd {
     if (factorisation_ == Factorisation::sparse)
       return sparse_ldlt_->solve(y);
+    if (factorisation_ == Factorisation::mumps)
+      return (*mumps_)->solve(y);
     return llt_.solve(y);
   };
   if (!turned_)
@@ -486,6 +528,8 @@ Eigen::MatrixXd DeformableGrain::raw_solve(const Eigen::MatrixXd &X) const
 {
   if (factorisation_ == Factorisation::sparse)
     return sparse_ldlt_->solve(X);
+  if (factorisation_ == Factorisation::mumps)
+    return (*mumps_)->solve_many(X);
   return llt_.solve(X);
 }
 

@@ -23,6 +23,10 @@ void DeformableGrainSettings::declare_parameters(dealii::ParameterHandler &prm)
   prm.declare_entry("Dense factorisation up to", "100", Patterns::Integer(0),
                     "Grains with at most this many DOFs factorise M + h^2 theta^2 K_t densely (Eigen LLT), larger "
                     "ones with a sparse LDLT [DOFs].");
+  prm.declare_entry("MUMPS from", "100000", Patterns::Integer(0),
+                    "Grains with at least this many DOFs are assembled by all MPI processes together and "
+                    "factorised by MUMPS through PETSc (one large grain on many processes; also on one process); "
+                    "0: never [DOFs]. docs/performance.md, 'One large grain'.");
   prm.leave_subsection();
 }
 
@@ -34,6 +38,7 @@ DeformableGrainSettings DeformableGrainSettings::parse_parameters(dealii::Parame
   d.mesh_file     = prm.get("Mesh");
   d.poisson_ratio = prm.get_double("Poisson ratio");
   d.dense_up_to   = prm.get_integer("Dense factorisation up to");
+  d.mumps_from    = prm.get_integer("MUMPS from");
   prm.leave_subsection();
   if (!resolve)
     return d;
@@ -58,6 +63,6 @@ DeformableGrainSettings DeformableGrainSettings::parse_parameters(dealii::Parame
 
 std::vector<std::string> DeformableGrainSettings::deformable_only()
 {
-  return {"Deformable grains/Poisson ratio", "Deformable grains/Dense factorisation up to"};
+  return {"Deformable grains/Poisson ratio", "Deformable grains/Dense factorisation up to", "Deformable grains/MUMPS from"};
 }
 } // namespace softgrains

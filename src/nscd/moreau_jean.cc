@@ -121,26 +121,40 @@ void for_each_grain(unsigned n, const F &f)
         std::rethrow_exception(e);
 }
 
-/// The grains this process does the finite-element work of (core/parallel.h), in index order.
-std::vector<unsigned> owned_grains(unsigned n)
+/// The grains this process does the finite-element work of (core/parallel.h), in index order:
+/// its own, and the distributed grains (DeformableGrain::distributed()), which every process
+/// works on together and so has as they are: they are never exchanged.
+std::vector<unsigned> owned_grains(const std::vector<DeformableGrain> &d)
 {
+  const unsigned        n = d.size();
   std::vector<unsigned> own;
   for (unsigned g = 0; g < n; ++g)
-    if (parallel::owner(g, n) == parallel::rank())
+    if (d[g].distributed() || parallel::owner(g, n) == parallel::rank())
       own.push_back(g);
   return own;
+}
+
+/// Of `own`, the grains this process alone works on (exchanged with the others).
+std::vector<unsigned> exchanged(const std::vector<unsigned> &own, const std::vector<DeformableGrain> &d)
+{
+  std::vector<unsigned> out;
+  for (unsigned g : own)
+    if (!d[g].distributed())
+      out.push_back(g);
+  return out;
 }
 
 /// f(g) for the grains of `own` (for_each_grain). Under MPI every process stops with the
 /// failure of the lowest grain that failed on any of them (its type and message sent by its
 /// owner), so that they all take the same step cut or stop with the same message.
+/// The distributed grains' calls are collective: they run after the threads' loop, in index
+/// order, on every process, whatever failed before.
 template <class F>
-void for_owned_grains(const std::vector<unsigned> &own, unsigned n, const F &f)
+void for_owned_grains(const std::vector<unsigned> &own, const std::vector<DeformableGrain> &d, const F &f)
 {
+  const unsigned                  n = d.size();
   std::vector<std::exception_ptr> errors(own.size());
-  bool                            failed = false;
-#pragma omp parallel for schedule(dynamic, 2) if (own.size() >= 8) reduction(|| : failed)
-  for (int k = 0; k < int(own.size()); ++k)
+  auto                            run    = [&](int k) {
     try
       {
         f(own[k]);
@@ -148,8 +162,17 @@ void for_owned_grains(const std::vector<unsigned> &own, unsigned n, const F &f)
     catch (...)
       {
         errors[k] = std::current_exception();
-        failed    = true;
       }
+  };
+  const bool collective = std::any_of(own.begin(), own.end(), [&](unsigned g) { return d[g].distributed(); });
+#pragma omp parallel for schedule(dynamic, 2) if (own.size() >= 8)
+  for (int k = 0; k < int(own.size()); ++k)
+    if (!d[own[k]].distributed())
+      run(k);
+  if (collective)
+    for (int k = 0; k < int(own.size()); ++k)
+      if (d[own[k]].distributed())
+        run(k);
   std::uint64_t first = UINT64_MAX;
   std::size_t   at    = 0;
   for (std::size_t k = 0; k < own.size() && first == UINT64_MAX; ++k)
@@ -207,16 +230,17 @@ void for_owned_grains(const std::vector<unsigned> &own, unsigned n, const F &f)
 
 /// After each process has changed its own grains' entries: everyone's values of
 /// x[g] (vectors of a length every process knows) for every grain, in the owners' order.
-void share_vectors(std::vector<Eigen::VectorXd> &x, const std::vector<unsigned> &own, unsigned n)
+void share_vectors(std::vector<Eigen::VectorXd> &x, const std::vector<unsigned> &own, const std::vector<DeformableGrain> &d)
 {
   if (parallel::size() == 1)
     return;
   std::vector<double> mine;
-  for (unsigned g : own)
+  for (unsigned g : exchanged(own, d))
     mine.insert(mine.end(), x[g].data(), x[g].data() + x[g].size());
   const std::vector<double> all = parallel::all_gather(mine);
   std::size_t               k   = 0;
-  for (unsigned g = 0; g < n; ++g) // owners are contiguous blocks in rank order: index order
+  for (unsigned g = 0; g < d.size(); ++g) // owners are contiguous blocks in rank order: index order
+    if (!d[g].distributed())
     {
       std::copy(all.begin() + k, all.begin() + k + x[g].size(), x[g].data());
       k += x[g].size();
@@ -228,12 +252,12 @@ void share_vectors(std::vector<Eigen::VectorXd> &x, const std::vector<unsigned> 
 /// it. The rows are built by every process alike (build_node_relations), so their sizes are
 /// known. G stays with the owner: only it turns impulses into velocities.
 void share_blocks(std::vector<ContactBlock> &blocks, const std::vector<char> &fresh_w, const std::vector<unsigned> &own,
-                  unsigned n)
+                  const std::vector<DeformableGrain> &d)
 {
   if (parallel::size() == 1)
     return;
   std::vector<double> mine;
-  for (unsigned g : own)
+  for (unsigned g : exchanged(own, d))
     {
       const ContactBlock &b = blocks[g];
       const bool          w = fresh_w[g] && !b.rows.empty(); // without rows condense leaves W as it was
@@ -244,7 +268,8 @@ void share_blocks(std::vector<ContactBlock> &blocks, const std::vector<char> &fr
     }
   const std::vector<double> all = parallel::all_gather(mine);
   std::size_t               k   = 0;
-  for (unsigned g = 0; g < n; ++g)
+  for (unsigned g = 0; g < d.size(); ++g)
+    if (!d[g].distributed())
     {
       ContactBlock  &b = blocks[g];
       const Eigen::Index m = 2 * Eigen::Index(b.rows.size());
@@ -486,7 +511,7 @@ SolverReport MoreauJean::attempt(double h)
   std::vector<char>   fresh(G, 0);   // refreshed at this iteration
   std::vector<char>   fresh_w(G, 0); // W condensed anew at this iteration (shared under MPI)
   // Under MPI this process does the finite-element work of its own grains only (core/parallel.h).
-  const std::vector<unsigned> own = owned_grains(G);
+  const std::vector<unsigned> own = owned_grains(scene_.deformable);
   auto exchange = [&](auto &&f) { // timed: the MPI share of the FE time
     const auto te = Clock::now();
     f();
@@ -508,11 +533,16 @@ SolverReport MoreauJean::attempt(double h)
       ++newton_its_;
       ++total_newton_its_;
       const auto tf = Clock::now();
+      // A distributed grain's factorisation is counted once, by the root.
+      const auto counted = [&](unsigned g) { return !scene_.deformable[g].distributed() || parallel::is_root(); };
       if (kept)
-        factorised += std::count(stale.begin(), stale.end(), 1);
+        {
+          for (unsigned g : own)
+            factorised += stale[g] && counted(g);
+        }
       else if (it == 0 || newton_.matrix == IterationMatrix::every_iteration)
-        factorised += own.size();
-      for_owned_grains(own, G, [&](unsigned g) {
+        factorised += std::count_if(own.begin(), own.end(), counted);
+      for_owned_grains(own, scene_.deformable, [&](unsigned g) {
           DeformableGrain &grain = scene_.deformable[g];
           fresh_w[g]             = 0;
           if (kept)
@@ -547,7 +577,7 @@ SolverReport MoreauJean::attempt(double h)
               blocks_[g].update_free(v_free[g]);
             }
         });
-      exchange([&] { share_blocks(blocks_, fresh_w, own, G); });
+      exchange([&] { share_blocks(blocks_, fresh_w, own, scene_.deformable); });
       for (NodeContact &c : node_contacts_)
         {
           const ContactBlock &A = blocks_[c.ga];
@@ -600,7 +630,7 @@ SolverReport MoreauJean::attempt(double h)
           double residual = 0.;
           std::vector<Eigen::VectorXd> v_fe(v_k); // the sizes; this process fills its own grains
           std::vector<double>          r(G, 0.);
-          for_owned_grains(own, G, [&](unsigned g) {
+          for_owned_grains(own, scene_.deformable, [&](unsigned g) {
             v_fe[g] = blocks_[g].velocity(v_free[g]);
             r[g]    = h * theta * (v_fe[g] - v_k[g]).cwiseAbs().maxCoeff() / (2. * scene_.deformable[g].radius());
           });
@@ -627,7 +657,7 @@ SolverReport MoreauJean::attempt(double h)
             {
               newton_history_.push_back(residual);
               v_k.swap(v_fe);
-              exchange([&] { share_vectors(v_k, own, G); });
+              exchange([&] { share_vectors(v_k, own, scene_.deformable); });
               converged = true;
               break;
             }
@@ -642,7 +672,7 @@ SolverReport MoreauJean::attempt(double h)
       if (G == 0)
         break;
 
-      for_owned_grains(own, G, [&](unsigned g) {
+      for_owned_grains(own, scene_.deformable, [&](unsigned g) {
         const Eigen::VectorXd v_new = blocks_[g].velocity(v_free[g]);
         last_change[g] = h * theta * (v_new - v_k[g]).cwiseAbs().maxCoeff() / (2. * scene_.deformable[g].radius());
         v_k[g]         = v_new;
@@ -667,7 +697,7 @@ SolverReport MoreauJean::attempt(double h)
       if (change <= newton_.tolerance)
         {
           converged = true;
-          exchange([&] { share_vectors(v_k, own, G); });
+          exchange([&] { share_vectors(v_k, own, scene_.deformable); });
           break;
         }
     }
@@ -799,7 +829,7 @@ std::vector<DeformableGrain::KeptMatrix> MoreauJean::kept_matrices() const
     return k;
   // Each grain's from its owner, the only process that factorises it: [h, theta, u if h > 0].
   std::vector<double> mine;
-  for (unsigned g : owned_grains(G))
+  for (unsigned g : exchanged(owned_grains(scene_.deformable), scene_.deformable))
     {
       mine.push_back(k[g].h), mine.push_back(k[g].theta);
       if (k[g].h > 0.)
@@ -808,6 +838,7 @@ std::vector<DeformableGrain::KeptMatrix> MoreauJean::kept_matrices() const
   const std::vector<double> all = parallel::all_gather(mine);
   std::size_t               i   = 0;
   for (unsigned g = 0; g < G; ++g)
+    if (!scene_.deformable[g].distributed()) // every process has those as they are
     {
       k[g].h     = all[i++];
       k[g].theta = all[i++];

@@ -89,14 +89,14 @@ int CalibrationProtocol::run(const RunParameters &p, bool resume) const
   // A facet, not a vertex, faces each wall: a compressed polygon touching a frictionless wall
   // with a vertex is an unstable equilibrium (turning lowers its energy).
   scene.deformable.emplace_back(mesh, 0, Vec2(R, R), R, 0, NeoHookean::from_young_poisson(p.young_modulus, p.grain.poisson_ratio),
-                                p.materials[0].density, choose_factorisation(mesh->n_dofs(), p.grain.dense_up_to),
+                                p.materials[0].density, choose_factorisation(mesh->n_dofs(), p.grain.dense_up_to, p.grain.mumps_from),
                                 M_PI / mesh->boundary.size());
   add_box_walls(scene, 2. * R, 2. * R, WallMode::velocity, 0.);
   scene.finalize();
   RunOutput out(p);
   out.log() << "softgrains " << source_version() << ": " << p.file << mpi_log_line() << "\n  calibration: one deformable grain, mesh " << mesh->name << " ("
             << mesh->cells.size() << " " << mesh->element_name() << " cells, " << mesh->n_dofs() << " DOFs), nu = " << p.grain.poisson_ratio
-            << "\n  output: " << out.directory() << "\n  data: " << data_directory() << "\n";
+            << ", K^ by " << factorisation_name(scene.deformable[0].factorisation()) << "\n  output: " << out.directory() << "\n  data: " << data_directory() << "\n";
   MoreauJean        stepper(scene, p.time, p.contact_solver, p.newton);
   CalibrationDriver driver(scene, stepper, p.calibration, out.log());
   const auto states = driver.run([&](const CalibrationState &st) { out.record(st, scene, stepper); });

@@ -38,14 +38,27 @@ private:
 enum class Factorisation
 {
   dense, ///< Eigen LLT: small templates
-  sparse ///< Eigen SimplicialLDLT, pattern analysed once per grain: large templates
+  sparse, ///< Eigen SimplicialLDLT, pattern analysed once per grain: large templates
+  mumps   ///< PETSc + MUMPS on all processes together (DistributedFactorisation): one large grain
 };
 
-/// Dense up to `dense_up_to` DOFs, sparse above (measured crossover: docs/performance.md).
-inline Factorisation choose_factorisation(unsigned n_dofs, unsigned dense_up_to = 100)
+/// Dense up to `dense_up_to` DOFs, sparse above, MUMPS from `mumps_from` DOFs (0: never)
+/// (measured crossovers: docs/performance.md).
+inline Factorisation choose_factorisation(unsigned n_dofs, unsigned dense_up_to = 100, unsigned mumps_from = 0)
 {
+  if (mumps_from > 0 && n_dofs >= mumps_from)
+    return Factorisation::mumps;
   return n_dofs <= dense_up_to ? Factorisation::dense : Factorisation::sparse;
 }
+
+/// For the log: how K^ is factorised.
+inline const char *factorisation_name(Factorisation f)
+{
+  return f == Factorisation::dense ? "dense LLT (Eigen)" : f == Factorisation::sparse ? "sparse LDLT (Eigen)" :
+                                                                                          "MUMPS (PETSc), on all processes";
+}
+
+class DistributedFactorisation;
 
 /// State: displacement u and velocity v of every node (2 per node, x then y), relative to the
 /// reference configuration X = centre + s X_template, s = R * area_scale.
@@ -64,6 +77,10 @@ public:
   unsigned            material() const { return material_; }
   double              radius() const { return radius_; }
   unsigned            n_dofs() const { return mesh_->n_dofs(); }
+  Factorisation       factorisation() const { return factorisation_; }
+  /// Whether all processes work on this grain together (its factorisation is distributed):
+  /// then every call that factorises or solves is collective, made by all in the same order.
+  bool                distributed() const { return factorisation_ == Factorisation::mumps; }
   double              mass() const { return mass_total_; }
   /// The density times s (Scene::set_mass_scale); a kept iteration matrix is dropped, since
   /// K^ = M + h^2 theta^2 K_t changes with M.
@@ -182,6 +199,7 @@ private:
   Eigen::SparseMatrix<double>                    K_sparse_;
   FreshOnCopy<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>> sparse_ldlt_;
   FreshOnCopy<bool>                                               pattern_done_; ///< false until analysed
+  FreshOnCopy<std::shared_ptr<DistributedFactorisation>>          mumps_;        ///< Factorisation::mumps
   Eigen::MatrixXd                                                 Cb_;           ///< boundary compliance
   FreshOnCopy<double> matrix_h_; ///< step size of the kept iteration matrix, 0: none
   double              kept_rotation_ = 0.; ///< rotation() where the kept matrix was assembled
@@ -197,10 +215,12 @@ private:
   [[noreturn]] void throw_indefinite(const Eigen::VectorXd &uk) const;
   /// Debug aid: the most negative mode of K_t against M at uk and the cells it lives in.
   std::string       describe_indefinite(const Eigen::VectorXd &uk) const;
-  /// evaluate() for cells of NV nodes and NQ points (Q1/P0: 4, 4; P1: 3, 1).
+  /// evaluate() for cells of NV nodes and NQ points (Q1/P0: 4, 4; P1: 3, 1). With `part`, the
+  /// tangent of only the cells this process assembles (the force and J of all cells: every
+  /// process checks the whole grain, and its force is the serial one bit for bit).
   template <unsigned NV, unsigned NQ>
   Evaluation evaluate_cells(const Eigen::VectorXd &uu, Eigen::VectorXd *f_int, Eigen::MatrixXd *K_dense,
-                            std::vector<double> *K_pattern) const;
+                            std::vector<double> *K_pattern, const DistributedFactorisation *part = nullptr) const;
   /// K^-1 X with the factorisation as it was computed (without Qk_).
   Eigen::MatrixXd raw_solve(const Eigen::MatrixXd &X) const;
   /// x with every node's pair multiplied by A.
