@@ -17,6 +17,7 @@
 #include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -274,6 +275,17 @@ TEST_P(Factorisations, MumpsEqualsEigenLdltAndSeesTheSameIndefiniteness)
   EXPECT_LT(dv, 1e-9);
   EXPECT_LT(dc, 1e-9);
   EXPECT_EQ(b.boundary_compliance().cols(), 2 * Eigen::Index(b.mesh().boundary.size()));
+  // The block of the inverse at some boundary nodes (MUMPS' selected entries of the inverse,
+  // what a contact condensation of a distributed grain uses) against unit-column solves.
+  std::vector<unsigned> dofs;
+  for (unsigned s = 0; s < b.mesh().boundary.size(); s += 3)
+    dofs.push_back(2 * b.mesh().boundary[s]), dofs.push_back(2 * b.mesh().boundary[s] + 1);
+  std::sort(dofs.begin(), dofs.end());
+  const Eigen::MatrixXd Ia = a.inverse_block(dofs), Ib = b.inverse_block(dofs);
+  const double          di = (Ia - Ib).norm() / Ia.norm();
+  std::printf("%s: block of the inverse at %zu DOFs: %.2e (relative)\n", GetParam(), dofs.size(), di);
+  EXPECT_LT(di, 1e-9);
+  EXPECT_LT((b.solve(v) - a.solve(v)).norm() / a.solve(v).norm(), 1e-9); // a solve after it still works
 
   // The same threshold as the sparse path (h* of the prestressed rotation mode).
   const double eps = 3e-5;

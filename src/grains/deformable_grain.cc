@@ -524,6 +524,44 @@ Eigen::MatrixXd DeformableGrain::solve_many(const Eigen::MatrixXd &X) const
   return raw_solve(X);
 }
 
+Eigen::MatrixXd DeformableGrain::solve_rows(const Eigen::MatrixXd &X, const std::vector<unsigned> &dofs) const
+{
+  Eigen::MatrixXd Y;
+  const Eigen::MatrixXd &Xr = turned_ ? turn(X, Qk_.transpose()) : X;
+  if (factorisation_ == Factorisation::mumps)
+    Y = (*mumps_)->solve_rows(Xr, dofs);
+  else
+    {
+      const Eigen::MatrixXd full = raw_solve(Xr);
+      Y.resize(Eigen::Index(dofs.size()), X.cols());
+      for (std::size_t i = 0; i < dofs.size(); ++i)
+        Y.row(Eigen::Index(i)) = full.row(dofs[i]);
+    }
+  return turned_ ? turn(Y, Qk_) : Y; // the rows are whole nodes: pairs stay pairs
+}
+
+Eigen::MatrixXd DeformableGrain::inverse_block(const std::vector<unsigned> &dofs) const
+{
+  Eigen::MatrixXd B;
+  if (factorisation_ == Factorisation::mumps)
+    B = (*mumps_)->inverse_block(dofs);
+  else
+    {
+      Eigen::MatrixXd E = Eigen::MatrixXd::Zero(n_dofs(), Eigen::Index(dofs.size()));
+      for (std::size_t i = 0; i < dofs.size(); ++i)
+        E(dofs[i], Eigen::Index(i)) = 1.;
+      const Eigen::MatrixXd full = raw_solve(E);
+      B.resize(E.cols(), E.cols());
+      for (std::size_t i = 0; i < dofs.size(); ++i)
+        B.row(Eigen::Index(i)) = full.row(dofs[i]);
+    }
+  if (!turned_)
+    return B;
+  // (Q~ K^ Q~^T)^-1 = Q~ K^-1 Q~^T, restricted to whole nodes: turn the rows, then the columns.
+  const Eigen::MatrixXd rows_turned = turn(B, Qk_);
+  return turn(rows_turned.transpose(), Qk_).transpose();
+}
+
 Eigen::MatrixXd DeformableGrain::raw_solve(const Eigen::MatrixXd &X) const
 {
   if (factorisation_ == Factorisation::sparse)

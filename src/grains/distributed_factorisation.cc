@@ -9,8 +9,10 @@
 
 #include <petscmat.h>
 
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 
@@ -54,12 +56,17 @@ MPI_Comm communicator() { return parallel::size() > 1 ? MPI_COMM_WORLD : MPI_COM
 
 struct DistributedFactorisation::Petsc
 {
+  mutable double t_assembly = 0., t_numeric = 0., t_solve = 0., t_matsolve = 0.; // SOFTGRAINS_DEBUG_MUMPS
+  mutable unsigned long n_solve = 0, n_matsolve = 0, n_columns = 0;
   dealii::PETScWrappers::MPI::SparseMatrix A;
   Mat                                      F       = nullptr; // MUMPS' factor
   bool                                     analysed = false;
   dealii::IndexSet                         rows;
   ~Petsc()
   {
+    if (std::getenv("SOFTGRAINS_DEBUG_MUMPS"))
+      std::fprintf(stderr, "MUMPS times [s]: assembly %.2f, factorisation %.2f, %lu solves %.2f, %lu multiple solves (%lu columns) %.2f\n",
+                   t_assembly, t_numeric, n_solve, t_solve, n_matsolve, n_columns, t_matsolve);
     if (F)
       MatDestroy(&F);
   }
@@ -108,6 +115,8 @@ DistributedFactorisation::~DistributedFactorisation() = default;
 bool DistributedFactorisation::factorise(const std::vector<double> &values, const std::vector<double> &mass_values)
 {
   Petsc     &p = *p_;
+  using Clock  = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
   const int *outer = pattern_.outerIndexPtr(), *inner = pattern_.innerIndexPtr();
   p.A = 0.;
   std::vector<dealii::types::global_dof_index> cols;
@@ -124,6 +133,14 @@ bool DistributedFactorisation::factorise(const std::vector<double> &values, cons
       p.A.add(dealii::types::global_dof_index(j), cols.size(), cols.data(), vals.data(), false, true);
     }
   p.A.compress(dealii::VectorOperation::add);
+  const auto t1 = Clock::now();
+  p.t_assembly += std::chrono::duration<double>(t1 - t0).count();
+  struct AddTime
+  {
+    double &to;
+    Clock::time_point t;
+    ~AddTime() { to += std::chrono::duration<double>(Clock::now() - t).count(); }
+  } numeric{p.t_numeric, t1};
 
   const Mat A = p.A.petsc_matrix();
   if (!p.analysed)
@@ -175,6 +192,8 @@ Eigen::VectorXd gather(const PetscScalar *local, unsigned count, unsigned n)
 Eigen::VectorXd DistributedFactorisation::solve(const Eigen::VectorXd &b) const
 {
   const unsigned n = unsigned(pattern_.rows()), m = row_end_ - row_begin_;
+  const auto     t0 = std::chrono::steady_clock::now();
+  ++p_->n_solve;
   Vec            bv = nullptr, xv = nullptr;
   check(MatCreateVecs(p_->A.petsc_matrix(), &xv, &bv), "MatCreateVecs");
   PetscScalar *a = nullptr;
@@ -189,6 +208,68 @@ Eigen::VectorXd DistributedFactorisation::solve(const Eigen::VectorXd &b) const
   VecRestoreArrayRead(xv, &x);
   VecDestroy(&bv);
   VecDestroy(&xv);
+  p_->t_solve += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+namespace
+{
+/// X = F^-1 B for a dense B (MatMatSolve), handed to `use` as this process's rows (column-major,
+/// leading dimension m) before it is freed.
+template <class Use>
+void mat_mat_solve(Mat F, const Eigen::MatrixXd &B, unsigned first, unsigned m, unsigned n, MPI_Comm comm, const Use &use)
+{
+  const unsigned k  = unsigned(B.cols());
+  Mat            Bm = nullptr, Xm = nullptr;
+  check(MatCreateDense(comm, m, PETSC_DECIDE, n, k, nullptr, &Bm), "MatCreateDense");
+  check(MatCreateDense(comm, m, PETSC_DECIDE, n, k, nullptr, &Xm), "MatCreateDense");
+  PetscScalar *a = nullptr;
+  check(MatDenseGetArray(Bm, &a), "MatDenseGetArray");
+  for (unsigned c = 0; c < k; ++c)
+    for (unsigned i = 0; i < m; ++i)
+      a[std::size_t(c) * m + i] = B(first + i, c);
+  check(MatDenseRestoreArray(Bm, &a), "MatDenseRestoreArray");
+  check(MatMatSolve(F, Bm, Xm), "MatMatSolve");
+  const PetscScalar *x = nullptr;
+  check(MatDenseGetArrayRead(Xm, &x), "MatDenseGetArrayRead");
+  use(x);
+  MatDenseRestoreArrayRead(Xm, &x);
+  MatDestroy(&Bm);
+  MatDestroy(&Xm);
+}
+} // namespace
+
+Eigen::MatrixXd DistributedFactorisation::solve_rows(const Eigen::MatrixXd &B, const std::vector<unsigned> &rows) const
+{
+  const unsigned n = unsigned(pattern_.rows()), m = row_end_ - row_begin_, k = unsigned(B.cols());
+  if (k == 0 || rows.empty())
+    return Eigen::MatrixXd(rows.size(), k);
+  std::vector<double> mine;
+  const auto          t0 = std::chrono::steady_clock::now();
+  ++p_->n_matsolve, p_->n_columns += k;
+  mat_mat_solve(p_->F, B, row_begin_, m, n, communicator(), [&](const PetscScalar *x) {
+    for (unsigned c = 0; c < k; ++c)
+      for (unsigned r : rows)
+        if (r >= row_begin_ && r < row_end_)
+          mine.push_back(x[std::size_t(c) * m + (r - row_begin_)]);
+  });
+  const std::vector<double> all = parallel::all_gather(mine);
+  // Process p's part: its rows among `rows` (a contiguous run, rows increasing), all columns.
+  Eigen::MatrixXd out(rows.size(), k);
+  std::size_t     at = 0, i0 = 0;
+  for (unsigned p = 0; p < parallel::size(); ++p)
+    {
+      std::size_t i1 = i0;
+      while (i1 < rows.size() && (parallel::size() == 1 || parallel::owner(rows[i1], n) == p))
+        ++i1;
+      for (unsigned c = 0; c < k; ++c)
+        for (std::size_t i = i0; i < i1; ++i)
+          out(Eigen::Index(i), c) = all[at++];
+      i0 = i1;
+    }
+  p_->t_matsolve += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (at != all.size() || i0 != rows.size())
+    throw std::logic_error("DistributedFactorisation::solve_rows: rows not increasing or not all gathered");
   return out;
 }
 
@@ -197,22 +278,9 @@ Eigen::MatrixXd DistributedFactorisation::solve_many(const Eigen::MatrixXd &B) c
   const unsigned n = unsigned(pattern_.rows()), m = row_end_ - row_begin_, k = unsigned(B.cols());
   if (k == 0)
     return Eigen::MatrixXd(n, 0);
-  Mat Bm = nullptr, Xm = nullptr;
-  check(MatCreateDense(communicator(), m, PETSC_DECIDE, n, k, nullptr, &Bm), "MatCreateDense");
-  check(MatCreateDense(communicator(), m, PETSC_DECIDE, n, k, nullptr, &Xm), "MatCreateDense");
-  PetscScalar *a = nullptr;
-  check(MatDenseGetArray(Bm, &a), "MatDenseGetArray"); // column-major, leading dimension m
-  for (unsigned c = 0; c < k; ++c)
-    for (unsigned i = 0; i < m; ++i)
-      a[std::size_t(c) * m + i] = B(row_begin_ + i, c);
-  check(MatDenseRestoreArray(Bm, &a), "MatDenseRestoreArray");
-  check(MatMatSolve(p_->F, Bm, Xm), "MatMatSolve");
-  const PetscScalar *x = nullptr;
-  check(MatDenseGetArrayRead(Xm, &x), "MatDenseGetArrayRead");
-  const std::vector<double> all = parallel::all_gather(std::vector<double>(x, x + std::size_t(m) * k));
-  MatDenseRestoreArrayRead(Xm, &x);
-  MatDestroy(&Bm);
-  MatDestroy(&Xm);
+  std::vector<double> all;
+  mat_mat_solve(p_->F, B, row_begin_, m, n, communicator(),
+                [&](const PetscScalar *x) { all = parallel::all_gather(std::vector<double>(x, x + std::size_t(m) * k)); });
   // Process r's block: its rows [b_r, e_r) for all k columns, column-major.
   Eigen::MatrixXd out(n, k);
   const unsigned  P = parallel::size();
@@ -230,6 +298,70 @@ Eigen::MatrixXd DistributedFactorisation::solve_many(const Eigen::MatrixXd &B) c
       b = e;
     }
   return out;
+}
+
+Eigen::MatrixXd DistributedFactorisation::inverse_block(const std::vector<unsigned> &dofs) const
+{
+  const unsigned n = unsigned(pattern_.rows()), d = unsigned(dofs.size());
+  if (d == 0)
+    return Eigen::MatrixXd(0, 0);
+  const auto t0 = std::chrono::steady_clock::now();
+  ++p_->n_matsolve, p_->n_columns += d;
+  // The requested entries as the pattern of an n x n AIJ matrix held whole by the root (MUMPS
+  // takes the sparse right-hand side on its host); its values come back in place. Entry (i, j)
+  // of the result is (K^-1)^T(i, j) = K^-1(i, j): K^ is symmetric.
+  Mat S = nullptr, St = nullptr;
+  const bool root = parallel::is_root();
+  check(MatCreate(communicator(), &S), "MatCreate");
+  check(MatSetSizes(S, root ? n : 0, root ? n : 0, n, n), "MatSetSizes");
+  check(MatSetType(S, MATAIJ), "MatSetType");
+  check(MatSeqAIJSetPreallocation(S, d, nullptr), "MatSeqAIJSetPreallocation");
+  check(MatMPIAIJSetPreallocation(S, d, nullptr, 0, nullptr), "MatMPIAIJSetPreallocation");
+  std::vector<PetscInt>    cols(dofs.begin(), dofs.end());
+  std::vector<PetscScalar> ones(d, 1.);
+  if (root)
+    for (unsigned i : dofs)
+      {
+        const PetscInt row = PetscInt(i);
+        check(MatSetValues(S, 1, &row, PetscInt(d), cols.data(), ones.data(), INSERT_VALUES), "MatSetValues");
+      }
+  check(MatAssemblyBegin(S, MAT_FINAL_ASSEMBLY), "MatAssemblyBegin");
+  check(MatAssemblyEnd(S, MAT_FINAL_ASSEMBLY), "MatAssemblyEnd");
+  check(MatCreateTranspose(S, &St), "MatCreateTranspose");
+  // PETSc leaves MUMPS' right-hand-side and solution controls as the inverse needs them
+  // (ICNTL(20) sparse right-hand sides, ICNTL(21) centralised solution, ICNTL(30) entries of the
+  // inverse): the next MatSolve would fail (INFOG(1) = -47, -22). They are put back.
+  PetscInt saved[3] = {0, 0, 0};
+  const PetscInt controls[3] = {20, 21, 30};
+  for (int i = 0; i < 3; ++i)
+    check(MatMumpsGetIcntl(p_->F, controls[i], &saved[i]), "MatMumpsGetIcntl");
+  check(MatMumpsGetInverse(p_->F, St), "MatMumpsGetInverse (selected entries of the inverse)");
+  for (int i = 0; i < 3; ++i)
+    check(MatMumpsSetIcntl(p_->F, controls[i], saved[i]), "MatMumpsSetIcntl");
+  std::vector<double> values(std::size_t(d) * d, 0.);
+  if (root)
+    for (unsigned a = 0; a < d; ++a)
+      {
+        PetscInt           nc = 0;
+        const PetscInt    *c  = nullptr;
+        const PetscScalar *v  = nullptr;
+        check(MatGetRow(S, PetscInt(dofs[a]), &nc, &c, &v), "MatGetRow");
+        if (nc != PetscInt(d))
+          throw std::logic_error("DistributedFactorisation::inverse_block: a row of the inverse lost entries");
+        std::copy(v, v + nc, values.begin() + std::size_t(a) * d); // the columns come sorted, as dofs
+        check(MatRestoreRow(S, PetscInt(dofs[a]), &nc, &c, &v), "MatRestoreRow");
+      }
+  MatDestroy(&St);
+  MatDestroy(&S);
+  std::string bytes;
+  if (parallel::size() > 1)
+    {
+      bytes.assign(reinterpret_cast<const char *>(values.data()), values.size() * sizeof(double));
+      parallel::broadcast(bytes, 0);
+      std::memcpy(values.data(), bytes.data(), bytes.size());
+    }
+  p_->t_matsolve += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(values.data(), d, d);
 }
 
 double DistributedFactorisation::factor_memory_mb() const

@@ -1,6 +1,7 @@
 #include <softgrains/grains/deformable_grain.h>
 #include <softgrains/nscd/contact_block.h>
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace softgrains
@@ -20,16 +21,47 @@ void ContactBlock::condense(const DeformableGrain &grain, const Eigen::VectorXd 
         Ht.block<2, 1>(d, 2 * j) += rows[j].weight[m] * rows[j].n;
         Ht.block<2, 1>(d, 2 * j + 1) += rows[j].weight[m] * rows[j].t;
       }
-  G = grain.solve_many(Ht); // all 2k columns in one blocked solve
-  W = Ht.transpose() * G;
+  implicit = nullptr;
+  if (grain.distributed())
+    {
+      // W = H K^-1 H^T needs K^-1 only at the rows' nodes: MUMPS computes that block of the
+      // inverse alone; G is not formed (its n_dofs x 2k entries would go to every process).
+      std::vector<unsigned> dofs;
+      for (const Row &row : rows)
+        for (unsigned m = 0; m < row.n_nodes; ++m)
+          dofs.push_back(2 * row.node[m]), dofs.push_back(2 * row.node[m] + 1);
+      std::sort(dofs.begin(), dofs.end());
+      dofs.erase(std::unique(dofs.begin(), dofs.end()), dofs.end());
+      Eigen::MatrixXd Hs(dofs.size(), 2 * k);
+      for (std::size_t i = 0; i < dofs.size(); ++i)
+        Hs.row(Eigen::Index(i)) = Ht.row(dofs[i]);
+      W = Hs.transpose() * (grain.inverse_block(dofs) * Hs);
+      G.resize(0, 0);
+      implicit = &grain;
+    }
+  else
+    {
+      G = grain.solve_many(Ht); // all 2k columns in one blocked solve
+      W = Ht.transpose() * G;
+    }
   W = 0.5 * (W + W.transpose()).eval(); // symmetric up to the solver's round-off
+}
+
+Eigen::VectorXd ContactBlock::velocity(const Eigen::VectorXd &v_free) const
+{
+  if (rows.empty())
+    return v_free;
+  if (implicit)
+    return v_free + implicit->solve(spread(r, unsigned(v_free.size())));
+  return v_free + G * r;
 }
 
 void ContactBlock::condense_boundary(const DeformableGrain &grain, const Eigen::VectorXd &v_free)
 {
   const unsigned k = rows.size(), n = grain.n_dofs();
-  r = Eigen::VectorXd::Zero(2 * k);
-  u = project(v_free);
+  r        = Eigen::VectorXd::Zero(2 * k);
+  u        = project(v_free);
+  implicit = nullptr;
   if (k == 0)
     return;
   const Eigen::MatrixXd  &C    = grain.boundary_compliance();

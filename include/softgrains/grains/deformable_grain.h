@@ -161,6 +161,13 @@ public:
   Eigen::VectorXd solve(const Eigen::VectorXd &x) const;
   /// K^-1 X for many right-hand sides at once (blocked triangular solves).
   Eigen::MatrixXd solve_many(const Eigen::MatrixXd &X) const;
+  /// Rows `dofs` of K^-1 X (dofs increasing, both DOFs of each node): a distributed grain
+  /// gathers only these (the others compute K^-1 X and pick them).
+  Eigen::MatrixXd solve_rows(const Eigen::MatrixXd &X, const std::vector<unsigned> &dofs) const;
+  /// (K^-1)_DD at the DOFs `dofs` (increasing, both DOFs of each node): a distributed grain's
+  /// selected entries of the inverse (DistributedFactorisation::inverse_block); the others
+  /// solve for the unit columns.
+  Eigen::MatrixXd inverse_block(const std::vector<unsigned> &dofs) const;
   /// Displacement of the step for an end-of-step velocity: u_n + h ((1-theta) v_n + theta v).
   Eigen::VectorXd displacement_for(const Eigen::VectorXd &vel) const;
   /// Accept vel as v_{n+1} (and u accordingly).

@@ -39,7 +39,14 @@ public:
   Eigen::VectorXd solve(const Eigen::VectorXd &b) const;
   /// K^-1 B for many right-hand sides (MUMPS' multiple right-hand sides, one call).
   Eigen::MatrixXd solve_many(const Eigen::MatrixXd &B) const;
+  /// Rows `rows` (increasing) of K^-1 B: what a condensation needs, without gathering the
+  /// whole n x k solution on every process.
+  Eigen::MatrixXd solve_rows(const Eigen::MatrixXd &B, const std::vector<unsigned> &rows) const;
 
+  /// The block (K^-1)_DD of the inverse at the DOFs `dofs` (MUMPS' selected entries of the
+  /// inverse, ICNTL(30): the elimination tree pruned to them, far fewer operations than
+  /// solving for whole columns). What a condensation W = H K^-1 H^T needs.
+  Eigen::MatrixXd inverse_block(const std::vector<unsigned> &dofs) const;
   /// The processes' summed memory of the factors [MB] (MUMPS INFOG(22)), for the log.
   double factor_memory_mb() const;
 

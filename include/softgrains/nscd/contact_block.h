@@ -26,6 +26,9 @@ struct ContactBlock
   std::vector<Row> rows;
   Eigen::MatrixXd  G, W;
   Eigen::VectorXd  u, r;
+  /// A distributed grain (DeformableGrain::distributed()) keeps no G: condense() gathers only
+  /// W, and velocity() solves K^-1 H^T r with the grain's factorisation (collective) instead.
+  const DeformableGrain *implicit = nullptr;
 
   void     clear() { rows.clear(); }
   unsigned add_row(const Row &row)
@@ -72,7 +75,16 @@ struct ContactBlock
     u += W.col(2 * k) * dn;
     r(2 * k) += dn;
   }
+  /// H^T x: a row field back onto the nodes (n_dofs entries).
+  Eigen::VectorXd spread(const Eigen::VectorXd &x, unsigned n_dofs) const
+  {
+    Eigen::VectorXd out = Eigen::VectorXd::Zero(n_dofs);
+    for (unsigned j = 0; j < rows.size(); ++j)
+      for (unsigned m = 0; m < rows[j].n_nodes; ++m)
+        out.segment<2>(2 * rows[j].node[m]) += rows[j].weight[m] * (rows[j].n * x(2 * j) + rows[j].t * x(2 * j + 1));
+    return out;
+  }
   /// v_free + G r.
-  Eigen::VectorXd velocity(const Eigen::VectorXd &v_free) const { return rows.empty() ? v_free : Eigen::VectorXd(v_free + G * r); }
+  Eigen::VectorXd velocity(const Eigen::VectorXd &v_free) const;
 };
 } // namespace softgrains
