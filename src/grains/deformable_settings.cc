@@ -23,7 +23,7 @@ void DeformableGrainSettings::declare_parameters(dealii::ParameterHandler &prm)
   prm.declare_entry("Dense factorisation up to", "100", Patterns::Integer(0),
                     "Grains with at most this many DOFs factorise M + h^2 theta^2 K_t densely (Eigen LLT), larger "
                     "ones with a sparse LDLT [DOFs].");
-  prm.declare_entry("MUMPS from", "100000", Patterns::Integer(0),
+  prm.declare_entry("MUMPS from", "20000", Patterns::Integer(0),
                     "Grains with at least this many DOFs are assembled by all MPI processes together and "
                     "factorised by MUMPS through PETSc (one large grain on many processes; also on one process); "
                     "0: never [DOFs]. docs/performance.md, 'One large grain'.");

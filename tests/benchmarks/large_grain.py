@@ -63,12 +63,13 @@ for k in range(a.repeats):  # rounds: each configuration once per round, back to
         results.setdefault(c[0], []).append(run(*c, k))
         print("%s, round %d: %.1f s" % (c[0], k + 1, results[c[0]][-1][0]), flush=True)
 
-# The reference is the first configuration run (Eigen when it is in the list).
-ref_P = results[configs[0][0]][0][4]
-dofs = results[configs[0][0]][0][5]
-t_ref = statistics.median(r[0] for r in results[configs[0][0]])
-lines = ["| factorisation | processes x threads | steps | wall time, s (median of %d) | s/step | speed-up over Eigen | "
-         "peak memory per process, MB | all processes, MB | P_p relative to Eigen |" % a.repeats,
+# The reference: Eigen when it ran, else the first configuration (the table says which).
+ref = next((c[0] for c in configs if c[3] == 0), configs[0][0])
+ref_P = results[ref][0][4]
+dofs = results[ref][0][5]
+t_ref = statistics.median(r[0] for r in results[ref])
+lines = ["| factorisation | processes x threads | steps | wall time, s (median of %d) | s/step | speed-up over the reference | "
+         "peak memory per process, MB | all processes, MB | P_p relative to the reference |" % a.repeats,
          "|---|---|---|---|---|---|---|---|---|"]
 rows = []
 for name, np, threads, _ in configs:
@@ -80,8 +81,8 @@ for name, np, threads, _ in configs:
                  (name.split(",")[0], np, threads, steps, t, t / steps, t_ref / t, rss, total, dP))
     rows.append([name, np, threads, steps, t, rss, total, P])
 first = [d for d in sorted(os.listdir(a.out)) if os.path.isfile(os.path.join(a.out, d, "summary.json"))][0]
-head = "One grain, %s (%d DOFs), single-grain calibration's first increment (ramp %d steps), machine: %s\n\n" % (
-    os.path.basename(mesh), dofs, a.ramp_steps, json.load(open(os.path.join(a.out, first, "summary.json"))).get("machine", "?"))
+head = "One grain, %s (%d DOFs), single-grain calibration's first increment (ramp %d steps), reference %s, machine: %s\n\n" % (
+    os.path.basename(mesh), dofs, a.ramp_steps, ref.split(",")[0], json.load(open(os.path.join(a.out, first, "summary.json"))).get("machine", "?"))
 open(os.path.join(a.out, "large_grain.md"), "w").write(head + "\n".join(lines) + "\n")
 with open(os.path.join(a.out, "large_grain.csv"), "w") as f:
     w = csv.writer(f)

@@ -18,7 +18,7 @@ struct DeformableGrainSettings
   std::string mesh_file;            ///< the mesh template's path (resolved by parse_parameters)
   double      poisson_ratio = 0.4999;
   unsigned    dense_up_to   = 100;  ///< DOFs up to which a grain factorises densely
-  unsigned    mumps_from    = 100000; ///< DOFs from which all processes factorise a grain with MUMPS (0: never)
+  unsigned    mumps_from    = 20000;  ///< DOFs from which all processes factorise a grain with MUMPS (0: never)
 
   static void declare_parameters(dealii::ParameterHandler &prm);
   /// file: the .prm (for messages; a relative Mesh is looked for next to it, then in softgrains'
