@@ -13,6 +13,7 @@
 // Each on both elements: the Q1/P0 grain (disk_q48) and the P1 triangle grain on the same nodes
 // (disk_t96).
 #include <softgrains/grains/deformable_grain.h>
+#include <softgrains/nscd/contact_block.h>
 
 #include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
@@ -301,6 +302,44 @@ TEST_P(Factorisations, MumpsEqualsEigenLdltAndSeesTheSameIndefiniteness)
       << "h = " << f << " h*";
   EXPECT_TRUE(b.iteration_matrix_positive_definite(0.9 * h_star, 1.));
   EXPECT_FALSE(b.iteration_matrix_positive_definite(1.1 * h_star, 1.));
+}
+
+TEST_P(Factorisations, DistributedGrainCondensesWithoutFormingG)
+{
+  // A contact block of a distributed grain (W from the block of the inverse at the rows' nodes,
+  // velocity by a solve: ContactBlock::implicit) against the same block of the LDLT grain
+  // (G = K^-1 H^T formed): W, and the velocity after impulses, to 1e-9 relative.
+  const NeoHookean law = NeoHookean::from_young_poisson(1e7, 0.4999);
+  DeformableGrain  a(mesh(GetParam()), 0, Vec2(0.1, -0.2), 1e-3, 0, law, 1000., Factorisation::sparse);
+  DeformableGrain  b(mesh(GetParam()), 0, Vec2(0.1, -0.2), 1e-3, 0, law, 1000., Factorisation::mumps);
+  a.begin_step(1e-5, 1., Vec2(0., -9.81));
+  b.begin_step(1e-5, 1., Vec2(0., -9.81));
+  const Eigen::VectorXd v  = Eigen::VectorXd::Zero(a.n_dofs());
+  const Eigen::VectorXd va = a.newton_free_velocity(v), vb = b.newton_free_velocity(v);
+  ContactBlock          A, B;
+  const auto           &bnd = a.mesh().boundary;
+  for (unsigned s = 0; s + 1 < bnd.size(); s += 5) // node rows and segment rows (two nodes)
+    {
+      ContactBlock::Row row;
+      const double      phi = 0.3 * s;
+      row.n = Vec2(std::cos(phi), std::sin(phi)), row.t = Vec2(-std::sin(phi), std::cos(phi));
+      row.node[0] = bnd[s];
+      if (s % 2 == 0)
+        row.n_nodes = 2, row.node[1] = bnd[s + 1], row.weight[0] = -0.7, row.weight[1] = -0.3;
+      A.add_row(row), B.add_row(row);
+    }
+  A.condense(a, va);
+  B.condense(b, vb);
+  ASSERT_EQ(B.implicit, &b);
+  EXPECT_EQ(B.G.size(), 0);
+  const double dw = (A.W - B.W).norm() / A.W.norm();
+  for (unsigned k = 0; k < A.rows.size(); ++k)
+    A.apply(k, 1e-6 * (k + 1), -2e-7 * k), B.apply(k, 1e-6 * (k + 1), -2e-7 * k);
+  const Eigen::VectorXd wa = A.velocity(va), wb = B.velocity(vb);
+  const double          dv = (wa - wb).norm() / (wa - va).norm();
+  std::printf("%s: %zu rows: W %.2e, velocity change %.2e (relative)\n", GetParam(), A.rows.size(), dw, dv);
+  EXPECT_LT(dw, 1e-9);
+  EXPECT_LT(dv, 1e-9);
 }
 
 INSTANTIATE_TEST_SUITE_P(Elements, Factorisations, ::testing::Values("disk_q192", "disk_t384"));

@@ -11,8 +11,34 @@ void ContactBlock::condense(const DeformableGrain &grain, const Eigen::VectorXd 
   const unsigned k = rows.size(), n = grain.n_dofs();
   r = Eigen::VectorXd::Zero(2 * k);
   u = project(v_free);
+  implicit = nullptr;
   if (k == 0)
     return;
+  if (grain.distributed())
+    {
+      // W = H K^-1 H^T needs K^-1 only at the rows' nodes: MUMPS computes that block of the
+      // inverse alone; neither H^T nor G is formed as an n_dofs x 2k matrix (at 394242 DOFs and
+      // 400 contact nodes each would take 2.5 GB on every process).
+      std::vector<unsigned> dofs;
+      for (const Row &row : rows)
+        for (unsigned m = 0; m < row.n_nodes; ++m)
+          dofs.push_back(2 * row.node[m]), dofs.push_back(2 * row.node[m] + 1);
+      std::sort(dofs.begin(), dofs.end());
+      dofs.erase(std::unique(dofs.begin(), dofs.end()), dofs.end());
+      Eigen::MatrixXd Hs = Eigen::MatrixXd::Zero(Eigen::Index(dofs.size()), 2 * k); // H^T at those DOFs
+      for (unsigned j = 0; j < k; ++j)
+        for (unsigned m = 0; m < rows[j].n_nodes; ++m)
+          {
+            const auto at = Eigen::Index(std::lower_bound(dofs.begin(), dofs.end(), 2 * rows[j].node[m]) - dofs.begin());
+            Hs.block<2, 1>(at, 2 * j) += rows[j].weight[m] * rows[j].n;
+            Hs.block<2, 1>(at, 2 * j + 1) += rows[j].weight[m] * rows[j].t;
+          }
+      W = Hs.transpose() * (grain.inverse_block(dofs) * Hs);
+      W = 0.5 * (W + W.transpose()).eval();
+      G.resize(0, 0);
+      implicit = &grain;
+      return;
+    }
   Eigen::MatrixXd Ht = Eigen::MatrixXd::Zero(n, 2 * k);
   for (unsigned j = 0; j < k; ++j)
     for (unsigned m = 0; m < rows[j].n_nodes; ++m)
@@ -21,29 +47,8 @@ void ContactBlock::condense(const DeformableGrain &grain, const Eigen::VectorXd 
         Ht.block<2, 1>(d, 2 * j) += rows[j].weight[m] * rows[j].n;
         Ht.block<2, 1>(d, 2 * j + 1) += rows[j].weight[m] * rows[j].t;
       }
-  implicit = nullptr;
-  if (grain.distributed())
-    {
-      // W = H K^-1 H^T needs K^-1 only at the rows' nodes: MUMPS computes that block of the
-      // inverse alone; G is not formed (its n_dofs x 2k entries would go to every process).
-      std::vector<unsigned> dofs;
-      for (const Row &row : rows)
-        for (unsigned m = 0; m < row.n_nodes; ++m)
-          dofs.push_back(2 * row.node[m]), dofs.push_back(2 * row.node[m] + 1);
-      std::sort(dofs.begin(), dofs.end());
-      dofs.erase(std::unique(dofs.begin(), dofs.end()), dofs.end());
-      Eigen::MatrixXd Hs(dofs.size(), 2 * k);
-      for (std::size_t i = 0; i < dofs.size(); ++i)
-        Hs.row(Eigen::Index(i)) = Ht.row(dofs[i]);
-      W = Hs.transpose() * (grain.inverse_block(dofs) * Hs);
-      G.resize(0, 0);
-      implicit = &grain;
-    }
-  else
-    {
-      G = grain.solve_many(Ht); // all 2k columns in one blocked solve
-      W = Ht.transpose() * G;
-    }
+  G = grain.solve_many(Ht); // all 2k columns in one blocked solve
+  W = Ht.transpose() * G;
   W = 0.5 * (W + W.transpose()).eval(); // symmetric up to the solver's round-off
 }
 
