@@ -10,7 +10,7 @@ build="${BUILD_DIR:-$here/build}"
 packages=(cmake make g++ libdeal.ii-dev libcgal-dev libeigen3-dev libgtest-dev libboost-dev
           python3-matplotlib python3-numpy python3-scipy python3-h5py python3-meshio nlohmann-json3-dev
           libsuitesparse-dev
-          libopenblas0-openmp) # optimised BLAS for MUMPS (one large grain): 1.7x the reference BLAS
+          libopenblas0-openmp) # optimised BLAS for MUMPS (one large grain): 2x the reference BLAS
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
