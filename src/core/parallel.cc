@@ -69,14 +69,6 @@ std::vector<std::uint64_t> all_gather(const std::vector<std::uint64_t> &mine) { 
 std::uint64_t sum(std::uint64_t x) { return reduce(x, MPI_UINT64_T, MPI_SUM); }
 std::uint64_t min(std::uint64_t x) { return reduce(x, MPI_UINT64_T, MPI_MIN); }
 double        max(double x) { return reduce(x, MPI_DOUBLE, MPI_MAX); }
-double        min(double x) { return reduce(x, MPI_DOUBLE, MPI_MIN); }
-
-void sum_in_place(double *x, std::size_t n)
-{
-  if (size() == 1 || n == 0)
-    return;
-  MPI_Allreduce(MPI_IN_PLACE, x, int(n), MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
-}
 
 namespace
 {

@@ -524,22 +524,6 @@ Eigen::MatrixXd DeformableGrain::solve_many(const Eigen::MatrixXd &X) const
   return raw_solve(X);
 }
 
-Eigen::MatrixXd DeformableGrain::solve_rows(const Eigen::MatrixXd &X, const std::vector<unsigned> &dofs) const
-{
-  Eigen::MatrixXd Y;
-  const Eigen::MatrixXd &Xr = turned_ ? turn(X, Qk_.transpose()) : X;
-  if (factorisation_ == Factorisation::mumps)
-    Y = (*mumps_)->solve_rows(Xr, dofs);
-  else
-    {
-      const Eigen::MatrixXd full = raw_solve(Xr);
-      Y.resize(Eigen::Index(dofs.size()), X.cols());
-      for (std::size_t i = 0; i < dofs.size(); ++i)
-        Y.row(Eigen::Index(i)) = full.row(dofs[i]);
-    }
-  return turned_ ? turn(Y, Qk_) : Y; // the rows are whole nodes: pairs stay pairs
-}
-
 Eigen::MatrixXd DeformableGrain::inverse_block(const std::vector<unsigned> &dofs) const
 {
   Eigen::MatrixXd B;

@@ -15,6 +15,8 @@
 #include <cstring>
 #include <stdexcept>
 #include <string>
+#include <tuple>
+#include <utility>
 
 namespace softgrains
 {
@@ -52,6 +54,18 @@ void ensure_petsc()
 }
 
 MPI_Comm communicator() { return parallel::size() > 1 ? MPI_COMM_WORLD : MPI_COMM_SELF; }
+
+/// Process r's rows [first, second) of n: the contiguous blocks of parallel::owner().
+std::pair<unsigned, unsigned> row_block(unsigned r, unsigned n)
+{
+  unsigned b = 0;
+  while (b < n && parallel::owner(b, n) < r)
+    ++b;
+  unsigned e = b;
+  while (e < n && parallel::owner(e, n) == r)
+    ++e;
+  return {b, e};
+}
 } // namespace
 
 struct DistributedFactorisation::Petsc
@@ -78,19 +92,8 @@ DistributedFactorisation::DistributedFactorisation(const Eigen::SparseMatrix<dou
 {
   ensure_petsc();
   p_                = std::make_unique<Petsc>();
-  const unsigned n  = unsigned(pattern.rows()), P = parallel::size(), me = parallel::rank();
-  // Row owners in the blocks of parallel::owner(): row i belongs to owner(i, n).
-  row_begin_ = 0, row_end_ = n;
-  if (P > 1)
-    {
-      unsigned b = 0;
-      while (b < n && parallel::owner(b, n) < me)
-        ++b;
-      unsigned e = b;
-      while (e < n && parallel::owner(e, n) == me)
-        ++e;
-      row_begin_ = b, row_end_ = e;
-    }
+  const unsigned n = unsigned(pattern.rows());
+  std::tie(row_begin_, row_end_) = row_block(parallel::rank(), n);
   cell_mine_.assign(cells_dofs.size(), 0);
   row_touched_.assign(n, 0);
   for (std::size_t c = 0; c < cells_dofs.size(); ++c)
@@ -212,91 +215,41 @@ Eigen::VectorXd DistributedFactorisation::solve(const Eigen::VectorXd &b) const
   return out;
 }
 
-namespace
-{
-/// X = F^-1 B for a dense B (MatMatSolve), handed to `use` as this process's rows (column-major,
-/// leading dimension m) before it is freed.
-template <class Use>
-void mat_mat_solve(Mat F, const Eigen::MatrixXd &B, unsigned first, unsigned m, unsigned n, MPI_Comm comm, const Use &use)
-{
-  const unsigned k  = unsigned(B.cols());
-  Mat            Bm = nullptr, Xm = nullptr;
-  check(MatCreateDense(comm, m, PETSC_DECIDE, n, k, nullptr, &Bm), "MatCreateDense");
-  check(MatCreateDense(comm, m, PETSC_DECIDE, n, k, nullptr, &Xm), "MatCreateDense");
-  PetscScalar *a = nullptr;
-  check(MatDenseGetArray(Bm, &a), "MatDenseGetArray");
-  for (unsigned c = 0; c < k; ++c)
-    for (unsigned i = 0; i < m; ++i)
-      a[std::size_t(c) * m + i] = B(first + i, c);
-  check(MatDenseRestoreArray(Bm, &a), "MatDenseRestoreArray");
-  check(MatMatSolve(F, Bm, Xm), "MatMatSolve");
-  const PetscScalar *x = nullptr;
-  check(MatDenseGetArrayRead(Xm, &x), "MatDenseGetArrayRead");
-  use(x);
-  MatDenseRestoreArrayRead(Xm, &x);
-  MatDestroy(&Bm);
-  MatDestroy(&Xm);
-}
-} // namespace
-
-Eigen::MatrixXd DistributedFactorisation::solve_rows(const Eigen::MatrixXd &B, const std::vector<unsigned> &rows) const
-{
-  const unsigned n = unsigned(pattern_.rows()), m = row_end_ - row_begin_, k = unsigned(B.cols());
-  if (k == 0 || rows.empty())
-    return Eigen::MatrixXd(rows.size(), k);
-  std::vector<double> mine;
-  const auto          t0 = std::chrono::steady_clock::now();
-  ++p_->n_matsolve, p_->n_columns += k;
-  mat_mat_solve(p_->F, B, row_begin_, m, n, communicator(), [&](const PetscScalar *x) {
-    for (unsigned c = 0; c < k; ++c)
-      for (unsigned r : rows)
-        if (r >= row_begin_ && r < row_end_)
-          mine.push_back(x[std::size_t(c) * m + (r - row_begin_)]);
-  });
-  const std::vector<double> all = parallel::all_gather(mine);
-  // Process p's part: its rows among `rows` (a contiguous run, rows increasing), all columns.
-  Eigen::MatrixXd out(rows.size(), k);
-  std::size_t     at = 0, i0 = 0;
-  for (unsigned p = 0; p < parallel::size(); ++p)
-    {
-      std::size_t i1 = i0;
-      while (i1 < rows.size() && (parallel::size() == 1 || parallel::owner(rows[i1], n) == p))
-        ++i1;
-      for (unsigned c = 0; c < k; ++c)
-        for (std::size_t i = i0; i < i1; ++i)
-          out(Eigen::Index(i), c) = all[at++];
-      i0 = i1;
-    }
-  p_->t_matsolve += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (at != all.size() || i0 != rows.size())
-    throw std::logic_error("DistributedFactorisation::solve_rows: rows not increasing or not all gathered");
-  return out;
-}
-
 Eigen::MatrixXd DistributedFactorisation::solve_many(const Eigen::MatrixXd &B) const
 {
   const unsigned n = unsigned(pattern_.rows()), m = row_end_ - row_begin_, k = unsigned(B.cols());
   if (k == 0)
     return Eigen::MatrixXd(n, 0);
-  std::vector<double> all;
-  mat_mat_solve(p_->F, B, row_begin_, m, n, communicator(),
-                [&](const PetscScalar *x) { all = parallel::all_gather(std::vector<double>(x, x + std::size_t(m) * k)); });
-  // Process r's block: its rows [b_r, e_r) for all k columns, column-major.
+  const auto t0 = std::chrono::steady_clock::now();
+  ++p_->n_matsolve, p_->n_columns += k;
+  Mat Bm = nullptr, Xm = nullptr;
+  check(MatCreateDense(communicator(), m, PETSC_DECIDE, n, k, nullptr, &Bm), "MatCreateDense");
+  check(MatCreateDense(communicator(), m, PETSC_DECIDE, n, k, nullptr, &Xm), "MatCreateDense");
+  PetscScalar *a = nullptr;
+  check(MatDenseGetArray(Bm, &a), "MatDenseGetArray"); // column-major, leading dimension m
+  for (unsigned c = 0; c < k; ++c)
+    for (unsigned i = 0; i < m; ++i)
+      a[std::size_t(c) * m + i] = B(row_begin_ + i, c);
+  check(MatDenseRestoreArray(Bm, &a), "MatDenseRestoreArray");
+  check(MatMatSolve(p_->F, Bm, Xm), "MatMatSolve");
+  const PetscScalar *x = nullptr;
+  check(MatDenseGetArrayRead(Xm, &x), "MatDenseGetArrayRead");
+  const std::vector<double> all = parallel::all_gather(std::vector<double>(x, x + std::size_t(m) * k));
+  MatDenseRestoreArrayRead(Xm, &x);
+  MatDestroy(&Bm);
+  MatDestroy(&Xm);
+  // Process r's block: its rows for all k columns, column-major.
   Eigen::MatrixXd out(n, k);
-  const unsigned  P = parallel::size();
   std::size_t     at = 0;
-  for (unsigned r = 0, b = 0; r < P; ++r)
+  for (unsigned r = 0; r < parallel::size(); ++r)
     {
-      unsigned e = b;
-      while (e < n && parallel::owner(e, n) == r)
-        ++e;
-      const unsigned rows = e - b;
+      const auto [b, e] = row_block(r, n);
       for (unsigned c = 0; c < k; ++c)
-        for (unsigned i = 0; i < rows; ++i)
-          out(b + i, c) = all[at + std::size_t(c) * rows + i];
-      at += std::size_t(rows) * k;
-      b = e;
+        for (unsigned i = b; i < e; ++i)
+          out(i, c) = all[at + std::size_t(c) * (e - b) + (i - b)];
+      at += std::size_t(e - b) * k;
     }
+  p_->t_matsolve += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }
 
@@ -364,12 +317,4 @@ Eigen::MatrixXd DistributedFactorisation::inverse_block(const std::vector<unsign
   return Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(values.data(), d, d);
 }
 
-double DistributedFactorisation::factor_memory_mb() const
-{
-  if (!p_->F)
-    return 0.;
-  PetscInt mb = 0;
-  MatMumpsGetInfog(p_->F, 22, &mb); // total memory of the factorisation over the processes [MB]
-  return double(mb);
-}
 } // namespace softgrains

@@ -164,15 +164,13 @@ void for_owned_grains(const std::vector<unsigned> &own, const std::vector<Deform
         errors[k] = std::current_exception();
       }
   };
-  const bool collective = std::any_of(own.begin(), own.end(), [&](unsigned g) { return d[g].distributed(); });
 #pragma omp parallel for schedule(dynamic, 2) if (own.size() >= 8)
   for (int k = 0; k < int(own.size()); ++k)
     if (!d[own[k]].distributed())
       run(k);
-  if (collective)
-    for (int k = 0; k < int(own.size()); ++k)
-      if (d[own[k]].distributed())
-        run(k);
+  for (int k = 0; k < int(own.size()); ++k)
+    if (d[own[k]].distributed())
+      run(k);
   std::uint64_t first = UINT64_MAX;
   std::size_t   at    = 0;
   for (std::size_t k = 0; k < own.size() && first == UINT64_MAX; ++k)

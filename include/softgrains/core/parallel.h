@@ -6,7 +6,6 @@
 // contact solve; the finite-element work of the deformable grains is split by ownership
 // (owner(g)) and its results are shared with the calls below, so that every process ends each
 // step with the same state, bit for bit, whatever N (docs/design.md, "MPI").
-#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -27,9 +26,6 @@ std::vector<std::uint64_t> all_gather(const std::vector<std::uint64_t> &mine);
 std::uint64_t sum(std::uint64_t x);
 std::uint64_t min(std::uint64_t x);
 double        max(double x);
-double        min(double x);
-/// x[0..n) summed over the processes, in place (MPI_Allreduce; the same sum on every process).
-void          sum_in_place(double *x, std::size_t n);
 /// Process `root`'s bytes on every process (MPI_Bcast).
 void broadcast(std::string &bytes, unsigned root = 0);
 

@@ -161,9 +161,6 @@ public:
   Eigen::VectorXd solve(const Eigen::VectorXd &x) const;
   /// K^-1 X for many right-hand sides at once (blocked triangular solves).
   Eigen::MatrixXd solve_many(const Eigen::MatrixXd &X) const;
-  /// Rows `dofs` of K^-1 X (dofs increasing, both DOFs of each node): a distributed grain
-  /// gathers only these (the others compute K^-1 X and pick them).
-  Eigen::MatrixXd solve_rows(const Eigen::MatrixXd &X, const std::vector<unsigned> &dofs) const;
   /// (K^-1)_DD at the DOFs `dofs` (increasing, both DOFs of each node): a distributed grain's
   /// selected entries of the inverse (DistributedFactorisation::inverse_block); the others
   /// solve for the unit columns.

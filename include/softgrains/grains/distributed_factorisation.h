@@ -26,9 +26,6 @@ public:
 
   /// Whether this process assembles cell c.
   bool assembles(unsigned c) const { return cell_mine_[c] != 0; }
-  /// The first and one-past-the-last row of this process.
-  unsigned first_row() const { return row_begin_; }
-  unsigned end_row() const { return row_end_; }
 
   /// K^ from this process's part `values` (on the pattern's value array: its cells' entries,
   /// zero elsewhere) plus `mass_values` (the full mass part, added once by the row owners);
@@ -39,16 +36,11 @@ public:
   Eigen::VectorXd solve(const Eigen::VectorXd &b) const;
   /// K^-1 B for many right-hand sides (MUMPS' multiple right-hand sides, one call).
   Eigen::MatrixXd solve_many(const Eigen::MatrixXd &B) const;
-  /// Rows `rows` (increasing) of K^-1 B: what a condensation needs, without gathering the
-  /// whole n x k solution on every process.
-  Eigen::MatrixXd solve_rows(const Eigen::MatrixXd &B, const std::vector<unsigned> &rows) const;
 
   /// The block (K^-1)_DD of the inverse at the DOFs `dofs` (MUMPS' selected entries of the
   /// inverse, ICNTL(30): the elimination tree pruned to them, far fewer operations than
   /// solving for whole columns). What a condensation W = H K^-1 H^T needs.
   Eigen::MatrixXd inverse_block(const std::vector<unsigned> &dofs) const;
-  /// The processes' summed memory of the factors [MB] (MUMPS INFOG(22)), for the log.
-  double factor_memory_mb() const;
 
 private:
   struct Petsc;
