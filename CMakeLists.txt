@@ -36,6 +36,12 @@ find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
 target_include_directories(softgrains_lib PRIVATE ${CHOLMOD_INCLUDE_DIR})
 target_link_libraries(softgrains_lib ${CHOLMOD_LIBRARY})
+# METIS (libmetis-dev, a dependency of libdeal.ii-dev): the partition of the contact graph between
+# MPI processes for the subdomain NLGS (src/nscd/contact_partition.cc).
+find_path(METIS_INCLUDE_DIR metis.h REQUIRED)
+find_library(METIS_LIBRARY metis REQUIRED)
+target_include_directories(softgrains_lib PRIVATE ${METIS_INCLUDE_DIR})
+target_link_libraries(softgrains_lib ${METIS_LIBRARY})
 # Eigen's own OpenMP products would split small matrices across threads: off (the threads are
 # over grains).
 target_compile_definitions(softgrains_lib PUBLIC EIGEN_DONT_PARALLELIZE)

@@ -9,7 +9,7 @@ build="${BUILD_DIR:-$here/build}"
 
 packages=(cmake make g++ libdeal.ii-dev libcgal-dev libeigen3-dev libgtest-dev libboost-dev
           python3-matplotlib python3-numpy python3-scipy python3-h5py python3-meshio nlohmann-json3-dev
-          libsuitesparse-dev
+          libsuitesparse-dev libmetis-dev
           libopenblas0-openmp) # optimised BLAS for MUMPS (one large grain): 2x the reference BLAS
 missing=()
 for p in "${packages[@]}"; do

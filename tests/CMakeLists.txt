@@ -153,13 +153,16 @@ add_test(NAME kill_resume_nlgs_newton
           ${CMAKE_CURRENT_SOURCE_DIR}/input/quickstart_nlgs_newton.prm ${CMAKE_CURRENT_BINARY_DIR}/kill_resume_nlgs_newton)
 set_tests_properties(kill_resume_nlgs_newton PROPERTIES LABELS "unit" TIMEOUT 900)
 
-# MPI (issue #23): np = 2 and 3 equal the serial run field for field, the snapshots read back,
+# MPI (issue #23): np = 2 and 3 equal the serial run field for field (also with the contact solve
+# split, Ordering = subdomains), the snapshots read back,
 # SIGTERM stops with a checkpoint that a serial --resume continues exactly, a killed process
 # stops the job (about a minute).
 add_test(NAME mpi
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_mpi.py $<TARGET_FILE:softgrains> ${CMAKE_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/mpi)
-set_tests_properties(mpi PROPERTIES LABELS "unit" TIMEOUT 600)
+# PROCESSORS 2: its np = 2 jobs exchange every NLGS sweep, and beside another test on a 2-core
+# machine they would wait for the core more than they compute.
+set_tests_properties(mpi PROPERTIES LABELS "unit" TIMEOUT 900 PROCESSORS 2)
 
 # The hard end of the Cantor study (issue #21): 50 frictional grains jumped to P/E 0.5, every
 # level stable and balanced to 0.5 %, no inverted element, at most two step cuts (15 s).

@@ -5,9 +5,15 @@
     excepted) and the same step, Newton and factorisation counts: the finite-element work is
     split by grain ownership and shared exactly, the contact solve is the same on every process
     (docs/design.md, "MPI"); summary.json and the log record the processes;
+  - with the contact solve split between the processes (`Ordering = subdomains`), the same
+    deformable compaction at np = 2 and 3 and a larger rigid one at np = 2 write the serial run's
+    (of the same ordering) compaction.csv field for field: the order of the NLGS updates is
+    fixed by the parts of the contact graph, not by the processes (docs/design.md, "MPI: the
+    contact solve in subdomains"); the contacts were split (summary.json: partitioned steps,
+    the interface fraction below one half);
   - the np = 2 run's HDF5 snapshots read back;
-  - SIGTERM to an np = 2 job stops it with exit code 130 and a checkpoint, which a serial
-    --resume continues to the serial run's results;
+  - SIGTERM to an np = 2 job (subdomain ordering) stops it with exit code 130 and a checkpoint,
+    which a serial --resume continues to the serial run's results;
   - a process killed with SIGKILL stops the whole job (no hang), and the last checkpoint
     resumes, serially, to the same results;
   - one grain on both processes (PETSc + MUMPS, `MUMPS from`): the single-grain calibration
@@ -34,6 +40,9 @@ mpirun = ["mpirun", "--allow-run-as-root", "--oversubscribe", "--bind-to", "none
 deformable = os.path.join(src, "tests", "input", "mpi_deformable.prm")
 rigid = os.path.join(src, "cases", "quickstart.prm")
 rigid_set = ["--set", "Sample/Number of grains=120", "--set", "Output/Plots=false", "--set", "Output/Progress interval=0"]
+subdomains = ["--set", "Contact solver/Ordering=subdomains", "--set", "Contact solver/Subdomains=4"]
+rigid_sub_set = ["--set", "Sample/Number of grains=400", "--set", "Output/Plots=false", "--set",
+                 "Output/Progress interval=0"] + subdomains
 fail = []
 
 
@@ -69,6 +78,17 @@ def same(ref, other, what):
     print("%s: %d rows equal to the serial run's" % (what, len(a)))
 
 
+def split(folder, what):
+    """The run's contacts were cut into parts (summary.json)."""
+    sb = summary(folder)
+    if not sb.get("partitioned_steps") or not 0. < sb.get("contact_interface_fraction", 1.) < 0.5:
+        fail.append("%s: the contacts were not split (partitioned steps %s, interface fraction %s)" %
+                    (what, sb.get("partitioned_steps"), sb.get("contact_interface_fraction")))
+    else:
+        print("%s: %d steps split, %.1f %% of the contacts on the interface" %
+              (what, sb["partitioned_steps"], 100. * sb["contact_interface_fraction"]))
+
+
 def ok(r, what):
     if r.returncode != 0:
         fail.append("%s: exit %d: %s" % (what, r.returncode, r.stderr.strip()[-400:]))
@@ -95,6 +115,20 @@ out = os.path.join(work, "rigid_np2")
 if ok(run(rigid, out, 2, rigid_set), "rigid np 2"):
     same(ref_r, out, "rigid np 2")
 
+# The contact solve split between the processes: the serial run of the same ordering, exactly.
+ref_ds = os.path.join(work, "deformable_serial_subdomains")
+if ok(run(deformable, ref_ds, 1, subdomains), "serial deformable, subdomains"):
+    split(ref_ds, "serial deformable, subdomains")
+    for np in (2, 3):
+        out = os.path.join(work, "deformable_np%d_subdomains" % np)
+        if ok(run(deformable, out, np, subdomains), "deformable np %d, subdomains" % np):
+            same(ref_ds, out, "deformable np %d, subdomains" % np)
+ref_r4, out = os.path.join(work, "rigid400_serial"), os.path.join(work, "rigid400_np2_subdomains")
+if ok(run(rigid, ref_r4, 1, rigid_sub_set), "serial rigid, 400 grains, subdomains") and \
+        ok(run(rigid, out, 2, rigid_sub_set), "rigid np 2, 400 grains, subdomains"):
+    same(ref_r4, out, "rigid np 2 (400 grains), subdomains")
+    split(out, "rigid np 2 (400 grains), subdomains")
+
 # The snapshots of an MPI run read back.
 snaps = sorted(glob.glob(os.path.join(work, "deformable_np2", "snapshots", "*.h5")))
 if not snaps:
@@ -115,12 +149,12 @@ def start(out, np, extra=()):
     return subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
 
 
-def resume_serially(out, what):
+def resume_serially(out, what, ref=None, extra=()):
     if not os.path.exists(os.path.join(out, "checkpoint")):
         fail.append("%s: no checkpoint left" % what)
         return
-    if ok(run(deformable, out, 1, ["--resume"]), what + ", resumed at np = 1"):
-        same(ref_d, out, what + ", resumed at np = 1")
+    if ok(run(deformable, out, 1, ["--resume"] + list(extra)), what + ", resumed at np = 1"):
+        same(ref or ref_d, out, what + ", resumed at np = 1")
 
 
 def rank_pid(parent, rank):
@@ -137,9 +171,11 @@ def rank_pid(parent, rank):
     return None
 
 
-# SIGTERM to every process, as a batch system's time limit sends it (SLURM signals the tasks).
+# SIGTERM to every process, as a batch system's time limit sends it (SLURM signals the tasks),
+# in the subdomain ordering: the checkpoint holds the bodies' parts, and the serial resume ends
+# with the serial run's results of that ordering.
 out = os.path.join(work, "term")
-p = start(out, 2)
+p = start(out, 2, subdomains)
 time.sleep(3.)
 pids = [rank_pid(p.pid, r) for r in (0, 1)]
 if None in pids:
@@ -154,7 +190,7 @@ if p.returncode != 130:
 elif "softgrains: interrupted" not in err or "process 1" in err:
     fail.append("SIGTERM at np = 2: the root's message once, expected: %s" % err.strip()[-400:])
 else:
-    resume_serially(out, "SIGTERM at np = 2")
+    resume_serially(out, "SIGTERM at np = 2 (subdomains)", ref_ds, subdomains)
 
 # A process that dies: the job stops as a whole.
 out = os.path.join(work, "killed")

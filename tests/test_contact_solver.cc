@@ -19,6 +19,10 @@
 //    kind of state (phi_J, Z* = 4) with several times fewer NLGS sweeps per step than NLGS
 //    alone (measured 44 against 554 at h = 2e-4 s, docs/performance.md; the test asks for 3x,
 //    so only corrections that do nothing or are all rejected fail it);
+//  * the subdomain ordering (Ordering = subdomains, the contact solve MPI splits between the
+//    processes) reaches the same jammed state as the detection ordering (below), its result
+//    does not depend on the thread count (its parts swept side by side), and its partition of
+//    the contact graph is right (a lattice whose cuts are known);
 //  * 2D jamming of 1000 frictionless bidisperse disks (50:50, ratio 1.4) at a long step:
 //    bulk phi_J = 0.84 +- 0.005 (O'Hern et al. PRE 68, 011306 (2003): 0.842 for large N) and
 //    isostatic bulk Z* = 4 within 0.05 (Henkes et al. arXiv 0907.3451). The 0.05 is what the
@@ -84,7 +88,8 @@ struct Compacted
   DetectionDiagnostics detection;
   double               sweeps_per_step = 0.;
 };
-Compacted compact(unsigned n, double h, bool adaptive, unsigned seed, bool coloured = false, bool newton = false)
+Compacted compact(unsigned n, double h, bool adaptive, unsigned seed, bool coloured = false, bool newton = false,
+                  unsigned subdomains = 0)
 {
   SampleSpec spec;
   spec.n_grains       = n;
@@ -104,6 +109,7 @@ Compacted compact(unsigned n, double h, bool adaptive, unsigned seed, bool colou
   NlgsSettings ns{1e-4, 1e-3, 3000};
   ns.coloured = coloured;
   ns.newton   = newton;
+  ns.subdomains = subdomains;
   MoreauJean         mj(s, ts, ns);
   CompactionSettings cs;
   cs.levels         = {1e-4};
@@ -117,9 +123,9 @@ Compacted compact(unsigned n, double h, bool adaptive, unsigned seed, bool colou
   CompactionDriver drv(s, mj, cs, os, std::cout);
   const auto       st = drv.run();
   const auto      &d  = mj.detection_diagnostics();
-  std::printf("N %u h %.1e adaptive %d newton %d: %.1f sweeps/step, %lu steps, phi_bulk %.5f, Z*_bulk %.3f, max penetration %.2e d, missed %lu "
+  std::printf("N %u h %.1e adaptive %d newton %d subdomains %u: %.1f sweeps/step, %lu steps, phi_bulk %.5f, Z*_bulk %.3f, max penetration %.2e d, missed %lu "
               "(deepest %.2e d), widened %lu steps (to %.2f d)\n",
-              n, h, int(adaptive), int(newton), double(mj.total_sweeps()) / mj.steps(), mj.steps(), st.back().obs.phi_bulk, st.back().obs.Z_star_bulk,
+              n, h, int(adaptive), int(newton), subdomains, double(mj.total_sweeps()) / mj.steps(), mj.steps(), st.back().obs.phi_bulk, st.back().obs.Z_star_bulk,
               st.back().obs.max_penetration / spec.mean_diameter, d.missed_contacts, d.max_missed_depth / spec.mean_diameter,
               d.steps_widened, d.max_alert / spec.mean_diameter);
   return {st.back(), d, double(mj.total_sweeps()) / mj.steps()};
@@ -188,7 +194,10 @@ TEST(ContactSolver, FrictionlessJammingIsIsostatic)
 {
   const Compacted plain  = compact(1000, 4e-4, true, 11);
   const Compacted newton = compact(1000, 4e-4, true, 11, false, true);
-  for (const Compacted *c : {&plain, &newton})
+  // The subdomain ordering (8 parts of the contact graph, interiors then the interface, as an
+  // MPI run sweeps them): another order of the same Gauss-Seidel, the same kind of state.
+  const Compacted parts = compact(1000, 4e-4, true, 11, false, false, 8);
+  for (const Compacted *c : {&plain, &newton, &parts})
     {
       EXPECT_TRUE(c->state.stable);
       EXPECT_EQ(c->detection.missed_contacts, 0u);
@@ -205,6 +214,24 @@ TEST(ContactSolver, ColouredOrderingIndependentOfThreads)
   const Compacted one = compact(600, 4e-4, true, 5, true);
   omp_set_num_threads(2);
   const Compacted two = compact(600, 4e-4, true, 5, true);
+  omp_set_num_threads(1);
+  EXPECT_EQ(one.state.step, two.state.step);
+  EXPECT_EQ(one.state.obs.phi, two.state.obs.phi);
+  EXPECT_EQ(one.state.obs.Z_star, two.state.obs.Z_star);
+  EXPECT_EQ(one.state.obs.P_sigma, two.state.obs.P_sigma);
+  EXPECT_EQ(one.state.nlgs.sweeps, two.state.nlgs.sweeps);
+  EXPECT_TRUE(one.state.stable);
+}
+
+// The subdomain ordering with threads: this process's parts are swept side by side, and the
+// result is the one-thread result bit for bit (the norms are merged in part order), as it is at
+// any MPI process count (tests/check_mpi.py).
+TEST(ContactSolver, SubdomainOrderingIndependentOfThreads)
+{
+  omp_set_num_threads(1);
+  const Compacted one = compact(600, 4e-4, true, 5, false, false, 4);
+  omp_set_num_threads(2);
+  const Compacted two = compact(600, 4e-4, true, 5, false, false, 4);
   omp_set_num_threads(1);
   EXPECT_EQ(one.state.step, two.state.step);
   EXPECT_EQ(one.state.obs.phi, two.state.obs.phi);
@@ -258,4 +285,99 @@ TEST(ContactSolver, SignalDropsAStepThatKeepsSolving)
       EXPECT_EQ(endless.steps(), steps) << "the dropped step is not counted";
     }
   set_interrupt_requested(false);
+}
+
+// The split of a contact problem between MPI processes (contact_partition.h), checked on a
+// graph whose best cut is known: a 24 x 24 square lattice of bodies with a contact between each
+// pair of neighbours and a floor of imposed velocity under the bottom row. Every contact goes to
+// exactly one list; an interior contact's bodies are in its part, an interface contact's in two
+// parts; the floor (no contact moves it) is no vertex, so its contacts are never on the
+// interface but in the passive list of their disk's part (swept after the part's others, so
+// that threads on different parts never write to the floor); the boundary bodies are exactly
+// those an interface contact touches. A balanced
+// bisection of the lattice cuts at least 24 of its 1104 edges, a split into p strips 24 (p - 1):
+// METIS is asked for no more than 4x that, with the parts' interior work within 15 % of each
+// other (its recursive bisection balances the vertex weights to 0.1 %; a part's interior share
+// differs by its cut).
+TEST(ContactSolver, PartitionSplitsTheContactGraphAtItsInterface)
+{
+  const unsigned n = 24, floor = n * n;
+  std::vector<Contact> contacts;
+  auto link = [&](unsigned a, unsigned b, bool moved_b) {
+    Contact c;
+    c.a = a, c.b = b;
+    c.gn_a = Vec3(1., 0., 0.);
+    c.gn_b = moved_b ? Vec3(-1., 0., 0.) : Vec3::Zero();
+    contacts.push_back(c);
+  };
+  for (unsigned i = 0; i < n; ++i)
+    for (unsigned j = 0; j < n; ++j)
+      {
+        const unsigned b = i * n + j;
+        if (j + 1 < n)
+          link(b, b + 1, true);
+        if (i + 1 < n)
+          link(b, b + n, true);
+        if (i == 0)
+          link(b, floor, false);
+      }
+  const std::vector<NodeContact>  none;
+  const std::vector<ContactBlock> no_blocks;
+  EXPECT_EQ(partition_contacts(contacts, none, floor + 1, no_blocks, 1, false).parts, 1u);
+  // Too few contacts per process: solved replicated.
+  EXPECT_EQ(partition_contacts(contacts, none, floor + 1, no_blocks, contacts.size() / kMinContactsPerPart + 1, false).parts,
+            1u);
+  for (const unsigned parts : {2u, 3u})
+    {
+      const ContactPartition P = partition_contacts(contacts, none, floor + 1, no_blocks, parts, false);
+      ASSERT_EQ(P.parts, parts);
+      std::vector<int> seen(contacts.size(), 0);
+      std::size_t      least = contacts.size(), most = 0;
+      for (unsigned p = 0; p < parts; ++p)
+        {
+          for (const std::uint32_t i : P.rigid[p])
+            {
+              ++seen[i];
+              const Contact &c = contacts[i];
+              EXPECT_NE(c.b, floor) << "a contact with the passive floor among the part's others";
+              EXPECT_EQ(P.body_part[c.a], p);
+              EXPECT_EQ(P.body_part[c.b], p);
+            }
+          for (const std::uint32_t i : P.rigid_passive[p])
+            {
+              ++seen[i];
+              EXPECT_EQ(contacts[i].b, floor);
+              EXPECT_EQ(P.body_part[contacts[i].a], p);
+            }
+          const std::size_t mine = P.rigid[p].size() + P.rigid_passive[p].size();
+          least = std::min(least, mine), most = std::max(most, mine);
+        }
+      std::vector<char> on_interface(floor + 1, 0);
+      for (const std::uint32_t i : P.rigid_interface)
+        {
+          ++seen[i];
+          const Contact &c = contacts[i];
+          EXPECT_NE(c.b, floor) << "a contact with the passive floor is on the interface";
+          EXPECT_NE(P.body_part[c.a], P.body_part[c.b]);
+          on_interface[c.a] = on_interface[c.b] = 1;
+        }
+      for (std::size_t i = 0; i < contacts.size(); ++i)
+        EXPECT_EQ(seen[i], 1) << "contact " << i;
+      for (unsigned p = 0; p < parts; ++p)
+        {
+          for (const std::uint32_t b : P.boundary_bodies[p])
+            EXPECT_TRUE(on_interface[b] && P.body_part[b] == p && b != floor);
+          for (const std::uint32_t b : P.inner_bodies[p])
+            EXPECT_TRUE(!on_interface[b] && P.body_part[b] == p && b != floor);
+        }
+      std::size_t boundary = 0;
+      for (unsigned p = 0; p < parts; ++p)
+        boundary += P.boundary_bodies[p].size() + P.inner_bodies[p].size();
+      EXPECT_EQ(boundary, std::size_t(n * n)) << "every lattice body is in one list of its part";
+      const double minimum_cut = double(n * (parts - 1)) / double(contacts.size());
+      std::printf("%u parts: interface %.3f of the contacts (strips %.3f), interior %zu to %zu\n", parts,
+                  P.interface_fraction(), minimum_cut, least, most);
+      EXPECT_LE(P.interface_fraction(), 4. * minimum_cut);
+      EXPECT_LE(double(most), 1.15 * double(least));
+    }
 }

@@ -23,9 +23,10 @@ extern "C" void on_signal(int sig)
 }
 
 constexpr char     magic[8] = {'S', 'G', 'C', 'K', 'P', 'T', '\0', '\0'};
-constexpr unsigned version  = 9; // 2: total Newton iterations; 3: total factorisations; 4: last step size; 5: mass scale;
+constexpr unsigned version  = 10; // 2: total Newton iterations; 3: total factorisations; 4: last step size; 5: mass scale;
                                   // 6: the reason of a state that is not stable; 7: detection diagnostics;
-                                  // 8: the hold window's kinetic energy sum; 9: the grains' mass boosts
+                                  // 8: the hold window's kinetic energy sum; 9: the grains' mass boosts;
+                                  // 10: the subdomain ordering's parts of the bodies
 constexpr char     prep_magic[8] = {'S', 'G', 'P', 'R', 'E', 'P', '\0', '\0'};
 
 void put_stamp(BinaryOut &out, const char (&stamp)[8])

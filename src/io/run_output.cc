@@ -242,6 +242,15 @@ std::string RunOutput::json(const Scene &scene, const MoreauJean &stepper, doubl
   w["fe_exchange"] = value(stepper.exchange_seconds()); // MPI: the root's wait for the others' FE results
   w["detection"] = value(t.detection);
   w["nlgs"]      = value(t.nlgs);
+  if (stepper.partitioned_steps() > 0)
+    {
+      // Subdomain ordering: this (the root) process's MPI exchanges inside the NLGS and its METIS
+      // partitions; the contacts on the interface between parts, mean over the split steps.
+      w["nlgs_exchange"] = value(stepper.nlgs_exchange_seconds());
+      w["contact_partition"] = value(stepper.partition_seconds());
+      o["contact_interface_fraction"] = value(stepper.mean_interface_fraction());
+      o["partitioned_steps"]          = stepper.partitioned_steps();
+    }
   w["analysis"]  = value(analysis);
   w["output"]    = value(output_seconds_);
   if (preparation_seconds_ >= 0.) // part of the total, outside the step loop
@@ -360,6 +369,15 @@ void RunOutput::finish(const std::vector<StableState> &states, const Scene &scen
   log() << line;
   if (!scene.deformable.empty())
     log() << "  " << stepper.step_cuts() << " step cuts, " << stepper.mass_boosts() << " mass boosts\n";
+  if (stepper.partitioned_steps() > 0)
+    {
+      std::snprintf(line, sizeof line,
+                    "  contact solve in subdomains: %.1f %% of the contacts between parts (mean over %lu step "
+                    "attempts), METIS %.2f s, NLGS exchanges %.2f s\n",
+                    100. * stepper.mean_interface_fraction(), stepper.partitioned_steps(), stepper.partition_seconds(),
+                    stepper.nlgs_exchange_seconds());
+      log() << line;
+    }
   warn_detection(stepper);
   plot("plot_compaction.py", "phi_P.png, Z_phi.png");
   log() << "results: " << dir_ << "/compaction.csv, summary.json" << (p_.snapshots ? ", snapshots.pvd (ParaView)" : "")

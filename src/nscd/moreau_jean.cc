@@ -497,6 +497,32 @@ SolverReport MoreauJean::attempt(double h)
         c.rn *= s, c.rt *= s;
     }
 
+  // Ordering = subdomains: this step's contacts in parts (contact_partition.h), computed alike
+  // on every process from the replicated lists; under MPI each process sweeps its block of parts.
+  // The bodies' parts (METIS) are computed anew every `Repartition interval` steps, or while
+  // the problem is too small to cut; in between this step's contacts are classified under them.
+  // Both the parts and the next step to compute them are checkpointed (exact restarts).
+  if (solver_->subdomains() > 0)
+    {
+      const auto tp    = Clock::now();
+      const bool fresh = partition_.parts < 2 || partition_.parts != solver_->subdomains() ||
+                         partition_.body_part.size() != scene_.v.size() ||
+                         partition_.grain_part.size() != blocks_.size() || n_steps_ >= next_partition_step_;
+      if (fresh)
+        {
+          partition_ = partition_contacts(contacts_, node_contacts_, scene_.v.size(), blocks_, solver_->subdomains(),
+                                          effects_.friction);
+          next_partition_step_ = n_steps_ + solver_->repartition_interval();
+        }
+      else
+        classify_contacts(partition_, contacts_, node_contacts_);
+      partition_seconds_ += seconds_since(tp);
+      if (partition_.parts > 1)
+        interface_sum_ += partition_.interface_fraction(), ++partitioned_steps_;
+    }
+  else
+    partition_.parts = 1;
+
   SolverReport rep;
   newton_its_     = 0;
   newton_history_.clear();
@@ -662,9 +688,10 @@ SolverReport MoreauJean::attempt(double h)
         }
 
       const auto t2 = Clock::now();
-      ContactProblem problem{contacts_, node_contacts_, scene_.v, blocks_, effects_.friction};
+      ContactProblem problem{contacts_, node_contacts_, scene_.v, blocks_, effects_.friction, &partition_};
       rep = solver_->solve(problem);
       timings_.nlgs += seconds_since(t2);
+      nlgs_exchange_seconds_ += rep.exchange_seconds;
       total_sweeps_ += rep.sweeps;
       total_updates_ += std::uint64_t(rep.sweeps) * (contacts_.size() + node_contacts_.size());
       if (G == 0)
@@ -879,6 +906,9 @@ void MoreauJean::save_state(BinaryOut &out) const
   out.put(std::uint64_t(node_contacts_.size()));
   for (const NodeContact &c : node_contacts_)
     out.put(c.ga), out.put(c.node), out.put(c.target), out.put(c.b), out.put(c.rn), out.put(c.rt), out.put(c.status);
+  // Format 10: the subdomain ordering's parts of the bodies and the step of the next partition.
+  out.put(std::uint32_t(partition_.parts)), out.put(partition_.body_part), out.put(partition_.grain_part);
+  out.put(next_partition_step_);
 }
 
 void MoreauJean::load_state(BinaryIn &in)
@@ -940,5 +970,19 @@ void MoreauJean::load_state(BinaryIn &in)
   node_contacts_.resize(in.count(8));
   for (NodeContact &c : node_contacts_)
     in.get(c.ga), in.get(c.node), in.get(c.target), in.get(c.b), in.get(c.rn), in.get(c.rt), in.get(c.status);
+  partition_        = ContactPartition();
+  partition_.parts  = in.get<std::uint32_t>();
+  in.get(partition_.body_part), in.get(partition_.grain_part);
+  in.get(next_partition_step_);
+  const bool parts_ok = partition_.parts < 2 || (partition_.body_part.size() == scene_.v.size() &&
+                                                 partition_.grain_part.size() == scene_.deformable.size());
+  for (const std::uint32_t q : partition_.body_part)
+    if (q >= partition_.parts)
+      throw InputError(in.source() + ": corrupt contact partition");
+  for (const std::uint32_t q : partition_.grain_part)
+    if (q >= partition_.parts)
+      throw InputError(in.source() + ": corrupt contact partition");
+  if (!parts_ok)
+    throw InputError(in.source() + ": corrupt contact partition");
 }
 } // namespace softgrains

@@ -1,6 +1,7 @@
 #include <softgrains/contact/signorini_coulomb.h>
 #include <softgrains/core/interrupt.h>
 #include <softgrains/core/parallel.h>
+#include <softgrains/nscd/contact_partition.h>
 #include <softgrains/nscd/nlgs_solver.h>
 
 #include <algorithm>
@@ -11,6 +12,8 @@
 #include <iostream>
 #include <numeric>
 #include <optional>
+#include <stdexcept>
+#include <string>
 #include <type_traits>
 
 #include <deal.II/base/parameter_handler.h>
@@ -62,49 +65,62 @@ inline double relax_normal(double omega, double rn_old, double rn)
   return std::max(0., rn_old + omega * (rn - rn_old));
 }
 
+/// One rigid contact's exact local solve and the bodies' velocity update.
+template <bool Friction, bool Relax>
+inline void update_rigid(Contact &c, std::vector<Vec3> &v, SweepNorms &s, double omega)
+{
+  Vec3 &va = v[c.a];
+  Vec3 &vb = v[c.b];
+  if constexpr (Friction)
+    {
+      const double un = c.hn_a.dot(va) + c.hn_b.dot(vb) + c.gap_term - (c.w_nn * c.rn + c.w_nt * c.rt);
+      const double ut = c.ht_a.dot(va) + c.ht_b.dot(vb) - (c.w_nt * c.rn + c.w_tt * c.rt);
+      double rn, rt;
+      c.status = solve_signorini_coulomb(un, ut, c.w_nn, c.w_nt, c.w_tt, c.mu, rn, rt);
+      if constexpr (Relax)
+        relax(omega, c.mu, c.rn, c.rt, rn, rt);
+      const double dn = rn - c.rn, dt = rt - c.rt;
+      if (dn != 0. || dt != 0.)
+        {
+          va += c.gn_a * dn + c.gt_a * dt;
+          vb += c.gn_b * dn + c.gt_b * dt;
+        }
+      c.rn = rn;
+      c.rt = rt;
+      s.add(dn, dt, rn, rt);
+    }
+  else
+    {
+      const double un = c.hn_a.dot(va) + c.hn_b.dot(vb) + c.gap_term - c.w_nn * c.rn;
+      double rn = solve_signorini(un, c.w_nn);
+      if constexpr (Relax)
+        rn = relax_normal(omega, c.rn, rn);
+      const double dn = rn - c.rn;
+      if (dn != 0.)
+        {
+          va += c.gn_a * dn;
+          vb += c.gn_b * dn;
+        }
+      c.rn     = rn;
+      c.status = rn > 0. ? ContactStatus::stick : ContactStatus::open;
+      s.add_normal(dn, rn);
+    }
+}
+
 template <bool Friction, bool Relax>
 void sweep_range(Contact *first, Contact *last, std::vector<Vec3> &v, SweepNorms &s, double omega)
 {
   for (Contact *it = first; it != last; ++it)
-    {
-      Contact &c = *it;
-      Vec3 &va = v[c.a];
-      Vec3 &vb = v[c.b];
-      if constexpr (Friction)
-        {
-          const double un = c.hn_a.dot(va) + c.hn_b.dot(vb) + c.gap_term - (c.w_nn * c.rn + c.w_nt * c.rt);
-          const double ut = c.ht_a.dot(va) + c.ht_b.dot(vb) - (c.w_nt * c.rn + c.w_tt * c.rt);
-          double rn, rt;
-          c.status = solve_signorini_coulomb(un, ut, c.w_nn, c.w_nt, c.w_tt, c.mu, rn, rt);
-          if constexpr (Relax)
-            relax(omega, c.mu, c.rn, c.rt, rn, rt);
-          const double dn = rn - c.rn, dt = rt - c.rt;
-          if (dn != 0. || dt != 0.)
-            {
-              va += c.gn_a * dn + c.gt_a * dt;
-              vb += c.gn_b * dn + c.gt_b * dt;
-            }
-          c.rn = rn;
-          c.rt = rt;
-          s.add(dn, dt, rn, rt);
-        }
-      else
-        {
-          const double un = c.hn_a.dot(va) + c.hn_b.dot(vb) + c.gap_term - c.w_nn * c.rn;
-          double rn = solve_signorini(un, c.w_nn);
-          if constexpr (Relax)
-            rn = relax_normal(omega, c.rn, rn);
-          const double dn = rn - c.rn;
-          if (dn != 0.)
-            {
-              va += c.gn_a * dn;
-              vb += c.gn_b * dn;
-            }
-          c.rn     = rn;
-          c.status = rn > 0. ? ContactStatus::stick : ContactStatus::open;
-          s.add_normal(dn, rn);
-        }
-    }
+    update_rigid<Friction, Relax>(*it, v, s, omega);
+}
+
+/// The contacts at `indices` (a part's or the interface's, ContactPartition), in that order.
+template <bool Friction, bool Relax>
+void sweep_list(std::vector<Contact> &contacts, const std::vector<std::uint32_t> &indices, std::vector<Vec3> &v,
+                SweepNorms &s, double omega)
+{
+  for (const std::uint32_t i : indices)
+    update_rigid<Friction, Relax>(contacts[i], v, s, omega);
 }
 
 template <bool Friction, bool Relax>
@@ -218,67 +234,249 @@ void solve_pair(NodeContact &c, NodeContact &m, std::vector<ContactBlock> &block
   s.add_normal(d2, r2);
 }
 
+/// Node contact i's exact local solve (with its mate's, a mutual pair) and the blocks' update.
+template <bool Friction, bool Relax>
+inline void update_node(std::vector<NodeContact> &contacts, std::size_t i, std::vector<Vec3> &v,
+                        std::vector<ContactBlock> &blocks, SweepNorms &s, bool mutual_pairs, double omega)
+{
+  NodeContact &c = contacts[i];
+  if constexpr (!Friction)
+    if (mutual_pairs && c.mate != 0)
+      {
+        if (c.mate - 1 > i) // the second of the pair is solved with the first
+          solve_pair<Relax>(c, contacts[c.mate - 1], blocks, s, omega);
+        return;
+      }
+  ContactBlock &A  = blocks[c.ga];
+  const bool    rb = c.target == NodeContact::Target::rigid;
+  double        un = A.u(2 * c.row_a) + c.gap_term - (c.w_nn * c.rn + c.w_nt * c.rt);
+  double        ut = A.u(2 * c.row_a + 1) - (c.w_nt * c.rn + c.w_tt * c.rt);
+  if (rb)
+    {
+      un += c.hn_b.dot(v[c.b]);
+      ut += c.ht_b.dot(v[c.b]);
+    }
+  else
+    {
+      un += blocks[c.b].u(2 * c.row_b);
+      ut += blocks[c.b].u(2 * c.row_b + 1);
+    }
+  double rn, rt = 0.;
+  if constexpr (Friction)
+    {
+      c.status = solve_signorini_coulomb(un, ut, c.w_nn, c.w_nt, c.w_tt, c.mu, rn, rt);
+      if constexpr (Relax)
+        relax(omega, c.mu, c.rn, c.rt, rn, rt);
+    }
+  else
+    {
+      rn = solve_signorini(un, c.w_nn);
+      if constexpr (Relax)
+        rn = relax_normal(omega, c.rn, rn);
+      c.status = rn > 0. ? ContactStatus::stick : ContactStatus::open;
+    }
+  const double dn = rn - c.rn, dt = rt - c.rt;
+  if (dn != 0. || dt != 0.)
+    {
+      if constexpr (Friction)
+        A.apply(c.row_a, dn, dt);
+      else
+        A.apply_normal(c.row_a, dn);
+      if (rb)
+        v[c.b] += c.gn_b * dn + c.gt_b * dt;
+      else if constexpr (Friction)
+        blocks[c.b].apply(c.row_b, dn, dt);
+      else
+        blocks[c.b].apply_normal(c.row_b, dn);
+    }
+  c.rn = rn;
+  c.rt = rt;
+  s.add(dn, dt, rn, rt);
+}
+
 template <bool Friction, bool Relax>
 void sweep(std::vector<NodeContact> &contacts, std::vector<Vec3> &v, std::vector<ContactBlock> &blocks, SweepNorms &s,
            bool mutual_pairs, double omega)
 {
   for (std::size_t i = 0; i < contacts.size(); ++i)
-    {
-      NodeContact &c = contacts[i];
-      if constexpr (!Friction)
-        if (mutual_pairs && c.mate != 0)
-          {
-            if (c.mate - 1 > i) // the second of the pair is solved with the first
-              solve_pair<Relax>(c, contacts[c.mate - 1], blocks, s, omega);
-            continue;
-          }
-      ContactBlock &A  = blocks[c.ga];
-      const bool    rb = c.target == NodeContact::Target::rigid;
-      double        un = A.u(2 * c.row_a) + c.gap_term - (c.w_nn * c.rn + c.w_nt * c.rt);
-      double        ut = A.u(2 * c.row_a + 1) - (c.w_nt * c.rn + c.w_tt * c.rt);
-      if (rb)
-        {
-          un += c.hn_b.dot(v[c.b]);
-          ut += c.ht_b.dot(v[c.b]);
-        }
-      else
-        {
-          un += blocks[c.b].u(2 * c.row_b);
-          ut += blocks[c.b].u(2 * c.row_b + 1);
-        }
-      double rn, rt = 0.;
-      if constexpr (Friction)
-        {
-          c.status = solve_signorini_coulomb(un, ut, c.w_nn, c.w_nt, c.w_tt, c.mu, rn, rt);
-          if constexpr (Relax)
-            relax(omega, c.mu, c.rn, c.rt, rn, rt);
-        }
-      else
-        {
-          rn = solve_signorini(un, c.w_nn);
-          if constexpr (Relax)
-            rn = relax_normal(omega, c.rn, rn);
-          c.status = rn > 0. ? ContactStatus::stick : ContactStatus::open;
-        }
-      const double dn = rn - c.rn, dt = rt - c.rt;
-      if (dn != 0. || dt != 0.)
-        {
-          if constexpr (Friction)
-            A.apply(c.row_a, dn, dt);
-          else
-            A.apply_normal(c.row_a, dn);
-          if (rb)
-            v[c.b] += c.gn_b * dn + c.gt_b * dt;
-          else if constexpr (Friction)
-            blocks[c.b].apply(c.row_b, dn, dt);
-          else
-            blocks[c.b].apply_normal(c.row_b, dn);
-        }
-      c.rn = rn;
-      c.rt = rt;
-      s.add(dn, dt, rn, rt);
-    }
+    update_node<Friction, Relax>(contacts, i, v, blocks, s, mutual_pairs, omega);
 }
+
+/// The node contacts at `indices`, in that order (the two of a mutual pair join the same two
+/// grains: they are in the same list).
+template <bool Friction, bool Relax>
+void sweep_list(std::vector<NodeContact> &contacts, const std::vector<std::uint32_t> &indices, std::vector<Vec3> &v,
+                std::vector<ContactBlock> &blocks, SweepNorms &s, bool mutual_pairs, double omega)
+{
+  for (const std::uint32_t i : indices)
+    update_node<Friction, Relax>(contacts, i, v, blocks, s, mutual_pairs, omega);
+}
+/// Whether this process sweeps part q of K: contiguous blocks of parts in rank order.
+inline bool owns_part(unsigned q, unsigned K) { return parallel::owner(q, K) == parallel::rank(); }
+
+/// One sweep in the subdomain ordering (ContactPartition; docs/design.md, "MPI: the contact
+/// solve in subdomains"): this process's parts' contacts, each part's in list order and its
+/// contacts with walls of imposed velocity after them (parts share no other body: the order
+/// among them does not matter, and the threads sweep them side by side); one all-gather of every part's sweep norms and
+/// of the states of its bodies and grains on the interface; then the interface contacts, swept
+/// alike by every process from those states. The norms are merged in part order, so the sweep
+/// gives the same numbers at any process count, and every process stops at the same sweep.
+template <bool Friction, bool Relax>
+void subdomain_sweep(const ContactPartition &P, std::vector<Contact> &contacts, std::vector<NodeContact> &nodes,
+                     std::vector<Vec3> &v, std::vector<ContactBlock> &blocks, SweepNorms &s, bool mutual_pairs,
+                     double omega, double &exchange_seconds)
+{
+  const unsigned        K = P.parts;
+  std::vector<unsigned> mine;
+  std::size_t           work = 0;
+  for (unsigned q = 0; q < K; ++q)
+    if (owns_part(q, K))
+      mine.push_back(q), work += P.rigid[q].size() + P.node[q].size();
+  // This process's parts on its threads: they share no body (the walls' contacts come after).
+  std::vector<SweepNorms> norms(K);
+  const long              n_mine = long(mine.size());
+#pragma omp parallel for schedule(dynamic, 1) if (n_mine > 1 && work >= 1024)
+  for (long m = 0; m < n_mine; ++m)
+    {
+      const unsigned q = mine[std::size_t(m)];
+      sweep_list<Friction, Relax>(contacts, P.rigid[q], v, norms[q], omega);
+      sweep_list<Friction, Relax>(nodes, P.node[q], v, blocks, norms[q], mutual_pairs, omega);
+    }
+  std::vector<double> send;
+  for (const unsigned q : mine)
+    {
+      SweepNorms &n = norms[q];
+      sweep_list<Friction, Relax>(contacts, P.rigid_passive[q], v, n, omega);
+      sweep_list<Friction, Relax>(nodes, P.node_passive[q], v, blocks, n, mutual_pairs, omega);
+      send.insert(send.end(), {n.sum_dr2, n.sum_r2, n.sum_r, n.max_dr, double(n.active)});
+      for (const std::uint32_t b : P.boundary_bodies[q])
+        send.insert(send.end(), v[b].data(), v[b].data() + 3);
+      for (const std::uint32_t g : P.boundary_grains[q])
+        {
+          const ContactBlock &B = blocks[g];
+          send.insert(send.end(), B.u.data(), B.u.data() + B.u.size());
+          send.insert(send.end(), B.r.data(), B.r.data() + B.r.size());
+        }
+    }
+  const auto                t0  = std::chrono::steady_clock::now();
+  const std::vector<double> all = parallel::size() > 1 ? parallel::all_gather(send) : send;
+  std::size_t               expected = 0;
+  for (unsigned q = 0; q < K; ++q)
+    {
+      expected += 5 + 3 * P.boundary_bodies[q].size();
+      for (const std::uint32_t g : P.boundary_grains[q])
+        expected += 4 * blocks[g].rows.size();
+    }
+  if (all.size() != expected)
+    throw std::logic_error("subdomain NLGS: the processes' contact partitions differ (" + std::to_string(all.size()) +
+                           " values received, " + std::to_string(expected) + " expected)");
+  std::size_t k = 0;
+  for (unsigned q = 0; q < K; ++q)
+    {
+      const bool other = !owns_part(q, K);
+      SweepNorms n;
+      n.sum_dr2 = all[k], n.sum_r2 = all[k + 1], n.sum_r = all[k + 2], n.max_dr = all[k + 3];
+      n.active = unsigned(all[k + 4]);
+      s.merge(n);
+      k += 5;
+      for (const std::uint32_t b : P.boundary_bodies[q])
+        {
+          if (other)
+            v[b] = Eigen::Map<const Vec3>(all.data() + k);
+          k += 3;
+        }
+      for (const std::uint32_t g : P.boundary_grains[q])
+        {
+          ContactBlock &B = blocks[g];
+          const auto    m = Eigen::Index(2 * B.rows.size());
+          if (other)
+            {
+              B.u = Eigen::Map<const Eigen::VectorXd>(all.data() + k, m);
+              B.r = Eigen::Map<const Eigen::VectorXd>(all.data() + k + m, m);
+            }
+          k += 2 * m;
+        }
+    }
+  exchange_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  sweep_list<Friction, Relax>(contacts, P.rigid_interface, v, s, omega);
+  sweep_list<Friction, Relax>(nodes, P.node_interface, v, blocks, s, mutual_pairs, omega);
+}
+
+/// After the last subdomain sweep: every part's impulses and the velocities of its bodies off
+/// the interface from the process that swept it to all, so that every process leaves the solve
+/// with the same impulses and rigid velocities, bit for bit (the interface bodies already
+/// agree); every grain's r is summed again from the impulses (at any process count, so that r
+/// is the same numbers at any count). A grain's u is up to date only on its part's process (the
+/// callers build u anew before each solve).
+void finish_subdomains(const ContactPartition &P, std::vector<Contact> &contacts, std::vector<NodeContact> &nodes,
+                       std::vector<Vec3> &v, std::vector<ContactBlock> &blocks, double &exchange_seconds)
+{
+  const auto     t0 = std::chrono::steady_clock::now();
+  const unsigned K  = P.parts;
+  if (parallel::size() > 1)
+    {
+      std::vector<double> send;
+      for (unsigned q = 0; q < K; ++q)
+        if (owns_part(q, K))
+          {
+            for (const auto *list : {&P.rigid[q], &P.rigid_passive[q]})
+              for (const std::uint32_t i : *list)
+                send.insert(send.end(), {contacts[i].rn, contacts[i].rt, double(contacts[i].status)});
+            for (const auto *list : {&P.node[q], &P.node_passive[q]})
+              for (const std::uint32_t i : *list)
+                send.insert(send.end(), {nodes[i].rn, nodes[i].rt, double(nodes[i].status)});
+            for (const std::uint32_t b : P.inner_bodies[q])
+              send.insert(send.end(), v[b].data(), v[b].data() + 3);
+          }
+      const std::vector<double> all      = parallel::all_gather(send);
+      std::size_t               expected = 0;
+      for (unsigned q = 0; q < K; ++q)
+        expected += 3 * (P.rigid[q].size() + P.rigid_passive[q].size() + P.node[q].size() + P.node_passive[q].size() +
+                         P.inner_bodies[q].size());
+      if (all.size() != expected)
+        throw std::logic_error("subdomain NLGS: the processes' contact partitions differ at the end of the solve");
+      std::size_t k = 0;
+      for (unsigned q = 0; q < K; ++q)
+        {
+          const bool other = !owns_part(q, K);
+          for (const auto *list : {&P.rigid[q], &P.rigid_passive[q]})
+            for (const std::uint32_t i : *list)
+              {
+                if (other)
+                  contacts[i].rn = all[k], contacts[i].rt = all[k + 1],
+                  contacts[i].status = ContactStatus(int(all[k + 2]));
+                k += 3;
+              }
+          for (const auto *list : {&P.node[q], &P.node_passive[q]})
+            for (const std::uint32_t i : *list)
+              {
+                if (other)
+                  nodes[i].rn = all[k], nodes[i].rt = all[k + 1], nodes[i].status = ContactStatus(int(all[k + 2]));
+                k += 3;
+              }
+          for (const std::uint32_t b : P.inner_bodies[q])
+            {
+              if (other)
+                v[b] = Eigen::Map<const Vec3>(all.data() + k);
+              k += 3;
+            }
+        }
+    }
+  for (ContactBlock &B : blocks)
+    B.r.setZero();
+  for (const NodeContact &c : nodes)
+    {
+      ContactBlock &A = blocks[c.ga];
+      A.r(2 * c.row_a) += c.rn, A.r(2 * c.row_a + 1) += c.rt;
+      if (c.target == NodeContact::Target::segment)
+        {
+          ContactBlock &B = blocks[c.b];
+          B.r(2 * c.row_b) += c.rn, B.r(2 * c.row_b + 1) += c.rt;
+        }
+    }
+  exchange_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
 /// SOFTGRAINS_DEBUG_NLGS: the node contacts of a call that reached the sweep cap whose impulses
 /// changed most in its last sweep, with their impulses over the last three sweeps (r2, r1, now).
 void print_capped_call(const std::vector<NodeContact> &contacts, const std::vector<double> &r2,
@@ -317,7 +515,8 @@ SolverReport NlgsSolver::solve(std::vector<Contact> &contacts, std::vector<Vec3>
 }
 
 SolverReport NlgsSolver::solve(std::vector<Contact> &contacts, std::vector<NodeContact> &node_contacts,
-                             std::vector<Vec3> &v, std::vector<ContactBlock> &blocks, bool friction) const
+                             std::vector<Vec3> &v, std::vector<ContactBlock> &blocks, bool friction,
+                             const ContactPartition *partition) const
 {
   SolverReport rep;
   if (contacts.empty() && node_contacts.empty())
@@ -355,6 +554,19 @@ SolverReport NlgsSolver::solve(std::vector<Contact> &contacts, std::vector<NodeC
   std::unique_ptr<NewtonCorrection> newton;
   if (settings_.newton && !friction && !rigid.empty())
     newton = std::make_unique<NewtonCorrection>(settings_.newton_settings);
+  // Ordering = subdomains, with a partition of the contacts: the subdomain sweep.
+  const bool split = partition != nullptr && partition->parts > 1 && !coloured && !newton;
+  auto full_sweep = [&](auto friction_tag, auto relax_tag, SweepNorms &s, double w) {
+    constexpr bool F = decltype(friction_tag)::value, R = decltype(relax_tag)::value;
+    if (split)
+      subdomain_sweep<F, R>(*partition, contacts, node_contacts, v, blocks, s, settings_.mutual_pairs, w,
+                            rep.exchange_seconds);
+    else
+      {
+        rigid_sweep(friction_tag, relax_tag, s, w);
+        sweep<F, R>(node_contacts, v, blocks, s, settings_.mutual_pairs, w);
+      }
+  };
   std::optional<std::chrono::steady_clock::time_point> signal_seen; // a SIGINT/SIGTERM during this solve
   for (rep.sweeps = 1; rep.sweeps <= settings_.max_sweeps; ++rep.sweeps)
     {
@@ -389,14 +601,14 @@ SolverReport NlgsSolver::solve(std::vector<Contact> &contacts, std::vector<NodeC
       if (w != 1.)
         {
           if (friction)
-            rigid_sweep(T(), T(), s, w), sweep<true, true>(node_contacts, v, blocks, s, settings_.mutual_pairs, w);
+            full_sweep(T(), T(), s, w);
           else
-            rigid_sweep(N(), T(), s, w), sweep<false, true>(node_contacts, v, blocks, s, settings_.mutual_pairs, w);
+            full_sweep(N(), T(), s, w);
         }
       else if (friction)
-        rigid_sweep(T(), N(), s, w), sweep<true, false>(node_contacts, v, blocks, s, settings_.mutual_pairs, w);
+        full_sweep(T(), N(), s, w);
       else
-        rigid_sweep(N(), N(), s, w), sweep<false, false>(node_contacts, v, blocks, s, settings_.mutual_pairs, w);
+        full_sweep(N(), N(), s, w);
       s.max_dr = std::sqrt(s.max_dr);
       if (s.sum_r2 == 0.)
         {
@@ -424,6 +636,8 @@ SolverReport NlgsSolver::solve(std::vector<Contact> &contacts, std::vector<NodeC
   if (newton && debug_newton)
     std::fprintf(stderr, "solve: %zu contacts, %u sweeps, %u corrections tried, %u accepted, %.2e s\n", rigid.size(),
                  rep.sweeps, newton->stats().tried, newton->stats().accepted, newton->stats().seconds);
+  if (split)
+    finish_subdomains(*partition, contacts, node_contacts, v, blocks, rep.exchange_seconds);
   if (coloured)
     for (std::size_t p = 0; p < col.order.size(); ++p)
       contacts[col.order[p]] = work[p];
@@ -445,12 +659,25 @@ void NlgsSolver::declare_parameters(dealii::ParameterHandler &prm)
                     "Without friction, solve each mutual node-to-segment pair of two deformable grains as one "
                     "2x2 problem (true) or each contact on its own (false: same solution, many more sweeps; "
                     "for comparisons). No effect with friction (docs/design.md, \"Mutual node-to-segment pairs\").");
-  prm.declare_entry("Ordering", "detection", Patterns::Selection("detection|colours"),
+  prm.declare_entry("Ordering", "detection", Patterns::Selection("detection|colours|subdomains"),
                     "Order of the NLGS updates of rigid contacts. detection: the detection's order, serial (the "
                     "reference). colours: grouped so that no two contacts of a group share a body, each group "
                     "updated in parallel with the OpenMP threads ('Threads'); contacts on walls serially after "
                     "them. The result does not depend on the thread count, but differs from 'detection' by the "
-                    "order (another path to the same tolerance). Node contacts of deformable grains stay serial.");
+                    "order (another path to the same tolerance). Node contacts of deformable grains stay serial. "
+                    "subdomains: the contact graph cut into 'Subdomains' parts (METIS, weighted by the work), each "
+                    "part's contacts swept in detection order, then the contacts between parts; under MPI each "
+                    "process sweeps its block of parts and the states on the interface are exchanged every sweep "
+                    "(mpirun: the contact solve split between the processes). The result depends on 'Subdomains', "
+                    "not on the process count: the same bit for bit at np = 1, 2, ... up to 'Subdomains' "
+                    "(docs/design.md, \"MPI: the contact solve in subdomains\"). Not with Method nlgs-newton.");
+  prm.declare_entry("Repartition interval", "100", Patterns::Integer(1),
+                    "Ordering subdomains: steps between two METIS partitions of the contact graph; in between each "
+                    "step's contacts are classified under the bodies' parts of the last one [steps].");
+  prm.declare_entry("Subdomains", "8", Patterns::Integer(2),
+                    "Ordering subdomains: the number of parts of the contact graph; at least the number of MPI "
+                    "processes. More parts put more contacts between parts, where every process sweeps them "
+                    "(docs/performance.md, \"MPI processes\").");
   prm.declare_entry("Relaxation", "1", Patterns::Double(0., 2.),
                     "Over-relaxation omega of the NLGS, in (0, 2): each update r + omega (r_local - r) projected "
                     "into the cone; 1 = plain NLGS. Same converged solution, fewer sweeps without friction "
@@ -474,6 +701,9 @@ void NlgsSolver::declare_newton_parameters(dealii::ParameterHandler &prm)
 std::shared_ptr<const ContactSolver> NlgsSolver::create_newton(dealii::ParameterHandler &prm)
 {
   NlgsSettings s = parse_parameters(prm);
+  if (s.subdomains > 0)
+    throw InputError("subsection Contact solver, parameter 'Ordering': subdomains is not available with Method "
+                     "nlgs-newton (its Newton correction works on the whole contact set); use detection or colours");
   s.newton       = true;
   auto &n        = s.newton_settings;
   n.interval        = prm.get_integer("Newton correction interval");
@@ -491,6 +721,12 @@ NlgsSettings NlgsSolver::parse_parameters(dealii::ParameterHandler &prm)
   s.mutual_pairs  = prm.get_bool("Mutual pairs");
   s.relaxation    = prm.get_double("Relaxation");
   s.coloured      = prm.get("Ordering") == "colours";
+  s.subdomains    = prm.get("Ordering") == "subdomains" ? unsigned(prm.get_integer("Subdomains")) : 0u;
+  s.repartition_interval = unsigned(prm.get_integer("Repartition interval"));
+  if (s.subdomains > 0 && s.subdomains < parallel::size())
+    throw InputError("subsection Contact solver, parameter 'Subdomains': " + std::to_string(s.subdomains) +
+                     " parts for " + std::to_string(parallel::size()) +
+                     " MPI processes; it must be at least the number of processes (each sweeps a block of parts)");
   if (!(s.tolerance > 0.) || !(s.max_tolerance > 0.))
     throw InputError("subsection Contact solver, parameters 'Tolerance' and 'Maximum norm tolerance': must be > 0");
   if (!(s.relaxation > 0. && s.relaxation < 2.))

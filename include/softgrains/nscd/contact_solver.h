@@ -26,7 +26,10 @@ struct SolverReport
   double   quad_norm = 0.;
   double   max_norm  = 0.;
   bool     converged = true; ///< false: stopped at the iteration cap (counted and reported by the drivers)
+  double   exchange_seconds = 0.; ///< of the solve's wall time, the MPI exchanges (subdomain ordering)
 };
+
+struct ContactPartition;
 
 /// One step's contact problem: u = u_free + W r on every contact with the exact
 /// Signorini-Coulomb law. The state is kept consistent with the impulses: v holds the rigid
@@ -39,6 +42,11 @@ struct ContactProblem
   std::vector<Vec3>         &v;
   std::vector<ContactBlock> &blocks;
   bool                       friction; ///< false: frictionless kernels (no tangential work at all)
+  /// The parts of these contacts (contact_partition.h) for a solver with subdomains() > 0; null
+  /// or one part: the whole problem in list order on every process. With a partition under MPI,
+  /// a block's u is up to date on exit only on the process of the grain's part (r, the impulses
+  /// and v everywhere).
+  const ContactPartition *partition = nullptr;
 };
 
 class ContactSolver
@@ -53,6 +61,13 @@ public:
   /// The same method stopping at `tolerance` in the quadratic norm, its other stopping criteria
   /// scaled by the same factor (a protocol that needs one stage solved tighter than another).
   virtual std::shared_ptr<const ContactSolver> with_tolerance(double tolerance) const = 0;
+  /// The number of parts of the contact graph the method sweeps in (a ContactPartition, which
+  /// the caller computes once per contact set and passes in ContactProblem::partition; under MPI
+  /// each process sweeps its block of parts); 0: the method takes no partition.
+  virtual unsigned subdomains() const { return 0; }
+  /// With subdomains: the steps between two partitions of the bodies (the caller classifies each
+  /// step's contacts under the last one in between).
+  virtual unsigned repartition_interval() const { return 1; }
 };
 
 /// The registered methods, by their `Method` name.

@@ -3,6 +3,7 @@
 #include <softgrains/contact/contact_detection.h>
 #include <softgrains/contact/node_detection.h>
 #include <softgrains/nscd/contact_block.h>
+#include <softgrains/nscd/contact_partition.h>
 #include <softgrains/grains/body_group.h>
 #include <softgrains/nscd/contact_solver.h>
 #include <softgrains/nscd/nlgs_solver.h>
@@ -175,6 +176,17 @@ public:
   /// Wall time of this process in the MPI exchanges of the FE results (inside StepTimings::fe;
   /// 0 with one process). Not checkpointed: a resumed run counts its own.
   double                      exchange_seconds() const { return exchange_seconds_; }
+  /// With the subdomain ordering (ContactSolver::subdomains() > 0): this process's wall time in
+  /// the NLGS exchanges (inside StepTimings::nlgs) and in the contact partition (METIS, once per
+  /// step), and the mean fraction of contacts on the interface over the steps that were split.
+  /// Not checkpointed, like exchange_seconds().
+  double                      nlgs_exchange_seconds() const { return nlgs_exchange_seconds_; }
+  double                      partition_seconds() const { return partition_seconds_; }
+  double                      mean_interface_fraction() const
+  {
+    return partitioned_steps_ ? interface_sum_ / double(partitioned_steps_) : 0.;
+  }
+  unsigned long               partitioned_steps() const { return partitioned_steps_; }
 
   /// Checkpoint: the scene's state (bodies, deformable grains' u and v), the clock, the step
   /// subdivision, the counters and timings, and the last step's impulses (the next step's warm
@@ -221,6 +233,10 @@ private:
   unsigned long        n_steps_ = 0, capped_ = 0, total_sweeps_ = 0, total_updates_ = 0, total_newton_its_ = 0;
   unsigned long        total_factorisations_ = 0;
   double               exchange_seconds_     = 0.;
+  ContactPartition     partition_;
+  unsigned long        next_partition_step_ = 0; ///< the step at which the bodies' parts are computed anew
+  double               nlgs_exchange_seconds_ = 0., partition_seconds_ = 0., interface_sum_ = 0.;
+  unsigned long        partitioned_steps_     = 0;
   StepTimings          timings_;
   DetectionDiagnostics detection_diag_;
 };

@@ -32,6 +32,11 @@ struct NlgsSettings
   /// Rigid contacts swept colour by colour, each colour in parallel (OpenMP); results do not
   /// depend on the thread count ('Ordering = colours').
   bool     coloured      = false;
+  /// 'Ordering = subdomains': the number K of parts of the contact graph (contact_partition.h),
+  /// swept part by part, then the contacts between parts; under MPI each process sweeps its
+  /// block of parts. The result depends on K, not on the process count. 0: another ordering.
+  unsigned subdomains    = 0;
+  unsigned repartition_interval = 100; ///< steps between two METIS partitions (subdomains)
   /// Method nlgs-newton: frictionless rigid contacts get a Newton correction on their active set
   /// every `newton.interval` sweeps (active_set_newton.h); with friction it is plain NLGS.
   bool                     newton = false;
@@ -50,12 +55,16 @@ public:
   SolverReport solve(std::vector<Contact> &contacts, std::vector<Vec3> &v, bool friction) const;
   /// Rigid contacts and deformable-node contacts together: node contacts read and update the
   /// grains' condensed blocks (ContactBlock::u) instead of body velocities.
+  /// With a partition of more than one part, the subdomain sweep (contact_partition.h).
   SolverReport solve(std::vector<Contact> &contacts, std::vector<NodeContact> &node_contacts, std::vector<Vec3> &v,
-                     std::vector<ContactBlock> &blocks, bool friction) const;
+                     std::vector<ContactBlock> &blocks, bool friction,
+                     const ContactPartition *partition = nullptr) const;
   SolverReport solve(ContactProblem &p) const override
   {
-    return solve(p.contacts, p.node_contacts, p.v, p.blocks, p.friction);
+    return solve(p.contacts, p.node_contacts, p.v, p.blocks, p.friction, p.partition);
   }
+  unsigned subdomains() const override { return settings_.subdomains; }
+  unsigned repartition_interval() const override { return settings_.repartition_interval; }
   std::string         name() const override { return settings_.newton ? "nlgs-newton" : "nlgs"; }
   double              tolerance() const override { return settings_.tolerance; }
   /// The maximum-norm tolerance keeps its ratio to the quadratic one.
@@ -69,7 +78,7 @@ public:
   const NlgsSettings &settings() const { return settings_; }
 
   /// In subsection "Contact solver": Tolerance, Maximum norm tolerance, Maximum sweeps, Mutual
-  /// pairs, Relaxation.
+  /// pairs, Ordering, Subdomains, Repartition interval, Relaxation.
   static void         declare_parameters(dealii::ParameterHandler &prm);
   static NlgsSettings parse_parameters(dealii::ParameterHandler &prm);
   static std::shared_ptr<const ContactSolver> create(dealii::ParameterHandler &prm)

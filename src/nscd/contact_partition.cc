@@ -1,0 +1,203 @@
+#include <softgrains/nscd/contact_partition.h>
+
+#include <metis.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace softgrains
+{
+double ContactPartition::interface_fraction() const
+{
+  if (parts < 2)
+    return 0.;
+  std::size_t interior = 0;
+  for (unsigned p = 0; p < parts; ++p)
+    interior += rigid[p].size() + node[p].size() + rigid_passive[p].size() + node_passive[p].size();
+  const std::size_t iface = rigid_interface.size() + node_interface.size();
+  return iface + interior > 0 ? double(iface) / double(iface + interior) : 0.;
+}
+
+namespace
+{
+/// The NLGS work of one contact update, in units of about ten flops: the local law and, for a
+/// node contact, the column updates of the grains' blocks (2k entries per grain of k rows, two
+/// columns with friction). Only the ratios matter (METIS weights).
+idx_t node_cost(const NodeContact &c, const std::vector<ContactBlock> &blocks, bool friction)
+{
+  std::size_t rows = blocks[c.ga].rows.size();
+  if (c.target == NodeContact::Target::segment)
+    rows += blocks[c.b].rows.size();
+  return idx_t(4 + (friction ? 0.8 : 0.4) * double(rows));
+}
+constexpr idx_t kRigidCost = 4;
+} // namespace
+
+namespace
+{
+/// Whether a contact can move each rigid body: a body no contact moves (a wall of imposed
+/// velocity: its G rows are zero) is no vertex of the graph.
+std::vector<char> moved_bodies(const std::vector<Contact> &contacts, const std::vector<NodeContact> &node_contacts,
+                               std::size_t n_bodies)
+{
+  std::vector<char> moved(n_bodies, 0);
+  for (const Contact &c : contacts)
+    {
+      moved[c.a] |= !(c.gn_a.isZero(0.) && c.gt_a.isZero(0.));
+      moved[c.b] |= !(c.gn_b.isZero(0.) && c.gt_b.isZero(0.));
+    }
+  for (const NodeContact &c : node_contacts)
+    if (c.target == NodeContact::Target::rigid)
+      moved[c.b] |= !(c.gn_b.isZero(0.) && c.gt_b.isZero(0.));
+  return moved;
+}
+} // namespace
+
+ContactPartition partition_contacts(const std::vector<Contact> &contacts, const std::vector<NodeContact> &node_contacts,
+                                    std::size_t n_bodies, const std::vector<ContactBlock> &blocks, unsigned parts,
+                                    bool friction)
+{
+  ContactPartition out;
+  const std::size_t n_contacts = contacts.size() + node_contacts.size();
+  const std::size_t n_vertices = n_bodies + blocks.size();
+  if (parts < 2 || n_contacts < kMinContactsPerPart * parts || n_vertices < 2 * parts)
+    return out;
+
+  // A rigid body that no contact moves (a wall of imposed velocity) is no vertex: a contact
+  // with it belongs to the other body's part.
+  const std::vector<char> moved = moved_bodies(contacts, node_contacts, n_bodies);
+
+  // The graph: vertex b < n_bodies a rigid body, n_bodies + g grain g; one edge per pair of
+  // bodies in contact (contacts between the same two bodies summed), no self loops.
+  struct Edge
+  {
+    idx_t u, v, w;
+  };
+  std::vector<Edge>  edges;
+  std::vector<idx_t> vwgt(n_vertices, 1); // a body without contacts weighs 1: METIS wants > 0
+  edges.reserve(2 * n_contacts);
+  auto add = [&](idx_t u, idx_t v, idx_t w) {
+    const bool mu = u >= idx_t(n_bodies) || moved[u], mv = v >= idx_t(n_bodies) || moved[v];
+    if (!mu || !mv) // with a passive body: all the work on the other
+      {
+        vwgt[mu ? u : v] += w;
+        return;
+      }
+    vwgt[u] += (w + 1) / 2, vwgt[v] += (w + 1) / 2;
+    if (u != v)
+      edges.push_back({u, v, w}), edges.push_back({v, u, w});
+  };
+  for (const Contact &c : contacts)
+    add(idx_t(c.a), idx_t(c.b), kRigidCost);
+  for (const NodeContact &c : node_contacts)
+    add(idx_t(n_bodies + c.ga), idx_t(c.target == NodeContact::Target::segment ? n_bodies + c.b : c.b),
+        node_cost(c, blocks, friction));
+  std::sort(edges.begin(), edges.end(), [](const Edge &x, const Edge &y) { return x.u != y.u ? x.u < y.u : x.v < y.v; });
+  std::vector<idx_t> xadj(n_vertices + 1, 0), adjncy, adjwgt;
+  adjncy.reserve(edges.size()), adjwgt.reserve(edges.size());
+  for (std::size_t i = 0; i < edges.size(); ++i)
+    {
+      if (i > 0 && edges[i].u == edges[i - 1].u && edges[i].v == edges[i - 1].v)
+        {
+          adjwgt.back() += edges[i].w;
+          continue;
+        }
+      adjncy.push_back(edges[i].v), adjwgt.push_back(edges[i].w);
+      ++xadj[edges[i].u + 1];
+    }
+  for (std::size_t v = 0; v < n_vertices; ++v)
+    xadj[v + 1] += xadj[v];
+
+  std::vector<idx_t> part(n_vertices, 0);
+  if (!adjncy.empty())
+    {
+      idx_t options[METIS_NOPTIONS];
+      METIS_SetDefaultOptions(options);
+      options[METIS_OPTION_NUMBERING] = 0;
+      idx_t nv = idx_t(n_vertices), ncon = 1, np = idx_t(parts), cut = 0;
+      // Recursive bisection for a few parts, k-way beyond (METIS manual 5.1, Sec. 5.5).
+      const int status = parts <= 8 ? METIS_PartGraphRecursive(&nv, &ncon, xadj.data(), adjncy.data(), vwgt.data(),
+                                                               nullptr, adjwgt.data(), &np, nullptr, nullptr, options,
+                                                               &cut, part.data())
+                                    : METIS_PartGraphKway(&nv, &ncon, xadj.data(), adjncy.data(), vwgt.data(), nullptr,
+                                                          adjwgt.data(), &np, nullptr, nullptr, options, &cut, part.data());
+      if (status != METIS_OK)
+        throw std::runtime_error("METIS could not partition the contact graph (" + std::to_string(n_vertices) +
+                                 " bodies, " + std::to_string(n_contacts) + " contacts), status " +
+                                 std::to_string(status));
+    }
+
+  out.parts = parts;
+  out.body_part.assign(part.begin(), part.begin() + n_bodies);
+  out.grain_part.assign(part.begin() + n_bodies, part.end());
+  out.parts = parts;
+  out.body_part.assign(part.begin(), part.begin() + n_bodies);
+  out.grain_part.assign(part.begin() + n_bodies, part.end());
+  classify_contacts(out, contacts, node_contacts);
+  return out;
+}
+
+void classify_contacts(ContactPartition &out, const std::vector<Contact> &contacts,
+                       const std::vector<NodeContact> &node_contacts)
+{
+  const unsigned parts = out.parts;
+  if (parts < 2)
+    return;
+  const std::size_t       n_bodies = out.body_part.size(), n_grains = out.grain_part.size();
+  const std::vector<char> moved    = moved_bodies(contacts, node_contacts, n_bodies);
+  for (auto *lists : {&out.rigid, &out.node, &out.rigid_passive, &out.node_passive, &out.boundary_bodies,
+                      &out.boundary_grains, &out.inner_bodies})
+    lists->assign(parts, {});
+  out.rigid_interface.clear(), out.node_interface.clear();
+  // 0: untouched, 1: interior contacts only, 2: an interface contact.
+  std::vector<char> body_mark(n_bodies, 0), grain_mark(n_grains, 0);
+  auto mark = [](char &m, bool iface) { m = std::max<char>(m, iface ? 2 : 1); };
+  for (std::size_t i = 0; i < contacts.size(); ++i)
+    {
+      const Contact &c  = contacts[i];
+      unsigned pa = out.body_part[c.a], pb = out.body_part[c.b];
+      if (!moved[c.a])
+        pa = pb;
+      else if (!moved[c.b])
+        pb = pa;
+      if (!moved[c.a] || !moved[c.b])
+        out.rigid_passive[pa].push_back(std::uint32_t(i));
+      else if (pa == pb)
+        out.rigid[pa].push_back(std::uint32_t(i));
+      else
+        out.rigid_interface.push_back(std::uint32_t(i));
+      if (moved[c.a])
+        mark(body_mark[c.a], pa != pb);
+      if (moved[c.b])
+        mark(body_mark[c.b], pa != pb);
+    }
+  for (std::size_t i = 0; i < node_contacts.size(); ++i)
+    {
+      const NodeContact &c   = node_contacts[i];
+      const bool         seg = c.target == NodeContact::Target::segment;
+      const unsigned     pa = out.grain_part[c.ga];
+      const unsigned     pb = seg ? out.grain_part[c.b] : moved[c.b] ? out.body_part[c.b] : pa;
+      if (!seg && !moved[c.b])
+        out.node_passive[pa].push_back(std::uint32_t(i));
+      else if (pa == pb)
+        out.node[pa].push_back(std::uint32_t(i));
+      else
+        out.node_interface.push_back(std::uint32_t(i));
+      mark(grain_mark[c.ga], pa != pb);
+      if (seg)
+        mark(grain_mark[c.b], pa != pb);
+      else if (moved[c.b])
+        mark(body_mark[c.b], pa != pb);
+    }
+  for (std::size_t b = 0; b < n_bodies; ++b)
+    if (body_mark[b] == 2)
+      out.boundary_bodies[out.body_part[b]].push_back(std::uint32_t(b));
+    else if (body_mark[b] == 1)
+      out.inner_bodies[out.body_part[b]].push_back(std::uint32_t(b));
+  for (std::size_t g = 0; g < n_grains; ++g)
+    if (grain_mark[g] == 2)
+      out.boundary_grains[out.grain_part[g]].push_back(std::uint32_t(g));
+}
+} // namespace softgrains
