@@ -67,7 +67,7 @@ inline double relax_normal(double omega, double rn_old, double rn)
 
 /// One rigid contact's exact local solve and the bodies' velocity update.
 template <bool Friction, bool Relax>
-inline void update_rigid(Contact &c, std::vector<Vec3> &v, SweepNorms &s, double omega)
+__attribute__((always_inline)) inline void update_rigid(Contact &c, std::vector<Vec3> &v, SweepNorms &s, double omega)
 {
   Vec3 &va = v[c.a];
   Vec3 &vb = v[c.b];
@@ -236,7 +236,8 @@ void solve_pair(NodeContact &c, NodeContact &m, std::vector<ContactBlock> &block
 
 /// Node contact i's exact local solve (with its mate's, a mutual pair) and the blocks' update.
 template <bool Friction, bool Relax>
-inline void update_node(std::vector<NodeContact> &contacts, std::size_t i, std::vector<Vec3> &v,
+__attribute__((always_inline)) inline void update_node(std::vector<NodeContact> &contacts, std::size_t i,
+                                                      std::vector<Vec3> &v,
                         std::vector<ContactBlock> &blocks, SweepNorms &s, bool mutual_pairs, double omega)
 {
   NodeContact &c = contacts[i];
@@ -338,14 +339,17 @@ void subdomain_sweep(const ContactPartition &P, std::vector<Contact> &contacts, 
 #pragma omp parallel for schedule(dynamic, 1) if (n_mine > 1 && work >= 1024)
   for (long m = 0; m < n_mine; ++m)
     {
+      // A local accumulator (registers, and no false sharing between threads), stored at the end.
       const unsigned q = mine[std::size_t(m)];
-      sweep_list<Friction, Relax>(contacts, P.rigid[q], v, norms[q], omega);
-      sweep_list<Friction, Relax>(nodes, P.node[q], v, blocks, norms[q], mutual_pairs, omega);
+      SweepNorms     n;
+      sweep_list<Friction, Relax>(contacts, P.rigid[q], v, n, omega);
+      sweep_list<Friction, Relax>(nodes, P.node[q], v, blocks, n, mutual_pairs, omega);
+      norms[q] = n;
     }
   std::vector<double> send;
   for (const unsigned q : mine)
     {
-      SweepNorms &n = norms[q];
+      SweepNorms n = norms[q];
       sweep_list<Friction, Relax>(contacts, P.rigid_passive[q], v, n, omega);
       sweep_list<Friction, Relax>(nodes, P.node_passive[q], v, blocks, n, mutual_pairs, omega);
       send.insert(send.end(), {n.sum_dr2, n.sum_r2, n.sum_r, n.max_dr, double(n.active)});
