@@ -208,12 +208,13 @@ TEST(ContactSolver, FrictionlessJammingIsIsostatic)
   EXPECT_LT(3. * newton.sweeps_per_step, plain.sweeps_per_step) << "the Newton correction cuts the sweeps";
 }
 
-TEST(ContactSolver, ColouredOrderingIndependentOfThreads)
+/// The same compaction on one thread and on two gives the same stable state bit for bit.
+static void expect_thread_independent(bool coloured, unsigned subdomains)
 {
   omp_set_num_threads(1);
-  const Compacted one = compact(600, 4e-4, true, 5, true);
+  const Compacted one = compact(600, 4e-4, true, 5, coloured, false, subdomains);
   omp_set_num_threads(2);
-  const Compacted two = compact(600, 4e-4, true, 5, true);
+  const Compacted two = compact(600, 4e-4, true, 5, coloured, false, subdomains);
   omp_set_num_threads(1);
   EXPECT_EQ(one.state.step, two.state.step);
   EXPECT_EQ(one.state.obs.phi, two.state.obs.phi);
@@ -223,23 +224,12 @@ TEST(ContactSolver, ColouredOrderingIndependentOfThreads)
   EXPECT_TRUE(one.state.stable);
 }
 
+TEST(ContactSolver, ColouredOrderingIndependentOfThreads) { expect_thread_independent(true, 0); }
+
 // The subdomain ordering with threads: this process's parts are swept side by side, and the
 // result is the one-thread result bit for bit (the norms are merged in part order), as it is at
 // any MPI process count (tests/check_mpi.py).
-TEST(ContactSolver, SubdomainOrderingIndependentOfThreads)
-{
-  omp_set_num_threads(1);
-  const Compacted one = compact(600, 4e-4, true, 5, false, false, 4);
-  omp_set_num_threads(2);
-  const Compacted two = compact(600, 4e-4, true, 5, false, false, 4);
-  omp_set_num_threads(1);
-  EXPECT_EQ(one.state.step, two.state.step);
-  EXPECT_EQ(one.state.obs.phi, two.state.obs.phi);
-  EXPECT_EQ(one.state.obs.Z_star, two.state.obs.Z_star);
-  EXPECT_EQ(one.state.obs.P_sigma, two.state.obs.P_sigma);
-  EXPECT_EQ(one.state.nlgs.sweeps, two.state.nlgs.sweeps);
-  EXPECT_TRUE(one.state.stable);
-}
+TEST(ContactSolver, SubdomainOrderingIndependentOfThreads) { expect_thread_independent(false, 4); }
 
 TEST(ContactSolver, SignalDropsAStepThatKeepsSolving)
 {

@@ -346,12 +346,25 @@ void subdomain_sweep(const ContactPartition &P, std::vector<Contact> &contacts, 
       sweep_list<Friction, Relax>(nodes, P.node[q], v, blocks, n, mutual_pairs, omega);
       norms[q] = n;
     }
-  std::vector<double> send;
   for (const unsigned q : mine)
     {
       SweepNorms n = norms[q];
       sweep_list<Friction, Relax>(contacts, P.rigid_passive[q], v, n, omega);
       sweep_list<Friction, Relax>(nodes, P.node_passive[q], v, blocks, n, mutual_pairs, omega);
+      norms[q] = n;
+    }
+  if (parallel::size() == 1) // every part is this process's: nothing to send, the same merge order
+    {
+      for (const SweepNorms &n : norms)
+        s.merge(n);
+      sweep_list<Friction, Relax>(contacts, P.rigid_interface, v, s, omega);
+      sweep_list<Friction, Relax>(nodes, P.node_interface, v, blocks, s, mutual_pairs, omega);
+      return;
+    }
+  std::vector<double> send;
+  for (const unsigned q : mine)
+    {
+      const SweepNorms &n = norms[q];
       send.insert(send.end(), {n.sum_dr2, n.sum_r2, n.sum_r, n.max_dr, double(n.active)});
       for (const std::uint32_t b : P.boundary_bodies[q])
         send.insert(send.end(), v[b].data(), v[b].data() + 3);
@@ -363,7 +376,7 @@ void subdomain_sweep(const ContactPartition &P, std::vector<Contact> &contacts, 
         }
     }
   const auto                t0  = std::chrono::steady_clock::now();
-  const std::vector<double> all = parallel::size() > 1 ? parallel::all_gather(send) : send;
+  const std::vector<double> all = parallel::all_gather(send);
   std::size_t               expected = 0;
   for (unsigned q = 0; q < K; ++q)
     {
