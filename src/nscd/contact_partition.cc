@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <stdexcept>
 #include <string>
 
@@ -132,9 +133,6 @@ ContactPartition partition_contacts(const std::vector<Contact> &contacts, const 
   out.parts = parts;
   out.body_part.assign(part.begin(), part.begin() + n_bodies);
   out.grain_part.assign(part.begin() + n_bodies, part.end());
-  out.parts = parts;
-  out.body_part.assign(part.begin(), part.begin() + n_bodies);
-  out.grain_part.assign(part.begin() + n_bodies, part.end());
   classify_contacts(out, contacts, node_contacts);
   return out;
 }
@@ -199,5 +197,31 @@ void classify_contacts(ContactPartition &out, const std::vector<Contact> &contac
   for (std::size_t g = 0; g < n_grains; ++g)
     if (grain_mark[g] == 2)
       out.boundary_grains[out.grain_part[g]].push_back(std::uint32_t(g));
+
+  // The working copy's layout: moved (or untouched) bodies sorted by part into their slots,
+  // walls in place; the identity when node contacts index moved rigid bodies.
+  out.velocity_slot.resize(n_bodies);
+  std::iota(out.velocity_slot.begin(), out.velocity_slot.end(), 0u);
+  out.threads_ok = std::none_of(node_contacts.begin(), node_contacts.end(), [&](const NodeContact &c) {
+    return c.target == NodeContact::Target::rigid && moved[c.b];
+  });
+  if (out.threads_ok)
+    {
+      std::vector<char> wall(n_bodies, 0); // read by a contact, moved by none
+      for (const Contact &c : contacts)
+        wall[c.a] |= !moved[c.a], wall[c.b] |= !moved[c.b];
+      for (const NodeContact &c : node_contacts)
+        if (c.target == NodeContact::Target::rigid)
+          wall[c.b] = 1;
+      std::vector<std::uint32_t> slots, bodies;
+      for (std::uint32_t b = 0; b < n_bodies; ++b)
+        if (!wall[b])
+          slots.push_back(b);
+      bodies = slots;
+      std::stable_sort(bodies.begin(), bodies.end(),
+                       [&](std::uint32_t x, std::uint32_t y) { return out.body_part[x] < out.body_part[y]; });
+      for (std::size_t i = 0; i < slots.size(); ++i)
+        out.velocity_slot[bodies[i]] = slots[i];
+    }
 }
 } // namespace softgrains

@@ -4,6 +4,8 @@
 #include <softgrains/nscd/contact_partition.h>
 #include <softgrains/nscd/nlgs_solver.h>
 
+#include <omp.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -315,6 +317,90 @@ void sweep_list(std::vector<NodeContact> &contacts, const std::vector<std::uint3
 /// Whether this process sweeps part q of K: contiguous blocks of parts in rank order.
 inline bool owns_part(unsigned q, unsigned K) { return parallel::owner(q, K) == parallel::rank(); }
 
+/// A solve's working copy in the subdomain ordering: this process's parts' rigid contacts
+/// stored part by part in sweep order (each part's interior contacts, then its contacts with
+/// walls), then the interface's; the rigid velocities laid out by ContactPartition::velocity_slot.
+/// Each part's contacts and bodies are then contiguous in memory: sequential reads, and threads
+/// sweeping different parts write to different cache lines (the global lists interleave the
+/// parts' bodies and contacts: two threads sweeping them in place slowed the 1000-disk
+/// quickstart 2.2x against one). The node contacts stay in place (they touch grains' blocks
+/// and walls, which keep their indices). Built once per solve, copied back at the end.
+struct SubdomainWork
+{
+  const ContactPartition     &P;
+  std::vector<unsigned>       mine;     ///< this process's parts
+  std::size_t                 work = 0; ///< its interior contacts
+  std::vector<Contact>        rigid;    ///< the copy, a and b in velocity slots
+  std::vector<std::uint32_t>  source;   ///< rigid[k] is contacts[source[k]]
+  std::vector<std::size_t>    interior_end, passive_end; ///< per own part (index into mine): ends in rigid
+  std::size_t                 interface_begin = 0;
+  std::vector<Vec3>           v;        ///< velocities by slot
+  std::vector<SweepNorms>     norms;    ///< per part, one sweep's
+  std::size_t                 expected = 0; ///< values of a sweep's all-gather
+  std::vector<double>         send;
+
+  SubdomainWork(const ContactPartition &P_, const std::vector<Contact> &contacts, const std::vector<Vec3> &v_global,
+                const std::vector<ContactBlock> &blocks)
+    : P(P_), norms(P_.parts)
+  {
+    const unsigned K = P.parts;
+    for (unsigned q = 0; q < K; ++q)
+      if (owns_part(q, K))
+        mine.push_back(q), work += P.rigid[q].size() + P.node[q].size();
+    const std::vector<std::uint32_t> &slot = P.velocity_slot;
+    auto copy = [&](const std::vector<std::uint32_t> &list) {
+      for (const std::uint32_t i : list)
+        {
+          Contact c = contacts[i];
+          c.a = slot[c.a], c.b = slot[c.b];
+          rigid.push_back(c), source.push_back(i);
+        }
+    };
+    for (const unsigned q : mine)
+      {
+        copy(P.rigid[q]);
+        interior_end.push_back(rigid.size());
+        copy(P.rigid_passive[q]);
+        passive_end.push_back(rigid.size());
+      }
+    interface_begin = rigid.size();
+    copy(P.rigid_interface);
+    v.resize(v_global.size());
+    for (std::size_t b = 0; b < v_global.size(); ++b)
+      v[slot[b]] = v_global[b];
+    for (unsigned q = 0; q < K; ++q)
+      {
+        expected += 5 + 3 * P.boundary_bodies[q].size();
+        for (const std::uint32_t g : P.boundary_grains[q])
+          expected += 4 * blocks[g].rows.size();
+      }
+  }
+
+  /// The impulses and velocities back into the global lists.
+  void copy_back(std::vector<Contact> &contacts, std::vector<Vec3> &v_global) const
+  {
+    for (std::size_t k = 0; k < rigid.size(); ++k)
+      {
+        Contact &c = contacts[source[k]];
+        c.rn = rigid[k].rn, c.rt = rigid[k].rt, c.status = rigid[k].status;
+      }
+    for (std::size_t b = 0; b < v_global.size(); ++b)
+      v_global[b] = v[P.velocity_slot[b]];
+  }
+
+  /// Own part m (index into mine): its interior contacts, then (passive = true) those with walls.
+  template <bool Friction, bool Relax>
+  void sweep_part(std::size_t m, bool passive, std::vector<NodeContact> &nodes, std::vector<ContactBlock> &blocks,
+                  SweepNorms &n, bool mutual_pairs, double omega)
+  {
+    const unsigned    q     = mine[m];
+    const std::size_t begin = passive ? interior_end[m] : m == 0 ? 0 : passive_end[m - 1];
+    const std::size_t end   = passive ? passive_end[m] : interior_end[m];
+    sweep_range<Friction, Relax>(rigid.data() + begin, rigid.data() + end, v, n, omega);
+    sweep_list<Friction, Relax>(nodes, passive ? P.node_passive[q] : P.node[q], v, blocks, n, mutual_pairs, omega);
+  }
+};
+
 /// One sweep in the subdomain ordering (ContactPartition; docs/design.md, "MPI: the contact
 /// solve in subdomains"): this process's parts' contacts, each part's in list order and its
 /// contacts with walls of imposed velocity after them (parts share no other body: the order
@@ -323,99 +409,95 @@ inline bool owns_part(unsigned q, unsigned K) { return parallel::owner(q, K) == 
 /// alike by every process from those states. The norms are merged in part order, so the sweep
 /// gives the same numbers at any process count, and every process stops at the same sweep.
 template <bool Friction, bool Relax>
-void subdomain_sweep(const ContactPartition &P, std::vector<Contact> &contacts, std::vector<NodeContact> &nodes,
-                     std::vector<Vec3> &v, std::vector<ContactBlock> &blocks, SweepNorms &s, bool mutual_pairs,
-                     double omega, double &exchange_seconds)
+void subdomain_sweep(SubdomainWork &W, std::vector<NodeContact> &nodes, std::vector<ContactBlock> &blocks,
+                     SweepNorms &s, bool mutual_pairs, double omega, double &exchange_seconds)
 {
-  const unsigned        K = P.parts;
-  std::vector<unsigned> mine;
-  std::size_t           work = 0;
-  for (unsigned q = 0; q < K; ++q)
-    if (owns_part(q, K))
-      mine.push_back(q), work += P.rigid[q].size() + P.node[q].size();
+  const ContactPartition &P      = W.P;
+  const unsigned          K      = P.parts;
+  const long              n_mine = long(W.mine.size());
   // This process's parts on its threads: they share no body (the walls' contacts come after).
-  std::vector<SweepNorms> norms(K);
-  const long              n_mine = long(mine.size());
-#pragma omp parallel for schedule(dynamic, 1) if (n_mine > 1 && work >= 1024)
-  for (long m = 0; m < n_mine; ++m)
+  // Without a parallel region when there is nothing to share (even a one-thread region costs
+  // about a microsecond, against a few for a small part's sweep).
+  if (P.threads_ok && n_mine > 1 && W.work >= 1024 && omp_get_max_threads() > 1)
     {
-      // A local accumulator (registers, and no false sharing between threads), stored at the end.
-      const unsigned q = mine[std::size_t(m)];
-      SweepNorms     n;
-      sweep_list<Friction, Relax>(contacts, P.rigid[q], v, n, omega);
-      sweep_list<Friction, Relax>(nodes, P.node[q], v, blocks, n, mutual_pairs, omega);
-      norms[q] = n;
-    }
-  for (const unsigned q : mine)
-    {
-      SweepNorms n = norms[q];
-      sweep_list<Friction, Relax>(contacts, P.rigid_passive[q], v, n, omega);
-      sweep_list<Friction, Relax>(nodes, P.node_passive[q], v, blocks, n, mutual_pairs, omega);
-      norms[q] = n;
-    }
-  if (parallel::size() == 1) // every part is this process's: nothing to send, the same merge order
-    {
-      for (const SweepNorms &n : norms)
-        s.merge(n);
-      sweep_list<Friction, Relax>(contacts, P.rigid_interface, v, s, omega);
-      sweep_list<Friction, Relax>(nodes, P.node_interface, v, blocks, s, mutual_pairs, omega);
-      return;
-    }
-  std::vector<double> send;
-  for (const unsigned q : mine)
-    {
-      const SweepNorms &n = norms[q];
-      send.insert(send.end(), {n.sum_dr2, n.sum_r2, n.sum_r, n.max_dr, double(n.active)});
-      for (const std::uint32_t b : P.boundary_bodies[q])
-        send.insert(send.end(), v[b].data(), v[b].data() + 3);
-      for (const std::uint32_t g : P.boundary_grains[q])
+#pragma omp parallel for schedule(dynamic, 1)
+      for (long m = 0; m < n_mine; ++m)
         {
-          const ContactBlock &B = blocks[g];
-          send.insert(send.end(), B.u.data(), B.u.data() + B.u.size());
-          send.insert(send.end(), B.r.data(), B.r.data() + B.r.size());
+          // A local accumulator (registers, and no false sharing between threads), stored at the end.
+          SweepNorms n;
+          W.sweep_part<Friction, Relax>(std::size_t(m), false, nodes, blocks, n, mutual_pairs, omega);
+          W.norms[W.mine[std::size_t(m)]] = n;
         }
     }
-  const auto                t0  = std::chrono::steady_clock::now();
-  const std::vector<double> all = parallel::all_gather(send);
-  std::size_t               expected = 0;
-  for (unsigned q = 0; q < K; ++q)
+  else
+    for (std::size_t m = 0; m < W.mine.size(); ++m)
+      {
+        SweepNorms n;
+        W.sweep_part<Friction, Relax>(m, false, nodes, blocks, n, mutual_pairs, omega);
+        W.norms[W.mine[m]] = n;
+      }
+  for (std::size_t m = 0; m < W.mine.size(); ++m)
     {
-      expected += 5 + 3 * P.boundary_bodies[q].size();
-      for (const std::uint32_t g : P.boundary_grains[q])
-        expected += 4 * blocks[g].rows.size();
+      SweepNorms n = W.norms[W.mine[m]];
+      W.sweep_part<Friction, Relax>(m, true, nodes, blocks, n, mutual_pairs, omega);
+      W.norms[W.mine[m]] = n;
     }
-  if (all.size() != expected)
-    throw std::logic_error("subdomain NLGS: the processes' contact partitions differ (" + std::to_string(all.size()) +
-                           " values received, " + std::to_string(expected) + " expected)");
-  std::size_t k = 0;
-  for (unsigned q = 0; q < K; ++q)
+  std::vector<Vec3>                &v    = W.v;
+  const std::vector<std::uint32_t> &slot = P.velocity_slot;
+  if (parallel::size() > 1)
     {
-      const bool other = !owns_part(q, K);
-      SweepNorms n;
-      n.sum_dr2 = all[k], n.sum_r2 = all[k + 1], n.sum_r = all[k + 2], n.max_dr = all[k + 3];
-      n.active = unsigned(all[k + 4]);
-      s.merge(n);
-      k += 5;
-      for (const std::uint32_t b : P.boundary_bodies[q])
+      std::vector<double> &send = W.send;
+      send.clear();
+      for (const unsigned q : W.mine)
         {
-          if (other)
-            v[b] = Eigen::Map<const Vec3>(all.data() + k);
-          k += 3;
-        }
-      for (const std::uint32_t g : P.boundary_grains[q])
-        {
-          ContactBlock &B = blocks[g];
-          const auto    m = Eigen::Index(2 * B.rows.size());
-          if (other)
+          const SweepNorms &n = W.norms[q];
+          send.insert(send.end(), {n.sum_dr2, n.sum_r2, n.sum_r, n.max_dr, double(n.active)});
+          for (const std::uint32_t b : P.boundary_bodies[q])
+            send.insert(send.end(), v[slot[b]].data(), v[slot[b]].data() + 3);
+          for (const std::uint32_t g : P.boundary_grains[q])
             {
-              B.u = Eigen::Map<const Eigen::VectorXd>(all.data() + k, m);
-              B.r = Eigen::Map<const Eigen::VectorXd>(all.data() + k + m, m);
+              const ContactBlock &B = blocks[g];
+              send.insert(send.end(), B.u.data(), B.u.data() + B.u.size());
+              send.insert(send.end(), B.r.data(), B.r.data() + B.r.size());
             }
-          k += 2 * m;
         }
+      const auto                t0  = std::chrono::steady_clock::now();
+      const std::vector<double> all = parallel::all_gather(send);
+      if (all.size() != W.expected)
+        throw std::logic_error("subdomain NLGS: the processes' contact partitions differ (" +
+                               std::to_string(all.size()) + " values received, " + std::to_string(W.expected) +
+                               " expected)");
+      std::size_t k = 0;
+      for (unsigned q = 0; q < K; ++q)
+        {
+          const bool other = !owns_part(q, K);
+          SweepNorms &n    = W.norms[q];
+          n.sum_dr2 = all[k], n.sum_r2 = all[k + 1], n.sum_r = all[k + 2], n.max_dr = all[k + 3];
+          n.active = unsigned(all[k + 4]);
+          k += 5;
+          for (const std::uint32_t b : P.boundary_bodies[q])
+            {
+              if (other)
+                v[slot[b]] = Eigen::Map<const Vec3>(all.data() + k);
+              k += 3;
+            }
+          for (const std::uint32_t g : P.boundary_grains[q])
+            {
+              ContactBlock &B = blocks[g];
+              const auto    m = Eigen::Index(2 * B.rows.size());
+              if (other)
+                {
+                  B.u = Eigen::Map<const Eigen::VectorXd>(all.data() + k, m);
+                  B.r = Eigen::Map<const Eigen::VectorXd>(all.data() + k + m, m);
+                }
+              k += 2 * m;
+            }
+        }
+      exchange_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     }
-  exchange_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  sweep_list<Friction, Relax>(contacts, P.rigid_interface, v, s, omega);
+  for (const SweepNorms &n : W.norms) // in part order: the same sums at any process count
+    s.merge(n);
+  sweep_range<Friction, Relax>(W.rigid.data() + W.interface_begin, W.rigid.data() + W.rigid.size(), v, s, omega);
   sweep_list<Friction, Relax>(nodes, P.node_interface, v, blocks, s, mutual_pairs, omega);
 }
 
@@ -572,12 +654,14 @@ SolverReport NlgsSolver::solve(std::vector<Contact> &contacts, std::vector<NodeC
   if (settings_.newton && !friction && !rigid.empty())
     newton = std::make_unique<NewtonCorrection>(settings_.newton_settings);
   // Ordering = subdomains, with a partition of the contacts: the subdomain sweep.
-  const bool split = partition != nullptr && partition->parts > 1 && !coloured && !newton;
+  const bool                   split = partition != nullptr && partition->parts > 1 && !coloured && !newton;
+  std::optional<SubdomainWork> sub;
+  if (split)
+    sub.emplace(*partition, contacts, v, blocks);
   auto full_sweep = [&](auto friction_tag, auto relax_tag, SweepNorms &s, double w) {
     constexpr bool F = decltype(friction_tag)::value, R = decltype(relax_tag)::value;
     if (split)
-      subdomain_sweep<F, R>(*partition, contacts, node_contacts, v, blocks, s, settings_.mutual_pairs, w,
-                            rep.exchange_seconds);
+      subdomain_sweep<F, R>(*sub, node_contacts, blocks, s, settings_.mutual_pairs, w, rep.exchange_seconds);
     else
       {
         rigid_sweep(friction_tag, relax_tag, s, w);
@@ -654,7 +738,10 @@ SolverReport NlgsSolver::solve(std::vector<Contact> &contacts, std::vector<NodeC
     std::fprintf(stderr, "solve: %zu contacts, %u sweeps, %u corrections tried, %u accepted, %.2e s\n", rigid.size(),
                  rep.sweeps, newton->stats().tried, newton->stats().accepted, newton->stats().seconds);
   if (split)
-    finish_subdomains(*partition, contacts, node_contacts, v, blocks, rep.exchange_seconds);
+    {
+      sub->copy_back(contacts, v);
+      finish_subdomains(*partition, contacts, node_contacts, v, blocks, rep.exchange_seconds);
+    }
   if (coloured)
     for (std::size_t p = 0; p < col.order.size(); ++p)
       contacts[col.order[p]] = work[p];

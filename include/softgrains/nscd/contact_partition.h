@@ -43,6 +43,14 @@ struct ContactPartition
   std::vector<std::vector<std::uint32_t>> inner_bodies;
   /// The interface contacts, in list order.
   std::vector<std::uint32_t> rigid_interface, node_interface;
+  /// Where the subdomain sweep keeps rigid body b's velocity in its working copy: the bodies
+  /// that contacts move, part by part (so that threads sweeping different parts write to
+  /// different cache lines), in the slots of such bodies; a wall of imposed velocity keeps its
+  /// own index (the node contacts read walls by body index). The identity when a node contact
+  /// moves a rigid body (mixed scenes: the node contacts index the bodies directly; the parts
+  /// are then swept one after the other, not on threads).
+  std::vector<std::uint32_t> velocity_slot;
+  bool                       threads_ok = false;
 
   /// Contacts on the interface over all contacts (0 when not partitioned).
   double interface_fraction() const;
