@@ -2,7 +2,8 @@
 """Disk-full test (issue #22): a run whose output disk fills up stops with exit code 3 and a
 message, leaves no temporary file and nothing corrupt under a final name (every HDF5, VTU, CSV
 and JSON file that exists reads back), and its checkpoint, if one was written, resumes to the
-end on a disk with room. A read-only mount as the output folder is an input error (exit 1).
+end on a disk with room; the same at np = 2 (MPI, the snapshots written collectively), resumed
+serially. A read-only mount as the output folder is an input error (exit 1).
 
 The disk is a small tmpfs, mounted for the test; where mounting is not allowed (not root, a
 container without CAP_SYS_ADMIN) the test is skipped with exit code 77 and a message.
@@ -24,17 +25,28 @@ os.makedirs(small)
 common = ["--set", "Sample/Number of grains=300", "--set", "Output/Plots=false", "--set", "Output/Progress interval=0"]
 failures = []
 ran = 0
-for size in ("160k", "260k", "420k", "700k"):
+# Under MPI (np = 2) the HDF5 snapshot is written collectively: 140k fills the disk at the first
+# snapshot's HDF5 file (its space is reserved before the collective write, so every process
+# stops alike; a collective write failing on one process only hung the job), 420k at the second.
+mpirun = ["mpirun", "--allow-run-as-root", "--oversubscribe", "--bind-to", "none", "-np", "2"]
+for size, np in (("160k", 1), ("260k", 1), ("420k", 1), ("700k", 1), ("140k", 2), ("420k", 2)):
     if subprocess.run(["mount", "-t", "tmpfs", "-o", "size=" + size, "tmpfs", small],
                       stderr=subprocess.DEVNULL).returncode != 0:
         print("SKIPPED: cannot mount a tmpfs here (needs root and CAP_SYS_ADMIN)")
         sys.exit(77)
+    if np > 1:
+        size += " np %d" % np
     try:
         run = os.path.join(small, "run")
-        p = subprocess.run([exe, case, "--set", "Output/Directory=" + run] + common, capture_output=True, text=True,
-                           timeout=600)
+        try:
+            p = subprocess.run((mpirun if np > 1 else []) + [exe, case, "--set", "Output/Directory=" + run] + common,
+                               capture_output=True, text=True, timeout=300)
+        except subprocess.TimeoutExpired:
+            failures.append("disk %s: the run did not stop within 300 s (a hang)" % size)
+            continue
         ran += 1
-        print("disk %s: exit %d: %s" % (size, p.returncode, p.stderr.strip().splitlines()[-1] if p.stderr.strip() else ""))
+        last = [l for l in p.stderr.strip().splitlines() if "stopped" in l]
+        print("disk %s: exit %d: %s" % (size, p.returncode, last[0] if last else ""))
         if p.returncode != 3 or "cannot write" not in p.stderr:
             failures.append("disk %s: expected exit 3 with 'cannot write', got %d: %s" % (size, p.returncode, p.stderr[-400:]))
         tmp = [f for f in glob.glob(run + "/**", recursive=True) if f.endswith(".tmp")]
@@ -66,7 +78,7 @@ for size in ("160k", "260k", "420k", "700k"):
                 failures.append("disk %s: %s has a short row" % (size, f))
         # The checkpoint left behind resumes to the end on a disk with room.
         if os.path.exists(os.path.join(run, "checkpoint")):
-            big = os.path.join(work, "resumed_" + size)
+            big = os.path.join(work, "resumed_" + size.replace(" ", "_"))
             shutil.copytree(run, big)
             r = subprocess.run([exe, case, "--resume", "--set", "Output/Directory=" + big] + common, capture_output=True,
                                text=True, timeout=600)

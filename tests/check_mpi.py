@@ -11,7 +11,7 @@
     fixed by the parts of the contact graph, not by the processes (docs/design.md, "MPI: the
     contact solve in subdomains"); the contacts were split (summary.json: partitioned steps,
     the interface fraction below one half);
-  - the np = 2 run's HDF5 snapshots read back;
+  - the np = 2 run's HDF5 snapshots, written collectively, read back and equal the serial run's;
   - SIGTERM to an np = 2 job (subdomain ordering) stops it with exit code 130 and a checkpoint,
     which a serial --resume continues to the serial run's results;
   - a process killed with SIGKILL stops the whole job (no hang), and the last checkpoint
@@ -129,18 +129,42 @@ if ok(run(rigid, ref_r4, 1, rigid_sub_set), "serial rigid, 400 grains, subdomain
     same(ref_r4, out, "rigid np 2 (400 grains), subdomains")
     split(out, "rigid np 2 (400 grains), subdomains")
 
-# The snapshots of an MPI run read back.
+# The snapshots of an MPI run (written collectively: each process its block of every dataset's
+# rows, through MPI-IO) read back and hold the serial run's, dataset for dataset and attribute
+# for attribute; no temporary is left.
+def h5_contents(f):
+    out = {}
+    with h5py.File(f, "r") as h5:
+        def visit(name, obj):
+            out[name + "@attrs"] = {k: str(v) for k, v in obj.attrs.items()}
+            if isinstance(obj, h5py.Dataset):
+                out[name] = (obj.shape, obj.dtype.str, obj[()].tobytes())
+        h5.visititems(visit)
+        out["@attrs"] = {k: str(v) for k, v in h5.attrs.items()}
+        if "deformable" not in h5:
+            raise ValueError("no deformable group")
+    return out
+
+
 snaps = sorted(glob.glob(os.path.join(work, "deformable_np2", "snapshots", "*.h5")))
-if not snaps:
-    fail.append("deformable np 2: no HDF5 snapshot")
-for f in snaps:
+serial_snaps = sorted(glob.glob(os.path.join(ref_d, "snapshots", "*.h5")))
+if not snaps or len(snaps) != len(serial_snaps):
+    fail.append("deformable np 2: %d HDF5 snapshots, the serial run %d" % (len(snaps), len(serial_snaps)))
+left = glob.glob(os.path.join(work, "deformable_np2", "snapshots", "*.tmp"))
+if left:
+    fail.append("deformable np 2: temporaries left: %s" % left)
+equal = 0
+for f, g in zip(snaps, serial_snaps):
     try:
-        with h5py.File(f, "r") as h5:
-            h5.visititems(lambda name, obj: obj[()] if isinstance(obj, h5py.Dataset) else None)
-            if "deformable" not in h5:
-                raise ValueError("no deformable group")
+        a, b = h5_contents(g), h5_contents(f)
+        if a != b:
+            d = sorted(k for k in set(a) | set(b) if a.get(k) != b.get(k))
+            fail.append("%s differs from the serial snapshot in %s" % (f, d[:5]))
+        else:
+            equal += 1
     except Exception as e:
         fail.append("%s does not read: %s" % (f, e))
+print("deformable np 2: %d of %d HDF5 snapshots equal to the serial run's, dataset for dataset" % (equal, len(snaps)))
 
 
 def start(out, np, extra=()):

@@ -63,6 +63,18 @@ unsigned size()
   return unsigned(n);
 }
 
+unsigned node_size()
+{
+  if (!active())
+    return 1;
+  MPI_Comm node;
+  MPI_Comm_split_type(MPI_COMM_WORLD, MPI_COMM_TYPE_SHARED, 0, MPI_INFO_NULL, &node);
+  int n = 1;
+  MPI_Comm_size(node, &n);
+  MPI_Comm_free(&node);
+  return unsigned(n);
+}
+
 std::vector<double> all_gather(const std::vector<double> &mine) { return gather(mine, MPI_DOUBLE); }
 std::vector<std::uint64_t> all_gather(const std::vector<std::uint64_t> &mine) { return gather(mine, MPI_UINT64_T); }
 

@@ -3,11 +3,13 @@
 #include <softgrains/drivers/compaction_driver.h>
 #include <softgrains/io/atomic_file.h>
 #include <softgrains/io/checkpoint.h>
+#include <softgrains/core/parallel.h>
 
 #include <algorithm>
 #include <omp.h>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <random>
@@ -228,6 +230,10 @@ int run_case(const RunParameters &p, bool resume)
 {
   if (p.threads > 0)
     omp_set_num_threads(p.threads);
+  else if (parallel::size() > 1 && std::getenv("OMP_NUM_THREADS") == nullptr)
+    // Threads = 0 under MPI: the machine's cores shared among its processes (two processes with
+    // all the cores each oversubscribed the full case's FE by 1.7x, 2026-12-24).
+    omp_set_num_threads(int(std::max(1u, unsigned(omp_get_num_procs()) / parallel::node_size())));
   if (!p.protocol)
     throw InputError(p.file + ": parameter 'Driver': no protocol was parsed (read the case with read_parameters)");
   return p.protocol->run(p, resume);

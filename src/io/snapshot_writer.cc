@@ -3,10 +3,14 @@
 #include <softgrains/io/snapshot_writer.h>
 #include <softgrains/core/parallel.h>
 
+#include <fcntl.h>
 #include <hdf5.h>
+#include <mpi.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cerrno>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -63,22 +67,37 @@ void wall_segment(const Scene &scene, unsigned w, Vec2 &a, Vec2 &b)
 
 /// Writes datasets into one HDF5 file and remembers the first failure (disk full): the caller
 /// then removes the file instead of committing it.
+///
+/// One process: the file is built in memory (HDF5's core driver, no backing store) and its bytes
+/// are written by write_file_atomically: HDF5 never touches the disk. Writing through HDF5 itself,
+/// a full disk left a file HDF5 could not close, and the process crashed at exit (SIGSEGV, issue #22).
+///
+/// Several processes (MPI): the file is written collectively through MPI-IO (HDF5's mpio driver)
+/// under a temporary name: every process creates the same groups, datasets and attributes, and
+/// writes its block of each dataset's rows (rows [n r / P, n (r + 1) / P) on process r of P) in one
+/// collective write; the root renames the file once every process has written and closed it
+/// without error. Every process makes every HDF5 call whatever its own failures (they are
+/// collective), and the outcome is agreed on at the end.
 class H5Out
 {
 public:
-  /// The file is built in memory (HDF5's core driver, no backing store) and its bytes are written
-  /// by write_file_atomically: HDF5 never touches the disk. Writing through HDF5 itself, a full
-  /// disk left a file HDF5 could not close, and the process crashed at exit (SIGSEGV, issue #22).
-  explicit H5Out(const std::string &name)
+  H5Out(const std::string &name, bool parallel) : parallel_(parallel)
   {
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); // our message instead of HDF5's error stack
     const hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
-    H5Pset_fapl_core(fapl, 1 << 20, 0);
+    if (parallel_)
+      {
+        H5Pset_fapl_mpio(fapl, MPI_COMM_WORLD, MPI_INFO_NULL);
+        dxpl_ = H5Pcreate(H5P_DATASET_XFER);
+        H5Pset_dxpl_mpio(dxpl_, H5FD_MPIO_COLLECTIVE);
+      }
+    else
+      H5Pset_fapl_core(fapl, 1 << 20, 0);
     file_ = H5Fcreate(name.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
     H5Pclose(fapl);
     ok_ = file_ >= 0;
   }
-  /// The file's bytes (after everything is written); empty if anything failed.
+  /// The file's bytes (one process, after everything is written); empty if anything failed.
   std::string image()
   {
     if (!ok_ || H5Fflush(file_, H5F_SCOPE_GLOBAL) < 0)
@@ -92,7 +111,7 @@ public:
   hid_t file() const { return file_; }
   hid_t group(const std::string &name)
   {
-    const hid_t g = ok_ ? H5Gcreate2(file_, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT) : -1;
+    const hid_t g = go() ? H5Gcreate2(file_, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT) : -1;
     ok_ = ok_ && g >= 0;
     return g;
   }
@@ -104,17 +123,38 @@ public:
   template <class T>
   void dataset(hid_t where, const std::string &name, const std::vector<T> &data, hsize_t cols, const std::string &units)
   {
-    if (!ok_)
+    if (!go() || where < 0)
       return;
     const bool    real    = std::is_same<T, double>::value;
-    const hsize_t dims[2] = {cols ? data.size() / cols : 0, cols};
-    const hid_t   space   = H5Screate_simple(cols > 1 ? 2 : 1, dims, nullptr);
+    const hsize_t rows    = cols ? data.size() / cols : 0;
+    const hsize_t dims[2] = {rows, cols};
+    const int     rank    = cols > 1 ? 2 : 1;
+    const hid_t   space   = H5Screate_simple(rank, dims, nullptr);
     const hid_t   set     = H5Dcreate2(where, name.c_str(), real ? H5T_IEEE_F64LE : H5T_STD_I64LE, space, H5P_DEFAULT,
                                        H5P_DEFAULT, H5P_DEFAULT);
-    ok_ = space >= 0 && set >= 0;
-    if (ok_ && !data.empty())
-      ok_ = H5Dwrite(set, real ? H5T_NATIVE_DOUBLE : H5T_NATIVE_LLONG, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()) >= 0;
-    if (ok_)
+    ok_ = ok_ && space >= 0 && set >= 0;
+    const hid_t type = real ? H5T_NATIVE_DOUBLE : H5T_NATIVE_LLONG;
+    if (set >= 0 && rows > 0)
+      {
+        if (!parallel_)
+          ok_ = H5Dwrite(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()) >= 0 && ok_;
+        else
+          {
+            // This process's rows; a process without rows selects none but joins the write.
+            const hsize_t P = parallel::size(), r = parallel::rank();
+            const hsize_t lo = rows * r / P, hi = rows * (r + 1) / P;
+            const hsize_t start[2] = {lo, 0}, count[2] = {hi - lo, cols};
+            const hsize_t mdims[2] = {std::max<hsize_t>(hi - lo, 1), cols};
+            const hid_t   mem      = H5Screate_simple(rank, mdims, nullptr);
+            if (hi > lo)
+              H5Sselect_hyperslab(space, H5S_SELECT_SET, start, nullptr, count, nullptr);
+            else
+              H5Sselect_none(space), H5Sselect_none(mem);
+            ok_ = H5Dwrite(set, type, mem, space, dxpl_, data.data() + lo * cols) >= 0 && ok_;
+            H5Sclose(mem);
+          }
+      }
+    if (set >= 0)
       attribute(set, "units", units);
     if (set >= 0)
       ok_ = H5Dclose(set) >= 0 && ok_;
@@ -123,7 +163,7 @@ public:
   }
   void attribute(hid_t where, const char *name, const std::string &text)
   {
-    if (!ok_)
+    if (!go() || where < 0)
       return;
     // A variable-length UTF-8 string: h5py reads it as str.
     const hid_t type = H5Tcopy(H5T_C_S1);
@@ -132,7 +172,7 @@ public:
     const hid_t space = H5Screate(H5S_SCALAR);
     const hid_t a     = H5Acreate2(where, name, type, space, H5P_DEFAULT, H5P_DEFAULT);
     const char *c     = text.c_str();
-    ok_               = a >= 0 && H5Awrite(a, type, &c) >= 0;
+    ok_               = a >= 0 && H5Awrite(a, type, &c) >= 0 && ok_;
     if (a >= 0)
       H5Aclose(a);
     H5Sclose(space);
@@ -140,37 +180,91 @@ public:
   }
   void attribute(hid_t where, const char *name, double x)
   {
-    if (!ok_)
+    if (!go() || where < 0)
       return;
     const hid_t space = H5Screate(H5S_SCALAR);
     const hid_t a     = H5Acreate2(where, name, H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT);
-    ok_               = a >= 0 && H5Awrite(a, H5T_NATIVE_DOUBLE, &x) >= 0;
+    ok_               = a >= 0 && H5Awrite(a, H5T_NATIVE_DOUBLE, &x) >= 0 && ok_;
     if (a >= 0)
       H5Aclose(a);
     H5Sclose(space);
   }
-  /// Closes the file; false if anything failed (the data may not be on disk).
+  /// Closes the file; false if anything failed (the data may not be on disk). Under MPI: false
+  /// if anything failed on any process.
   bool close()
   {
     if (file_ >= 0)
       ok_ = H5Fclose(file_) >= 0 && ok_;
     file_ = -1;
+    if (dxpl_ >= 0)
+      H5Pclose(dxpl_), dxpl_ = -1;
+    if (parallel_)
+      ok_ = parallel::min(std::uint64_t(ok_)) == 1;
     return ok_;
   }
   ~H5Out()
   {
     if (file_ >= 0)
       H5Fclose(file_);
+    if (dxpl_ >= 0)
+      H5Pclose(dxpl_);
   }
 
 private:
-  hid_t file_ = -1;
+  /// Whether to make the next call: one process stops at the first failure; under MPI every
+  /// process goes on (the calls are collective) while the file is open.
+  bool go() const { return parallel_ ? file_ >= 0 : ok_; }
+
+  bool  parallel_;
+  hid_t file_ = -1, dxpl_ = -1;
   bool  ok_   = false;
 };
 
+/// Under MPI, before the collective write: the root reserves the file's size on disk (an upper
+/// bound: the data plus 2 kB of metadata per dataset and 16 kB; HDF5 takes about 0.8 kB per
+/// dataset), so that a full disk stops the
+/// run here, alike on every process. A write through MPI-IO that fails on some processes only
+/// leaves HDF5's collective calls out of step: on a full tmpfs the job hung at the close
+/// (2026-12-24), where a failure before the file is opened stops cleanly.
+void reserve_space(const std::string &tmp, const std::vector<SnapshotBlock> &blocks)
+{
+  std::string why;
+  if (parallel::is_root())
+    {
+      std::size_t bytes = 16 << 10;
+      for (const SnapshotBlock &b : blocks)
+        {
+          bytes += 8 * (b.points.size() + b.cells.size()) + 2 * 2048;
+          for (const SnapshotBlock::Field &f : b.fields)
+            bytes += 8 * (f.real.size() + f.integer.size()) + 2048;
+        }
+      const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      if (fd < 0)
+        why = std::strerror(errno);
+      else
+        {
+          const int err = ::posix_fallocate(fd, 0, off_t(bytes));
+          ::close(fd);
+          if (err != 0)
+            {
+              why = std::string(std::strerror(err)) + " (a snapshot of about " + std::to_string(bytes >> 10) + " kB)";
+              std::error_code ec;
+              std::filesystem::remove(tmp, ec);
+            }
+        }
+    }
+  parallel::broadcast(why);
+  if (!why.empty())
+    throw OutputError("cannot write '" + tmp + "': " + why);
+}
+
 void write_hdf5(const std::string &path, const std::vector<SnapshotBlock> &blocks, double time)
 {
-  H5Out h5(path);
+  const bool        parallel = parallel::size() > 1;
+  const std::string written  = parallel ? path + ".tmp" : path;
+  if (parallel)
+    reserve_space(written, blocks);
+  H5Out h5(written, parallel);
   h5.attribute(h5.file(), "time", time);
   h5.attribute(h5.file(), "time_units", "s");
   h5.attribute(h5.file(), "format", "softgrains snapshot 2 (docs/outputs.md)");
@@ -186,6 +280,26 @@ void write_hdf5(const std::string &path, const std::vector<SnapshotBlock> &block
         else
           h5.dataset(g, f.name, f.integer, f.components, f.units);
       h5.close_group(g);
+    }
+  if (parallel)
+    {
+      // Written collectively under the temporary name: the root commits it (or removes it).
+      bool        ok = h5.close();
+      std::string why;
+      if (parallel::is_root())
+        {
+          std::error_code ec;
+          if (ok)
+            std::filesystem::rename(written, path, ec), why = ec ? ec.message() : "";
+          else
+            why = "parallel HDF5 failed (disk full?)";
+          if (!why.empty())
+            std::filesystem::remove(written, ec);
+        }
+      parallel::broadcast(why);
+      if (!why.empty())
+        throw OutputError("cannot write '" + written + "': " + why);
+      return;
     }
   const std::string bytes = h5.image();
   if (!h5.close() || bytes.empty())

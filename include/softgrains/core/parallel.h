@@ -22,6 +22,8 @@ inline bool is_root() { return rank() == 0; }
 /// Every process's `mine` concatenated in rank order (MPI_Allgatherv).
 std::vector<double>        all_gather(const std::vector<double> &mine);
 std::vector<std::uint64_t> all_gather(const std::vector<std::uint64_t> &mine);
+/// The processes on this machine (sharing its memory; 1 without MPI).
+unsigned node_size();
 /// Sums, minima and maxima over the processes.
 std::uint64_t sum(std::uint64_t x);
 std::uint64_t min(std::uint64_t x);
