@@ -11,6 +11,8 @@
     fixed by the parts of the contact graph, not by the processes (docs/design.md, "MPI: the
     contact solve in subdomains"); the contacts were split (summary.json: partitioned steps,
     the interface fraction below one half);
+  - the dynamics (hopper discharge) and biaxial drivers at np = 2 write the serial run's
+    timeseries.csv / biaxial.csv field for field;
   - the np = 2 run's HDF5 snapshots, written collectively, read back and equal the serial run's;
   - SIGTERM to an np = 2 job (subdomain ordering) stops it with exit code 130 and a checkpoint,
     which a serial --resume continues to the serial run's results;
@@ -128,6 +130,28 @@ if ok(run(rigid, ref_r4, 1, rigid_sub_set), "serial rigid, 400 grains, subdomain
         ok(run(rigid, out, 2, rigid_sub_set), "rigid np 2, 400 grains, subdomains"):
     same(ref_r4, out, "rigid np 2 (400 grains), subdomains")
     split(out, "rigid np 2 (400 grains), subdomains")
+
+# The other drivers at np = 2: dynamics (the hopper: gravity, segment walls) and biaxial (a small
+# sample, 2 % axial strain) write the serial run's timeseries.csv / biaxial.csv field for field.
+def table(folder, name):
+    with open(os.path.join(folder, name)) as f:
+        return [{k: v for k, v in r.items() if "wall_time" not in k} for r in csv.DictReader(f)]
+
+
+hopper = os.path.join(src, "cases", "hopper_discharge.prm")
+biaxial = os.path.join(src, "cases", "biaxial_small.prm")
+for name, case, extra, csv_name in (
+        ("hopper", hopper, ["--set", "Output/Plots=false", "--set", "Dynamics/Duration=0.2"], "timeseries.csv"),
+        ("biaxial", biaxial, ["--set", "Sample/Number of grains=120", "--set", "Biaxial/Final axial strain=0.02",
+                              "--set", "Output/Plots=false", "--set", "Output/Progress interval=0"], "biaxial.csv")):
+    ref, out = os.path.join(work, name + "_serial"), os.path.join(work, name + "_np2")
+    if ok(run(case, ref, 1, extra), "serial " + name) and ok(run(case, out, 2, extra), name + " np 2"):
+        a, b = table(ref, csv_name), table(out, csv_name)
+        if not a or a != b:
+            fail.append("%s np 2: %s differs from the serial run's (%d rows, serial %d)" % (name, csv_name, len(b), len(a)))
+        else:
+            print("%s np 2: %s, %d rows equal to the serial run's" % (name, csv_name, len(a)))
+
 
 # The snapshots of an MPI run (written collectively: each process its block of every dataset's
 # rows, through MPI-IO) read back and hold the serial run's, dataset for dataset and attribute
