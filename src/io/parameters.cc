@@ -62,8 +62,9 @@ void declare(ParameterHandler &prm)
                     "grains on the mesh template 'Mesh' (subsection Deformable grains).");
   prm.declare_entry("Threads", "0", Patterns::Integer(0),
                     "Threads for the per-grain finite-element work of a step (OpenMP); 0: as many as the machine "
-                    "has cores (or OMP_NUM_THREADS), shared among the MPI processes on the machine. The results do not depend on it, and a checkpoint resumes "
-                    "with any value. Give 1 to each of several runs that share a machine.");
+                    "has cores (or OMP_NUM_THREADS), shared among the MPI processes on the machine. The results "
+                    "do not depend on it, and a checkpoint resumes with any value. Give 1 to each of several runs "
+                    "that share a machine.");
 
   DeformableGrainSettings::declare_parameters(prm);
   NewtonSettings::declare_parameters(prm);

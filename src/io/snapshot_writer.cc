@@ -220,10 +220,19 @@ private:
   bool  ok_   = false;
 };
 
+/// Under MPI: the root's verdict `why` on file `tmp` (empty: fine) sent to every process, which
+/// all throw the same OutputError if it is not empty.
+void throw_if_root_failed(const std::string &tmp, std::string why)
+{
+  parallel::broadcast(why);
+  if (!why.empty())
+    throw OutputError("cannot write '" + tmp + "': " + why);
+}
+
 /// Under MPI, before the collective write: the root reserves the file's size on disk (an upper
 /// bound: the data plus 2 kB of metadata per dataset and 16 kB; HDF5 takes about 0.8 kB per
-/// dataset), so that a full disk stops the
-/// run here, alike on every process. A write through MPI-IO that fails on some processes only
+/// dataset), so that a full disk stops the run here, alike on every process. A write through
+/// MPI-IO that fails on some processes only
 /// leaves HDF5's collective calls out of step: on a full tmpfs the job hung at the close
 /// (2026-12-24), where a failure before the file is opened stops cleanly.
 void reserve_space(const std::string &tmp, const std::vector<SnapshotBlock> &blocks)
@@ -253,9 +262,7 @@ void reserve_space(const std::string &tmp, const std::vector<SnapshotBlock> &blo
             }
         }
     }
-  parallel::broadcast(why);
-  if (!why.empty())
-    throw OutputError("cannot write '" + tmp + "': " + why);
+  throw_if_root_failed(tmp, why);
 }
 
 void write_hdf5(const std::string &path, const std::vector<SnapshotBlock> &blocks, double time)
@@ -296,9 +303,7 @@ void write_hdf5(const std::string &path, const std::vector<SnapshotBlock> &block
           if (!why.empty())
             std::filesystem::remove(written, ec);
         }
-      parallel::broadcast(why);
-      if (!why.empty())
-        throw OutputError("cannot write '" + written + "': " + why);
+      throw_if_root_failed(written, why);
       return;
     }
   const std::string bytes = h5.image();

@@ -418,24 +418,21 @@ void subdomain_sweep(SubdomainWork &W, std::vector<NodeContact> &nodes, std::vec
   // This process's parts on its threads: they share no body (the walls' contacts come after).
   // Without a parallel region when there is nothing to share (even a one-thread region costs
   // about a microsecond, against a few for a small part's sweep).
+  auto interior = [&](long m) {
+    // A local accumulator (registers, and no false sharing between threads), stored at the end.
+    SweepNorms n;
+    W.sweep_part<Friction, Relax>(std::size_t(m), false, nodes, blocks, n, mutual_pairs, omega);
+    W.norms[W.mine[std::size_t(m)]] = n;
+  };
   if (P.threads_ok && n_mine > 1 && W.work >= 1024 && omp_get_max_threads() > 1)
     {
 #pragma omp parallel for schedule(dynamic, 1)
       for (long m = 0; m < n_mine; ++m)
-        {
-          // A local accumulator (registers, and no false sharing between threads), stored at the end.
-          SweepNorms n;
-          W.sweep_part<Friction, Relax>(std::size_t(m), false, nodes, blocks, n, mutual_pairs, omega);
-          W.norms[W.mine[std::size_t(m)]] = n;
-        }
+        interior(m);
     }
   else
-    for (std::size_t m = 0; m < W.mine.size(); ++m)
-      {
-        SweepNorms n;
-        W.sweep_part<Friction, Relax>(m, false, nodes, blocks, n, mutual_pairs, omega);
-        W.norms[W.mine[m]] = n;
-      }
+    for (long m = 0; m < n_mine; ++m)
+      interior(m);
   for (std::size_t m = 0; m < W.mine.size(); ++m)
     {
       SweepNorms n = W.norms[W.mine[m]];
