@@ -10,12 +10,13 @@
     (of the same ordering) compaction.csv field for field: the order of the NLGS updates is
     fixed by the parts of the contact graph, not by the processes (docs/design.md, "MPI: the
     contact solve in subdomains"); the contacts were split (summary.json: partitioned steps,
-    the interface fraction below one half);
+    the interface fraction below one half); each grain's FE work on its part's process, and
+    grains did change process with their kept matrices (summary.json: fe_moves);
   - the dynamics (hopper discharge) and biaxial drivers at np = 2 write the serial run's
     timeseries.csv / biaxial.csv field for field;
   - the np = 2 run's HDF5 snapshots, written collectively, read back and equal the serial run's;
   - SIGTERM to an np = 2 job (subdomain ordering) stops it with exit code 130 and a checkpoint,
-    which a serial --resume continues to the serial run's results;
+    which a serial --resume and one at np = 3 continue to the serial run's results;
   - a process killed with SIGKILL stops the whole job (no hang), and the last checkpoint
     resumes, serially, to the same results;
   - one grain on both processes (PETSc + MUMPS, `MUMPS from`): the single-grain calibration
@@ -125,6 +126,14 @@ if ok(run(deformable, ref_ds, 1, subdomains), "serial deformable, subdomains"):
         out = os.path.join(work, "deformable_np%d_subdomains" % np)
         if ok(run(deformable, out, np, subdomains), "deformable np %d, subdomains" % np):
             same(ref_ds, out, "deformable np %d, subdomains" % np)
+            # The FE work follows the parts: grains changed process with their kept matrices at
+            # repartitions (the equality above then covers the move).
+            moves = summary(out).get("fe_moves", 0)
+            if not moves:
+                fail.append("deformable np %d, subdomains: no grain's FE work changed process (fe_moves %s)" %
+                            (np, moves))
+            else:
+                print("deformable np %d, subdomains: %d grain moves between processes" % (np, moves))
 ref_r4, out = os.path.join(work, "rigid400_serial"), os.path.join(work, "rigid400_np2_subdomains")
 if ok(run(rigid, ref_r4, 1, rigid_sub_set), "serial rigid, 400 grains, subdomains") and \
         ok(run(rigid, out, 2, rigid_sub_set), "rigid np 2, 400 grains, subdomains"):
@@ -238,6 +247,11 @@ if p.returncode != 130:
 elif "softgrains: interrupted" not in err or "process 1" in err:
     fail.append("SIGTERM at np = 2: the root's message once, expected: %s" % err.strip()[-400:])
 else:
+    # The same checkpoint also at np = 3 (each process's grains from the checkpoint's parts).
+    out3 = out + "_np3"
+    shutil.copytree(out, out3)
+    if ok(run(deformable, out3, 3, ["--resume"] + subdomains), "SIGTERM at np = 2 (subdomains), resumed at np = 3"):
+        same(ref_ds, out3, "SIGTERM at np = 2 (subdomains), resumed at np = 3")
     resume_serially(out, "SIGTERM at np = 2 (subdomains)", ref_ds, subdomains)
 
 # A process that dies: the job stops as a whole.

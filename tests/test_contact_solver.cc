@@ -371,3 +371,64 @@ TEST(ContactSolver, PartitionSplitsTheContactGraphAtItsInterface)
       EXPECT_LE(double(most), 1.15 * double(least));
     }
 }
+
+// Deformable grains in an 8 x 32 lattice (node contacts between neighbours), the first eight
+// columns of grains with ten times the FE work of the others (finer meshes): with the grains' FE
+// work as a second constraint (under MPI a grain's FE work goes to its part's process) both the
+// NLGS work and the FE work are balanced between two parts, where the NLGS work alone cuts the
+// lattice in two halves with 704 against 128 units of FE work. Given the previous
+// partition's labels, the same cut keeps them (no grain changes process for a relabelling).
+TEST(ContactSolver, PartitionBalancesTheFiniteElementWorkAndKeepsLabels)
+{
+  const unsigned            rows = 8, n = 32, G = rows * n;
+  std::vector<NodeContact>  nodes;
+  std::vector<ContactBlock> blocks(G);
+  auto link = [&](unsigned a, unsigned b) {
+    NodeContact c;
+    c.ga = a, c.b = b, c.target = NodeContact::Target::segment;
+    c.row_a = blocks[a].add_row({}), c.row_b = blocks[b].add_row({});
+    nodes.push_back(c);
+  };
+  for (unsigned i = 0; i < rows; ++i)
+    for (unsigned j = 0; j < n; ++j)
+      {
+        if (j + 1 < n)
+          link(i * n + j, i * n + j + 1);
+        if (i + 1 < rows)
+          link(i * n + j, (i + 1) * n + j);
+      }
+  std::vector<std::uint32_t> fe(G);
+  for (unsigned g = 0; g < G; ++g)
+    fe[g] = g % n < 8 ? 10 : 1;
+  const std::vector<Contact> none;
+  auto fe_sums = [&](const ContactPartition &P) {
+    std::array<double, 2> sum{0., 0.};
+    for (unsigned g = 0; g < G; ++g)
+      sum[P.grain_part[g]] += fe[g];
+    return sum;
+  };
+  const ContactPartition alone = partition_contacts(none, nodes, 0, blocks, 2, false);
+  const ContactPartition both  = partition_contacts(none, nodes, 0, blocks, 2, false, fe);
+  ASSERT_EQ(alone.parts, 2u);
+  ASSERT_EQ(both.parts, 2u);
+  const auto a = fe_sums(alone), b = fe_sums(both);
+  std::printf("FE work per part: NLGS weights alone %.0f / %.0f, with the FE constraint %.0f / %.0f; interface %.3f / %.3f\n",
+              a[0], a[1], b[0], b[1], alone.interface_fraction(), both.interface_fraction());
+  EXPECT_GT(std::max(a[0], a[1]), 2. * std::min(a[0], a[1])) << "the lattice's halves: no FE balance";
+  EXPECT_LE(std::max(b[0], b[1]), 1.1 * std::min(b[0], b[1]));
+  std::size_t work[2] = {0, 0};
+  for (unsigned q = 0; q < 2; ++q)
+    work[q] = both.node[q].size();
+  EXPECT_LE(double(std::max(work[0], work[1])), 1.15 * double(std::min(work[0], work[1])));
+  EXPECT_LT(both.interface_fraction(), 0.25);
+
+  // The previous partition with its labels swapped: the new one (the same graph, the same cut)
+  // takes them over.
+  ContactPartition swapped = both;
+  for (std::uint32_t &q : swapped.grain_part)
+    q = 1 - q;
+  const ContactPartition again = partition_contacts(none, nodes, 0, blocks, 2, false, fe, &swapped);
+  EXPECT_EQ(again.grain_part, swapped.grain_part);
+  const ContactPartition fresh = partition_contacts(none, nodes, 0, blocks, 2, false, fe);
+  EXPECT_EQ(fresh.grain_part, both.grain_part) << "METIS is deterministic";
+}

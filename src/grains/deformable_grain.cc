@@ -456,10 +456,14 @@ void DeformableGrain::restore_kept_matrix(const KeptMatrix &k)
 {
   if (!(k.h > 0.))
     return drop_iteration_matrix();
+  // The step under way (begin_step) keeps its h and theta: a grain moved to another process
+  // mid-step (MoreauJean) gets its kept matrix at the step's start.
+  const double h = h_, theta = theta_;
   h_     = k.h;
   theta_ = k.theta;
   factorise(k.u); // the same numbers as when it was kept: assembly and factorisation are deterministic
   keep_iteration_matrix();
+  h_ = h, theta_ = theta;
 }
 
 void DeformableGrain::keep_iteration_matrix()

@@ -250,6 +250,12 @@ std::string RunOutput::json(const Scene &scene, const MoreauJean &stepper, doubl
       w["contact_partition"] = value(stepper.partition_seconds());
       o["contact_interface_fraction"] = value(stepper.mean_interface_fraction());
       o["partitioned_steps"]          = stepper.partitioned_steps();
+      if (parallel::size() > 1 && !scene.deformable.empty())
+        {
+          // The FE work follows the parts: grains moved to another process, the root's time in it.
+          o["fe_moves"]      = stepper.fe_moves();
+          w["fe_move"]       = value(stepper.fe_move_seconds());
+        }
     }
   w["analysis"]  = value(analysis);
   w["output"]    = value(output_seconds_);
@@ -377,6 +383,13 @@ void RunOutput::finish(const std::vector<StableState> &states, const Scene &scen
                     100. * stepper.mean_interface_fraction(), stepper.partitioned_steps(), stepper.partition_seconds(),
                     stepper.nlgs_exchange_seconds());
       log() << line;
+      if (parallel::size() > 1 && !scene.deformable.empty())
+        {
+          std::snprintf(line, sizeof line,
+                        "  FE work with the parts: %lu grain moves to another process (%.2f s, kept matrices rebuilt)\n",
+                        stepper.fe_moves(), stepper.fe_move_seconds());
+          log() << line;
+        }
     }
   warn_detection(stepper);
   plot("plot_compaction.py", "phi_P.png, Z_phi.png");

@@ -56,9 +56,45 @@ std::vector<char> moved_bodies(const std::vector<Contact> &contacts, const std::
 }
 } // namespace
 
+namespace
+{
+/// New part labels for `part` (METIS's) that keep as much as they can of `previous` (the last
+/// partition's labels of the same vertices; empty: none), weighting each vertex by `weight`:
+/// the K x K overlaps matched greedily, largest first (ties: lower new, then lower old label).
+/// Only the labels change, not the cut: the FE work of a grain stays on its process (MoreauJean
+/// follows the parts) unless its part really moved. Depends on the two partitions only, so it is
+/// the same on every process.
+void keep_labels(std::vector<idx_t> &part, const std::vector<idx_t> &previous, const std::vector<idx_t> &weight,
+                 unsigned K)
+{
+  if (previous.size() != part.size())
+    return;
+  std::vector<std::uint64_t> overlap(std::size_t(K) * K, 0);
+  for (std::size_t v = 0; v < part.size(); ++v)
+    if (previous[v] >= 0 && previous[v] < idx_t(K))
+      overlap[std::size_t(part[v]) * K + std::size_t(previous[v])] += std::uint64_t(weight[v]);
+  std::vector<idx_t> label(K, -1);
+  std::vector<char>  taken(K, 0);
+  for (unsigned n = 0; n < K; ++n)
+    {
+      std::uint64_t best = 0;
+      int           bn = -1, bo = -1;
+      for (unsigned a = 0; a < K; ++a)
+        if (label[a] < 0)
+          for (unsigned o = 0; o < K; ++o)
+            if (!taken[o] && (bn < 0 || overlap[std::size_t(a) * K + o] > best))
+              best = overlap[std::size_t(a) * K + o], bn = int(a), bo = int(o);
+      label[bn] = idx_t(bo), taken[bo] = 1;
+    }
+  for (idx_t &p : part)
+    p = label[p];
+}
+} // namespace
+
 ContactPartition partition_contacts(const std::vector<Contact> &contacts, const std::vector<NodeContact> &node_contacts,
                                     std::size_t n_bodies, const std::vector<ContactBlock> &blocks, unsigned parts,
-                                    bool friction)
+                                    bool friction, const std::vector<std::uint32_t> &grain_fe_work,
+                                    const ContactPartition *previous)
 {
   ContactPartition out;
   const std::size_t n_contacts = contacts.size() + node_contacts.size();
@@ -111,25 +147,52 @@ ContactPartition partition_contacts(const std::vector<Contact> &contacts, const 
   for (std::size_t v = 0; v < n_vertices; ++v)
     xadj[v + 1] += xadj[v];
 
+  // A second balance constraint, the grains' FE work (grain_fe_work: under MPI the FE work of a
+  // grain is done by its part's process): METIS then balances both (METIS manual 5.1, Sec. 3.1.1).
+  const bool fe = !grain_fe_work.empty();
+  if (fe && grain_fe_work.size() != blocks.size())
+    throw std::logic_error("partition_contacts: one FE weight per grain expected");
+  const idx_t        ncon = fe ? 2 : 1;
+  std::vector<idx_t> weights(vwgt);
+  if (fe)
+    {
+      weights.assign(2 * n_vertices, 0);
+      for (std::size_t v = 0; v < n_vertices; ++v)
+        weights[2 * v] = vwgt[v];
+      for (std::size_t g = 0; g < blocks.size(); ++g)
+        weights[2 * (n_bodies + g) + 1] = idx_t(std::max<std::uint32_t>(1, grain_fe_work[g]));
+    }
   std::vector<idx_t> part(n_vertices, 0);
   if (!adjncy.empty())
     {
       idx_t options[METIS_NOPTIONS];
       METIS_SetDefaultOptions(options);
       options[METIS_OPTION_NUMBERING] = 0;
-      idx_t nv = idx_t(n_vertices), ncon = 1, np = idx_t(parts), cut = 0;
+      idx_t nv = idx_t(n_vertices), ncon_ = ncon, np = idx_t(parts), cut = 0;
       // Recursive bisection for a few parts, k-way beyond (METIS manual 5.1, Sec. 5.5).
-      const int status = parts <= 8 ? METIS_PartGraphRecursive(&nv, &ncon, xadj.data(), adjncy.data(), vwgt.data(),
+      const int status = parts <= 8 ? METIS_PartGraphRecursive(&nv, &ncon_, xadj.data(), adjncy.data(), weights.data(),
                                                                nullptr, adjwgt.data(), &np, nullptr, nullptr, options,
                                                                &cut, part.data())
-                                    : METIS_PartGraphKway(&nv, &ncon, xadj.data(), adjncy.data(), vwgt.data(), nullptr,
-                                                          adjwgt.data(), &np, nullptr, nullptr, options, &cut, part.data());
+                                    : METIS_PartGraphKway(&nv, &ncon_, xadj.data(), adjncy.data(), weights.data(),
+                                                          nullptr, adjwgt.data(), &np, nullptr, nullptr, options, &cut,
+                                                          part.data());
       if (status != METIS_OK)
         throw std::runtime_error("METIS could not partition the contact graph (" + std::to_string(n_vertices) +
                                  " bodies, " + std::to_string(n_contacts) + " contacts), status " +
                                  std::to_string(status));
     }
 
+  if (previous != nullptr && previous->parts == parts && previous->body_part.size() == n_bodies &&
+      previous->grain_part.size() == blocks.size())
+    {
+      // Grains weigh their FE work (what a relabelled part would move between processes), rigid bodies 1.
+      std::vector<idx_t> before(n_vertices), weight(n_vertices, 1);
+      std::copy(previous->body_part.begin(), previous->body_part.end(), before.begin());
+      std::copy(previous->grain_part.begin(), previous->grain_part.end(), before.begin() + n_bodies);
+      for (std::size_t g = 0; g < blocks.size(); ++g)
+        weight[n_bodies + g] = fe ? weights[2 * (n_bodies + g) + 1] : 1;
+      keep_labels(part, before, weight, parts);
+    }
   out.parts = parts;
   out.body_part.assign(part.begin(), part.begin() + n_bodies);
   out.grain_part.assign(part.begin() + n_bodies, part.end());

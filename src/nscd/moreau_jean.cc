@@ -11,6 +11,7 @@
 #include <exception>
 #include <functional>
 #include <new>
+#include <numeric>
 #include <stdexcept>
 #include <string>
 
@@ -90,6 +91,8 @@ MoreauJean::MoreauJean(Scene &scene, const TimeSettings &time, std::shared_ptr<c
     throw std::logic_error("MoreauJean: no contact solver");
   blocks_.resize(scene.deformable.size());
   boost_.assign(scene.deformable.size(), 1.);
+  for (unsigned g = 0; g < scene.deformable.size(); ++g)
+    fe_owner_.push_back(parallel::owner(g, scene.deformable.size()));
   for (DeformableGrain &g : scene.deformable)
     g.set_max_shift(newton_.max_shift);
 }
@@ -121,17 +124,28 @@ void for_each_grain(unsigned n, const F &f)
         std::rethrow_exception(e);
 }
 
-/// The grains this process does the finite-element work of (core/parallel.h), in index order:
-/// its own, and the distributed grains (DeformableGrain::distributed()), which every process
-/// works on together and so has as they are: they are never exchanged.
-std::vector<unsigned> owned_grains(const std::vector<DeformableGrain> &d)
+/// The grains this process does the finite-element work of (`owner`: each grain's process), in
+/// index order: its own, and the distributed grains (DeformableGrain::distributed()), which
+/// every process works on together and so has as they are: they are never exchanged.
+std::vector<unsigned> owned_grains(const std::vector<DeformableGrain> &d, const std::vector<unsigned> &owner)
 {
-  const unsigned        n = d.size();
   std::vector<unsigned> own;
-  for (unsigned g = 0; g < n; ++g)
-    if (d[g].distributed() || parallel::owner(g, n) == parallel::rank())
+  for (unsigned g = 0; g < d.size(); ++g)
+    if (d[g].distributed() || owner[g] == parallel::rank())
       own.push_back(g);
   return own;
+}
+
+/// The order of an all-gather of the grains' results: by owner (the gather's rank order), each
+/// owner's grains in index order; no distributed grain. The same list on every process.
+std::vector<unsigned> gather_order(const std::vector<DeformableGrain> &d, const std::vector<unsigned> &owner)
+{
+  std::vector<unsigned> order;
+  for (unsigned g = 0; g < d.size(); ++g)
+    if (!d[g].distributed())
+      order.push_back(g);
+  std::stable_sort(order.begin(), order.end(), [&](unsigned a, unsigned b) { return owner[a] < owner[b]; });
+  return order;
 }
 
 /// Of `own`, the grains this process alone works on (exchanged with the others).
@@ -150,9 +164,9 @@ std::vector<unsigned> exchanged(const std::vector<unsigned> &own, const std::vec
 /// The distributed grains' calls are collective: they run after the threads' loop, in index
 /// order, on every process, whatever failed before.
 template <class F>
-void for_owned_grains(const std::vector<unsigned> &own, const std::vector<DeformableGrain> &d, const F &f)
+void for_owned_grains(const std::vector<unsigned> &own, const std::vector<DeformableGrain> &d,
+                      const std::vector<unsigned> &owner, const F &f)
 {
-  const unsigned                  n = d.size();
   std::vector<std::exception_ptr> errors(own.size());
   auto                            run    = [&](int k) {
     try
@@ -209,7 +223,7 @@ void for_owned_grains(const std::vector<unsigned> &own, const std::vector<Deform
       {
         text = "3 0\n" + std::string(e.what());
       }
-  parallel::broadcast(text, parallel::owner(unsigned(lowest), n));
+  parallel::broadcast(text, owner[lowest]);
   if (lowest == first)
     std::rethrow_exception(errors[at]);
   const std::size_t   eol  = text.find('\n');
@@ -227,8 +241,9 @@ void for_owned_grains(const std::vector<unsigned> &own, const std::vector<Deform
 }
 
 /// After each process has changed its own grains' entries: everyone's values of
-/// x[g] (vectors of a length every process knows) for every grain, in the owners' order.
-void share_vectors(std::vector<Eigen::VectorXd> &x, const std::vector<unsigned> &own, const std::vector<DeformableGrain> &d)
+/// x[g] (vectors of a length every process knows) for every grain.
+void share_vectors(std::vector<Eigen::VectorXd> &x, const std::vector<unsigned> &own, const std::vector<DeformableGrain> &d,
+                   const std::vector<unsigned> &owner)
 {
   if (parallel::size() == 1)
     return;
@@ -237,50 +252,52 @@ void share_vectors(std::vector<Eigen::VectorXd> &x, const std::vector<unsigned> 
     mine.insert(mine.end(), x[g].data(), x[g].data() + x[g].size());
   const std::vector<double> all = parallel::all_gather(mine);
   std::size_t               k   = 0;
-  for (unsigned g = 0; g < d.size(); ++g) // owners are contiguous blocks in rank order: index order
-    if (!d[g].distributed())
+  for (unsigned g : gather_order(d, owner))
     {
       std::copy(all.begin() + k, all.begin() + k + x[g].size(), x[g].data());
       k += x[g].size();
     }
 }
 
-/// After each process has condensed its own grains: every grain's u (and W where `fresh_w`:
-/// condensed anew rather than updated) on every process, r = 0 as condense/update_free leave
-/// it. The rows are built by every process alike (build_node_relations), so their sizes are
-/// known. G stays with the owner: only it turns impulses into velocities.
+/// After each process has condensed its own grains: the u (and W where `fresh_w`: condensed
+/// anew rather than updated) of every grain other processes need (`wanted`) on every process,
+/// r = 0 as condense/update_free leave it. The rows are built by every process alike
+/// (build_node_relations), so their sizes are known. G stays with the owner: only it turns
+/// impulses into velocities. The blocks of grains not wanted stay as they were on the other
+/// processes (their contacts are swept by the owner alone: the subdomain ordering).
 void share_blocks(std::vector<ContactBlock> &blocks, const std::vector<char> &fresh_w, const std::vector<unsigned> &own,
-                  const std::vector<DeformableGrain> &d)
+                  const std::vector<DeformableGrain> &d, const std::vector<unsigned> &owner, const std::vector<char> &wanted)
 {
   if (parallel::size() == 1)
     return;
   std::vector<double> mine;
   for (unsigned g : exchanged(own, d))
-    {
-      const ContactBlock &b = blocks[g];
-      const bool          w = fresh_w[g] && !b.rows.empty(); // without rows condense leaves W as it was
-      mine.push_back(w ? 1. : 0.);
-      if (w)
-        mine.insert(mine.end(), b.W.data(), b.W.data() + b.W.size());
-      mine.insert(mine.end(), b.u.data(), b.u.data() + b.u.size());
-    }
+    if (wanted[g])
+      {
+        const ContactBlock &b = blocks[g];
+        const bool          w = fresh_w[g] && !b.rows.empty(); // without rows condense leaves W as it was
+        mine.push_back(w ? 1. : 0.);
+        if (w)
+          mine.insert(mine.end(), b.W.data(), b.W.data() + b.W.size());
+        mine.insert(mine.end(), b.u.data(), b.u.data() + b.u.size());
+      }
   const std::vector<double> all = parallel::all_gather(mine);
   std::size_t               k   = 0;
-  for (unsigned g = 0; g < d.size(); ++g)
-    if (!d[g].distributed())
-    {
-      ContactBlock  &b = blocks[g];
-      const Eigen::Index m = 2 * Eigen::Index(b.rows.size());
-      const bool     w = all[k++] != 0.;
-      if (w)
-        {
-          b.W = Eigen::Map<const Eigen::MatrixXd>(all.data() + k, m, m);
-          k += std::size_t(m * m);
-        }
-      b.u = Eigen::Map<const Eigen::VectorXd>(all.data() + k, m);
-      k += std::size_t(m);
-      b.r = Eigen::VectorXd::Zero(m);
-    }
+  for (unsigned g : gather_order(d, owner))
+    if (wanted[g])
+      {
+        ContactBlock      &b = blocks[g];
+        const Eigen::Index m = 2 * Eigen::Index(b.rows.size());
+        const bool         w = all[k++] != 0.;
+        if (w)
+          {
+            b.W = Eigen::Map<const Eigen::MatrixXd>(all.data() + k, m, m);
+            k += std::size_t(m * m);
+          }
+        b.u = Eigen::Map<const Eigen::VectorXd>(all.data() + k, m);
+        k += std::size_t(m);
+        b.r = Eigen::VectorXd::Zero(m);
+      }
 }
 
 /// IterationMatrix::kept_across_steps: a grain's kept K^ is refreshed when one Newton iteration
@@ -510,8 +527,11 @@ SolverReport MoreauJean::attempt(double h)
                          partition_.grain_part.size() != blocks_.size() || n_steps_ >= next_partition_step_;
       if (fresh)
         {
+          std::vector<std::uint32_t> fe_work; // the grains' DOFs: the FE work to balance between the parts
+          for (const DeformableGrain &g : scene_.deformable)
+            fe_work.push_back(g.distributed() ? 0u : g.n_dofs());
           partition_ = partition_contacts(contacts_, node_contacts_, scene_.v.size(), blocks_, solver_->subdomains(),
-                                          effects_.friction);
+                                          effects_.friction, fe_work, &partition_);
           next_partition_step_ = n_steps_ + solver_->repartition_interval();
         }
       else
@@ -522,6 +542,36 @@ SolverReport MoreauJean::attempt(double h)
     }
   else
     partition_.parts = 1;
+  // Under MPI with the contact solve split, the FE work of a grain is done by the process that
+  // sweeps its part: only the interface's grains then need their blocks on other processes
+  // (`wanted`), and each process warm-starts and builds the local compliances of the node
+  // contacts it sweeps only (`swept`, in list order: each grain's u sums its contacts in the
+  // same order at any process count). Otherwise every process has every block.
+  const bool                 split = parallel::size() > 1 && partition_.parts > 1 && G > 0;
+  std::vector<char>          wanted(G, 1);
+  std::vector<std::uint32_t> swept;
+  if (split)
+    {
+      const auto tm = Clock::now();
+      follow_parts();
+      fe_move_seconds_ += seconds_since(tm);
+      timings_.fe += seconds_since(tm);
+      wanted.assign(G, 0);
+      for (const std::vector<std::uint32_t> &part : partition_.boundary_grains)
+        for (const std::uint32_t g : part)
+          wanted[g] = 1;
+      for (unsigned q = 0; q < partition_.parts; ++q)
+        if (parallel::owner(q, partition_.parts) == parallel::rank())
+          for (const auto *list : {&partition_.node[q], &partition_.node_passive[q]})
+            swept.insert(swept.end(), list->begin(), list->end());
+      swept.insert(swept.end(), partition_.node_interface.begin(), partition_.node_interface.end());
+      std::sort(swept.begin(), swept.end());
+    }
+  else
+    {
+      swept.resize(node_contacts_.size());
+      std::iota(swept.begin(), swept.end(), 0u);
+    }
 
   SolverReport rep;
   newton_its_     = 0;
@@ -534,8 +584,8 @@ SolverReport MoreauJean::attempt(double h)
   std::vector<double> last_change(G, 0.);
   std::vector<char>   fresh(G, 0);   // refreshed at this iteration
   std::vector<char>   fresh_w(G, 0); // W condensed anew at this iteration (shared under MPI)
-  // Under MPI this process does the finite-element work of its own grains only (core/parallel.h).
-  const std::vector<unsigned> own = owned_grains(scene_.deformable);
+  // Under MPI this process does the finite-element work of its own grains only (fe_owner_).
+  const std::vector<unsigned> own = owned_grains(scene_.deformable, fe_owner_);
   auto exchange = [&](auto &&f) { // timed: the MPI share of the FE time
     const auto te = Clock::now();
     f();
@@ -566,7 +616,7 @@ SolverReport MoreauJean::attempt(double h)
         }
       else if (it == 0 || newton_.matrix == IterationMatrix::every_iteration)
         factorised += std::count_if(own.begin(), own.end(), counted);
-      for_owned_grains(own, scene_.deformable, [&](unsigned g) {
+      for_owned_grains(own, scene_.deformable, fe_owner_, [&](unsigned g) {
           DeformableGrain &grain = scene_.deformable[g];
           fresh_w[g]             = 0;
           if (kept)
@@ -601,9 +651,10 @@ SolverReport MoreauJean::attempt(double h)
               blocks_[g].update_free(v_free[g]);
             }
         });
-      exchange([&] { share_blocks(blocks_, fresh_w, own, scene_.deformable); });
-      for (NodeContact &c : node_contacts_)
+      exchange([&] { share_blocks(blocks_, fresh_w, own, scene_.deformable, fe_owner_, wanted); });
+      for (const std::uint32_t k : swept)
         {
+          NodeContact        &c = node_contacts_[k];
           const ContactBlock &A = blocks_[c.ga];
           const unsigned      i = 2 * c.row_a;
           c.w_nn = A.W(i, i), c.w_nt = A.W(i, i + 1), c.w_tt = A.W(i + 1, i + 1);
@@ -635,11 +686,13 @@ SolverReport MoreauJean::attempt(double h)
           scene_.v[c.b] += c.gn_b * c.rn + c.gt_b * c.rt;
         }
       for (const NodeContact &c : node_contacts_)
+        if (c.target == NodeContact::Target::rigid)
+          scene_.v[c.b] += c.gn_b * c.rn + c.gt_b * c.rt;
+      for (const std::uint32_t k : swept)
         {
+          const NodeContact &c = node_contacts_[k];
           blocks_[c.ga].apply(c.row_a, c.rn, c.rt);
-          if (c.target == NodeContact::Target::rigid)
-            scene_.v[c.b] += c.gn_b * c.rn + c.gt_b * c.rt;
-          else
+          if (c.target == NodeContact::Target::segment)
             blocks_[c.b].apply(c.row_b, c.rn, c.rt);
         }
 
@@ -654,7 +707,7 @@ SolverReport MoreauJean::attempt(double h)
           double residual = 0.;
           std::vector<Eigen::VectorXd> v_fe(v_k); // the sizes; this process fills its own grains
           std::vector<double>          r(G, 0.);
-          for_owned_grains(own, scene_.deformable, [&](unsigned g) {
+          for_owned_grains(own, scene_.deformable, fe_owner_, [&](unsigned g) {
             v_fe[g] = blocks_[g].velocity(v_free[g]);
             r[g]    = h * theta * (v_fe[g] - v_k[g]).cwiseAbs().maxCoeff() / (2. * scene_.deformable[g].radius());
           });
@@ -681,7 +734,7 @@ SolverReport MoreauJean::attempt(double h)
             {
               newton_history_.push_back(residual);
               v_k.swap(v_fe);
-              exchange([&] { share_vectors(v_k, own, scene_.deformable); });
+              exchange([&] { share_vectors(v_k, own, scene_.deformable, fe_owner_); });
               converged = true;
               break;
             }
@@ -697,7 +750,7 @@ SolverReport MoreauJean::attempt(double h)
       if (G == 0)
         break;
 
-      for_owned_grains(own, scene_.deformable, [&](unsigned g) {
+      for_owned_grains(own, scene_.deformable, fe_owner_, [&](unsigned g) {
         const Eigen::VectorXd v_new = blocks_[g].velocity(v_free[g]);
         last_change[g] = h * theta * (v_new - v_k[g]).cwiseAbs().maxCoeff() / (2. * scene_.deformable[g].radius());
         v_k[g]         = v_new;
@@ -722,7 +775,7 @@ SolverReport MoreauJean::attempt(double h)
       if (change <= newton_.tolerance)
         {
           converged = true;
-          exchange([&] { share_vectors(v_k, own, scene_.deformable); });
+          exchange([&] { share_vectors(v_k, own, scene_.deformable, fe_owner_); });
           break;
         }
     }
@@ -844,6 +897,59 @@ void MoreauJean::reset_mass_boosts()
       }
 }
 
+void MoreauJean::follow_parts()
+{
+  const unsigned        G = scene_.deformable.size(), K = partition_.parts;
+  std::vector<unsigned> to(fe_owner_), moving;
+  for (unsigned g = 0; g < G; ++g)
+    if (!scene_.deformable[g].distributed())
+      {
+        to[g] = parallel::owner(partition_.grain_part[g], K);
+        if (to[g] != fe_owner_[g])
+          moving.push_back(g);
+      }
+  if (moving.empty()) // the same on every process: the partition is
+    return;
+  fe_moves_ += moving.size();
+  if (newton_.matrix == IterationMatrix::kept_across_steps)
+    {
+      // [h, theta, u if h > 0] of each moving grain from its old process, in gather order.
+      std::stable_sort(moving.begin(), moving.end(), [&](unsigned a, unsigned b) { return fe_owner_[a] < fe_owner_[b]; });
+      std::vector<double> mine;
+      for (const unsigned g : moving)
+        if (fe_owner_[g] == parallel::rank())
+          {
+            const DeformableGrain::KeptMatrix k = scene_.deformable[g].kept_matrix();
+            mine.push_back(k.h), mine.push_back(k.theta);
+            if (k.h > 0.)
+              mine.insert(mine.end(), k.u.data(), k.u.data() + k.u.size());
+          }
+      const std::vector<double> all = parallel::all_gather(mine);
+      std::size_t               i   = 0;
+      std::vector<std::pair<unsigned, DeformableGrain::KeptMatrix>> arriving;
+      for (const unsigned g : moving)
+        {
+          DeformableGrain::KeptMatrix k;
+          k.h = all[i], k.theta = all[i + 1];
+          i += 2;
+          if (k.h > 0.)
+            {
+              const unsigned n = scene_.deformable[g].n_dofs();
+              k.u              = Eigen::Map<const Eigen::VectorXd>(all.data() + i, n);
+              i += n;
+            }
+          if (to[g] == parallel::rank())
+            arriving.emplace_back(g, std::move(k));
+        }
+      // The factorisations on the threads; at the same u and mass as on the old process, they
+      // cannot fail where the old one did not (a failure is a bug: for_each_grain rethrows it).
+      for_each_grain(unsigned(arriving.size()), [&](unsigned a) {
+        scene_.deformable[arriving[a].first].restore_kept_matrix(arriving[a].second);
+      });
+    }
+  fe_owner_.swap(to);
+}
+
 std::vector<DeformableGrain::KeptMatrix> MoreauJean::kept_matrices() const
 {
   const unsigned                           G = scene_.deformable.size();
@@ -854,7 +960,7 @@ std::vector<DeformableGrain::KeptMatrix> MoreauJean::kept_matrices() const
     return k;
   // Each grain's from its owner, the only process that factorises it: [h, theta, u if h > 0].
   std::vector<double> mine;
-  for (unsigned g : exchanged(owned_grains(scene_.deformable), scene_.deformable))
+  for (unsigned g : exchanged(owned_grains(scene_.deformable, fe_owner_), scene_.deformable))
     {
       mine.push_back(k[g].h), mine.push_back(k[g].theta);
       if (k[g].h > 0.)
@@ -862,8 +968,7 @@ std::vector<DeformableGrain::KeptMatrix> MoreauJean::kept_matrices() const
     }
   const std::vector<double> all = parallel::all_gather(mine);
   std::size_t               i   = 0;
-  for (unsigned g = 0; g < G; ++g)
-    if (!scene_.deformable[g].distributed()) // every process has those as they are
+  for (unsigned g : gather_order(scene_.deformable, fe_owner_)) // the distributed: every process has them as they are
     {
       k[g].h     = all[i++];
       k[g].theta = all[i++];
@@ -984,5 +1089,11 @@ void MoreauJean::load_state(BinaryIn &in)
       throw InputError(in.source() + ": corrupt contact partition");
   if (!parts_ok)
     throw InputError(in.source() + ": corrupt contact partition");
+  // Every grain's kept matrix was rebuilt on every process above: any FE owners will do; those
+  // of the partition's parts when the contact solve is split (follow_parts).
+  for (unsigned g = 0; g < scene_.deformable.size(); ++g)
+    fe_owner_[g] = parallel::size() > 1 && partition_.parts > 1 && partition_.grain_part.size() == fe_owner_.size()
+                     ? parallel::owner(partition_.grain_part[g], partition_.parts)
+                     : parallel::owner(g, scene_.deformable.size());
 }
 } // namespace softgrains

@@ -558,8 +558,8 @@ void finish_subdomains(const ContactPartition &P, std::vector<Contact> &contacts
             }
         }
     }
-  for (ContactBlock &B : blocks)
-    B.r.setZero();
+  for (ContactBlock &B : blocks) // sized anew: a grain whose block this process never had (MoreauJean's `wanted`)
+    B.r = Eigen::VectorXd::Zero(2 * Eigen::Index(B.rows.size()));
   for (const NodeContact &c : nodes)
     {
       ContactBlock &A = blocks[c.ga];

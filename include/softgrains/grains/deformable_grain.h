@@ -143,7 +143,8 @@ public:
     Eigen::VectorXd u;
   };
   KeptMatrix kept_matrix() const;
-  /// Reassembles and refactorises the kept matrix of a checkpoint (bit for bit the same).
+  /// Reassembles and refactorises the kept matrix of a checkpoint or of the grain's previous
+  /// process (bit for bit the same); the step under way keeps its h and theta.
   void       restore_kept_matrix(const KeptMatrix &k);
   /// Turns the kept matrix with the grain. The iteration matrix of a configuration turned
   /// rigidly by Q is Q~ K^ Q~^T (Q~: Q on every node; M does not change), so the kept

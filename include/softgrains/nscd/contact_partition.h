@@ -63,10 +63,14 @@ constexpr std::size_t kMinContactsPerPart = 32;
 
 /// The partition of the contact lists into `parts` parts (parts = 1 when parts < 2 or the
 /// problem is small). `n_bodies`: the number of rigid bodies (velocities); blocks: the grains'
-/// condensed blocks (their rows weigh the node contacts' work).
+/// condensed blocks (their rows weigh the node contacts' work). `grain_fe_work` (one per grain,
+/// or empty): the grains' FE work (their DOFs), balanced between the parts as a second METIS
+/// constraint. `previous`: the last partition, whose part labels the new one keeps where it can
+/// (the same cut, relabelled: fewer grains change process).
 ContactPartition partition_contacts(const std::vector<Contact> &contacts, const std::vector<NodeContact> &node_contacts,
                                     std::size_t n_bodies, const std::vector<ContactBlock> &blocks, unsigned parts,
-                                    bool friction);
+                                    bool friction, const std::vector<std::uint32_t> &grain_fe_work = {},
+                                    const ContactPartition *previous = nullptr);
 
 /// The lists of `contacts` and `node_contacts` under the parts of the bodies and grains that P
 /// holds (P.body_part, P.grain_part, from partition_contacts at an earlier step): a step's

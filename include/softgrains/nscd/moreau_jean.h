@@ -187,6 +187,12 @@ public:
     return partitioned_steps_ ? interface_sum_ / double(partitioned_steps_) : 0.;
   }
   unsigned long               partitioned_steps() const { return partitioned_steps_; }
+  /// Under MPI with the contact solve split: grains whose FE work moved to another process
+  /// with their part (follow_parts), summed over the run. Not checkpointed.
+  unsigned long               fe_moves() const { return fe_moves_; }
+  /// This process's wall time moving them (the kept matrices' gather and refactorisations;
+  /// inside StepTimings::fe). Not checkpointed.
+  double                      fe_move_seconds() const { return fe_move_seconds_; }
 
   /// Checkpoint: the scene's state (bodies, deformable grains' u and v), the clock, the step
   /// subdivision, the counters and timings, and the last step's impulses (the next step's warm
@@ -203,6 +209,10 @@ private:
   void       build_relations(double h);
   void       build_node_relations(double h, const std::vector<Eigen::VectorXd> &v_n);
   void       warm_start();
+  /// Under MPI with the contact solve split (partition_ cut): each grain's FE work to the
+  /// process that sweeps its part; a grain that changes process takes its kept matrix along
+  /// (rebuilt exactly there). A collective call.
+  void       follow_parts();
   /// Node-to-segment frames (n, t, xi) at the positions u + fraction h v of the grains (before
   /// the relations are built).
   void       update_segment_frames(const std::vector<Eigen::VectorXd> &v, double h, double fraction);
@@ -237,6 +247,11 @@ private:
   unsigned long        next_partition_step_ = 0; ///< the step at which the bodies' parts are computed anew
   double               nlgs_exchange_seconds_ = 0., partition_seconds_ = 0., interface_sum_ = 0.;
   unsigned long        partitioned_steps_     = 0;
+  /// Each grain's process for the FE work (core/parallel.h's contiguous blocks until the first
+  /// split contact solve, then the process of its part: follow_parts).
+  std::vector<unsigned> fe_owner_;
+  unsigned long        fe_moves_ = 0;
+  double               fe_move_seconds_ = 0.;
   StepTimings          timings_;
   DetectionDiagnostics detection_diag_;
 };
