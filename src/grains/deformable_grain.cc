@@ -218,22 +218,31 @@ Eigen::VectorXd DeformableGrain::mass_times(const Eigen::VectorXd &x) const
   return y;
 }
 
-void DeformableGrain::begin_step(double h, double theta, const Vec2 &gravity)
+void DeformableGrain::start_step(double h, double theta)
 {
   h_     = h;
   theta_ = theta;
   u_n_   = u;
   v_n_   = v;
-  Eigen::VectorXd g(n_dofs());
-  for (unsigned a = 0; a < mesh_->n_nodes(); ++a)
-    g.segment<2>(2 * a) = gravity;
-  f_ext_ = mass_times(g); // consistent body force: int rho N_a g dV = sum_b M_ab g
+}
+
+void DeformableGrain::step_forces(const Vec2 &gravity)
+{
+  if (gravity.isZero(0.))
+    f_ext_ = Eigen::VectorXd::Zero(n_dofs()); // M 0, exactly
+  else
+    {
+      Eigen::VectorXd g(n_dofs());
+      for (unsigned a = 0; a < mesh_->n_nodes(); ++a)
+        g.segment<2>(2 * a) = gravity;
+      f_ext_ = mass_times(g); // consistent body force: int rho N_a g dV = sum_b M_ab g
+    }
   rhs_n_ = mass_times(v_n_);
-  if (theta < 1.)
+  if (theta_ < 1.)
     {
       Eigen::VectorXd f;
       evaluate(u_n_, &f, nullptr, nullptr);
-      rhs_n_ += h * (1. - theta) * (f_ext_ - f);
+      rhs_n_ += h_ * (1. - theta_) * (f_ext_ - f);
     }
 }
 

@@ -457,7 +457,7 @@ SolverReport MoreauJean::attempt(double h)
   for_each_grain(G, [&](unsigned g) {
     DeformableGrain &grain = scene_.deformable[g];
     v_n[g] = v_k[g] = grain.v;
-    grain.begin_step(h, theta, effects_.gravity ? scene_.gravity : Vec2::Zero());
+    grain.start_step(h, theta); // the forces by the grain's FE owner, below
   });
 
   const auto t1 = Clock::now();
@@ -599,6 +599,13 @@ SolverReport MoreauJean::attempt(double h)
     unsigned long &local, &total;
     ~AddOnExit() { total += parallel::sum(local); }
   } add_factorisations{factorised, total_factorisations_};
+  {
+    const auto tf      = Clock::now();
+    const Vec2 gravity = effects_.gravity ? scene_.gravity : Vec2::Zero();
+    // No collective: nothing here can fail but memory (a process that throws stops the job).
+    for_each_grain(unsigned(own.size()), [&](unsigned k) { scene_.deformable[own[k]].step_forces(gravity); });
+    timings_.fe += seconds_since(tf);
+  }
   if (kept)
     for (unsigned g : own)
       stale[g] = !scene_.deformable[g].has_iteration_matrix(h);
@@ -1039,8 +1046,12 @@ void MoreauJean::load_state(BinaryIn &in)
         scene_.deformable[g].set_mass_scale(s * boost_[g]);
       }
   }
-  for (DeformableGrain &g : scene_.deformable)
+  // The kept matrices are rebuilt at the end, by their grains' owners only (fe_owner_ depends on
+  // the checkpoint's contact parts, read last).
+  std::vector<DeformableGrain::KeptMatrix> kept(scene_.deformable.size());
+  for (unsigned i = 0; i < scene_.deformable.size(); ++i)
     {
+      DeformableGrain &g = scene_.deformable[i];
       // u is measured from the reference configuration: it must be the one the checkpoint's
       // run was built with (the same sample, the same preparation).
       if (in.get<Vec2>() != g.reference(0))
@@ -1049,11 +1060,10 @@ void MoreauJean::load_state(BinaryIn &in)
       in.get(g.u), in.get(g.v);
       if (g.u.size() != g.n_dofs() || g.v.size() != g.n_dofs())
         throw InputError(in.source() + ": a grain's DOF count differs from the case's mesh");
-      DeformableGrain::KeptMatrix k;
+      DeformableGrain::KeptMatrix &k = kept[i];
       in.get(k.h), in.get(k.theta), in.get(k.u);
       if (k.h > 0. && k.u.size() != g.n_dofs())
         throw InputError(in.source() + ": corrupt kept iteration matrix");
-      g.restore_kept_matrix(k);
     }
   if (scene_.q.size() != n_bodies || scene_.v.size() != n_bodies)
     throw InputError(in.source() + ": corrupt body state");
@@ -1089,11 +1099,34 @@ void MoreauJean::load_state(BinaryIn &in)
       throw InputError(in.source() + ": corrupt contact partition");
   if (!parts_ok)
     throw InputError(in.source() + ": corrupt contact partition");
-  // Every grain's kept matrix was rebuilt on every process above: any FE owners will do; those
-  // of the partition's parts when the contact solve is split (follow_parts).
-  for (unsigned g = 0; g < scene_.deformable.size(); ++g)
-    fe_owner_[g] = parallel::size() > 1 && partition_.parts > 1 && partition_.grain_part.size() == fe_owner_.size()
+  // The FE owners: those of the partition's parts when the contact solve is split (follow_parts),
+  // contiguous blocks otherwise; each rebuilds its grains' kept matrices (the same numbers as
+  // when they were kept), the distributed grains' on every process together, in index order.
+  const unsigned G = scene_.deformable.size();
+  for (unsigned g = 0; g < G; ++g)
+    fe_owner_[g] = parallel::size() > 1 && partition_.parts > 1 && partition_.grain_part.size() == G
                      ? parallel::owner(partition_.grain_part[g], partition_.parts)
-                     : parallel::owner(g, scene_.deformable.size());
+                     : parallel::owner(g, G);
+  std::vector<unsigned> own;
+  for (unsigned g = 0; g < G; ++g)
+    if (scene_.deformable[g].distributed())
+      scene_.deformable[g].restore_kept_matrix(kept[g]);
+    else if (fe_owner_[g] == parallel::rank())
+      own.push_back(g);
+    else
+      scene_.deformable[g].drop_iteration_matrix(); // another's: follow_parts brings it if it moves here
+  // A failure (a checkpoint that does not fit the case) stops every process alike.
+  std::string failed;
+  try
+    {
+      for_each_grain(unsigned(own.size()), [&](unsigned k) { scene_.deformable[own[k]].restore_kept_matrix(kept[own[k]]); });
+    }
+  catch (const std::exception &e)
+    {
+      failed = e.what();
+    }
+  if (parallel::max(failed.empty() ? 0. : 1.) > 0.)
+    throw InputError(in.source() + ": a kept iteration matrix could not be rebuilt" +
+                     (failed.empty() ? std::string(" (on another process)") : ": " + failed));
 }
 } // namespace softgrains

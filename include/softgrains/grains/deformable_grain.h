@@ -114,8 +114,18 @@ public:
   Eigen::VectorXd mass_times(const Eigen::VectorXd &x) const;
 
   // Moreau–Jean with Newton (DESIGN.md "Time stepping"); called by the time stepper.
-  /// Stores u_n, v_n and the theta-weighted explicit force part of the step.
-  void begin_step(double h, double theta, const Vec2 &gravity);
+  /// Stores u_n, v_n and the theta-weighted explicit force part of the step: start_step, then
+  /// step_forces.
+  void begin_step(double h, double theta, const Vec2 &gravity)
+  {
+    start_step(h, theta);
+    step_forces(gravity);
+  }
+  /// The step's start (u_n, v_n, h, theta): all end_step needs (under MPI every process's grains).
+  void start_step(double h, double theta);
+  /// The step's body force and the explicit part of its right-hand side, M v_n + h (1 - theta)
+  /// F_n (the free velocities' input: under MPI the grain's FE owner only).
+  void step_forces(const Vec2 &gravity);
   /// At velocity iterate vk: assembles R (without contact) and K^ = M + h^2 theta^2 K_t,
   /// factorises K^ and returns v_free = vk - K^-1 R. Throws NumericalError if an element is
   /// inverted at u(vk).

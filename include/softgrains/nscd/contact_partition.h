@@ -50,6 +50,8 @@ struct ContactPartition
   /// moves a rigid body (mixed scenes: the node contacts index the bodies directly; the parts
   /// are then swept one after the other, not on threads).
   std::vector<std::uint32_t> velocity_slot;
+  /// Whether threads may sweep different parts side by side: false when a node contact moves a
+  /// rigid body (velocity_slot is then the identity and the parts share the global velocities).
   bool                       threads_ok = false;
 
   /// Contacts on the interface over all contacts (0 when not partitioned).
