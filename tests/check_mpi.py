@@ -55,8 +55,8 @@ def run(case, out, np=1, extra=(), timeout=600):
     return subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
 
 
-def rows(folder):
-    with open(os.path.join(folder, "compaction.csv")) as f:
+def rows(folder, name="compaction.csv"):
+    with open(os.path.join(folder, name)) as f:
         return [{k: v for k, v in r.items() if "wall_time" not in k} for r in csv.DictReader(f)]
 
 
@@ -142,11 +142,6 @@ if ok(run(rigid, ref_r4, 1, rigid_sub_set), "serial rigid, 400 grains, subdomain
 
 # The other drivers at np = 2: dynamics (the hopper: gravity, segment walls) and biaxial (a small
 # sample, 2 % axial strain) write the serial run's timeseries.csv / biaxial.csv field for field.
-def table(folder, name):
-    with open(os.path.join(folder, name)) as f:
-        return [{k: v for k, v in r.items() if "wall_time" not in k} for r in csv.DictReader(f)]
-
-
 hopper = os.path.join(src, "cases", "hopper_discharge.prm")
 biaxial = os.path.join(src, "cases", "biaxial_small.prm")
 for name, case, extra, csv_name in (
@@ -155,7 +150,7 @@ for name, case, extra, csv_name in (
                               "--set", "Output/Plots=false", "--set", "Output/Progress interval=0"], "biaxial.csv")):
     ref, out = os.path.join(work, name + "_serial"), os.path.join(work, name + "_np2")
     if ok(run(case, ref, 1, extra), "serial " + name) and ok(run(case, out, 2, extra), name + " np 2"):
-        a, b = table(ref, csv_name), table(out, csv_name)
+        a, b = rows(ref, csv_name), rows(out, csv_name)
         if not a or a != b:
             fail.append("%s np 2: %s differs from the serial run's (%d rows, serial %d)" % (name, csv_name, len(b), len(a)))
         else:

@@ -1,4 +1,5 @@
 #include <softgrains/nscd/contact_partition.h>
+#include <softgrains/core/parallel.h>
 
 #include <metis.h>
 
@@ -10,6 +11,8 @@
 
 namespace softgrains
 {
+unsigned part_process(unsigned q, unsigned K) { return parallel::owner(q, K); }
+
 double ContactPartition::interface_fraction() const
 {
   if (parts < 2)
@@ -152,15 +155,16 @@ ContactPartition partition_contacts(const std::vector<Contact> &contacts, const 
   const bool fe = !grain_fe_work.empty();
   if (fe && grain_fe_work.size() != blocks.size())
     throw std::logic_error("partition_contacts: one FE weight per grain expected");
-  const idx_t        ncon = fe ? 2 : 1;
-  std::vector<idx_t> weights(vwgt);
+  const auto fe_weight = [&](std::size_t g) { return idx_t(std::max<std::uint32_t>(1, grain_fe_work[g])); };
+  idx_t              ncon = fe ? 2 : 1;
+  std::vector<idx_t> weights; // [NLGS, FE] per vertex
   if (fe)
     {
       weights.assign(2 * n_vertices, 0);
       for (std::size_t v = 0; v < n_vertices; ++v)
         weights[2 * v] = vwgt[v];
       for (std::size_t g = 0; g < blocks.size(); ++g)
-        weights[2 * (n_bodies + g) + 1] = idx_t(std::max<std::uint32_t>(1, grain_fe_work[g]));
+        weights[2 * (n_bodies + g) + 1] = fe_weight(g);
     }
   std::vector<idx_t> part(n_vertices, 0);
   if (!adjncy.empty())
@@ -168,14 +172,14 @@ ContactPartition partition_contacts(const std::vector<Contact> &contacts, const 
       idx_t options[METIS_NOPTIONS];
       METIS_SetDefaultOptions(options);
       options[METIS_OPTION_NUMBERING] = 0;
-      idx_t nv = idx_t(n_vertices), ncon_ = ncon, np = idx_t(parts), cut = 0;
+      idx_t nv = idx_t(n_vertices), np = idx_t(parts), cut = 0;
+      idx_t *vw = fe ? weights.data() : vwgt.data();
       // Recursive bisection for a few parts, k-way beyond (METIS manual 5.1, Sec. 5.5).
-      const int status = parts <= 8 ? METIS_PartGraphRecursive(&nv, &ncon_, xadj.data(), adjncy.data(), weights.data(),
+      const int status = parts <= 8 ? METIS_PartGraphRecursive(&nv, &ncon, xadj.data(), adjncy.data(), vw,
                                                                nullptr, adjwgt.data(), &np, nullptr, nullptr, options,
                                                                &cut, part.data())
-                                    : METIS_PartGraphKway(&nv, &ncon_, xadj.data(), adjncy.data(), weights.data(),
-                                                          nullptr, adjwgt.data(), &np, nullptr, nullptr, options, &cut,
-                                                          part.data());
+                                    : METIS_PartGraphKway(&nv, &ncon, xadj.data(), adjncy.data(), vw, nullptr,
+                                                          adjwgt.data(), &np, nullptr, nullptr, options, &cut, part.data());
       if (status != METIS_OK)
         throw std::runtime_error("METIS could not partition the contact graph (" + std::to_string(n_vertices) +
                                  " bodies, " + std::to_string(n_contacts) + " contacts), status " +
@@ -190,7 +194,7 @@ ContactPartition partition_contacts(const std::vector<Contact> &contacts, const 
       std::copy(previous->body_part.begin(), previous->body_part.end(), before.begin());
       std::copy(previous->grain_part.begin(), previous->grain_part.end(), before.begin() + n_bodies);
       for (std::size_t g = 0; g < blocks.size(); ++g)
-        weight[n_bodies + g] = fe ? weights[2 * (n_bodies + g) + 1] : 1;
+        weight[n_bodies + g] = fe ? fe_weight(g) : 1;
       keep_labels(part, before, weight, parts);
     }
   out.parts = parts;

@@ -91,8 +91,7 @@ MoreauJean::MoreauJean(Scene &scene, const TimeSettings &time, std::shared_ptr<c
     throw std::logic_error("MoreauJean: no contact solver");
   blocks_.resize(scene.deformable.size());
   boost_.assign(scene.deformable.size(), 1.);
-  for (unsigned g = 0; g < scene.deformable.size(); ++g)
-    fe_owner_.push_back(parallel::owner(g, scene.deformable.size()));
+  fe_owner_ = fe_owners(); // contiguous blocks: no partition yet
   for (DeformableGrain &g : scene.deformable)
     g.set_max_shift(newton_.max_shift);
 }
@@ -156,6 +155,28 @@ std::vector<unsigned> exchanged(const std::vector<unsigned> &own, const std::vec
     if (!d[g].distributed())
       out.push_back(g);
   return out;
+}
+
+/// A kept matrix for an all-gather: [h, theta, u if h > 0] ...
+void pack_kept(const DeformableGrain::KeptMatrix &k, std::vector<double> &out)
+{
+  out.push_back(k.h), out.push_back(k.theta);
+  if (k.h > 0.)
+    out.insert(out.end(), k.u.data(), k.u.data() + k.u.size());
+}
+
+/// ... and back, from all[i] on (i moves past it); n: the grain's DOFs.
+DeformableGrain::KeptMatrix unpack_kept(const std::vector<double> &all, std::size_t &i, unsigned n)
+{
+  DeformableGrain::KeptMatrix k;
+  k.h = all[i], k.theta = all[i + 1];
+  i += 2;
+  if (k.h > 0.)
+    {
+      k.u = Eigen::Map<const Eigen::VectorXd>(all.data() + i, n);
+      i += n;
+    }
+  return k;
 }
 
 /// f(g) for the grains of `own` (for_each_grain). Under MPI every process stops with the
@@ -547,7 +568,7 @@ SolverReport MoreauJean::attempt(double h)
   // (`wanted`), and each process warm-starts and builds the local compliances of the node
   // contacts it sweeps only (`swept`, in list order: each grain's u sums its contacts in the
   // same order at any process count). Otherwise every process has every block.
-  const bool                 split = parallel::size() > 1 && partition_.parts > 1 && G > 0;
+  const bool                 split = fe_follows_parts();
   std::vector<char>          wanted(G, 1);
   std::vector<std::uint32_t> swept;
   if (split)
@@ -561,7 +582,7 @@ SolverReport MoreauJean::attempt(double h)
         for (const std::uint32_t g : part)
           wanted[g] = 1;
       for (unsigned q = 0; q < partition_.parts; ++q)
-        if (parallel::owner(q, partition_.parts) == parallel::rank())
+        if (part_process(q, partition_.parts) == parallel::rank())
           for (const auto *list : {&partition_.node[q], &partition_.node_passive[q]})
             swept.insert(swept.end(), list->begin(), list->end());
       swept.insert(swept.end(), partition_.node_interface.begin(), partition_.node_interface.end());
@@ -904,17 +925,27 @@ void MoreauJean::reset_mass_boosts()
       }
 }
 
+bool MoreauJean::fe_follows_parts() const
+{
+  return parallel::size() > 1 && partition_.parts > 1 && partition_.grain_part.size() == scene_.deformable.size() &&
+         !scene_.deformable.empty();
+}
+
+std::vector<unsigned> MoreauJean::fe_owners() const
+{
+  const unsigned        G = scene_.deformable.size();
+  std::vector<unsigned> owner(G);
+  for (unsigned g = 0; g < G; ++g)
+    owner[g] = fe_follows_parts() ? part_process(partition_.grain_part[g], partition_.parts) : parallel::owner(g, G);
+  return owner;
+}
+
 void MoreauJean::follow_parts()
 {
-  const unsigned        G = scene_.deformable.size(), K = partition_.parts;
-  std::vector<unsigned> to(fe_owner_), moving;
-  for (unsigned g = 0; g < G; ++g)
-    if (!scene_.deformable[g].distributed())
-      {
-        to[g] = parallel::owner(partition_.grain_part[g], K);
-        if (to[g] != fe_owner_[g])
-          moving.push_back(g);
-      }
+  std::vector<unsigned> to = fe_owners(), moving;
+  for (unsigned g = 0; g < to.size(); ++g)
+    if (!scene_.deformable[g].distributed() && to[g] != fe_owner_[g])
+      moving.push_back(g);
   if (moving.empty()) // the same on every process: the partition is
     return;
   fe_moves_ += moving.size();
@@ -925,26 +956,13 @@ void MoreauJean::follow_parts()
       std::vector<double> mine;
       for (const unsigned g : moving)
         if (fe_owner_[g] == parallel::rank())
-          {
-            const DeformableGrain::KeptMatrix k = scene_.deformable[g].kept_matrix();
-            mine.push_back(k.h), mine.push_back(k.theta);
-            if (k.h > 0.)
-              mine.insert(mine.end(), k.u.data(), k.u.data() + k.u.size());
-          }
+          pack_kept(scene_.deformable[g].kept_matrix(), mine);
       const std::vector<double> all = parallel::all_gather(mine);
       std::size_t               i   = 0;
       std::vector<std::pair<unsigned, DeformableGrain::KeptMatrix>> arriving;
       for (const unsigned g : moving)
         {
-          DeformableGrain::KeptMatrix k;
-          k.h = all[i], k.theta = all[i + 1];
-          i += 2;
-          if (k.h > 0.)
-            {
-              const unsigned n = scene_.deformable[g].n_dofs();
-              k.u              = Eigen::Map<const Eigen::VectorXd>(all.data() + i, n);
-              i += n;
-            }
+          DeformableGrain::KeptMatrix k = unpack_kept(all, i, scene_.deformable[g].n_dofs());
           if (to[g] == parallel::rank())
             arriving.emplace_back(g, std::move(k));
         }
@@ -965,28 +983,14 @@ std::vector<DeformableGrain::KeptMatrix> MoreauJean::kept_matrices() const
     k[g] = scene_.deformable[g].kept_matrix();
   if (parallel::size() == 1)
     return k;
-  // Each grain's from its owner, the only process that factorises it: [h, theta, u if h > 0].
+  // Each grain's from its owner, the only process that factorises it.
   std::vector<double> mine;
   for (unsigned g : exchanged(owned_grains(scene_.deformable, fe_owner_), scene_.deformable))
-    {
-      mine.push_back(k[g].h), mine.push_back(k[g].theta);
-      if (k[g].h > 0.)
-        mine.insert(mine.end(), k[g].u.data(), k[g].u.data() + k[g].u.size());
-    }
+    pack_kept(k[g], mine);
   const std::vector<double> all = parallel::all_gather(mine);
   std::size_t               i   = 0;
   for (unsigned g : gather_order(scene_.deformable, fe_owner_)) // the distributed: every process has them as they are
-    {
-      k[g].h     = all[i++];
-      k[g].theta = all[i++];
-      k[g].u.resize(0);
-      if (k[g].h > 0.)
-        {
-          const unsigned n = scene_.deformable[g].n_dofs();
-          k[g].u           = Eigen::Map<const Eigen::VectorXd>(all.data() + i, n);
-          i += n;
-        }
-    }
+    k[g] = unpack_kept(all, i, scene_.deformable[g].n_dofs());
   return k;
 }
 
@@ -1103,10 +1107,7 @@ void MoreauJean::load_state(BinaryIn &in)
   // contiguous blocks otherwise; each rebuilds its grains' kept matrices (the same numbers as
   // when they were kept), the distributed grains' on every process together, in index order.
   const unsigned G = scene_.deformable.size();
-  for (unsigned g = 0; g < G; ++g)
-    fe_owner_[g] = parallel::size() > 1 && partition_.parts > 1 && partition_.grain_part.size() == G
-                     ? parallel::owner(partition_.grain_part[g], partition_.parts)
-                     : parallel::owner(g, G);
+  fe_owner_        = fe_owners();
   std::vector<unsigned> own;
   for (unsigned g = 0; g < G; ++g)
     if (scene_.deformable[g].distributed())

@@ -315,7 +315,7 @@ void sweep_list(std::vector<NodeContact> &contacts, const std::vector<std::uint3
     update_node<Friction, Relax>(contacts, i, v, blocks, s, mutual_pairs, omega);
 }
 /// Whether this process sweeps part q of K: contiguous blocks of parts in rank order.
-inline bool owns_part(unsigned q, unsigned K) { return parallel::owner(q, K) == parallel::rank(); }
+inline bool owns_part(unsigned q, unsigned K) { return part_process(q, K) == parallel::rank(); }
 
 /// A solve's working copy in the subdomain ordering: this process's parts' rigid contacts
 /// stored part by part in sweep order (each part's interior contacts, then its contacts with

@@ -58,6 +58,10 @@ struct ContactPartition
   double interface_fraction() const;
 };
 
+/// The process that sweeps part q of K (and, under MPI, does the FE work of its grains):
+/// contiguous blocks of parts in rank order (core/parallel.h's owner()).
+unsigned part_process(unsigned q, unsigned K);
+
 /// Below this many contacts per part the problem is not cut (parts = 1: swept whole on every
 /// process): a sweep's exchange would cost more than the split saves. The rule depends on the
 /// problem only, so the result stays the same at any process count.

@@ -213,6 +213,11 @@ private:
   /// process that sweeps its part; a grain that changes process takes its kept matrix along
   /// (rebuilt exactly there). A collective call.
   void       follow_parts();
+  /// Whether the FE owners follow the parts: under MPI, with this step's contacts cut.
+  bool       fe_follows_parts() const;
+  /// Each grain's FE owner: its part's process (part_process) when fe_follows_parts(), else
+  /// core/parallel.h's contiguous blocks.
+  std::vector<unsigned> fe_owners() const;
   /// Node-to-segment frames (n, t, xi) at the positions u + fraction h v of the grains (before
   /// the relations are built).
   void       update_segment_frames(const std::vector<Eigen::VectorXd> &v, double h, double fraction);
