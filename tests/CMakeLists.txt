@@ -27,6 +27,7 @@ set(SOFTGRAINS_TESTS
   biaxial
   peak_strength
   compaction_cycles
+  dem_contact
 )
 foreach(t ${SOFTGRAINS_TESTS})
   add_executable(test_${t} test_${t}.cc)

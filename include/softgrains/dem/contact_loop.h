@@ -1,0 +1,100 @@
+#pragma once
+// The pair loop of a contact law, compiled per law: the contact kinematics of two spheres (of
+// plain spheres or clumps), the law's force, and its application to both bodies. Included by the
+// translation units that define laws only.
+#include <softgrains/dem/contact_law.h>
+#include <softgrains/dem/domain.h>
+#include <softgrains/dem/neighbour_list.h>
+#include <softgrains/dem/particles.h>
+
+#include <cmath>
+
+namespace softgrains
+{
+/// Rotates a tangential spring into the plane normal to n, keeping its length (the pair's frame
+/// turns with the pair; Luding 2008, Sec. 2.2: the spring must stay tangential).
+inline void rotate_into_tangent_plane(Vec3 &xi, const Vec3 &n)
+{
+  const double len2 = xi.squaredNorm();
+  if (len2 == 0.)
+    return;
+  xi -= xi.dot(n) * n;
+  const double now2 = xi.squaredNorm();
+  if (now2 > 0.)
+    xi *= std::sqrt(len2 / now2);
+}
+
+/// Law provides `ContactForce force_inline(unsigned pair, const ContactPoint &, Vec3 &xi) const`.
+template <class Law>
+class ContactLawLoop : public ContactLaw
+{
+public:
+  ContactForce force(unsigned pair, const ContactPoint &c, Vec3 &xi) const override
+  {
+    return static_cast<const Law &>(*this).force_inline(pair, c, xi);
+  }
+
+  void add_pair_forces(std::vector<PairEntry> &pairs, const PairForceTarget &t) const override
+  {
+    const Law       &law = static_cast<const Law &>(*this);
+    const Particles &p   = *t.particles;
+    const Domain    &dom = *t.domain;
+    const bool       single = p.all_single_spheres(), deforming = dom.deforming();
+    const unsigned   nm1 = n_pair_materials_;
+    std::vector<Vec3> &F = *t.force, &T = *t.torque;
+    Mat3               virial = Mat3::Zero();
+    ContactPoint       c;
+    c.dt = t.dt;
+    for (PairEntry &e : pairs)
+      {
+        const unsigned i = e.i, j = e.j;
+        Vec3 d = p.sphere_x[j] - p.sphere_x[i];
+        if (e.shift[0] | e.shift[1] | e.shift[2])
+          for (int k = 0; k < 3; ++k)
+            d[k] += e.shift[k] * dom.L[k];
+        const double Ri = p.radius[i], Rj = p.radius[j], touch = Ri + Rj, r2 = d.squaredNorm();
+        if (r2 >= touch * touch)
+          {
+            e.xi.setZero();
+            e.sliding = 0;
+            continue;
+          }
+        const double r = std::sqrt(r2);
+        c.n            = d / r;
+        c.delta        = touch - r;
+        const unsigned bi = single ? i : p.body[i], bj = single ? j : p.body[j];
+        // Branches from the centres of mass to the contact point x_i + (R_i - delta/2) n.
+        const double ai = Ri - 0.5 * c.delta, aj = Rj - 0.5 * c.delta;
+        Vec3         bri = ai * c.n, brj = -aj * c.n;
+        if (!single)
+          {
+            bri += p.sphere_x[i] - p.x[bi];
+            brj += p.sphere_x[j] - p.x[bj];
+          }
+        Vec3 vrel = p.v[bj] + p.omega[bj].cross(brj) - p.v[bi] - p.omega[bi].cross(bri);
+        if (deforming)
+          vrel += dom.rate.cwiseProduct(d);
+        c.vn    = vrel.dot(c.n);
+        c.vt    = vrel - c.vn * c.n;
+        c.m_eff = p.mass[bi] * p.mass[bj] / (p.mass[bi] + p.mass[bj]);
+        c.R_eff = Ri * Rj / touch;
+        rotate_into_tangent_plane(e.xi, c.n);
+        const unsigned     pair = p.material[i] * nm1 + p.material[j];
+        const ContactForce f    = law.force_inline(pair, c, e.xi);
+        e.sliding               = f.sliding;
+        const Vec3 fj           = f.fn * c.n + f.ft;
+        F[bj] += fj;
+        F[bi] -= fj;
+        T[bj] += brj.cross(fj);
+        T[bi] -= bri.cross(fj);
+        if (t.virial)
+          virial.noalias() += fj * d.transpose();
+      }
+    if (t.virial)
+      *t.virial += virial;
+  }
+
+protected:
+  unsigned n_pair_materials_ = 1; ///< n + 1: the row length of the pair table
+};
+} // namespace softgrains

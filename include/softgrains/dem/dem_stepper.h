@@ -1,0 +1,71 @@
+#pragma once
+// Explicit DEM time stepping of rigid spheres and clumps (velocity Verlet, as LAMMPS' fix
+// nve/sphere): half kick, drift (and the box's affine strain), forces, half kick. The forces are
+// the ones the scene asks for only: contacts by their laws, walls if there are any, gravity if it
+// is not zero, background damping if its coefficients are not zero (Göncü & Luding, Table 1:
+// gamma_r, gamma_rot).
+//
+// Invariant checked as it runs: the time step resolves the stiffest contact (omega dt <= 0.5 with
+// omega^2 = k_n(delta)/m_eff) and no overlap exceeds half the effective radius; otherwise it stops
+// with NumericalError naming the parameter to change, rather than integrating an unstable step.
+#include <softgrains/dem/contact_law.h>
+#include <softgrains/dem/domain.h>
+#include <softgrains/dem/neighbour_list.h>
+#include <softgrains/dem/particles.h>
+#include <softgrains/dem/walls.h>
+
+namespace softgrains
+{
+struct DemSettings
+{
+  double dt                  = 0.;  ///< s, > 0
+  double skin                = 0.;  ///< Verlet-list skin [m], > 0
+  Vec3   gravity             = Vec3::Zero();
+  double translational_damping = 0.; ///< gamma_r: F = -gamma_r v [kg/s]
+  double rotational_damping    = 0.; ///< gamma_rot: T = -gamma_rot omega [kg m^2/s]
+};
+
+class DemStepper
+{
+public:
+  DemStepper(Particles &particles, Domain &domain, Walls &walls, const ContactLaws &laws, const DemSettings &s);
+
+  /// The time step that resolves a binary collision of the scene's lightest, smallest pair (and of
+  /// that sphere with a wall) with steps_per_contact steps: min t_c / steps_per_contact.
+  static double time_step(const Particles &p, const ContactLaws &laws, double steps_per_contact, bool walls);
+
+  /// One step of length settings().dt. With the virial asked for, virial() is that of this step.
+  void step(bool want_virial = false);
+
+  double time() const { return time_; }
+  unsigned long steps() const { return steps_; }
+  const DemSettings &settings() const { return s_; }
+  /// Sum over contacts of f_j ⊗ (x_j - x_i) (sphere pairs; walls not included) [N m]: the
+  /// contact stress is virial() / V, compressive positive.
+  const Mat3 &virial() const { return virial_; }
+  NeighbourList       &pairs() { return list_; }
+  const NeighbourList &pairs() const { return list_; }
+  const ContactLaws   &laws() const { return laws_; }
+
+private:
+  void kick(double half_dt);
+  void drift();
+  void compute_forces(bool want_virial);
+  void wall_forces();
+  void check_contacts() const;
+  void rebuild();
+
+  Particles         &p_;
+  Domain            &d_;
+  Walls             &w_;
+  const ContactLaws &laws_;
+  DemSettings        s_;
+  NeighbourList      list_;
+  std::vector<Vec3>  force_, torque_;
+  std::vector<std::vector<Vec3>> wall_xi_; ///< per wall, per sphere
+  std::vector<Vec3>  L_world_; ///< clumps: angular momentum about the centre of mass, world frame
+  Mat3               virial_ = Mat3::Zero();
+  double             time_   = 0.;
+  unsigned long      steps_  = 0;
+};
+} // namespace softgrains
