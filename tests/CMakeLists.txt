@@ -28,6 +28,7 @@ set(SOFTGRAINS_TESTS
   peak_strength
   compaction_cycles
   dem_contact
+  dem_jamming
 )
 foreach(t ${SOFTGRAINS_TESTS})
   add_executable(test_${t} test_${t}.cc)
@@ -92,7 +93,7 @@ bad_set(cycles_alone "Compaction/Cycles=2" "subsection Compaction, parameter 'Cy
 bad_set(preparation_friction "Biaxial/Preparation friction=-1" "subsection Biaxial, parameter 'Preparation friction': must be 'grains' or one number >= 0")
 bad_set(isotropic_tolerance "Biaxial/Isotropic tolerance=0" "subsection Biaxial, parameter 'Isotropic tolerance': must be 'contact solver' or one number > 0")
 bad_set(rotations_deformable "Sample/Grain rotations=fixed" "subsection Sample, parameter 'Grain rotations': 'fixed' is for rigid disks only")
-bad_set(subsection "Time step=3" "--set 'Time step=3': the top level has no parameter 'Time step'; it is a parameter of subsection Time stepping")
+bad_set(subsection "Time step=3" "--set 'Time step=3': the top level has no parameter 'Time step'; it is a parameter of subsection DEM and of subsection Time stepping")
 
 # Runs that end without a valid result: exit code 3, never 0 with a state called stable that is
 # not (each was "stable" before: issue #22).

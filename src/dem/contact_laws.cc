@@ -309,6 +309,17 @@ void declare_contact_law_parameters(ParameterHandler &prm)
   prm.leave_subsection();
 }
 
+ContactLaws ContactLaws::with_materials(const MaterialTable &materials, const std::string &file) const
+{
+  ContactLaws c = *this;
+  for (auto &law : c.laws)
+    {
+      law = law->clone();
+      law->set_materials(materials, file);
+    }
+  return c;
+}
+
 ContactLaws parse_contact_laws(ParameterHandler &prm, const MaterialTable &materials, const std::string &file)
 {
   prm.enter_subsection("Contact laws");

@@ -8,7 +8,7 @@
 namespace softgrains
 {
 DemStepper::DemStepper(Particles &particles, Domain &domain, Walls &walls, const ContactLaws &laws, const DemSettings &s)
-  : p_(particles), d_(domain), w_(walls), laws_(laws), s_(s)
+  : p_(particles), d_(domain), w_(walls), laws_(&laws), s_(s)
 {
   if (!(s_.dt > 0.) || !(s_.skin > 0.))
     throw std::invalid_argument("DemStepper: the time step and the skin must be > 0");
@@ -58,7 +58,7 @@ void DemStepper::rebuild()
   for (unsigned b = 0; b < p_.n_bodies(); ++b)
     p_.x[b] = d_.wrap(p_.x[b]);
   p_.update_sphere_positions();
-  list_.build(p_, d_, s_.skin, laws_.of_pair, laws_.n_materials, static_cast<unsigned>(laws_.laws.size()));
+  list_.build(p_, d_, s_.skin, laws_->of_pair, laws_->n_materials, static_cast<unsigned>(laws_->laws.size()));
   check_contacts();
 }
 
@@ -128,7 +128,10 @@ void DemStepper::compute_forces(bool want_virial)
       force_[b] -= s_.translational_damping * p_.v[b];
   if (s_.rotational_damping > 0.)
     for (unsigned b = 0; b < nb; ++b)
-      torque_[b] -= s_.rotational_damping * p_.omega[b];
+      {
+        const double r = p_.radius[p_.first_sphere[b]];
+        torque_[b] -= s_.rotational_damping * r * r * p_.omega[b];
+      }
   virial_.setZero();
   PairForceTarget t;
   t.particles = &p_;
@@ -137,8 +140,8 @@ void DemStepper::compute_forces(bool want_virial)
   t.force     = &force_;
   t.torque    = &torque_;
   t.virial    = want_virial ? &virial_ : nullptr;
-  for (std::size_t k = 0; k < laws_.laws.size(); ++k)
-    laws_.laws[k]->add_pair_forces(list_.by_law[k], t);
+  for (std::size_t k = 0; k < laws_->laws.size(); ++k)
+    laws_->laws[k]->add_pair_forces(list_.by_law[k], t);
   if (!w_.empty())
     wall_forces();
 }
@@ -194,7 +197,7 @@ void DemStepper::wall_forces()
           c.m_eff           = p_.mass[b];
           rotate_into_tangent_plane(xi[s], c.n);
           const unsigned     m   = p_.material[s];
-          const ContactForce f   = laws_.of(m, laws_.n_materials).force(laws_.wall_pair(m), c, xi[s]);
+          const ContactForce f   = laws_->of(m, laws_->n_materials).force(laws_->wall_pair(m), c, xi[s]);
           const Vec3         fw  = f.fn * c.n + f.ft; // on the wall
           force_[b] -= fw;
           torque_[b] -= br.cross(fw);
@@ -207,7 +210,7 @@ void DemStepper::wall_forces()
 void DemStepper::check_contacts() const
 {
   double w2max = 0., worst_overlap = 0.;
-  for (std::size_t k = 0; k < laws_.laws.size(); ++k)
+  for (std::size_t k = 0; k < laws_->laws.size(); ++k)
     for (const PairEntry &e : list_.by_law[k])
       {
         Vec3 d = p_.sphere_x[e.j] - p_.sphere_x[e.i];
@@ -219,9 +222,9 @@ void DemStepper::check_contacts() const
         const double   R_eff = Ri * Rj / (Ri + Rj);
         const unsigned bi = p_.body[e.i], bj = p_.body[e.j];
         const double   m_eff = p_.mass[bi] * p_.mass[bj] / (p_.mass[bi] + p_.mass[bj]);
-        const unsigned pair  = laws_.pair(p_.material[e.i], p_.material[e.j]);
-        w2max                = std::max(w2max, laws_.laws[k]->normal_stiffness(pair, delta, R_eff) / m_eff);
-        worst_overlap        = std::max(worst_overlap, delta / R_eff);
+        const unsigned pair  = laws_->pair(p_.material[e.i], p_.material[e.j]);
+        w2max                = std::max(w2max, laws_->laws[k]->normal_stiffness(pair, delta, R_eff) / m_eff);
+        worst_overlap        = std::max(worst_overlap, delta / std::min(Ri, Rj));
       }
   const double wdt = std::sqrt(w2max) * s_.dt;
   if (wdt > 0.5)
@@ -232,12 +235,12 @@ void DemStepper::check_contacts() const
         << 0.5 / std::sqrt(w2max) << " s (or raise 'Steps per contact time')";
       throw NumericalError(m.str());
     }
-  if (worst_overlap > 0.5)
+  if (worst_overlap > 1.)
     {
       std::ostringstream m;
       m << "DEM: a contact overlaps by " << worst_overlap
-        << " of its effective radius (> 0.5): the contact stiffness is too small for the load (raise the law's "
-           "stiffness or lower the pressure/strain)";
+        << " times the smaller sphere's radius (> 1: its centre is inside the other sphere): the contact stiffness "
+           "is too small for the load (raise the law's stiffness or lower the pressure/strain)";
       throw NumericalError(m.str());
     }
 }

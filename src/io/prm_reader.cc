@@ -210,7 +210,13 @@ public:
         if (!close.empty())
           msg += "; did you mean '" + close + "'?";
         else if (!elsewhere.empty())
-          msg += "; it is a parameter of " + (elsewhere.front().empty() ? std::string("the top level") : "subsection " + elsewhere.front());
+          {
+            // Every subsection that has it (e.g. 'Time step': Time stepping for disks, DEM for spheres).
+            auto place = [](const std::string &s) { return s.empty() ? std::string("the top level") : "subsection " + s; };
+            msg += "; it is a parameter of " + place(elsewhere.front());
+            for (std::size_t k = 1; k < elsewhere.size(); ++k)
+              msg += (k + 1 == elsewhere.size() ? " and of " : ", of ") + place(elsewhere[k]);
+          }
         else if (d->subsections.count(name))
           msg += "; '" + name + "' is a subsection (subsection " + name + " ... end)";
         throw InputError(msg + " (" + listing_hint + ")");

@@ -4,6 +4,7 @@
 #include <softgrains/protocols/calibration.h>
 #include <softgrains/protocols/compaction.h>
 #include <softgrains/protocols/dynamics.h>
+#include <softgrains/protocols/isotropic_cycle.h>
 #include <softgrains/protocols/protocol.h>
 
 #include <deal.II/base/parameter_handler.h>
@@ -22,6 +23,7 @@ struct Entry
   void (*declare)(dealii::ParameterHandler &);
   void (*parse)(dealii::ParameterHandler &, RunParameters &, bool);
   std::shared_ptr<const Protocol> (*create)();
+  bool spheres = false; ///< a 3D sphere protocol: it reads the shared sphere scene (dem/sphere_scene.h)
 };
 
 template <class P>
@@ -50,6 +52,12 @@ const Entry protocols[] = {
    "pressure; one row per 'Output interval' of axial strain, the peak and residual friction angles and the "
    "dilatancy in summary.json (subsection Biaxial)",
    &BiaxialProtocol::declare_parameters, &BiaxialProtocol::parse_parameters, &make<BiaxialProtocol>},
+  {"isotropic cycle",
+   "3D spheres (DEM): a random gas in a periodic box compressed to 'Initial volume fraction', relaxed, then "
+   "compressed to 'Maximum volume fraction' and back along a cosine; pressure, Z, Z*, rattlers per row, the jamming "
+   "fraction and Göncü & Luding's Eq. 1-3 fits in summary.json (subsections Isotropic cycle, Spheres, DEM, Contact laws)",
+   &IsotropicCycleProtocol::declare_parameters, &IsotropicCycleProtocol::parse_parameters,
+   &make<IsotropicCycleProtocol>, true},
 };
 } // namespace
 
@@ -72,12 +80,18 @@ void declare_protocol_parameters(dealii::ParameterHandler &prm)
   prm.declare_entry("Driver", protocols[0].name, dealii::Patterns::Selection(pattern), doc);
   for (const Entry &e : protocols)
     e.declare(prm);
+  SphereSceneSettings::declare_parameters(prm);
 }
 
 std::shared_ptr<const Protocol> parse_protocol(dealii::ParameterHandler &prm, RunParameters &p)
 {
   p.driver = prm.get("Driver");
   std::shared_ptr<const Protocol> selected;
+  bool                            spheres = false;
+  for (const Entry &e : protocols)
+    spheres = spheres || (p.driver == e.name && e.spheres);
+  // First: a sphere protocol's own checks may read the sphere scene.
+  SphereSceneSettings::parse_parameters(prm, p, spheres);
   for (const Entry &e : protocols)
     {
       e.parse(prm, p, p.driver == e.name);

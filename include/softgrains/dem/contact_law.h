@@ -65,6 +65,8 @@ class ContactLaw
 public:
   virtual ~ContactLaw() = default;
   virtual std::string name() const = 0;
+  /// A copy (its own pair table: a protocol may set other materials on it).
+  virtual std::shared_ptr<ContactLaw> clone() const = 0;
   /// Builds the per-pair table (friction from the material table, the walls' from its wall
   /// coefficient; the law's own constants from its parameters) for materials.size() grain
   /// materials and the walls. Throws InputError naming file and parameter when the parameters do
@@ -79,6 +81,9 @@ public:
   /// that the time step is a fraction of [s]. (Linear: pi / omega; Hertz: at the law's reference
   /// impact velocity.)
   virtual double contact_time(unsigned pair, double m_eff, double R_eff) const = 0;
+  /// The stress that makes a pressure dimensionless for the pair at mean radius <r> [Pa]: linear
+  /// k_n / (2 <r>) (Göncü & Luding's p = 2 <r> tr(sigma) / (3 k_n) = P / that), Hertz E*.
+  virtual double stress_scale(unsigned pair, double mean_radius) const = 0;
   /// Elastic energy stored in the contact (normal and tangential springs) [J].
   virtual double elastic_energy(unsigned pair, double delta, double R_eff, const Vec3 &xi) const = 0;
   /// Adds the forces of the touching pairs of the list (its pairs' histories advanced, a pair
@@ -102,6 +107,8 @@ struct ContactLaws
   unsigned pair(unsigned a, unsigned b) const { return a * (n_materials + 1) + b; }
   unsigned wall_pair(unsigned a) const { return pair(a, n_materials); }
   const ContactLaw &of(unsigned a, unsigned b) const { return *laws[of_pair[pair(a, b)]]; }
+  /// The same laws with the friction of another material table (e.g. a frictionless preparation).
+  ContactLaws with_materials(const MaterialTable &materials, const std::string &file) const;
 };
 
 /// Parses subsection "Contact laws" for n_materials grain materials into the laws each pair

@@ -29,6 +29,8 @@ template <class Law>
 class ContactLawLoop : public ContactLaw
 {
 public:
+  std::shared_ptr<ContactLaw> clone() const override { return std::make_shared<Law>(static_cast<const Law &>(*this)); }
+
   ContactForce force(unsigned pair, const ContactPoint &c, Vec3 &xi) const override
   {
     return static_cast<const Law &>(*this).force_inline(pair, c, xi);

@@ -6,7 +6,8 @@
 // gamma_r, gamma_rot).
 //
 // Invariant checked as it runs: the time step resolves the stiffest contact (omega dt <= 0.5 with
-// omega^2 = k_n(delta)/m_eff) and no overlap exceeds half the effective radius; otherwise it stops
+// omega^2 = k_n(delta)/m_eff) and no overlap exceeds the smaller sphere's radius (its centre would
+// be inside the other; Göncü & Luding's softest packings reach 0.3 R in force chains); otherwise it stops
 // with NumericalError naming the parameter to change, rather than integrating an unstable step.
 #include <softgrains/dem/contact_law.h>
 #include <softgrains/dem/domain.h>
@@ -22,7 +23,7 @@ struct DemSettings
   double skin                = 0.;  ///< Verlet-list skin [m], > 0
   Vec3   gravity             = Vec3::Zero();
   double translational_damping = 0.; ///< gamma_r: F = -gamma_r v [kg/s]
-  double rotational_damping    = 0.; ///< gamma_rot: T = -gamma_rot omega [kg m^2/s]
+  double rotational_damping    = 0.; ///< gamma_rot: T = -gamma_rot r^2 omega, r the first sphere's radius [kg/s]
 };
 
 class DemStepper
@@ -45,7 +46,9 @@ public:
   const Mat3 &virial() const { return virial_; }
   NeighbourList       &pairs() { return list_; }
   const NeighbourList &pairs() const { return list_; }
-  const ContactLaws   &laws() const { return laws_; }
+  const ContactLaws   &laws() const { return *laws_; }
+  /// Other laws from the next step on (the same pairs: e.g. other friction); the histories stay.
+  void set_laws(const ContactLaws &laws) { laws_ = &laws; }
 
 private:
   void kick(double half_dt);
@@ -58,7 +61,7 @@ private:
   Particles         &p_;
   Domain            &d_;
   Walls             &w_;
-  const ContactLaws &laws_;
+  const ContactLaws *laws_;
   DemSettings        s_;
   NeighbourList      list_;
   std::vector<Vec3>  force_, torque_;

@@ -44,6 +44,7 @@ public:
   void        set_materials(const MaterialTable &materials, const std::string &file) override;
   double      normal_stiffness(unsigned pair, double delta, double R_eff) const override;
   double      contact_time(unsigned pair, double m_eff, double R_eff) const override;
+  double      stress_scale(unsigned pair, double) const override { return pair_[pair].E; }
   double      elastic_energy(unsigned pair, double delta, double R_eff, const Vec3 &xi) const override;
   std::string describe(unsigned pair, double m_eff, double R_eff) const override;
 

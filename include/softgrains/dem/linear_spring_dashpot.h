@@ -31,6 +31,7 @@ public:
   void        set_materials(const MaterialTable &materials, const std::string &file) override;
   double      normal_stiffness(unsigned, double, double) const override { return k_.kn; }
   double      contact_time(unsigned pair, double m_eff, double R_eff) const override;
+  double      stress_scale(unsigned, double r) const override { return k_.kn / (2. * r); }
   double      elastic_energy(unsigned pair, double delta, double R_eff, const Vec3 &xi) const override;
   std::string describe(unsigned pair, double m_eff, double R_eff) const override;
 

@@ -11,7 +11,9 @@
 #include <softgrains/grains/material.h>
 #include <softgrains/nscd/moreau_jean.h>
 #include <softgrains/observables/state_observables.h>
+#include <softgrains/dem/sphere_scene.h>
 #include <softgrains/protocols/biaxial.h>
+#include <softgrains/protocols/isotropic_cycle.h>
 #include <softgrains/protocols/dynamics.h>
 #include <softgrains/protocols/protocol.h>
 #include <softgrains/scene/scene_walls.h>
@@ -38,6 +40,8 @@ struct RunParameters
   SceneWalls       walls;    ///< subsection Scene
   DynamicsSettings dynamics; ///< subsection Dynamics
   BiaxialSettings  biaxial;  ///< subsection Biaxial
+  SphereSceneSettings    spheres;         ///< 3D sphere protocols: subsections Spheres, DEM, Contact laws
+  IsotropicCycleSettings isotropic_cycle; ///< subsection Isotropic cycle
   SampleSpec  sample;
   std::string positions_file;
   double      box_width = 0., box_height = 0.;

@@ -1,0 +1,25 @@
+#pragma once
+// What a sphere packing's state is measured by (Göncü & Luding, seed 002, Sec. 3): volume fraction
+// v, the contact stress sigma = (1/V) sum_c f_c ⊗ l_c (compressive positive) and its pressure
+// P = tr(sigma)/3, the coordination number Z = 2 C / N, rattlers (bodies with fewer than
+// `rattler_contacts` contacts, removed until none is left: removing one lowers its neighbours'
+// counts) and Z* = 2 C* / N* among the others, the sliding fraction, the elastic and kinetic
+// energies.
+#include <softgrains/dem/dem_stepper.h>
+
+namespace softgrains
+{
+struct SphereState
+{
+  double   time = 0.;
+  double   volume_fraction = 0.;
+  Mat3     stress = Mat3::Zero(); ///< contact stress [Pa]
+  double   pressure = 0.;         ///< tr(sigma) / 3 [Pa]
+  unsigned contacts = 0;          ///< body pairs touching (a clump pair counts once)
+  double   Z = 0., Z_star = 0., rattler_fraction = 0., sliding_fraction = 0.;
+  double   elastic_energy = 0., kinetic_energy = 0.; ///< per body [J]
+};
+
+/// The state after a step that computed the virial (DemStepper::step(true)).
+SphereState measure_spheres(const Particles &p, const Domain &d, const DemStepper &stepper, unsigned rattler_contacts = 4);
+} // namespace softgrains

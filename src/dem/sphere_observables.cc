@@ -1,0 +1,83 @@
+#include <softgrains/dem/sphere_observables.h>
+
+#include <algorithm>
+#include <map>
+#include <utility>
+
+namespace softgrains
+{
+SphereState measure_spheres(const Particles &p, const Domain &d, const DemStepper &st, unsigned rattler_contacts)
+{
+  SphereState s;
+  s.time            = st.time();
+  const double V    = d.volume();
+  s.volume_fraction = p.solid_volume() / V;
+  s.stress          = st.virial() / V;
+  s.pressure        = s.stress.trace() / 3.;
+  const unsigned nb = p.n_bodies();
+  // Touching body pairs (the sphere pairs of two clumps are one contact), their sliding share.
+  std::vector<std::pair<unsigned, unsigned>> touching;
+  unsigned                                   sphere_contacts = 0, sliding = 0;
+  double                                     elastic = 0.;
+  const ContactLaws                         &laws    = st.laws();
+  for (std::size_t k = 0; k < laws.laws.size(); ++k)
+    for (const PairEntry &e : st.pairs().by_law[k])
+      {
+        Vec3 dx = p.sphere_x[e.j] - p.sphere_x[e.i];
+        for (int a = 0; a < 3; ++a)
+          dx[a] += e.shift[a] * d.L[a];
+        const double Ri = p.radius[e.i], Rj = p.radius[e.j], delta = Ri + Rj - dx.norm();
+        if (delta <= 0.)
+          continue;
+        ++sphere_contacts;
+        sliding += e.sliding;
+        elastic += laws.laws[k]->elastic_energy(laws.pair(p.material[e.i], p.material[e.j]), delta, Ri * Rj / (Ri + Rj), e.xi);
+        const unsigned a = p.body[e.i], b = p.body[e.j];
+        touching.emplace_back(std::min(a, b), std::max(a, b));
+      }
+  std::sort(touching.begin(), touching.end());
+  touching.erase(std::unique(touching.begin(), touching.end()), touching.end());
+  s.contacts         = static_cast<unsigned>(touching.size());
+  s.Z                = nb ? 2. * s.contacts / nb : 0.;
+  s.sliding_fraction = sphere_contacts ? double(sliding) / sphere_contacts : 0.;
+  s.elastic_energy   = nb ? elastic / nb : 0.;
+  s.kinetic_energy   = nb ? p.kinetic_energy() / nb : 0.;
+  // Rattlers: peel bodies with fewer than rattler_contacts contacts until none is left.
+  std::vector<unsigned>              count(nb, 0);
+  std::vector<std::vector<unsigned>> nbr(nb);
+  for (const auto &[a, b] : touching)
+    {
+      ++count[a];
+      ++count[b];
+      nbr[a].push_back(b);
+      nbr[b].push_back(a);
+    }
+  std::vector<char>     rattler(nb, 0);
+  std::vector<unsigned> stack;
+  for (unsigned b = 0; b < nb; ++b)
+    if (count[b] < rattler_contacts)
+      {
+        rattler[b] = 1;
+        stack.push_back(b);
+      }
+  while (!stack.empty())
+    {
+      const unsigned b = stack.back();
+      stack.pop_back();
+      for (unsigned c : nbr[b])
+        if (!rattler[c] && --count[c] < rattler_contacts)
+          {
+            rattler[c] = 1;
+            stack.push_back(c);
+          }
+    }
+  unsigned n_r = 0, c_star = 0;
+  for (unsigned b = 0; b < nb; ++b)
+    n_r += rattler[b];
+  for (const auto &[a, b] : touching)
+    c_star += !rattler[a] && !rattler[b];
+  s.rattler_fraction = nb ? double(n_r) / nb : 0.;
+  s.Z_star           = nb > n_r ? 2. * c_star / (nb - n_r) : 0.;
+  return s;
+}
+} // namespace softgrains

@@ -1,0 +1,136 @@
+#include <softgrains/dem/sphere_sample.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <random>
+#include <string>
+
+namespace softgrains
+{
+double SphereSample::solid_volume() const
+{
+  double v = 0.;
+  for (double r : radii)
+    v += 4. / 3. * M_PI * r * r * r;
+  return v;
+}
+
+std::vector<unsigned> assign_materials(unsigned n, const std::vector<double> &fractions, unsigned seed)
+{
+  std::vector<unsigned> m(n, 0);
+  if (fractions.size() <= 1)
+    return m;
+  const double total = std::accumulate(fractions.begin(), fractions.end(), 0.);
+  unsigned     at    = 0;
+  double       acc   = 0.;
+  for (unsigned k = 0; k < fractions.size(); ++k)
+    {
+      acc += fractions[k] / total;
+      const unsigned to = k + 1 == fractions.size() ? n : static_cast<unsigned>(std::lround(acc * n));
+      for (; at < to && at < n; ++at)
+        m[at] = k;
+    }
+  std::mt19937_64 rng(seed * 7919ull + 17);
+  std::shuffle(m.begin(), m.end(), rng);
+  return m;
+}
+
+std::vector<double> sphere_radii(const SphereSizes &s, const std::vector<unsigned> &material, unsigned seed)
+{
+  std::vector<double> r(material.size());
+  std::mt19937_64     rng(seed * 104729ull + 3);
+  if (s.kind == SphereSizes::Kind::uniform)
+    {
+      // Uniform in [r_min, w r_min] with mean <r>: r_min = 2 <r> / (1 + w).
+      const double rmin = 2. * s.mean_radius / (1. + s.w);
+      std::uniform_real_distribution<double> u(rmin, s.w * rmin);
+      for (double &x : r)
+        x = s.w == 1. ? s.mean_radius : u(rng);
+    }
+  else
+    for (std::size_t i = 0; i < r.size(); ++i)
+      r[i] = s.mean_radius * s.ratio[std::min<std::size_t>(material[i], s.ratio.size() - 1)];
+  return r;
+}
+
+SphereSample place_spheres(const std::vector<double> &radii, const std::vector<unsigned> &material, const Vec3 &lo,
+                           const Vec3 &L, const std::array<bool, 3> &periodic, double cylinder_radius, unsigned seed)
+{
+  const unsigned n = static_cast<unsigned>(radii.size());
+  std::vector<unsigned> order(n);
+  std::iota(order.begin(), order.end(), 0u);
+  std::stable_sort(order.begin(), order.end(), [&](unsigned a, unsigned b) { return radii[a] > radii[b]; });
+  const double rmax = n ? radii[order[0]] : 0.;
+  // A grid of cells of side >= 2 r_max: a new sphere can only overlap spheres of the 27 cells around it.
+  int nc[3];
+  for (int k = 0; k < 3; ++k)
+    nc[k] = std::max(1, std::min(static_cast<int>(L[k] / (2. * rmax)), 512));
+  std::vector<std::vector<unsigned>> cells(static_cast<std::size_t>(nc[0]) * nc[1] * nc[2]);
+  auto cell_of = [&](const Vec3 &x, int c[3]) {
+    for (int k = 0; k < 3; ++k)
+      c[k] = std::clamp(static_cast<int>((x[k] - lo[k]) / L[k] * nc[k]), 0, nc[k] - 1);
+  };
+  SphereSample out;
+  out.centres.resize(n);
+  out.radii    = radii;
+  out.material = material;
+  std::mt19937_64                        rng(seed * 1000003ull + 11);
+  std::uniform_real_distribution<double> u(0., 1.);
+  const Vec3                             centre = lo + 0.5 * L;
+  for (unsigned i : order)
+    {
+      const double R     = radii[i];
+      bool         placed = false;
+      for (int attempt = 0; attempt < 100000 && !placed; ++attempt)
+        {
+          Vec3 x;
+          for (int k = 0; k < 3; ++k)
+            x[k] = periodic[k] ? lo[k] + u(rng) * L[k] : lo[k] + R + u(rng) * (L[k] - 2. * R);
+          if (cylinder_radius > 0. && std::hypot(x[0] - centre[0], x[1] - centre[1]) > cylinder_radius - R)
+            continue;
+          int c[3];
+          cell_of(x, c);
+          bool free = true;
+          for (int dz = -1; dz <= 1 && free; ++dz)
+            for (int dy = -1; dy <= 1 && free; ++dy)
+              for (int dx = -1; dx <= 1 && free; ++dx)
+                {
+                  int  cc[3] = {c[0] + dx, c[1] + dy, c[2] + dz};
+                  bool skip  = false;
+                  for (int k = 0; k < 3; ++k)
+                    if (cc[k] < 0 || cc[k] >= nc[k])
+                      {
+                        if (!periodic[k])
+                          skip = true;
+                        cc[k] = (cc[k] + nc[k]) % nc[k];
+                      }
+                  if (skip)
+                    continue;
+                  for (unsigned j : cells[(static_cast<std::size_t>(cc[2]) * nc[1] + cc[1]) * nc[0] + cc[0]])
+                    {
+                      Vec3 d = out.centres[j] - x;
+                      for (int k = 0; k < 3; ++k)
+                        if (periodic[k])
+                          d[k] -= L[k] * std::nearbyint(d[k] / L[k]);
+                      if (d.squaredNorm() < (R + radii[j]) * (R + radii[j]))
+                        {
+                          free = false;
+                          break;
+                        }
+                    }
+                }
+          if (!free)
+            continue;
+          out.centres[i] = x;
+          cells[(static_cast<std::size_t>(c[2]) * nc[1] + c[1]) * nc[0] + c[0]].push_back(i);
+          placed = true;
+        }
+      if (!placed)
+        throw NumericalError("sphere sample: no place found for sphere " + std::to_string(i) + " of " +
+                             std::to_string(n) + " after 10^5 random tries: the gas is too dense for random "
+                                                 "sequential addition (lower the gas volume fraction)");
+    }
+  return out;
+}
+} // namespace softgrains

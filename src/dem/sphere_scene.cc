@@ -1,0 +1,191 @@
+#include <softgrains/dem/sphere_scene.h>
+#include <softgrains/io/parameter_helpers.h>
+#include <softgrains/io/parameters.h>
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <cmath>
+#include <cstdio>
+
+namespace softgrains
+{
+using dealii::ParameterHandler;
+namespace Patterns = dealii::Patterns;
+
+void SphereSceneSettings::declare_parameters(ParameterHandler &prm)
+{
+  prm.enter_subsection("Spheres");
+  prm.declare_entry("Number of spheres", "1000", Patterns::Integer(2), "Number of spheres N (3D sphere protocols).");
+  prm.declare_entry("Mean radius", "1e-3", Patterns::Double(0.), "Mean radius <r> [m], > 0.");
+  prm.declare_entry("Size distribution", "uniform", Patterns::Selection("uniform|by material"),
+                    "uniform: radii uniform in [r_min, r_max] with r_max / r_min = 'Polydispersity' and mean <r> "
+                    "(Göncü & Luding); by material: the spheres of material k have radius <r> times the k-th "
+                    "'Material radius ratios' (seed 003: d_B = alpha d_A).");
+  prm.declare_entry("Polydispersity", "1.5", Patterns::Double(1.), "w = r_max / r_min of the uniform distribution [-], >= 1.");
+  prm.declare_entry("Material radius ratios", "1", Patterns::List(Patterns::Double(0.)),
+                    "Radius of each material over <r> (Size distribution = by material), one per material.");
+  prm.declare_entry("Gas volume fraction", "0.3", Patterns::Double(0., 0.45),
+                    "Volume fraction of the random gas the spheres start from (Göncü & Luding: 0.3), < 0.45 (random "
+                    "sequential addition jams near 0.38 for equal spheres).");
+  prm.declare_entry("Box aspect", "1, 1, 1", Patterns::List(Patterns::Double(0.), 3, 3),
+                    "The periodic box's sides relative to each other (x, y, z).");
+  prm.declare_entry("Seed", "1", Patterns::Integer(0), "Random seed of the radii, materials and positions.");
+  prm.declare_entry("Rattler contacts", "4", Patterns::Integer(1, 12),
+                    "A body with fewer contacts is a rattler (removed until none is left) for Z* [-] (Göncü & Luding: 4).");
+  prm.declare_entry("Write LAMMPS data", "false", Patterns::Bool(),
+                    "Write the starting spheres as a LAMMPS data file <output>/initial.data (atom_style sphere), for "
+                    "a side-by-side run from the same configuration (scripts/lammps_isotropic.py).");
+  prm.leave_subsection();
+
+  prm.enter_subsection("DEM");
+  prm.declare_entry("Time step", "0", Patterns::Double(0.),
+                    "Explicit time step [s]; 0: the collision time t_c of the lightest pair of the laws over "
+                    "'Steps per contact time'. The step is checked against the stiffest contact as the run goes "
+                    "(omega dt <= 0.5) and the run stops if it does not resolve it.");
+  prm.declare_entry("Steps per contact time", "50", Patterns::Double(5.), "t_c / dt of the automatic step, >= 5.");
+  prm.declare_entry("Skin", "0.1", Patterns::Double(0.), "Verlet-list skin over the mean diameter [-], > 0.");
+  prm.declare_entry("Translational damping", "0", Patterns::Double(0.),
+                    "Background damping gamma_r: F = -gamma_r v [kg/s] (Göncü & Luding, Table 1: 1e-4 kg/s).");
+  prm.declare_entry("Rotational damping", "0", Patterns::Double(0.),
+                    "Background damping gamma_rot: T = -gamma_rot r^2 omega with r the body's (first) sphere radius "
+                    "[kg/s] (Göncü & Luding, Table 1: 2e-5 kg/s).");
+  prm.declare_entry("Gravity", "0, 0, 0", Patterns::List(Patterns::Double(), 3, 3), "Gravity g (x, y, z) [m/s^2].");
+  prm.leave_subsection();
+
+  declare_contact_law_parameters(prm);
+}
+
+void SphereSceneSettings::parse_parameters(ParameterHandler &prm, RunParameters &p, bool selected)
+{
+  SphereSceneSettings &s = p.spheres;
+  prm.enter_subsection("Spheres");
+  s.n                 = prm.get_integer("Number of spheres");
+  s.sizes.mean_radius = prm.get_double("Mean radius");
+  s.sizes.kind        = prm.get("Size distribution") == "uniform" ? SphereSizes::Kind::uniform : SphereSizes::Kind::by_material;
+  s.sizes.w           = prm.get_double("Polydispersity");
+  s.sizes.ratio       = doubles(prm.get("Material radius ratios"));
+  s.gas_fraction      = prm.get_double("Gas volume fraction");
+  const auto a        = doubles(prm.get("Box aspect"));
+  s.aspect            = Vec3(a[0], a[1], a[2]);
+  s.seed              = prm.get_integer("Seed");
+  s.rattler_contacts  = prm.get_integer("Rattler contacts");
+  s.write_lammps_data = prm.get_bool("Write LAMMPS data");
+  prm.leave_subsection();
+  prm.enter_subsection("DEM");
+  s.time_step             = prm.get_double("Time step");
+  s.steps_per_contact     = prm.get_double("Steps per contact time");
+  s.skin                  = prm.get_double("Skin");
+  s.translational_damping = prm.get_double("Translational damping");
+  s.rotational_damping    = prm.get_double("Rotational damping");
+  const auto g            = doubles(prm.get("Gravity"));
+  s.gravity               = Vec3(g[0], g[1], g[2]);
+  prm.leave_subsection();
+  if (!selected)
+    return;
+  const std::string &f = p.file;
+  if (!(s.sizes.mean_radius > 0.))
+    invalid(f, "subsection Spheres, parameter 'Mean radius'", "must be > 0 (m)");
+  if (!(s.gas_fraction > 0.))
+    invalid(f, "subsection Spheres, parameter 'Gas volume fraction'", "must be in (0, 0.45)");
+  if (!(s.aspect.minCoeff() > 0.))
+    invalid(f, "subsection Spheres, parameter 'Box aspect'", "every side must be > 0");
+  if (!(s.skin > 0.))
+    invalid(f, "subsection DEM, parameter 'Skin'", "must be > 0");
+  if (s.sizes.kind == SphereSizes::Kind::by_material && s.sizes.ratio.size() != p.materials.size())
+    invalid(f, "subsection Spheres, parameter 'Material radius ratios'",
+            "needs one value per material (" + std::to_string(p.materials.size()) + ")");
+  for (double r : s.sizes.ratio)
+    if (!(r > 0.))
+      invalid(f, "subsection Spheres, parameter 'Material radius ratios'", "every ratio must be > 0");
+  s.materials = MaterialTable(p.materials, p.friction_rule, p.wall_friction);
+  for (const auto &[ma, mb, mu] : p.friction_table)
+    s.materials.set_pair(ma, mb, mu);
+  s.laws = std::make_shared<const ContactLaws>(parse_contact_laws(prm, s.materials, f));
+}
+
+void add_spheres(const RunParameters &p, const SphereSample &sample, Particles &particles)
+{
+  for (std::size_t i = 0; i < sample.radii.size(); ++i)
+    particles.add_sphere(sample.centres[i], sample.radii[i], p.materials[sample.material[i]].density, sample.material[i]);
+}
+
+SphereScene periodic_gas(const RunParameters &p)
+{
+  const SphereSceneSettings  &s = p.spheres;
+  const std::vector<unsigned> m = assign_materials(s.n, p.material_fractions, s.seed);
+  const std::vector<double>   r = sphere_radii(s.sizes, m, s.seed);
+  double                      solid = 0.;
+  for (double x : r)
+    solid += 4. / 3. * M_PI * x * x * x;
+  // Sides in the ratio of the aspect, volume solid / v_gas.
+  const double unit = std::cbrt(solid / s.gas_fraction / s.aspect.prod());
+  SphereScene  scene;
+  scene.domain.L = unit * s.aspect;
+  const SphereSample sample = place_spheres(r, m, scene.domain.lo, scene.domain.L, scene.domain.periodic, 0., s.seed);
+  add_spheres(p, sample, scene.particles);
+  return scene;
+}
+
+DemSettings dem_settings(const RunParameters &p, const SphereScene &scene)
+{
+  const SphereSceneSettings &s = p.spheres;
+  DemSettings                d;
+  d.dt = s.time_step > 0. ? s.time_step
+                          : DemStepper::time_step(scene.particles, *s.laws, s.steps_per_contact, !scene.walls.empty());
+  d.skin                  = s.skin * 2. * s.sizes.mean_radius;
+  d.gravity               = s.gravity;
+  d.translational_damping = s.translational_damping;
+  d.rotational_damping    = s.rotational_damping;
+  return d;
+}
+
+std::string lammps_data(const RunParameters &p, const SphereScene &scene)
+{
+  const Particles &P = scene.particles;
+  const Domain    &D = scene.domain;
+  std::string      o = "LAMMPS data file written by softgrains (" + p.file + ")\n\n";
+  char             line[256];
+  std::snprintf(line, sizeof line, "%u atoms\n%u atom types\n\n%.17g %.17g xlo xhi\n%.17g %.17g ylo yhi\n%.17g %.17g zlo zhi\n\nAtoms # sphere\n\n",
+                P.n_bodies(), static_cast<unsigned>(p.materials.size()), D.lo.x(), D.lo.x() + D.L.x(), D.lo.y(),
+                D.lo.y() + D.L.y(), D.lo.z(), D.lo.z() + D.L.z());
+  o += line;
+  for (unsigned b = 0; b < P.n_bodies(); ++b)
+    {
+      const unsigned s = P.first_sphere[b];
+      std::snprintf(line, sizeof line, "%u %u %.17g %.17g %.17g %.17g %.17g\n", b + 1, P.material[s] + 1u, 2. * P.radius[s],
+                    P.mass[b] / P.body_volume[b], P.x[b].x(), P.x[b].y(), P.x[b].z());
+      o += line;
+    }
+  return o;
+}
+
+void describe_sphere_scene(std::ostream &log, const RunParameters &p, const SphereScene &scene, const DemSettings &d)
+{
+  const SphereSceneSettings &s = p.spheres;
+  const Particles           &P = scene.particles;
+  double                     rmin = 1e300, rmax = 0., mmin = 1e300;
+  for (unsigned i = 0; i < P.n_spheres(); ++i)
+    {
+      rmin = std::min(rmin, P.radius[i]);
+      rmax = std::max(rmax, P.radius[i]);
+    }
+  for (double m : P.mass)
+    mmin = std::min(mmin, m);
+  char line[400];
+  std::snprintf(line, sizeof line,
+                "  scene: %u bodies (%u spheres), radii %.4g-%.4g m, box %.4g x %.4g x %.4g m, %u walls; time step "
+                "%.4g s%s; skin %.3g m\n",
+                P.n_bodies(), P.n_spheres(), rmin, rmax, scene.domain.L.x(), scene.domain.L.y(), scene.domain.L.z(),
+                scene.walls.size(), d.dt, s.time_step > 0. ? " (given)" : " (t_c / steps per contact time)", d.skin);
+  log << line;
+  const ContactLaws &laws = *s.laws;
+  for (unsigned a = 0; a < laws.n_materials; ++a)
+    for (unsigned b = a; b <= laws.n_materials; ++b)
+      {
+        const bool   wall  = b == laws.n_materials;
+        const double m_eff = wall ? mmin : 0.5 * mmin, R_eff = wall ? rmin : 0.5 * rmin;
+        log << "  pair " << a << "-" << (wall ? std::string("wall") : std::to_string(b)) << ": "
+            << laws.of(a, b).describe(laws.pair(a, b), m_eff, R_eff) << " (lightest pair)\n";
+      }
+}
+} // namespace softgrains

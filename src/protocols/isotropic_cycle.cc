@@ -1,0 +1,301 @@
+#include <softgrains/core/interrupt.h>
+#include <softgrains/dem/sphere_observables.h>
+#include <softgrains/dem/sphere_scene.h>
+#include <softgrains/io/atomic_file.h>
+#include <softgrains/io/checkpoint.h>
+#include <softgrains/io/parameter_helpers.h>
+#include <softgrains/io/parameters.h>
+#include <softgrains/io/run_output.h>
+#include <softgrains/observables/compaction_fits.h>
+#include <softgrains/protocols/isotropic_cycle.h>
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <nlohmann/json.hpp>
+#include <sys/resource.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+namespace softgrains
+{
+using dealii::ParameterHandler;
+namespace Patterns = dealii::Patterns;
+
+void IsotropicCycleProtocol::declare_parameters(ParameterHandler &prm)
+{
+  prm.enter_subsection("Isotropic cycle");
+  prm.declare_entry("Initial volume fraction", "0.6", Patterns::Double(0., 1.),
+                    "v_0: the gas is compressed to it, relaxed, and the cycle starts and ends there (Göncü & Luding: "
+                    "about 0.05 below the jamming fraction).");
+  prm.declare_entry("Maximum volume fraction", "0.75", Patterns::Double(0., 1.), "v_max of the cycle (Göncü & Luding: 0.75).");
+  prm.declare_entry("Preparation time", "0.1", Patterns::Double(0.),
+                    "Duration of the cosine compression of the gas to v_0 [s], > 0.");
+  prm.declare_entry("Relaxation time", "0.05", Patterns::Double(0.), "Time at constant volume at v_0 before the cycle [s].");
+  prm.declare_entry("Half period", "0.5", Patterns::Double(0.),
+                    "Duration of the compression v_0 -> v_max, and of the decompression back [s], > 0. The log gives "
+                    "the average rate (v_max / v_0 - 1) / T in units of the contact time (Göncü & Luding: at most "
+                    "6.33e-6 / t_c).");
+  prm.declare_entry("Output interval", "0.002", Patterns::Double(0.), "Change of volume fraction between two rows [-], > 0.");
+  prm.declare_entry("Jamming energy threshold", "1e-11", Patterns::Double(0.),
+                    "v_c is the volume fraction of the decompression where the elastic energy per body falls below "
+                    "this [J] (Göncü & Luding: 1e-5 µJ).");
+  prm.declare_entry("Preparation friction", "grains", Patterns::Anything(),
+                    "Friction of every pair during the preparation (compression of the gas and relaxation): 'grains' "
+                    "(the materials' own) or a number >= 0.");
+  prm.leave_subsection();
+}
+
+void IsotropicCycleProtocol::parse_parameters(ParameterHandler &prm, RunParameters &p, bool selected)
+{
+  IsotropicCycleSettings &c = p.isotropic_cycle;
+  prm.enter_subsection("Isotropic cycle");
+  c.initial_fraction = prm.get_double("Initial volume fraction");
+  c.maximum_fraction = prm.get_double("Maximum volume fraction");
+  c.preparation_time = prm.get_double("Preparation time");
+  c.relaxation_time  = prm.get_double("Relaxation time");
+  c.half_period      = prm.get_double("Half period");
+  c.output_interval  = prm.get_double("Output interval");
+  c.energy_threshold = prm.get_double("Jamming energy threshold");
+  const std::string f = prm.get("Preparation friction");
+  prm.leave_subsection();
+  if (!selected)
+    return;
+  const std::string where = "subsection Isotropic cycle, parameter ";
+  if (f == "grains")
+    c.preparation_friction = -1.;
+  else
+    {
+      char *end              = nullptr;
+      c.preparation_friction = std::strtod(f.c_str(), &end);
+      if (end == f.c_str() || *end != '\0' || !(c.preparation_friction >= 0.))
+        invalid(p.file, where + "'Preparation friction'", "'" + f + "' is neither 'grains' nor a number >= 0");
+    }
+  if (!(c.initial_fraction > p.spheres.gas_fraction))
+    invalid(p.file, where + "'Initial volume fraction'", "must exceed subsection Spheres, 'Gas volume fraction'");
+  if (!(c.maximum_fraction > c.initial_fraction))
+    invalid(p.file, where + "'Maximum volume fraction'", "must exceed 'Initial volume fraction'");
+  for (const char *name : {"Preparation time", "Half period", "Output interval"})
+    {
+      const double v = std::string(name) == "Preparation time" ? c.preparation_time
+                     : std::string(name) == "Half period"      ? c.half_period
+                                                               : c.output_interval;
+      if (!(v > 0.))
+        invalid(p.file, where + "'" + name + "'", "must be > 0");
+    }
+}
+
+namespace
+{
+std::string num(double x) { return csv_number(x, 10); }
+
+struct Row
+{
+  std::string phase;
+  SphereState s;
+  double      p = 0.; ///< dimensionless pressure P / stress scale
+};
+
+std::string rows_csv(const std::vector<Row> &rows)
+{
+  std::ostringstream o;
+  o << "phase,time,volume_fraction,pressure,p,sigma_xx,sigma_yy,sigma_zz,Z,Z_star,rattler_fraction,sliding_fraction,"
+       "elastic_energy,kinetic_energy\n";
+  for (const Row &r : rows)
+    o << r.phase << "," << num(r.s.time) << "," << num(r.s.volume_fraction) << "," << num(r.s.pressure) << "," << num(r.p)
+      << "," << num(r.s.stress(0, 0)) << "," << num(r.s.stress(1, 1)) << "," << num(r.s.stress(2, 2)) << "," << num(r.s.Z)
+      << "," << num(r.s.Z_star) << "," << num(r.s.rattler_fraction) << "," << num(r.s.sliding_fraction) << ","
+      << num(r.s.elastic_energy) << "," << num(r.s.kinetic_energy) << "\n";
+  return o.str();
+}
+} // namespace
+
+int IsotropicCycleProtocol::run(const RunParameters &p, bool resume) const
+{
+  if (resume)
+    std::cout << "softgrains: isotropic cycle runs take no checkpoints; starting from the beginning\n";
+  const auto                    t0 = std::chrono::steady_clock::now();
+  const IsotropicCycleSettings &c  = p.isotropic_cycle;
+  SphereScene                   scene = periodic_gas(p);
+  Particles                    &P     = scene.particles;
+  Domain                       &D     = scene.domain;
+  const DemSettings             ds    = dem_settings(p, scene);
+  const ContactLaws            &laws  = *p.spheres.laws;
+  const ContactLaws prep = c.preparation_friction >= 0.
+                             ? laws.with_materials(p.spheres.materials.with_grain_friction(c.preparation_friction), p.file)
+                             : laws;
+  RunOutput out(p);
+  install_interrupt_handlers();
+  out.log() << "softgrains " << source_version() << ": " << p.file << "\n  isotropic cycle: " << P.n_bodies()
+            << " spheres, gas v = " << p.spheres.gas_fraction << " -> v_0 = " << c.initial_fraction
+            << " -> v_max = " << c.maximum_fraction << " -> v_0\n";
+  describe_sphere_scene(out.log(), p, scene, ds);
+  if (p.spheres.write_lammps_data)
+    out.write("initial.data", lammps_data(p, scene));
+  DemStepper st(P, D, scene.walls, prep, ds);
+  const double tc = ds.dt * (p.spheres.time_step > 0. ? 1. : p.spheres.steps_per_contact);
+  {
+    char line[300];
+    std::snprintf(line, sizeof line,
+                  "  cycle: half period %.4g s = %.4g t_c (average rate (v_max/v_0 - 1)/T = %.3g / t_c), %.0f steps per "
+                  "half period\n",
+                  c.half_period, c.half_period / tc, (c.maximum_fraction / c.initial_fraction - 1.) / (c.half_period / tc),
+                  c.half_period / ds.dt);
+    out.log() << line;
+  }
+  const double solid   = P.solid_volume();
+  const Vec3   shape   = D.L / std::cbrt(D.volume()); // sides at unit volume
+  const double r_mean  = p.spheres.sizes.mean_radius;
+  const double p_scale = laws.laws[0]->stress_scale(laws.pair(0, 0), r_mean);
+  auto         side    = [&](double v) { return std::cbrt(solid / v); };
+
+  std::vector<Row> rows;
+  nlohmann::ordered_json legs = nlohmann::ordered_json::array(); // for side-by-side runs (LAMMPS)
+  auto             record = [&](const char *phase) {
+    Row r;
+    r.phase = phase;
+    r.s     = measure_spheres(P, D, st, p.spheres.rattler_contacts);
+    r.p     = r.s.pressure / p_scale;
+    rows.push_back(r);
+  };
+  auto write_rows = [&] { out.write("cycle.csv", rows_csv(rows)); };
+  unsigned long progress = p.progress_every;
+  // Moves the box's scale from side a to side b along a cosine in T (rate = dL/dt / L), recording
+  // a row at every output interval of v crossed (and at the end).
+  auto leg = [&](const char *phase, double a, double b, double T, bool rows_on) {
+    const unsigned long n     = std::max(1l, std::lround(T / ds.dt));
+    legs.push_back({{"phase", phase}, {"side_from", a}, {"side_to", b}, {"duration", T}, {"steps", n}});
+    double              next  = 0.; // the next v at which a row is due
+    const double        v_a   = solid / (a * a * a * shape.prod());
+    const bool          up    = b < a;
+    next                      = up ? v_a + c.output_interval : v_a - c.output_interval;
+    for (unsigned long k = 0; k < n; ++k)
+      {
+        const double t    = (k + 0.5) * ds.dt; // the step's midpoint
+        const double s    = a + (b - a) * 0.5 * (1. - std::cos(M_PI * t / T));
+        const double sdot = (b - a) * 0.5 * M_PI / T * std::sin(M_PI * t / T);
+        D.rate            = Vec3::Constant(sdot / s);
+        const double v    = solid / D.volume();
+        const bool   due  = rows_on && (up ? v >= next : v <= next);
+        const bool   tell = progress > 0 && (st.steps() + 1) % progress == 0;
+        st.step(due || tell || k + 1 == n);
+        if (due)
+          {
+            record(phase);
+            next += up ? c.output_interval : -c.output_interval;
+          }
+        if (tell)
+          {
+            const SphereState now = measure_spheres(P, D, st, p.spheres.rattler_contacts);
+            char              line[300];
+            std::snprintf(line, sizeof line, "%s: step %lu  t %.5g s  v %.5f  P %.4g Pa  Z %.3f  KE/body %.3g J  wall %.0f s\n",
+                          phase, st.steps(), st.time(), now.volume_fraction, now.pressure, now.Z, now.kinetic_energy,
+                          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+            out.log() << line;
+          }
+        if (interrupt_requested())
+          {
+            write_rows();
+            throw Interrupted("isotropic cycle interrupted at t = " + num(st.time()) + " s; " + out.directory() +
+                                "/cycle.csv holds the rows so far (no checkpoints)",
+                              false);
+          }
+      }
+    D.rate.setZero();
+    if (rows_on)
+      record(phase);
+  };
+  const double L_gas = std::cbrt(D.volume()), L0 = side(c.initial_fraction) / std::cbrt(shape.prod()),
+               Lmax = side(c.maximum_fraction) / std::cbrt(shape.prod());
+  const auto t_prep = std::chrono::steady_clock::now();
+  leg("preparation", L_gas, L0, c.preparation_time, false);
+  leg("relaxation", L0, L0, std::max(c.relaxation_time, ds.dt), false);
+  record("relaxed");
+  st.set_laws(laws);
+  const double prep_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_prep).count();
+  const auto   t_cycle      = std::chrono::steady_clock::now();
+  const unsigned long steps_before = st.steps();
+  leg("compression", L0, Lmax, c.half_period, true);
+  write_rows();
+  leg("decompression", Lmax, L0, c.half_period, true);
+  write_rows();
+  const double cycle_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_cycle).count();
+
+  // The decompression branch, densest first: v_c where the elastic energy per body first falls
+  // below the threshold (linear interpolation in log energy between the rows around it).
+  std::vector<const Row *> dec;
+  for (const Row &r : rows)
+    if (r.phase == "decompression")
+      dec.push_back(&r);
+  double v_c = 0.;
+  for (std::size_t k = 1; k < dec.size(); ++k)
+    if (dec[k]->s.elastic_energy < c.energy_threshold && dec[k - 1]->s.elastic_energy >= c.energy_threshold)
+      {
+        const double e0 = std::log(std::max(dec[k - 1]->s.elastic_energy, 1e-300)),
+                     e1 = std::log(std::max(dec[k]->s.elastic_energy, 1e-300)), et = std::log(c.energy_threshold);
+        const double s  = e0 == e1 ? 1. : (e0 - et) / (e0 - e1);
+        v_c             = dec[k - 1]->s.volume_fraction + s * (dec[k]->s.volume_fraction - dec[k - 1]->s.volume_fraction);
+        break;
+      }
+  // Eq. 1-3 on the jammed part of the branch: above v_c, with a mechanically stable backbone
+  // (not every body a rattler); the paper's "Extrapolation" gives its own phi_c.
+  std::vector<double> v, pp, Z, Zs, fr;
+  for (const Row *r : dec)
+    if (r->s.volume_fraction > v_c && r->s.rattler_fraction < 1.)
+      {
+        v.push_back(r->s.volume_fraction);
+        pp.push_back(r->p);
+        Z.push_back(r->s.Z);
+        Zs.push_back(r->s.Z_star);
+        fr.push_back(r->s.rattler_fraction);
+      }
+  const GoncuFit g = fit_goncu(v, pp, Z, Zs, fr);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const unsigned long cycle_steps = st.steps() - steps_before;
+
+  using Json = nlohmann::ordered_json;
+  Json o;
+  auto value = [](double x) { return std::isfinite(x) ? Json(x) : Json(nullptr); };
+  o["parameter_file"] = p.file;
+  o["driver"]         = "isotropic cycle";
+  o["complete"]       = true;
+  o["source"]         = source_version();
+  o["machine"]        = machine_description();
+  o["settings"]       = fingerprint_settings(p.fingerprint);
+  o["n_spheres"]      = P.n_spheres();
+  o["time_step"]      = ds.dt;
+  o["contact_time"]   = tc;
+  o["steps"]          = st.steps();
+  o["neighbour_builds"] = st.pairs().builds();
+  o["skin"]           = ds.skin;
+  o["box_shape"]      = {shape.x(), shape.y(), shape.z()};
+  o["solid_volume"]   = solid;
+  o["legs"]           = legs;
+  o["v_c_energy"]     = v_c > 0. ? Json(v_c) : Json(nullptr);
+  o["fit"]            = {{"phi_c", value(g.phi_c)}, {"lambda", value(g.lambda)}, {"gamma_p", value(g.gamma_p)},
+                         {"r2_p", value(g.r2_p)},   {"Z0", value(g.Z0)},         {"Z1", value(g.Z1)},
+                         {"alpha", value(g.alpha)}, {"r2_z", value(g.r2_z)},     {"phi_r_c", value(g.phi_r_c)},
+                         {"phi_v", value(g.phi_v)}, {"points_p", g.n_p},         {"points_z", g.n_z},
+                         {"points_rattlers", g.n_r}};
+  o["wall_time"] = {{"total", wall}, {"preparation", prep_seconds}, {"cycle", cycle_seconds},
+                    {"per_particle_step", cycle_seconds / std::max(1.0, double(cycle_steps) * P.n_bodies())}};
+  struct rusage usage;
+  getrusage(RUSAGE_SELF, &usage);
+  o["peak_memory_mb"] = usage.ru_maxrss / 1024.;
+  out.write("summary.json", o.dump(2) + "\n");
+  char line[400];
+  std::snprintf(line, sizeof line,
+                "done: %lu steps in %.1f s (cycle %.3g us per particle-step); v_c (energy) = %.4f; Eq. 1: phi_c = %.4f, "
+                "lambda = %.4g, gamma_p = %.3g; Eq. 2: Z0 = %.3f, Z1 = %.3f, alpha = %.3f; Eq. 3: phi_r,c = %.3f, "
+                "phi_v = %.3g\n",
+                st.steps(), wall, 1e6 * cycle_seconds / std::max(1.0, double(cycle_steps) * P.n_bodies()), v_c, g.phi_c,
+                g.lambda, g.gamma_p, g.Z0, g.Z1, g.alpha, g.phi_r_c, g.phi_v);
+  out.log() << line << "results: " << out.directory() << "/cycle.csv, summary.json\n";
+  if (v_c == 0.)
+    out.log() << "warning: the elastic energy per body never fell below 'Jamming energy threshold' on the "
+                 "decompression: no v_c (decompress further, or raise the threshold)\n";
+  return 0;
+}
+} // namespace softgrains
