@@ -29,6 +29,8 @@ set(SOFTGRAINS_TESTS
   compaction_cycles
   dem_contact
   dem_jamming
+  dem_clumps
+  hypoplastic
 )
 foreach(t ${SOFTGRAINS_TESTS})
   add_executable(test_${t} test_${t}.cc)
@@ -217,3 +219,10 @@ add_test(NAME benchmark_contact_solver
                  --softgrains $<TARGET_FILE:softgrains> --out ${CMAKE_BINARY_DIR}/benchmarks/contact_solver
                  --time-step 2e-4)
 set_tests_properties(benchmark_contact_solver PROPERTIES LABELS "benchmark_lammps" TIMEOUT 10800)
+# 3D spheres against LAMMPS: the same isotropic cycle of 2000 spheres from the same gas, linear
+# (gran/hooke/history) and Hertz-Mindlin (granular hertz/material + mindlin + tsuji), medians of 3
+# runs each; about 10 minutes. Writes build/benchmarks/spheres_vs_lammps/spheres_vs_lammps.md.
+add_test(NAME benchmark_spheres_vs_lammps
+         COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/benchmarks/spheres_vs_lammps.py
+                 --softgrains $<TARGET_FILE:softgrains> --out ${CMAKE_BINARY_DIR}/benchmarks/spheres_vs_lammps)
+set_tests_properties(benchmark_spheres_vs_lammps PROPERTIES LABELS "benchmark_lammps" TIMEOUT 7200)

@@ -253,7 +253,7 @@ double HertzMindlin::elastic_energy(unsigned pair, double delta, double R_eff, c
 {
   const PairConstants &k = pair_[pair];
   const double         a = std::sqrt(R_eff * delta);
-  return 8. / 15. * k.E * a * delta * delta + (k.mu > 0. ? 0.5 * 8. * k.G * a * xi.squaredNorm() : 0.);
+  return 8. / 15. * k.E * a * delta * delta + (k.mu > 0. ? 0.5 * 8. * kt_scale_ * k.G * a * xi.squaredNorm() : 0.);
 }
 
 std::string HertzMindlin::describe(unsigned pair, double m_eff, double R_eff) const
@@ -309,13 +309,14 @@ void declare_contact_law_parameters(ParameterHandler &prm)
   prm.leave_subsection();
 }
 
-ContactLaws ContactLaws::with_materials(const MaterialTable &materials, const std::string &file) const
+ContactLaws ContactLaws::with_materials(const MaterialTable &materials, const std::string &file, double kt_factor) const
 {
   ContactLaws c = *this;
   for (auto &law : c.laws)
     {
       law = law->clone();
       law->set_materials(materials, file);
+      law->scale_tangential_stiffness(kt_factor);
     }
   return c;
 }

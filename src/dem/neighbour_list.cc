@@ -174,13 +174,19 @@ bool NeighbourList::needs_rebuild(const Particles &p, const Domain &dom) const
   const double allowed = 0.5 * (skin_ - strain * range_);
   if (allowed <= 0.)
     return true;
-  const double a2 = allowed * allowed;
-  for (unsigned s = 0; s < p.n_spheres(); ++s)
+  const double   a2 = allowed * allowed;
+  const unsigned n  = p.n_spheres();
+  const Vec3     lo = dom.lo;
+  if (strain == 0.)
     {
-      Vec3 x0 = x_at_build_[s];
-      for (int k = 0; k < 3; ++k)
-        if (dom.periodic[k])
-          x0[k] = dom.lo[k] + (x0[k] - dom.lo[k]) * scale[k];
+      for (unsigned s = 0; s < n; ++s)
+        if ((p.sphere_x[s] - x_at_build_[s]).squaredNorm() > a2)
+          return true;
+      return false;
+    }
+  for (unsigned s = 0; s < n; ++s)
+    {
+      const Vec3 x0 = lo + (x_at_build_[s] - lo).cwiseProduct(scale);
       if ((p.sphere_x[s] - x0).squaredNorm() > a2)
         return true;
     }

@@ -8,14 +8,14 @@ namespace softgrains
 unsigned Particles::add_sphere(const Vec3 &xc, double R, double density, unsigned mat)
 {
   const double m = 4. / 3. * M_PI * density * R * R * R;
-  const unsigned b = add_clump(xc, Quat::Identity(), {SphereSpec{Vec3::Zero(), R}}, m, Vec3::Constant(0.4 * m * R * R), mat);
+  const unsigned b =
+    add_clump(xc, Quat::Identity(), {SphereSpec{Vec3::Zero(), R}}, m, Vec3::Constant(0.4 * m * R * R), m / density, mat);
   --clumps_; // a body of one sphere at its centre is no clump
-  body_volume[b] = m / density;
   return b;
 }
 
 unsigned Particles::add_clump(const Vec3 &xc, const Quat &qc, const std::vector<SphereSpec> &spheres, double m,
-                              const Vec3 &I, unsigned mat)
+                              const Vec3 &I, double volume, unsigned mat)
 {
   if (spheres.empty() || !(m > 0.) || !(I.minCoeff() > 0.))
     throw std::invalid_argument("Particles::add_clump: a body needs spheres, a mass > 0 and principal moments > 0");
@@ -29,7 +29,7 @@ unsigned Particles::add_clump(const Vec3 &xc, const Quat &qc, const std::vector<
   inertia.push_back(I);
   first_sphere.push_back(n_spheres());
   sphere_count.push_back(static_cast<unsigned>(spheres.size()));
-  body_volume.push_back(0.);
+  body_volume.push_back(volume);
   for (const SphereSpec &s : spheres)
     {
       if (!(s.radius > 0.))
@@ -39,7 +39,6 @@ unsigned Particles::add_clump(const Vec3 &xc, const Quat &qc, const std::vector<
       body.push_back(b);
       material.push_back(static_cast<std::uint16_t>(mat));
       sphere_x.push_back(xc + q.back() * s.offset);
-      solid_volume_ += 4. / 3. * M_PI * s.radius * s.radius * s.radius;
     }
   ++clumps_;
   return b;
@@ -58,6 +57,14 @@ void Particles::update_sphere_positions()
       for (unsigned s = first_sphere[b]; s < first_sphere[b] + sphere_count[b]; ++s)
         sphere_x[s] = x[b] + R * offset[s];
     }
+}
+
+double Particles::solid_volume() const
+{
+  double v = 0.;
+  for (double b : body_volume)
+    v += b;
+  return v;
 }
 
 Mat3 Particles::world_inertia(unsigned b) const

@@ -8,6 +8,7 @@
 #include <softgrains/io/run_output.h>
 #include <softgrains/observables/compaction_fits.h>
 #include <softgrains/protocols/isotropic_cycle.h>
+#include <softgrains/protocols/sphere_run.h>
 
 #include <deal.II/base/parameter_handler.h>
 
@@ -42,9 +43,7 @@ void IsotropicCycleProtocol::declare_parameters(ParameterHandler &prm)
   prm.declare_entry("Jamming energy threshold", "1e-11", Patterns::Double(0.),
                     "v_c is the volume fraction of the decompression where the elastic energy per body falls below "
                     "this [J] (Göncü & Luding: 1e-5 µJ).");
-  prm.declare_entry("Preparation friction", "grains", Patterns::Anything(),
-                    "Friction of every pair during the preparation (compression of the gas and relaxation): 'grains' "
-                    "(the materials' own) or a number >= 0.");
+  PreparationSettings::declare_parameters(prm, "grains");
   prm.leave_subsection();
 }
 
@@ -59,20 +58,11 @@ void IsotropicCycleProtocol::parse_parameters(ParameterHandler &prm, RunParamete
   c.half_period      = prm.get_double("Half period");
   c.output_interval  = prm.get_double("Output interval");
   c.energy_threshold = prm.get_double("Jamming energy threshold");
-  const std::string f = prm.get("Preparation friction");
+  c.preparation      = PreparationSettings::parse_parameters(prm, p.file, "subsection Isotropic cycle");
   prm.leave_subsection();
   if (!selected)
     return;
   const std::string where = "subsection Isotropic cycle, parameter ";
-  if (f == "grains")
-    c.preparation_friction = -1.;
-  else
-    {
-      char *end              = nullptr;
-      c.preparation_friction = std::strtod(f.c_str(), &end);
-      if (end == f.c_str() || *end != '\0' || !(c.preparation_friction >= 0.))
-        invalid(p.file, where + "'Preparation friction'", "'" + f + "' is neither 'grains' nor a number >= 0");
-    }
   if (!(c.initial_fraction > p.spheres.gas_fraction))
     invalid(p.file, where + "'Initial volume fraction'", "must exceed subsection Spheres, 'Gas volume fraction'");
   if (!(c.maximum_fraction > c.initial_fraction))
@@ -123,9 +113,7 @@ int IsotropicCycleProtocol::run(const RunParameters &p, bool resume) const
   Domain                       &D     = scene.domain;
   const DemSettings             ds    = dem_settings(p, scene);
   const ContactLaws            &laws  = *p.spheres.laws;
-  const ContactLaws prep = c.preparation_friction >= 0.
-                             ? laws.with_materials(p.spheres.materials.with_grain_friction(c.preparation_friction), p.file)
-                             : laws;
+  const ContactLaws             prep  = c.preparation.laws(p);
   RunOutput out(p);
   install_interrupt_handlers();
   out.log() << "softgrains " << source_version() << ": " << p.file << "\n  isotropic cycle: " << P.n_bodies()
@@ -160,50 +148,31 @@ int IsotropicCycleProtocol::run(const RunParameters &p, bool resume) const
     r.p     = r.s.pressure / p_scale;
     rows.push_back(r);
   };
-  auto write_rows = [&] { out.write("cycle.csv", rows_csv(rows)); };
-  unsigned long progress = p.progress_every;
-  // Moves the box's scale from side a to side b along a cosine in T (rate = dL/dt / L), recording
-  // a row at every output interval of v crossed (and at the end).
+  auto      write_rows = [&] { out.write("cycle.csv", rows_csv(rows)); };
+  SphereRun run(st, D, P, out.log(), p.progress_every, write_rows, p.spheres.rattler_contacts);
+  // The box's scale from a to b along a cosine in T, a row at every output interval of v crossed
+  // (and at the end) when rows_on.
   auto leg = [&](const char *phase, double a, double b, double T, bool rows_on) {
-    const unsigned long n     = std::max(1l, std::lround(T / ds.dt));
+    const unsigned long n = std::max(1l, std::lround(T / ds.dt));
     legs.push_back({{"phase", phase}, {"side_from", a}, {"side_to", b}, {"duration", T}, {"steps", n}});
-    double              next  = 0.; // the next v at which a row is due
-    const double        v_a   = solid / (a * a * a * shape.prod());
-    const bool          up    = b < a;
-    next                      = up ? v_a + c.output_interval : v_a - c.output_interval;
-    for (unsigned long k = 0; k < n; ++k)
-      {
-        const double t    = (k + 0.5) * ds.dt; // the step's midpoint
-        const double s    = a + (b - a) * 0.5 * (1. - std::cos(M_PI * t / T));
-        const double sdot = (b - a) * 0.5 * M_PI / T * std::sin(M_PI * t / T);
-        D.rate            = Vec3::Constant(sdot / s);
-        const double v    = solid / D.volume();
-        const bool   due  = rows_on && (up ? v >= next : v <= next);
-        const bool   tell = progress > 0 && (st.steps() + 1) % progress == 0;
-        st.step(due || tell || k + 1 == n);
+    const double v_a  = solid / (a * a * a * shape.prod());
+    const bool   up   = b < a;
+    double       next = up ? v_a + c.output_interval : v_a - c.output_interval; // the next v a row is due at
+    bool         due  = false;
+    run.cosine_leg(
+      phase, a, b, T,
+      [&](unsigned long k, unsigned long m) {
+        const double v = solid / D.volume();
+        due            = rows_on && (up ? v >= next : v <= next);
+        return due || k + 1 == m;
+      },
+      [&](unsigned long, unsigned long) {
         if (due)
           {
             record(phase);
             next += up ? c.output_interval : -c.output_interval;
           }
-        if (tell)
-          {
-            const SphereState now = measure_spheres(P, D, st, p.spheres.rattler_contacts);
-            char              line[300];
-            std::snprintf(line, sizeof line, "%s: step %lu  t %.5g s  v %.5f  P %.4g Pa  Z %.3f  KE/body %.3g J  wall %.0f s\n",
-                          phase, st.steps(), st.time(), now.volume_fraction, now.pressure, now.Z, now.kinetic_energy,
-                          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-            out.log() << line;
-          }
-        if (interrupt_requested())
-          {
-            write_rows();
-            throw Interrupted("isotropic cycle interrupted at t = " + num(st.time()) + " s; " + out.directory() +
-                                "/cycle.csv holds the rows so far (no checkpoints)",
-                              false);
-          }
-      }
-    D.rate.setZero();
+      });
     if (rows_on)
       record(phase);
   };

@@ -5,6 +5,7 @@
 #include <softgrains/protocols/compaction.h>
 #include <softgrains/protocols/dynamics.h>
 #include <softgrains/protocols/isotropic_cycle.h>
+#include <softgrains/protocols/triaxial.h>
 #include <softgrains/protocols/protocol.h>
 
 #include <deal.II/base/parameter_handler.h>
@@ -58,6 +59,12 @@ const Entry protocols[] = {
    "fraction and Göncü & Luding's Eq. 1-3 fits in summary.json (subsections Isotropic cycle, Spheres, DEM, Contact laws)",
    &IsotropicCycleProtocol::declare_parameters, &IsotropicCycleProtocol::parse_parameters,
    &make<IsotropicCycleProtocol>, true},
+  {"triaxial",
+   "3D spheres (DEM): a random gas compressed in a periodic box to 'Initial volume fraction' and relaxed (mean "
+   "stress p0), then shortened along z at 'Axial strain rate' with sigma_xx = sigma_yy = p0; the peak friction "
+   "angle, sliding fraction and Z there, and the hypoplastic C1-C4 in summary.json (subsections Triaxial, Spheres, "
+   "DEM, Contact laws)",
+   &TriaxialProtocol::declare_parameters, &TriaxialProtocol::parse_parameters, &make<TriaxialProtocol>, true},
 };
 } // namespace
 

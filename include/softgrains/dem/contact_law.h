@@ -72,6 +72,9 @@ public:
   /// materials and the walls. Throws InputError naming file and parameter when the parameters do
   /// not fit the materials (e.g. a list of moduli of the wrong length).
   virtual void set_materials(const MaterialTable &materials, const std::string &file) = 0;
+  /// Scales the tangential spring stiffness by f > 0 (Göncü & Luding prepare their samples with
+  /// k_t / k_n = 0.01 instead of 0.2: f = 0.05). For a clone: the law's constants change.
+  virtual void scale_tangential_stiffness(double f) = 0;
   /// The force of one contact; xi is the pair's tangential spring, rotated into the tangent plane
   /// by the caller, advanced and truncated here.
   virtual ContactForce force(unsigned pair, const ContactPoint &c, Vec3 &xi) const = 0;
@@ -107,8 +110,9 @@ struct ContactLaws
   unsigned pair(unsigned a, unsigned b) const { return a * (n_materials + 1) + b; }
   unsigned wall_pair(unsigned a) const { return pair(a, n_materials); }
   const ContactLaw &of(unsigned a, unsigned b) const { return *laws[of_pair[pair(a, b)]]; }
-  /// The same laws with the friction of another material table (e.g. a frictionless preparation).
-  ContactLaws with_materials(const MaterialTable &materials, const std::string &file) const;
+  /// The same laws with the friction of another material table and the tangential springs scaled by
+  /// kt_factor (e.g. a preparation with soft tangential springs or without friction).
+  ContactLaws with_materials(const MaterialTable &materials, const std::string &file, double kt_factor = 1.) const;
 };
 
 /// Parses subsection "Contact laws" for n_materials grain materials into the laws each pair

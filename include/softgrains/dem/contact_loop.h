@@ -13,18 +13,25 @@ namespace softgrains
 {
 /// Rotates a tangential spring into the plane normal to n, keeping its length (the pair's frame
 /// turns with the pair; Luding 2008, Sec. 2.2: the spring must stay tangential).
-inline void rotate_into_tangent_plane(Vec3 &xi, const Vec3 &n)
+[[gnu::always_inline]] inline void rotate_into_tangent_plane(Vec3 &xi, const Vec3 &n)
 {
   const double len2 = xi.squaredNorm();
   if (len2 == 0.)
     return;
   xi -= xi.dot(n) * n;
   const double now2 = xi.squaredNorm();
+  // sqrt(f) = (1 + f)/2 - (f - 1)^2/8 + ...: the normal turns by theta ~ omega dt per step, so
+  // f - 1 ~ theta^2 and the first-order form is exact to theta^4 (one division, no square root).
   if (now2 > 0.)
-    xi *= std::sqrt(len2 / now2);
+    {
+      const double f = len2 / now2;
+      xi *= f < 1.1 ? 0.5 * (1. + f) : std::sqrt(f);
+    }
 }
 
-/// Law provides `ContactForce force_inline(unsigned pair, const ContactPoint &, Vec3 &xi) const`.
+/// Law provides `ContactForce force_inline(unsigned pair, const ContactPoint &, Vec3 &xi) const`,
+/// marked always_inline: in the shared library GCC otherwise calls it through the PLT (measured:
+/// 24 % of a frictional run in the call itself, 2026-12-24).
 template <class Law>
 class ContactLawLoop : public ContactLaw
 {

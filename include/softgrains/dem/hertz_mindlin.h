@@ -45,6 +45,7 @@ public:
   double      normal_stiffness(unsigned pair, double delta, double R_eff) const override;
   double      contact_time(unsigned pair, double m_eff, double R_eff) const override;
   double      stress_scale(unsigned pair, double) const override { return pair_[pair].E; }
+  void        scale_tangential_stiffness(double f) override { kt_scale_ *= f; }
   double      elastic_energy(unsigned pair, double delta, double R_eff, const Vec3 &xi) const override;
   std::string describe(unsigned pair, double m_eff, double R_eff) const override;
 
@@ -54,7 +55,7 @@ public:
   };
   const PairConstants &pair_constants(unsigned pair) const { return pair_[pair]; }
 
-  ContactForce force_inline(unsigned pair, const ContactPoint &c, Vec3 &xi) const
+  [[gnu::always_inline]] ContactForce force_inline(unsigned pair, const ContactPoint &c, Vec3 &xi) const
   {
     ContactForce         f;
     const PairConstants &k    = pair_[pair];
@@ -64,7 +65,7 @@ public:
     f.fn                      = knf * c.delta - eta * c.vn;
     if (k.mu == 0.)
       return f;
-    const double kt = 8. * k.G * a, etat = k_.tangential_damping_ratio * eta;
+    const double kt = 8. * kt_scale_ * k.G * a, etat = k_.tangential_damping_ratio * eta;
     xi += c.vt * c.dt;
     f.ft              = -kt * xi - etat * c.vt;
     const double fmax = k.mu * std::abs(f.fn), ft2 = f.ft.squaredNorm();
@@ -80,6 +81,7 @@ public:
 private:
   Constants                  k_;
   double                     alpha_ = 0.;
+  double                     kt_scale_ = 1.; ///< scale_tangential_stiffness
   std::vector<PairConstants> pair_;
 };
 } // namespace softgrains

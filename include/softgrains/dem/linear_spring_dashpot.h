@@ -32,10 +32,11 @@ public:
   double      normal_stiffness(unsigned, double, double) const override { return k_.kn; }
   double      contact_time(unsigned pair, double m_eff, double R_eff) const override;
   double      stress_scale(unsigned, double r) const override { return k_.kn / (2. * r); }
+  void        scale_tangential_stiffness(double f) override { k_.kt_ratio *= f; }
   double      elastic_energy(unsigned pair, double delta, double R_eff, const Vec3 &xi) const override;
   std::string describe(unsigned pair, double m_eff, double R_eff) const override;
 
-  ContactForce force_inline(unsigned pair, const ContactPoint &c, Vec3 &xi) const
+  [[gnu::always_inline]] ContactForce force_inline(unsigned pair, const ContactPoint &c, Vec3 &xi) const
   {
     ContactForce f;
     const double gn = k_.per_mass ? k_.gamma_n * c.m_eff : k_.gamma_n;

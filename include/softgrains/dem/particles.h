@@ -29,10 +29,10 @@ public:
   /// A solid sphere of density rho: m = 4/3 pi rho R^3, I = 2/5 m R^2. Returns its body index.
   unsigned add_sphere(const Vec3 &x, double radius, double density, unsigned material);
   /// A rigid clump: the spheres (offsets from the centre of mass, in the body frame whose axes
-  /// are the principal axes), its mass and principal moments (clump.h computes them from the
-  /// union of the spheres), placed at x with orientation q.
+  /// are the principal axes), its mass, principal moments and volume (clump.h computes them from
+  /// the union of the spheres), placed at x with orientation q.
   unsigned add_clump(const Vec3 &x, const Quat &q, const std::vector<SphereSpec> &spheres, double mass,
-                     const Vec3 &principal_inertia, unsigned material);
+                     const Vec3 &principal_inertia, double volume, unsigned material);
 
   unsigned n_bodies() const { return static_cast<unsigned>(x.size()); }
   unsigned n_spheres() const { return static_cast<unsigned>(radius.size()); }
@@ -50,8 +50,8 @@ public:
   double kinetic_energy() const;
   /// The body-frame -> world inertia tensor of body b: R diag(I) R^T.
   Mat3 world_inertia(unsigned b) const;
-  /// Sum of the spheres' volumes 4/3 pi R^3 (a clump's own volume: clump_volume, clump.h).
-  double solid_volume() const { return solid_volume_; }
+  /// Sum of the bodies' volumes (a clump's: of the union of its spheres).
+  double solid_volume() const;
 
   // Bodies.
   std::vector<Vec3>     x, v, omega;            ///< centre of mass, its velocity, angular velocity (world)
@@ -69,7 +69,6 @@ public:
   std::vector<std::uint16_t> material;
 
 private:
-  unsigned clumps_       = 0;
-  double   solid_volume_ = 0.;
+  unsigned clumps_ = 0;
 };
 } // namespace softgrains

@@ -14,6 +14,7 @@
 #include <softgrains/dem/sphere_scene.h>
 #include <softgrains/protocols/biaxial.h>
 #include <softgrains/protocols/isotropic_cycle.h>
+#include <softgrains/protocols/triaxial.h>
 #include <softgrains/protocols/dynamics.h>
 #include <softgrains/protocols/protocol.h>
 #include <softgrains/scene/scene_walls.h>
@@ -42,6 +43,7 @@ struct RunParameters
   BiaxialSettings  biaxial;  ///< subsection Biaxial
   SphereSceneSettings    spheres;         ///< 3D sphere protocols: subsections Spheres, DEM, Contact laws
   IsotropicCycleSettings isotropic_cycle; ///< subsection Isotropic cycle
+  TriaxialSettings       triaxial;        ///< subsection Triaxial
   SampleSpec  sample;
   std::string positions_file;
   double      box_width = 0., box_height = 0.;

@@ -6,6 +6,7 @@
 // Z, Z*, rattlers and energies; summary.json has the jamming fraction v_c of the decompression (the
 // paper's energy criterion, and its extrapolation of Eq. 1) and the fits of Eq. 1-3 on that branch.
 #include <softgrains/protocols/protocol.h>
+#include <softgrains/protocols/sphere_run.h>
 
 namespace softgrains
 {
@@ -18,7 +19,7 @@ struct IsotropicCycleSettings
   double half_period        = 0.5;   ///< s: v_0 -> v_max, and the same back
   double output_interval    = 0.002; ///< rows every this change of v
   double energy_threshold   = 1e-11; ///< J per body: v_c where the elastic energy falls below (Göncü: 1e-5 µJ)
-  double preparation_friction = -1.; ///< < 0: the materials' own during the preparation
+  PreparationSettings preparation;
 };
 
 class IsotropicCycleProtocol : public Protocol

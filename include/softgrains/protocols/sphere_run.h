@@ -1,0 +1,61 @@
+#pragma once
+// What the 3D sphere protocols share: stepping a DemStepper with progress lines and SIGINT/SIGTERM
+// handling, and the cosine path of a periodic box's sides (Göncü & Luding: "the boundaries were
+// displaced using a cosine wave function to avoid shocks").
+#include <softgrains/dem/dem_stepper.h>
+#include <softgrains/dem/sphere_scene.h>
+
+#include <chrono>
+#include <functional>
+#include <ostream>
+#include <string>
+
+namespace softgrains
+{
+/// How a sphere protocol prepares its sample (compression of the gas and relaxation): with a
+/// friction of its own for every pair (< 0: the materials') and the tangential springs scaled.
+struct PreparationSettings
+{
+  double friction  = -1.;
+  double kt_factor = 1.;
+  /// "Preparation friction" and "Preparation tangential stiffness factor", in the protocol's
+  /// subsection (entered by the caller); default_friction: "grains" or a number.
+  static void declare_parameters(dealii::ParameterHandler &prm, const char *default_friction);
+  /// Parses them; `where` names the subsection for the messages.
+  static PreparationSettings parse_parameters(dealii::ParameterHandler &prm, const std::string &file, const std::string &where);
+  /// The laws of the preparation: the scene's with this friction and tangential stiffness.
+  ContactLaws laws(const RunParameters &p) const;
+};
+
+class SphereRun
+{
+public:
+  /// progress_every: steps between progress lines (0: none); save: writes the rows so far (called
+  /// before an interrupt is reported).
+  SphereRun(DemStepper &stepper, Domain &domain, const Particles &particles, std::ostream &log, unsigned long progress_every,
+            std::function<void()> save, unsigned rattler_contacts);
+
+  /// One step (the virial computed if want_virial or a progress line is due). Throws Interrupted
+  /// (not resumable) after save() when SIGINT/SIGTERM arrived.
+  void step(const char *phase, bool want_virial);
+
+  /// The box's sides (the periodic ones, all by the same factor) from scale a to b along a cosine
+  /// in T seconds: rate = (ds/dt) / s at each step's midpoint. `at_step(k, n)` is asked before each
+  /// step whether it wants the virial and called after it with the step done (k from 0 to n - 1).
+  void cosine_leg(const char *phase, double a, double b, double T,
+                  const std::function<bool(unsigned long k, unsigned long n)> &wants_virial,
+                  const std::function<void(unsigned long k, unsigned long n)> &after_step);
+
+  double seconds() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count(); }
+
+private:
+  DemStepper                           &st_;
+  Domain                               &d_;
+  const Particles                      &p_;
+  std::ostream                         &log_;
+  unsigned long                         progress_;
+  std::function<void()>                 save_;
+  unsigned                              rattler_contacts_;
+  std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
+};
+} // namespace softgrains

@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# Göncü & Luding (seed 002) in 3D (issue #25): isotropic compression-decompression cycles of
+# polydisperse spheres with the linear spring-dashpot law, one per friction, with the Eq. 1-3 fits,
+# and triaxial tests per friction with the hypoplastic calibration; then docs/goncu_spheres.md.
+#   scripts/run_goncu_spheres.sh [jobs, default 1] [cycle frictions, default "0 0.01 0.1 0.5 1 10"]
+#                                [triaxial frictions, default "0 0.01 0.05 0.1 0.2 0.3 0.5 1 10"]
+# Runs: cases/goncu_spheres/isotropic_cycle.prm (or triaxial.prm) with Materials/Grain friction =
+# mu -> results/goncu_spheres/cycle_mu<mu>/ (triaxial_mu<mu>/); a complete run's summary.json and
+# CSV go to data/goncu_spheres/<name>/ (in git; complete runs are skipped: delete to rerun).
+# About 7 minutes per cycle and 40 s per triaxial test on one core (1000 spheres).
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+jobs="${1:-1}"
+frictions="${2-0 0.01 0.1 0.5 1 10}"
+triaxial="${3-0 0.01 0.05 0.1 0.2 0.3 0.5 1 10}"
+[[ "$jobs" =~ ^[1-9][0-9]*$ ]] || { echo "$0: jobs must be a positive integer, got '$jobs'" >&2; exit 2; }
+for x in $frictions $triaxial; do
+  [[ "$x" =~ ^[0-9]*\.?[0-9]+$ ]] || { echo "$0: frictions are numbers >= 0, got '$x'" >&2; exit 2; }
+done
+mkdir -p "$here/results"
+"$here/scripts/setup.sh" > "$here/results/setup.log" 2>&1 || { cat "$here/results/setup.log"; exit 1; }
+cd "$here"
+complete() { [ -f "$1/summary.json" ] && grep -q '"complete": true' "$1/summary.json"; }
+run_one() {
+  local kind="${1% *}" mu="${1#* }" name out rc=0 t0 to f csv prm
+  name="${kind}_mu$mu"
+  if [ "$kind" = cycle ]; then csv=cycle.csv; else csv=triaxial.csv; fi
+  out="results/goncu_spheres/$name"
+  to="data/goncu_spheres/$name"
+  if complete "$to"; then echo "goncu_spheres: $to is complete, skipped"; return 0; fi
+  if ! complete "$out"; then
+    echo "goncu_spheres: running $name -> $out"
+    mkdir -p "$out"
+    echo "$(date -u +%FT%TZ) $(build/softgrains --version | cut -d' ' -f2-), $(nproc) cores" >> "$out/provenance.txt"
+    t0="$(date +%s)"
+    if [ "$kind" = cycle ]; then prm=cases/goncu_spheres/isotropic_cycle.prm; else prm=cases/goncu_spheres/triaxial.prm; fi
+    build/softgrains "$prm" --set "Materials/Grain friction=$mu" \
+      --set "Output/Directory=$out" --set "Output/Plots=false" > /dev/null || rc=$?
+    if [ "$rc" -ne 0 ]; then echo "goncu_spheres: $name FAILED (exit code $rc; see $out/log)"; return 1; fi
+    echo "goncu_spheres: $name done in $(( $(date +%s) - t0 )) s"
+  fi
+  mkdir -p "$to"
+  for f in "$csv" provenance.txt summary.json; do # summary.json last: it marks the copy complete
+    cp "$out/$f" "$to/.$f.tmp" && mv "$to/.$f.tmp" "$to/$f"
+  done
+  echo "goncu_spheres: $out archived in $to"
+}
+export -f complete run_one
+status=0
+{ for mu in $frictions; do echo "cycle $mu"; done; for mu in $triaxial; do echo "triaxial $mu"; done; } | xargs -P "$jobs" -I{} bash -c 'run_one "{}"' || status=$?
+/usr/bin/python3 scripts/goncu_spheres_report.py data/goncu_spheres
+exit "$status"

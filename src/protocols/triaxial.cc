@@ -1,0 +1,310 @@
+#include <softgrains/dem/sphere_observables.h>
+#include <softgrains/dem/sphere_scene.h>
+#include <softgrains/io/atomic_file.h>
+#include <softgrains/io/checkpoint.h>
+#include <softgrains/io/parameter_helpers.h>
+#include <softgrains/io/parameters.h>
+#include <softgrains/io/run_output.h>
+#include <softgrains/protocols/sphere_run.h>
+#include <softgrains/protocols/triaxial.h>
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <Eigen/Dense>
+#include <nlohmann/json.hpp>
+#include <sys/resource.h>
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+namespace softgrains
+{
+using dealii::ParameterHandler;
+namespace Patterns = dealii::Patterns;
+
+void TriaxialProtocol::declare_parameters(ParameterHandler &prm)
+{
+  prm.enter_subsection("Triaxial");
+  prm.declare_entry("Initial volume fraction", "0.7", Patterns::Double(0., 1.),
+                    "v_0 of the isotropic sample the test starts from (Göncü & Luding: 0.70).");
+  prm.declare_entry("Preparation time", "0.1", Patterns::Double(0.), "Duration of the cosine compression of the gas to v_0 [s], > 0.");
+  prm.declare_entry("Relaxation time", "0.05", Patterns::Double(0.), "Time at constant volume at v_0 before the test [s].");
+  prm.declare_entry("Axial strain rate", "0.1", Patterns::Double(0.),
+                    "True strain rate of the z side, -d ln L_z / dt [1/s], > 0 (compression).");
+  prm.declare_entry("Final axial strain", "0.1", Patterns::Double(0., 2.), "ln(L_z0 / L_z) at which the test ends [-].");
+  prm.declare_entry("Output interval", "0.002", Patterns::Double(0.), "Axial strain between two rows of triaxial.csv [-], > 0.");
+  prm.declare_entry("Stress control gain", "100", Patterns::Double(0.),
+                    "The x and y sides move at the strain rate gain * (axial rate) * (sigma_kk - p0) / p0 [-], > 0: "
+                    "sigma_xx and sigma_yy follow p0, the mean stress of the relaxed sample (a lateral rate of half the "
+                    "axial one needs an error of 0.5 / gain; 10 kept them within 11 %, 2026-12-24).");
+  PreparationSettings::declare_parameters(prm, "grains");
+  prm.leave_subsection();
+}
+
+void TriaxialProtocol::parse_parameters(ParameterHandler &prm, RunParameters &p, bool selected)
+{
+  TriaxialSettings &c = p.triaxial;
+  prm.enter_subsection("Triaxial");
+  c.initial_fraction = prm.get_double("Initial volume fraction");
+  c.preparation_time = prm.get_double("Preparation time");
+  c.relaxation_time  = prm.get_double("Relaxation time");
+  c.strain_rate      = prm.get_double("Axial strain rate");
+  c.final_strain     = prm.get_double("Final axial strain");
+  c.output_interval  = prm.get_double("Output interval");
+  c.gain             = prm.get_double("Stress control gain");
+  c.preparation       = PreparationSettings::parse_parameters(prm, p.file, "subsection Triaxial");
+  prm.leave_subsection();
+  if (!selected)
+    return;
+  const std::string where = "subsection Triaxial, parameter ";
+  if (!(c.initial_fraction > p.spheres.gas_fraction))
+    invalid(p.file, where + "'Initial volume fraction'", "must exceed subsection Spheres, 'Gas volume fraction'");
+  if (!(c.preparation_time > 0.))
+    invalid(p.file, where + "'Preparation time'", "must be > 0 (s)");
+  if (!(c.strain_rate > 0.))
+    invalid(p.file, where + "'Axial strain rate'", "must be > 0 (1/s)");
+  if (!(c.final_strain > 0.))
+    invalid(p.file, where + "'Final axial strain'", "must be > 0");
+  if (!(c.output_interval > 0.))
+    invalid(p.file, where + "'Output interval'", "must be > 0");
+  if (!(c.gain > 0.))
+    invalid(p.file, where + "'Stress control gain'", "must be > 0");
+}
+
+std::vector<double> polynomial_fit(const std::vector<double> &x, const std::vector<double> &y, unsigned degree)
+{
+  const Eigen::Index n = static_cast<Eigen::Index>(x.size()), m = degree + 1;
+  if (n < m)
+    return {};
+  // Columns scaled by the largest |x| for conditioning.
+  double s = 0.;
+  for (double v : x)
+    s = std::max(s, std::abs(v));
+  s = s > 0. ? s : 1.;
+  Eigen::MatrixXd A(n, m);
+  Eigen::VectorXd b(n);
+  for (Eigen::Index i = 0; i < n; ++i)
+    {
+      double t = 1.;
+      for (Eigen::Index j = 0; j < m; ++j, t *= x[i] / s)
+        A(i, j) = t;
+      b(i) = y[i];
+    }
+  const Eigen::VectorXd c = A.colPivHouseholderQr().solve(b);
+  std::vector<double>   out(m);
+  double                sj = 1.;
+  for (Eigen::Index j = 0; j < m; ++j, sj *= s)
+    out[j] = c(j) / sj;
+  return out;
+}
+
+namespace
+{
+double poly(const std::vector<double> &c, double x, bool derivative = false)
+{
+  double v = 0., t = 1.;
+  for (std::size_t j = derivative ? 1 : 0; j < c.size(); ++j)
+    {
+      v += (derivative ? j : 1.) * c[j] * t;
+      t *= x;
+    }
+  return v;
+}
+} // namespace
+
+std::array<double, 4> hypoplastic_calibration(double sigma2, double E, double g_A, double g_B, double q_max)
+{
+  // Göncü & Luding, Eq. 10: rows 11 and 22 at A (isotropic, T' = diag(-E, 0, 0)) and at B (peak, T' = 0).
+  Eigen::Matrix4d M;
+  Eigen::Vector4d r(-E, 0., 0., 0.);
+  int             row = 0;
+  for (int point = 0; point < 2; ++point)
+    {
+      const double   g = point == 0 ? g_A : g_B;
+      const Eigen::Vector3d T = -Eigen::Vector3d(sigma2 + (point == 0 ? 0. : q_max), sigma2, sigma2);
+      const Eigen::Vector3d D(-1., 0.5 * (1. - g), 0.5 * (1. - g));
+      const double   trT = T.sum(), trTD = T.dot(D), normD = D.norm();
+      const Eigen::Vector3d Ts = T - Eigen::Vector3d::Constant(trT / 3.);
+      for (int i = 0; i < 2; ++i, ++row)
+        M.row(row) << trT * D[i], T[i] * trTD / trT, normD * T[i] * T[i] / trT, normD * Ts[i] * Ts[i] / trT;
+    }
+  const Eigen::FullPivLU<Eigen::Matrix4d> lu(M);
+  if (!lu.isInvertible())
+    return {0., 0., 0., 0.};
+  const Eigen::Vector4d C = lu.solve(r);
+  return {C[0], C[1], C[2], C[3]};
+}
+
+namespace
+{
+std::string num(double x) { return csv_number(x, 10); }
+
+struct Row
+{
+  double      eps_a = 0., eps_v = 0.;
+  SphereState s;
+  double      sigma1() const { return s.stress(2, 2); }
+  double      sigma2() const { return 0.5 * (s.stress(0, 0) + s.stress(1, 1)); }
+  double      sin_phi() const { return (sigma1() - sigma2()) / (sigma1() + sigma2()); }
+};
+
+std::string rows_csv(const std::vector<Row> &rows)
+{
+  std::ostringstream o;
+  o << "eps_a,eps_v,time,volume_fraction,sigma_xx,sigma_yy,sigma_zz,p,q,sin_phi,phi_deg,Z,Z_star,rattler_fraction,"
+       "sliding_fraction,kinetic_energy\n";
+  for (const Row &r : rows)
+    o << num(r.eps_a) << "," << num(r.eps_v) << "," << num(r.s.time) << "," << num(r.s.volume_fraction) << ","
+      << num(r.s.stress(0, 0)) << "," << num(r.s.stress(1, 1)) << "," << num(r.s.stress(2, 2)) << "," << num(r.s.pressure)
+      << "," << num(r.sigma1() - r.sigma2()) << "," << num(r.sin_phi()) << ","
+      << num(std::asin(std::clamp(r.sin_phi(), -1., 1.)) * 180. / M_PI) << "," << num(r.s.Z) << "," << num(r.s.Z_star)
+      << "," << num(r.s.rattler_fraction) << "," << num(r.s.sliding_fraction) << "," << num(r.s.kinetic_energy) << "\n";
+  return o.str();
+}
+} // namespace
+
+int TriaxialProtocol::run(const RunParameters &p, bool resume) const
+{
+  if (resume)
+    std::cout << "softgrains: triaxial runs take no checkpoints; starting from the beginning\n";
+  const TriaxialSettings &c     = p.triaxial;
+  SphereScene             scene = periodic_gas(p);
+  Particles              &P     = scene.particles;
+  Domain                 &D     = scene.domain;
+  const DemSettings       ds    = dem_settings(p, scene);
+  const ContactLaws      &laws  = *p.spheres.laws;
+  const ContactLaws       prep  = c.preparation.laws(p);
+  RunOutput out(p);
+  install_interrupt_handlers();
+  out.log() << "softgrains " << source_version() << ": " << p.file << "\n  triaxial: " << P.n_bodies()
+            << " spheres, gas v = " << p.spheres.gas_fraction << " -> v_0 = " << c.initial_fraction
+            << ", then eps_a to " << c.final_strain << " at " << c.strain_rate << " /s with sigma_xx = sigma_yy = p0\n";
+  describe_sphere_scene(out.log(), p, scene, ds);
+  DemStepper       st(P, D, scene.walls, prep, ds);
+  std::vector<Row> rows;
+  auto             write_rows = [&] { out.write("triaxial.csv", rows_csv(rows)); };
+  SphereRun        run(st, D, P, out.log(), p.progress_every, write_rows, p.spheres.rattler_contacts);
+  const double     solid = P.solid_volume();
+  const double     a_gas = std::cbrt(D.volume()), a0 = std::cbrt(solid / c.initial_fraction);
+  auto             none  = [](unsigned long, unsigned long) { return false; };
+  auto             nop   = [](unsigned long, unsigned long) {};
+  run.cosine_leg("preparation", a_gas, a0, c.preparation_time, none, nop);
+  run.cosine_leg("relaxation", a0, a0, std::max(c.relaxation_time, ds.dt), [](unsigned long k, unsigned long n) { return k + 1 == n; }, nop);
+  st.set_laws(laws);
+  const SphereState iso = measure_spheres(P, D, st, p.spheres.rattler_contacts);
+  const double      p0  = iso.pressure;
+  if (!(p0 > 0.))
+    throw NumericalError("triaxial: the relaxed sample at v_0 = " + num(c.initial_fraction) +
+                         " carries no pressure (p0 = " + num(p0) + " Pa): it is below jamming; raise 'Initial volume fraction'");
+  {
+    char line[300];
+    std::snprintf(line, sizeof line, "  isotropic state: v %.4f, p0 %.5g Pa (sigma %.5g %.5g %.5g), Z %.3f, Z* %.3f\n",
+                  iso.volume_fraction, p0, iso.stress(0, 0), iso.stress(1, 1), iso.stress(2, 2), iso.Z, iso.Z_star);
+    out.log() << line;
+  }
+  const double Lz0 = D.L.z(), V0 = D.volume();
+  auto         record = [&] {
+    Row r;
+    r.s     = measure_spheres(P, D, st, p.spheres.rattler_contacts);
+    r.eps_a = std::log(Lz0 / D.L.z());
+    r.eps_v = std::log(D.volume() / V0);
+    rows.push_back(r);
+  };
+  record();
+  // The shear: z shortened at the axial rate; x and y follow p0 through their strain rates.
+  const unsigned long n   = std::max(1l, std::lround(c.final_strain / c.strain_rate / ds.dt));
+  const unsigned long per = std::max(1l, std::lround(c.output_interval / c.strain_rate / ds.dt));
+  const auto          t_shear = std::chrono::steady_clock::now();
+  Mat3                stress  = iso.stress;
+  for (unsigned long k = 1; k <= n; ++k)
+    {
+      D.rate.z() = -c.strain_rate;
+      for (int a = 0; a < 2; ++a)
+        D.rate[a] = c.gain * c.strain_rate * (stress(a, a) - p0) / p0;
+      // The controller needs the stress of every step.
+      run.step("shear", true);
+      stress = st.virial() / D.volume();
+      if (k % per == 0 || k == n)
+        {
+          record();
+          if (rows.size() % 10 == 0)
+            write_rows();
+        }
+    }
+  D.rate.setZero();
+  write_rows();
+  const double shear_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_shear).count();
+
+  // Peak, largest compaction, and the hypoplastic calibration from 5th-order polynomials of
+  // q = sigma1 - sigma2 and eps_v against eps_a (their footnote 3: the data are too noisy to
+  // differentiate).
+  std::size_t ip = 0, iv = 0;
+  for (std::size_t k = 0; k < rows.size(); ++k)
+    {
+      if (rows[k].sin_phi() > rows[ip].sin_phi())
+        ip = k;
+      if (rows[k].eps_v < rows[iv].eps_v)
+        iv = k;
+    }
+  std::vector<double> ea, q, ev;
+  for (const Row &r : rows)
+    {
+      ea.push_back(r.eps_a);
+      q.push_back(r.sigma1() - r.sigma2());
+      ev.push_back(r.eps_v);
+    }
+  const std::vector<double> cq = polynomial_fit(ea, q, 5), cv = polynomial_fit(ea, ev, 5);
+  nlohmann::ordered_json hypo;
+  if (!cq.empty() && !cv.empty())
+    {
+      // The peak of the fitted q (on the rows' range), the slopes at A (eps_a = 0) and B.
+      double eB = 0., qB = -1e300;
+      for (int k = 0; k <= 2000; ++k)
+        {
+          const double e = ea.back() * k / 2000.;
+          if (poly(cq, e) > qB)
+            qB = poly(cq, e), eB = e;
+        }
+      const double E = poly(cq, 0., true), gA = poly(cv, 0., true), gB = poly(cv, eB, true);
+      const auto   C = hypoplastic_calibration(p0, E, gA, gB, qB);
+      hypo = {{"E", E}, {"q_max", qB}, {"eps_a_peak", eB}, {"compactancy_deg", std::atan(gA) * 180. / M_PI},
+              {"dilatancy_deg", std::atan(gB) * 180. / M_PI}, {"C1", C[0]}, {"C2", C[1]}, {"C3", C[2]}, {"C4", C[3]}};
+    }
+  using Json = nlohmann::ordered_json;
+  Json o;
+  o["parameter_file"] = p.file;
+  o["driver"]         = "triaxial";
+  o["complete"]       = true;
+  o["source"]         = source_version();
+  o["machine"]        = machine_description();
+  o["settings"]       = fingerprint_settings(p.fingerprint);
+  o["n_spheres"]      = P.n_spheres();
+  o["time_step"]      = ds.dt;
+  o["steps"]          = st.steps();
+  o["isotropic"]      = {{"volume_fraction", iso.volume_fraction}, {"p0", p0}, {"Z", iso.Z}, {"Z_star", iso.Z_star}};
+  const Row &pk       = rows[ip];
+  o["peak"]           = {{"sin_phi", pk.sin_phi()}, {"phi_deg", std::asin(std::clamp(pk.sin_phi(), -1., 1.)) * 180. / M_PI},
+                         {"eps_a", pk.eps_a}, {"sliding_fraction", pk.s.sliding_fraction}, {"Z", pk.s.Z}};
+  o["largest_compaction"] = {{"eps_v", rows[iv].eps_v}, {"eps_a", rows[iv].eps_a}};
+  double worst = 0.;
+  for (const Row &r : rows)
+    worst = std::max({worst, std::abs(r.s.stress(0, 0) / p0 - 1.), std::abs(r.s.stress(1, 1) / p0 - 1.)});
+  o["lateral_stress_error_max"] = worst;
+  o["hypoplastic"]              = hypo;
+  o["wall_time"]                = {{"total", run.seconds()}, {"shear", shear_seconds},
+                                   {"per_particle_step", shear_seconds / (double(n) * P.n_bodies())}};
+  struct rusage usage;
+  getrusage(RUSAGE_SELF, &usage);
+  o["peak_memory_mb"] = usage.ru_maxrss / 1024.;
+  out.write("summary.json", o.dump(2) + "\n");
+  char line[400];
+  std::snprintf(line, sizeof line,
+                "done: %lu steps in %.1f s; peak phi_f = %.2f deg at eps_a %.4f (sliding %.1f %%, Z %.2f); largest "
+                "compaction eps_v %.4f; lateral stress within %.1f %% of p0\n",
+                st.steps(), run.seconds(), std::asin(std::clamp(pk.sin_phi(), -1., 1.)) * 180. / M_PI, pk.eps_a,
+                100. * pk.s.sliding_fraction, pk.s.Z, rows[iv].eps_v, 100. * worst);
+  out.log() << line << "results: " << out.directory() << "/triaxial.csv, summary.json\n";
+  return 0;
+}
+} // namespace softgrains
