@@ -142,6 +142,12 @@ def report(data, docs):
         w("![decompression branches](goncu_spheres/cycles.png)\n")
         w("Decompression branches: the pressure, the scaled pressure p* against the strain (their Fig. 3b), Z* with")
         w("the Eq. 2 fits, the rattler fraction (their Fig. 4).\n")
+        w("Reading the table: for mu <= 0.1 v_c, Z0, alpha and lambda agree with theirs to within the spread of their")
+        w("two criteria and a few hundredths; from mu = 0.5 on our packings unjam at a lower v_c with a lower Z0 and")
+        w("more rattlers. Their Sec. 3 says its frictional packings were \"prepared with soft tangential springs\"; the")
+        w("variant below keeps k_t/k_n = 0.01 through the cycle and lands on their v_c and rattler fraction at mu = 0.5,")
+        w("so Table 2's frictional rows are most likely soft-spring cycles. The Z0 of the high-friction fits is an")
+        w("extrapolation over the last 0.02 of v, where every body is a rattler by the 4-contact rule.\n")
     tri = runs(data, "triaxial")
     if tri:
         w("## Triaxial tests: Table 3 beside ours\n")
@@ -172,6 +178,36 @@ def report(data, docs):
         axs[0].legend(fontsize=7)
         save(fig, os.path.join(figs, "triaxial.png"))
         w("![triaxial](goncu_spheres/triaxial.png)\n")
+        w("Reading the table: the isotropic states match (p0 within the spread of preparation, Z at the peak within")
+        w("0.1 at every friction), and the friction angle follows theirs up to mu = 0.2; beyond, ours keeps rising to about")
+        w("30 degrees where theirs saturates at 21. Neither the background damping (theirs) nor a 4 times slower test")
+        w("moves our peak (variants below). The sliding fraction at the peak is higher than theirs at low friction (a")
+        w("contact at the Coulomb limit by |f_t| >= mu |f_n| at the row's step; weak contacts slide at once). C1 and the")
+        w("frictionless C4 land near theirs; C2-C4 follow the larger strength at high friction. The paper does not give")
+        w("its strain rate or how its samples reach v_0 = 0.70 with friction; we report the difference rather than tune")
+        w("to it.\n")
+    variants = []
+    for name in sorted(os.listdir(data)) if os.path.isdir(data) else []:
+        f = os.path.join(data, name, "summary.json")
+        if name.startswith("variant_") and os.path.isfile(f):
+            with open(f) as fh:
+                variants.append((name, json.load(fh)))
+    if variants:
+        w("## Variants (one run each)\n")
+        w("What the friction sweeps' differences from the paper could come from: one setting changed from the")
+        w("case's (the settings that differ from the defaults are in each summary.json).\n")
+        w("| run | driver | changed | result |")
+        w("|---|---|---|---|")
+        for name, s in variants:
+            if s["driver"] == "isotropic cycle":
+                f = s["fit"]
+                res = (f"v_c (energy) {fmt(s.get('v_c_energy'), '.4f')}, phi_c {fmt(f['phi_c'], '.4f')}, Z0 {fmt(f['Z0'], '.2f')}, "
+                       f"lambda {fmt(f['lambda'], '.4f')}")
+            else:
+                res = (f"p0 {s['isotropic']['p0'] / 1e3:.1f} kPa, phi_f {s['peak']['phi_deg']:.2f} deg, sliding "
+                       f"{100 * s['peak']['sliding_fraction']:.1f} %, Z at the peak {s['peak']['Z']:.2f}")
+            w(f"| {name[8:]} | {s['driver']} | {s.get('variant', '')} | {res} |")
+        w("")
     src = {}
     for path, s in list(cyc.values()) + list(tri.values()):
         src[s.get("source", "?")] = src.get(s.get("source", "?"), 0) + 1

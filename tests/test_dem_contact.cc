@@ -15,6 +15,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 using namespace softgrains;
@@ -76,6 +77,8 @@ TEST(DemContact, LinearSpringDashpotRestitutionAndDuration)
       const Collision c = head_on(laws, R, 0.1, dt, open_domain(), Vec3(0., 0., 0.), Vec3(2.1 * R, 0., 0.));
       // Velocity Verlet is second order: at 200 steps per contact the error of omega is
       // (omega dt)^2/24 ~ 1e-5; the interpolated ends are accurate to O(dt^2) too.
+      std::printf("linear, gamma_n %g: t_c %.6e s (analytic %.6e), e %.6f (analytic %.6f)\n", gamma, c.duration, tc,
+                  c.restitution, e);
       EXPECT_NEAR(c.duration / tc, 1., 1e-3) << "gamma_n " << gamma;
       EXPECT_NEAR(c.restitution, e, 2e-3) << "gamma_n " << gamma;
       EXPECT_NEAR(laws.laws[0]->contact_time(0, m_eff, 0.5 * R), tc, 1e-12 * tc);
@@ -144,6 +147,7 @@ TEST(DemContact, HertzCollisionDurationAndRestitution)
       auto laws = one_law(std::make_shared<HertzMindlin>(k), 0., 0.);
       const double tc = 2.868 * std::pow(m_eff * m_eff / (Rs * Es * Es * v), 0.2);
       const Collision c = head_on(laws, R, v, tc / 400., open_domain(), Vec3(0., 0., 0.), Vec3(2.02 * R, 0., 0.));
+      std::printf("Hertz, e %g: duration %.6e s (Johnson %.6e), restitution %.5f\n", e, c.duration, tc, c.restitution);
       if (e == 1.)
         {
           // The constant 2.868 is given to 4 digits; Tsuji's alpha(1) = 3e-4 is not quite zero.
@@ -262,8 +266,10 @@ TEST(DemContact, SphereRollsOrSlidesOnAnIncline)
   // Rolling needs mu >= 2/7 tan(theta) = 0.104.
   const double roll = incline_acceleration(theta, 0.5);
   // The tangential spring oscillates about the rolling state; its mean over the fit is 5/7 g sin.
+  std::printf("incline: rolling a = %.5f (5/7 g sin = %.5f)\n", roll, 5. / 7. * g * std::sin(theta));
   EXPECT_NEAR(roll / (5. / 7. * g * std::sin(theta)), 1., 5e-3);
   const double mu    = 0.05;
   const double slide = incline_acceleration(theta, mu);
+  std::printf("incline: sliding a = %.5f (g (sin - mu cos) = %.5f)\n", slide, g * (std::sin(theta) - mu * std::cos(theta)));
   EXPECT_NEAR(slide / (g * (std::sin(theta) - mu * std::cos(theta))), 1., 5e-3);
 }
