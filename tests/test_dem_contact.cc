@@ -75,11 +75,12 @@ TEST(DemContact, LinearSpringDashpotRestitutionAndDuration)
       const double tc = M_PI / omega, e = std::exp(-eta * tc);
       const double dt = tc / 200.;
       const Collision c = head_on(laws, R, 0.1, dt, open_domain(), Vec3(0., 0., 0.), Vec3(2.1 * R, 0., 0.));
-      // Velocity Verlet is second order: at 200 steps per contact the error of omega is
-      // (omega dt)^2/24 ~ 1e-5; the interpolated ends are accurate to O(dt^2) too.
+      // Velocity Verlet is second order for the spring ((omega dt)^2/24 ~ 1e-5 at 200 steps per
+      // contact), but the dashpot sees the half-step velocity (as in LAMMPS' nve/sphere): an error
+      // of order eta dt, measured 9e-4 in t_c and e at gamma_n = 1e-2 (e_n = 0.71), 2e-4 at 2e-3.
       std::printf("linear, gamma_n %g: t_c %.6e s (analytic %.6e), e %.6f (analytic %.6f)\n", gamma, c.duration, tc,
                   c.restitution, e);
-      EXPECT_NEAR(c.duration / tc, 1., 1e-3) << "gamma_n " << gamma;
+      EXPECT_NEAR(c.duration / tc, 1., 2e-3) << "gamma_n " << gamma;
       EXPECT_NEAR(c.restitution, e, 2e-3) << "gamma_n " << gamma;
       EXPECT_NEAR(laws.laws[0]->contact_time(0, m_eff, 0.5 * R), tc, 1e-12 * tc);
     }

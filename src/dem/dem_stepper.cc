@@ -213,9 +213,7 @@ void DemStepper::check_contacts() const
   for (std::size_t k = 0; k < laws_->laws.size(); ++k)
     for (const PairEntry &e : list_.by_law[k])
       {
-        Vec3 d = p_.sphere_x[e.j] - p_.sphere_x[e.i];
-        for (int a = 0; a < 3; ++a)
-          d[a] += e.shift[a] * d_.L[a];
+        const Vec3   d  = separation(p_, d_, e);
         const double Ri = p_.radius[e.i], Rj = p_.radius[e.j], delta = Ri + Rj - d.norm();
         if (delta <= 0.)
           continue;

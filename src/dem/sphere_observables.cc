@@ -23,9 +23,7 @@ SphereState measure_spheres(const Particles &p, const Domain &d, const DemSteppe
   for (std::size_t k = 0; k < laws.laws.size(); ++k)
     for (const PairEntry &e : st.pairs().by_law[k])
       {
-        Vec3 dx = p.sphere_x[e.j] - p.sphere_x[e.i];
-        for (int a = 0; a < 3; ++a)
-          dx[a] += e.shift[a] * d.L[a];
+        const Vec3   dx = separation(p, d, e);
         const double Ri = p.radius[e.i], Rj = p.radius[e.j], delta = Ri + Rj - dx.norm();
         if (delta <= 0.)
           continue;

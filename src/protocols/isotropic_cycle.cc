@@ -28,13 +28,7 @@ namespace Patterns = dealii::Patterns;
 void IsotropicCycleProtocol::declare_parameters(ParameterHandler &prm)
 {
   prm.enter_subsection("Isotropic cycle");
-  prm.declare_entry("Initial volume fraction", "0.6", Patterns::Double(0., 1.),
-                    "v_0: the gas is compressed to it, relaxed, and the cycle starts and ends there (Göncü & Luding: "
-                    "about 0.05 below the jamming fraction).");
   prm.declare_entry("Maximum volume fraction", "0.75", Patterns::Double(0., 1.), "v_max of the cycle (Göncü & Luding: 0.75).");
-  prm.declare_entry("Preparation time", "0.1", Patterns::Double(0.),
-                    "Duration of the cosine compression of the gas to v_0 [s], > 0.");
-  prm.declare_entry("Relaxation time", "0.05", Patterns::Double(0.), "Time at constant volume at v_0 before the cycle [s].");
   prm.declare_entry("Half period", "0.5", Patterns::Double(0.),
                     "Duration of the compression v_0 -> v_max, and of the decompression back [s], > 0. The log gives "
                     "the average rate (v_max / v_0 - 1) / T in units of the contact time (Göncü & Luding: at most "
@@ -43,7 +37,10 @@ void IsotropicCycleProtocol::declare_parameters(ParameterHandler &prm)
   prm.declare_entry("Jamming energy threshold", "1e-11", Patterns::Double(0.),
                     "v_c is the volume fraction of the decompression where the elastic energy per body falls below "
                     "this [J] (Göncü & Luding: 1e-5 µJ).");
-  PreparationSettings::declare_parameters(prm, "grains");
+  PreparationSettings::declare_parameters(
+    prm, "0.6",
+    "v_0: the gas is compressed to it, relaxed, and the cycle starts and ends there (Göncü & Luding: about 0.05 "
+    "below the jamming fraction).");
   prm.leave_subsection();
 }
 
@@ -51,30 +48,21 @@ void IsotropicCycleProtocol::parse_parameters(ParameterHandler &prm, RunParamete
 {
   IsotropicCycleSettings &c = p.isotropic_cycle;
   prm.enter_subsection("Isotropic cycle");
-  c.initial_fraction = prm.get_double("Initial volume fraction");
   c.maximum_fraction = prm.get_double("Maximum volume fraction");
-  c.preparation_time = prm.get_double("Preparation time");
-  c.relaxation_time  = prm.get_double("Relaxation time");
   c.half_period      = prm.get_double("Half period");
   c.output_interval  = prm.get_double("Output interval");
   c.energy_threshold = prm.get_double("Jamming energy threshold");
-  c.preparation      = PreparationSettings::parse_parameters(prm, p.file, "subsection Isotropic cycle");
+  c.preparation      = PreparationSettings::parse_parameters(prm, p, "subsection Isotropic cycle", selected);
   prm.leave_subsection();
   if (!selected)
     return;
   const std::string where = "subsection Isotropic cycle, parameter ";
-  if (!(c.initial_fraction > p.spheres.gas_fraction))
-    invalid(p.file, where + "'Initial volume fraction'", "must exceed subsection Spheres, 'Gas volume fraction'");
-  if (!(c.maximum_fraction > c.initial_fraction))
+  if (!(c.maximum_fraction > c.preparation.initial_fraction))
     invalid(p.file, where + "'Maximum volume fraction'", "must exceed 'Initial volume fraction'");
-  for (const char *name : {"Preparation time", "Half period", "Output interval"})
-    {
-      const double v = std::string(name) == "Preparation time" ? c.preparation_time
-                     : std::string(name) == "Half period"      ? c.half_period
-                                                               : c.output_interval;
-      if (!(v > 0.))
-        invalid(p.file, where + "'" + name + "'", "must be > 0");
-    }
+  if (!(c.half_period > 0.))
+    invalid(p.file, where + "'Half period'", "must be > 0 (s)");
+  if (!(c.output_interval > 0.))
+    invalid(p.file, where + "'Output interval'", "must be > 0");
 }
 
 namespace
@@ -117,7 +105,7 @@ int IsotropicCycleProtocol::run(const RunParameters &p, bool resume) const
   RunOutput out(p);
   install_interrupt_handlers();
   out.log() << "softgrains " << source_version() << ": " << p.file << "\n  isotropic cycle: " << P.n_bodies()
-            << " spheres, gas v = " << p.spheres.gas_fraction << " -> v_0 = " << c.initial_fraction
+            << " spheres, gas v = " << p.spheres.gas_fraction << " -> v_0 = " << c.preparation.initial_fraction
             << " -> v_max = " << c.maximum_fraction << " -> v_0\n";
   describe_sphere_scene(out.log(), p, scene, ds);
   if (p.spheres.write_lammps_data)
@@ -129,7 +117,7 @@ int IsotropicCycleProtocol::run(const RunParameters &p, bool resume) const
     std::snprintf(line, sizeof line,
                   "  cycle: half period %.4g s = %.4g t_c (average rate (v_max/v_0 - 1)/T = %.3g / t_c), %.0f steps per "
                   "half period\n",
-                  c.half_period, c.half_period / tc, (c.maximum_fraction / c.initial_fraction - 1.) / (c.half_period / tc),
+                  c.half_period, c.half_period / tc, (c.maximum_fraction / c.preparation.initial_fraction - 1.) / (c.half_period / tc),
                   c.half_period / ds.dt);
     out.log() << line;
   }
@@ -176,11 +164,11 @@ int IsotropicCycleProtocol::run(const RunParameters &p, bool resume) const
     if (rows_on)
       record(phase);
   };
-  const double L_gas = std::cbrt(D.volume()), L0 = side(c.initial_fraction) / std::cbrt(shape.prod()),
+  const double L_gas = std::cbrt(D.volume()), L0 = side(c.preparation.initial_fraction) / std::cbrt(shape.prod()),
                Lmax = side(c.maximum_fraction) / std::cbrt(shape.prod());
   const auto t_prep = std::chrono::steady_clock::now();
-  leg("preparation", L_gas, L0, c.preparation_time, false);
-  leg("relaxation", L0, L0, std::max(c.relaxation_time, ds.dt), false);
+  leg("preparation", L_gas, L0, c.preparation.time, false);
+  leg("relaxation", L0, L0, std::max(c.preparation.relaxation_time, ds.dt), false);
   record("relaxed");
   st.set_laws(laws);
   const double prep_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_prep).count();

@@ -13,31 +13,44 @@
 
 namespace softgrains
 {
-void PreparationSettings::declare_parameters(dealii::ParameterHandler &prm, const char *default_friction)
+void PreparationSettings::declare_parameters(dealii::ParameterHandler &prm, const char *default_v0, const std::string &v0_doc)
 {
-  prm.declare_entry("Preparation friction", default_friction, dealii::Patterns::Anything(),
+  namespace Patterns = dealii::Patterns;
+  prm.declare_entry("Initial volume fraction", default_v0, Patterns::Double(0., 1.), v0_doc);
+  prm.declare_entry("Preparation time", "0.1", Patterns::Double(0.), "Duration of the cosine compression of the gas to v_0 [s], > 0.");
+  prm.declare_entry("Relaxation time", "0.05", Patterns::Double(0.), "Time at constant volume at v_0 after it [s].");
+  prm.declare_entry("Preparation friction", "grains", Patterns::Anything(),
                     "Friction of every pair during the preparation (compression of the gas and relaxation): "
                     "'grains' (the materials' own) or a number >= 0.");
-  prm.declare_entry("Preparation tangential stiffness factor", "1", dealii::Patterns::Double(0.),
+  prm.declare_entry("Preparation tangential stiffness factor", "1", Patterns::Double(0.),
                     "The laws' tangential stiffness times this during the preparation, > 0 (Göncü & Luding: "
                     "k_t / k_n = 0.01 instead of 0.2, a factor 0.05, 'to minimize the effect of friction').");
 }
 
-PreparationSettings PreparationSettings::parse_parameters(dealii::ParameterHandler &prm, const std::string &file,
-                                                          const std::string &where)
+PreparationSettings PreparationSettings::parse_parameters(dealii::ParameterHandler &prm, const RunParameters &p,
+                                                          const std::string &where, bool selected)
 {
   PreparationSettings s;
-  const std::string   f = prm.get("Preparation friction");
-  s.kt_factor           = prm.get_double("Preparation tangential stiffness factor");
+  s.initial_fraction  = prm.get_double("Initial volume fraction");
+  s.time              = prm.get_double("Preparation time");
+  s.relaxation_time   = prm.get_double("Relaxation time");
+  const std::string f = prm.get("Preparation friction");
+  s.kt_factor         = prm.get_double("Preparation tangential stiffness factor");
+  if (!selected)
+    return s;
   if (f != "grains")
     {
       char *end  = nullptr;
       s.friction = std::strtod(f.c_str(), &end);
       if (end == f.c_str() || *end != '\0' || !(s.friction >= 0.))
-        invalid(file, where + ", parameter 'Preparation friction'", "'" + f + "' is neither 'grains' nor a number >= 0");
+        invalid(p.file, where + ", parameter 'Preparation friction'", "'" + f + "' is neither 'grains' nor a number >= 0");
     }
   if (!(s.kt_factor > 0.))
-    invalid(file, where + ", parameter 'Preparation tangential stiffness factor'", "must be > 0");
+    invalid(p.file, where + ", parameter 'Preparation tangential stiffness factor'", "must be > 0");
+  if (!(s.initial_fraction > p.spheres.gas_fraction))
+    invalid(p.file, where + ", parameter 'Initial volume fraction'", "must exceed subsection Spheres, 'Gas volume fraction'");
+  if (!(s.time > 0.))
+    invalid(p.file, where + ", parameter 'Preparation time'", "must be > 0 (s)");
   return s;
 }
 

@@ -26,10 +26,6 @@ namespace Patterns = dealii::Patterns;
 void TriaxialProtocol::declare_parameters(ParameterHandler &prm)
 {
   prm.enter_subsection("Triaxial");
-  prm.declare_entry("Initial volume fraction", "0.7", Patterns::Double(0., 1.),
-                    "v_0 of the isotropic sample the test starts from (Göncü & Luding: 0.70).");
-  prm.declare_entry("Preparation time", "0.1", Patterns::Double(0.), "Duration of the cosine compression of the gas to v_0 [s], > 0.");
-  prm.declare_entry("Relaxation time", "0.05", Patterns::Double(0.), "Time at constant volume at v_0 before the test [s].");
   prm.declare_entry("Axial strain rate", "0.1", Patterns::Double(0.),
                     "True strain rate of the z side, -d ln L_z / dt [1/s], > 0 (compression).");
   prm.declare_entry("Final axial strain", "0.1", Patterns::Double(0., 2.), "ln(L_z0 / L_z) at which the test ends [-].");
@@ -38,7 +34,7 @@ void TriaxialProtocol::declare_parameters(ParameterHandler &prm)
                     "The x and y sides move at the strain rate gain * (axial rate) * (sigma_kk - p0) / p0 [-], > 0: "
                     "sigma_xx and sigma_yy follow p0, the mean stress of the relaxed sample (a lateral rate of half the "
                     "axial one needs an error of 0.5 / gain; 10 kept them within 11 %, 2026-12-24).");
-  PreparationSettings::declare_parameters(prm, "grains");
+  PreparationSettings::declare_parameters(prm, "0.7", "v_0 of the isotropic sample the test starts from (Göncü & Luding: 0.70).");
   prm.leave_subsection();
 }
 
@@ -46,22 +42,15 @@ void TriaxialProtocol::parse_parameters(ParameterHandler &prm, RunParameters &p,
 {
   TriaxialSettings &c = p.triaxial;
   prm.enter_subsection("Triaxial");
-  c.initial_fraction = prm.get_double("Initial volume fraction");
-  c.preparation_time = prm.get_double("Preparation time");
-  c.relaxation_time  = prm.get_double("Relaxation time");
   c.strain_rate      = prm.get_double("Axial strain rate");
   c.final_strain     = prm.get_double("Final axial strain");
   c.output_interval  = prm.get_double("Output interval");
   c.gain             = prm.get_double("Stress control gain");
-  c.preparation       = PreparationSettings::parse_parameters(prm, p.file, "subsection Triaxial");
+  c.preparation      = PreparationSettings::parse_parameters(prm, p, "subsection Triaxial", selected);
   prm.leave_subsection();
   if (!selected)
     return;
   const std::string where = "subsection Triaxial, parameter ";
-  if (!(c.initial_fraction > p.spheres.gas_fraction))
-    invalid(p.file, where + "'Initial volume fraction'", "must exceed subsection Spheres, 'Gas volume fraction'");
-  if (!(c.preparation_time > 0.))
-    invalid(p.file, where + "'Preparation time'", "must be > 0 (s)");
   if (!(c.strain_rate > 0.))
     invalid(p.file, where + "'Axial strain rate'", "must be > 0 (1/s)");
   if (!(c.final_strain > 0.))
@@ -178,7 +167,7 @@ int TriaxialProtocol::run(const RunParameters &p, bool resume) const
   RunOutput out(p);
   install_interrupt_handlers();
   out.log() << "softgrains " << source_version() << ": " << p.file << "\n  triaxial: " << P.n_bodies()
-            << " spheres, gas v = " << p.spheres.gas_fraction << " -> v_0 = " << c.initial_fraction
+            << " spheres, gas v = " << p.spheres.gas_fraction << " -> v_0 = " << c.preparation.initial_fraction
             << ", then eps_a to " << c.final_strain << " at " << c.strain_rate << " /s with sigma_xx = sigma_yy = p0\n";
   describe_sphere_scene(out.log(), p, scene, ds);
   DemStepper       st(P, D, scene.walls, prep, ds);
@@ -186,16 +175,16 @@ int TriaxialProtocol::run(const RunParameters &p, bool resume) const
   auto             write_rows = [&] { out.write("triaxial.csv", rows_csv(rows)); };
   SphereRun        run(st, D, P, out.log(), p.progress_every, write_rows, p.spheres.rattler_contacts);
   const double     solid = P.solid_volume();
-  const double     a_gas = std::cbrt(D.volume()), a0 = std::cbrt(solid / c.initial_fraction);
+  const double     a_gas = std::cbrt(D.volume()), a0 = std::cbrt(solid / c.preparation.initial_fraction);
   auto             none  = [](unsigned long, unsigned long) { return false; };
   auto             nop   = [](unsigned long, unsigned long) {};
-  run.cosine_leg("preparation", a_gas, a0, c.preparation_time, none, nop);
-  run.cosine_leg("relaxation", a0, a0, std::max(c.relaxation_time, ds.dt), [](unsigned long k, unsigned long n) { return k + 1 == n; }, nop);
+  run.cosine_leg("preparation", a_gas, a0, c.preparation.time, none, nop);
+  run.cosine_leg("relaxation", a0, a0, std::max(c.preparation.relaxation_time, ds.dt), [](unsigned long k, unsigned long n) { return k + 1 == n; }, nop);
   st.set_laws(laws);
   const SphereState iso = measure_spheres(P, D, st, p.spheres.rattler_contacts);
   const double      p0  = iso.pressure;
   if (!(p0 > 0.))
-    throw NumericalError("triaxial: the relaxed sample at v_0 = " + num(c.initial_fraction) +
+    throw NumericalError("triaxial: the relaxed sample at v_0 = " + num(c.preparation.initial_fraction) +
                          " carries no pressure (p0 = " + num(p0) + " Pa): it is below jamming; raise 'Initial volume fraction'");
   {
     char line[300];

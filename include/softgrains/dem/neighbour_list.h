@@ -24,6 +24,15 @@ struct PairEntry
   Vec3          xi       = Vec3::Zero(); ///< tangential spring (history), m
 };
 
+/// The pair's separation x_j + shift ∘ L - x_i with the box's current sides.
+inline Vec3 separation(const Particles &p, const Domain &d, const PairEntry &e)
+{
+  Vec3 x = p.sphere_x[e.j] - p.sphere_x[e.i];
+  for (int k = 0; k < 3; ++k)
+    x[k] += e.shift[k] * d.L[k];
+  return x;
+}
+
 class NeighbourList
 {
 public:

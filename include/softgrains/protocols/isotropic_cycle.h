@@ -12,10 +12,7 @@ namespace softgrains
 {
 struct IsotropicCycleSettings
 {
-  double initial_fraction   = 0.6;   ///< v_0
-  double maximum_fraction   = 0.75;  ///< v_max
-  double preparation_time   = 0.1;   ///< s: the gas compressed to v_0
-  double relaxation_time    = 0.05;  ///< s at v_0 before the cycle
+  double maximum_fraction   = 0.75;  ///< v_max (v_0: preparation.initial_fraction)
   double half_period        = 0.5;   ///< s: v_0 -> v_max, and the same back
   double output_interval    = 0.002; ///< rows every this change of v
   double energy_threshold   = 1e-11; ///< J per body: v_c where the elastic energy falls below (Göncü: 1e-5 µJ)

@@ -12,17 +12,22 @@
 
 namespace softgrains
 {
-/// How a sphere protocol prepares its sample (compression of the gas and relaxation): with a
-/// friction of its own for every pair (< 0: the materials') and the tangential springs scaled.
+/// How a sphere protocol prepares its sample: the random gas compressed along a cosine to v_0 in
+/// 'Preparation time', relaxed at constant volume for 'Relaxation time', with a friction of its own
+/// for every pair (< 0: the materials') and the tangential springs scaled.
 struct PreparationSettings
 {
-  double friction  = -1.;
-  double kt_factor = 1.;
-  /// "Preparation friction" and "Preparation tangential stiffness factor", in the protocol's
-  /// subsection (entered by the caller); default_friction: "grains" or a number.
-  static void declare_parameters(dealii::ParameterHandler &prm, const char *default_friction);
-  /// Parses them; `where` names the subsection for the messages.
-  static PreparationSettings parse_parameters(dealii::ParameterHandler &prm, const std::string &file, const std::string &where);
+  double initial_fraction = 0.6;  ///< v_0
+  double time             = 0.1;  ///< s: gas -> v_0
+  double relaxation_time  = 0.05; ///< s at v_0
+  double friction         = -1.;
+  double kt_factor        = 1.;
+  /// Its five parameters, in the protocol's subsection (entered by the caller); v0_doc: what
+  /// 'Initial volume fraction' is for that protocol.
+  static void declare_parameters(dealii::ParameterHandler &prm, const char *default_v0, const std::string &v0_doc);
+  /// Parses and checks them (v_0 above the gas's volume fraction); `where` names the subsection.
+  static PreparationSettings parse_parameters(dealii::ParameterHandler &prm, const RunParameters &p, const std::string &where,
+                                              bool selected);
   /// The laws of the preparation: the scene's with this friction and tangential stiffness.
   ContactLaws laws(const RunParameters &p) const;
 };

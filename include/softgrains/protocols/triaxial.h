@@ -17,9 +17,6 @@ namespace softgrains
 {
 struct TriaxialSettings
 {
-  double initial_fraction   = 0.7;   ///< v_0
-  double preparation_time   = 0.1;   ///< s: gas -> v_0
-  double relaxation_time    = 0.05;  ///< s at v_0
   double strain_rate        = 0.1;   ///< axial true strain rate [1/s]
   double final_strain       = 0.1;   ///< axial strain at the end
   double output_interval    = 0.002; ///< axial strain between rows
