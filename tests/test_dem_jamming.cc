@@ -9,7 +9,8 @@
 //   - Eq. 1's prefactor lambda = 0.0426-0.0430, independent of mu in the paper: ours within 10 %.
 // The margins were measured (2026-12-24): seeds 1-3 at 500 spheres gave Z0 5.89-5.96, v_c
 // 0.648-0.652, lambda 0.0417-0.0443; a cycle 4 times faster gives Z0 5.2-5.4 (the test would fail:
-// the packing must be near quasi-static, which is what it checks).
+// the packing must be near quasi-static, which is what it checks). Also: the run's three
+// snapshots (snapshots.pvd, 500 points each).
 #include <softgrains/drivers/case_runner.h>
 #include <softgrains/io/parameters.h>
 
@@ -18,6 +19,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 
 using namespace softgrains;
 namespace fs = std::filesystem;
@@ -42,5 +45,12 @@ TEST(DemJamming, FrictionlessPolydisperseSpheresJamIsostatically)
   EXPECT_LE(phi_c, 0.66);
   EXPECT_NEAR(Z0, 6., 0.2);
   EXPECT_NEAR(lambda / 0.0428, 1., 0.1);
+  // Snapshots for ParaView: the relaxed state, v_max and the end, 500 points each.
+  std::ifstream pvd(dir / "snapshots.pvd");
+  std::string   index((std::istreambuf_iterator<char>(pvd)), std::istreambuf_iterator<char>());
+  EXPECT_NE(index.find("snapshots/spheres_0002.vtu"), std::string::npos);
+  std::ifstream vtu(dir / "snapshots" / "spheres_0002.vtu");
+  std::string   last((std::istreambuf_iterator<char>(vtu)), std::istreambuf_iterator<char>());
+  EXPECT_NE(last.find("NumberOfPoints=\"500\""), std::string::npos);
   fs::remove_all(dir);
 }

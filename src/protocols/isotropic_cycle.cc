@@ -1,6 +1,7 @@
 #include <softgrains/core/interrupt.h>
 #include <softgrains/dem/sphere_observables.h>
 #include <softgrains/dem/sphere_scene.h>
+#include <softgrains/dem/sphere_snapshots.h>
 #include <softgrains/io/atomic_file.h>
 #include <softgrains/io/checkpoint.h>
 #include <softgrains/io/parameter_helpers.h>
@@ -170,14 +171,18 @@ int IsotropicCycleProtocol::run(const RunParameters &p, bool resume) const
   leg("preparation", L_gas, L0, c.preparation.time, false);
   leg("relaxation", L0, L0, std::max(c.preparation.relaxation_time, ds.dt), false);
   record("relaxed");
+  SphereSnapshots snapshots(out.directory(), p.snapshots);
+  snapshots.write(P, D, st);
   st.set_laws(laws);
   const double prep_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_prep).count();
   const auto   t_cycle      = std::chrono::steady_clock::now();
   const unsigned long steps_before = st.steps();
   leg("compression", L0, Lmax, c.half_period, true);
   write_rows();
+  snapshots.write(P, D, st);
   leg("decompression", Lmax, L0, c.half_period, true);
   write_rows();
+  snapshots.write(P, D, st);
   const double cycle_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_cycle).count();
 
   // The decompression branch, densest first: v_c where the elastic energy per body first falls
@@ -249,7 +254,8 @@ int IsotropicCycleProtocol::run(const RunParameters &p, bool resume) const
                 "phi_v = %.3g\n",
                 st.steps(), wall, 1e6 * cycle_seconds / std::max(1.0, double(cycle_steps) * P.n_bodies()), v_c, g.phi_c,
                 g.lambda, g.gamma_p, g.Z0, g.Z1, g.alpha, g.phi_r_c, g.phi_v);
-  out.log() << line << "results: " << out.directory() << "/cycle.csv, summary.json\n";
+  out.log() << line << "results: " << out.directory() << "/cycle.csv, summary.json"
+            << (p.snapshots ? ", snapshots.pvd (ParaView: Glyph, sphere, scale by radius)" : "") << "\n";
   if (v_c == 0.)
     out.log() << "warning: the elastic energy per body never fell below 'Jamming energy threshold' on the "
                  "decompression: no v_c (decompress further, or raise the threshold)\n";

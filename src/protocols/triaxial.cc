@@ -1,5 +1,6 @@
 #include <softgrains/dem/sphere_observables.h>
 #include <softgrains/dem/sphere_scene.h>
+#include <softgrains/dem/sphere_snapshots.h>
 #include <softgrains/io/atomic_file.h>
 #include <softgrains/io/checkpoint.h>
 #include <softgrains/io/parameter_helpers.h>
@@ -201,6 +202,8 @@ int TriaxialProtocol::run(const RunParameters &p, bool resume) const
     rows.push_back(r);
   };
   record();
+  SphereSnapshots snapshots(out.directory(), p.snapshots);
+  snapshots.write(P, D, st);
   // The shear: z shortened at the axial rate; x and y follow p0 through their strain rates.
   const unsigned long n   = std::max(1l, std::lround(c.final_strain / c.strain_rate / ds.dt));
   const unsigned long per = std::max(1l, std::lround(c.output_interval / c.strain_rate / ds.dt));
@@ -219,10 +222,13 @@ int TriaxialProtocol::run(const RunParameters &p, bool resume) const
           record();
           if (rows.size() % 10 == 0)
             write_rows();
+          if (rows.size() % 25 == 0)
+            snapshots.write(P, D, st);
         }
     }
   D.rate.setZero();
   write_rows();
+  snapshots.write(P, D, st);
   const double shear_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_shear).count();
 
   // Peak, largest compaction, and the hypoplastic calibration from 5th-order polynomials of
@@ -293,7 +299,8 @@ int TriaxialProtocol::run(const RunParameters &p, bool resume) const
                 "compaction eps_v %.4f; lateral stress within %.1f %% of p0\n",
                 st.steps(), run.seconds(), std::asin(std::clamp(pk.sin_phi(), -1., 1.)) * 180. / M_PI, pk.eps_a,
                 100. * pk.s.sliding_fraction, pk.s.Z, rows[iv].eps_v, 100. * worst);
-  out.log() << line << "results: " << out.directory() << "/triaxial.csv, summary.json\n";
+  out.log() << line << "results: " << out.directory() << "/triaxial.csv, summary.json"
+            << (p.snapshots ? ", snapshots.pvd (ParaView: Glyph, sphere, scale by radius)" : "") << "\n";
   return 0;
 }
 } // namespace softgrains

@@ -1,0 +1,26 @@
+#pragma once
+// Snapshots of a sphere scene for ParaView: one VTU file of points per snapshot (centre, radius,
+// velocity, angular velocity, material, body, its contacts' count) in <run>/snapshots/, indexed by
+// time in <run>/snapshots.pvd (use ParaView's Glyph filter, sphere, scaled by 'radius'). Every file
+// is written atomically.
+#include <softgrains/dem/dem_stepper.h>
+
+#include <string>
+#include <vector>
+
+namespace softgrains
+{
+class SphereSnapshots
+{
+public:
+  /// enabled = false: write() does nothing (Output/Snapshots = false).
+  SphereSnapshots(const std::string &run_directory, bool enabled);
+  void write(const Particles &p, const Domain &d, const DemStepper &stepper);
+  unsigned count() const { return static_cast<unsigned>(times_.size()); }
+
+private:
+  std::string         dir_;
+  bool                enabled_;
+  std::vector<double> times_;
+};
+} // namespace softgrains
