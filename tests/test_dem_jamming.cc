@@ -1,6 +1,6 @@
 // Frictionless jamming of a polydisperse sphere packing (3D DEM, linear spring-dashpot, w = 1.5),
 // end to end through the "isotropic cycle" protocol (cases/spheres/isotropic_cycle.prm, 500
-// spheres, a cycle 0.4 times the paper's slowest rate). References, Göncü & Luding (seed 002),
+// spheres, a cycle 2.5 times faster than the paper's slowest). References, Göncü & Luding (seed 002),
 // Table 2, mu = 0:
 //   - the jamming fraction of the decompression, v_c = 0.650 (energy criterion and the
 //     extrapolation of Eq. 1): ours in [0.63, 0.66], the range of frictionless polydisperse
