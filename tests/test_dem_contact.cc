@@ -9,7 +9,9 @@
 // - momentum and angular momentum of a frictional free cluster without damping are conserved to
 //   round-off, and its energy to the time-integration error;
 // - a sphere on an incline rolls at 5/7 g sin(theta) (mu > 2/7 tan) and slides at
-//   g (sin(theta) - mu cos(theta)) (mu < 2/7 tan) (rigid-body mechanics).
+//   g (sin(theta) - mu cos(theta)) (mu < 2/7 tan) (rigid-body mechanics);
+// - hard cases stop clearly instead of integrating garbage: a time step 10 times the collision
+//   time, a sphere crushed into a floor by a load its contact cannot carry.
 #include "dem_scene.h"
 
 #include <gtest/gtest.h>
@@ -273,4 +275,59 @@ TEST(DemContact, SphereRollsOrSlidesOnAnIncline)
   const double slide = incline_acceleration(theta, mu);
   std::printf("incline: sliding a = %.5f (g (sin - mu cos) = %.5f)\n", slide, g * (std::sin(theta) - mu * std::cos(theta)));
   EXPECT_NEAR(slide / (g * (std::sin(theta) - mu * std::cos(theta))), 1., 5e-3);
+}
+
+TEST(DemContact, HardCasesStopWithTheParameterNamed)
+{
+  const double R = 1e-3;
+  LinearSpringDashpot::Constants k;
+  k.kn = 1e3;
+  auto laws = one_law(std::make_shared<LinearSpringDashpot>(k), 0., 0.);
+  {
+    // Two touching spheres, a step of 10 collision times: omega dt = 10 pi > 0.5 at the first check.
+    Particles p;
+    p.add_sphere(Vec3::Zero(), R, 1000., 0);
+    p.add_sphere(Vec3(1.9 * R, 0., 0.), R, 1000., 0);
+    Domain      d = open_domain();
+    Walls       w;
+    DemSettings s;
+    s.dt   = 10. * DemStepper::time_step(p, laws, 1., false);
+    s.skin = 0.1 * R;
+    try
+      {
+        DemStepper st(p, d, w, laws, s);
+        FAIL() << "a step of 10 t_c was accepted";
+      }
+    catch (const NumericalError &e)
+      {
+        EXPECT_NE(std::string(e.what()).find("parameter 'Time step'"), std::string::npos) << e.what();
+      }
+  }
+  {
+    // A sphere on a floor under 10^5 g: the overlap m g / k_n would be 40 R. It must stop (at the
+    // latest at the periodic check) with the overlap named, not sink through the floor.
+    Particles p;
+    p.add_sphere(Vec3(0., 0., R), R, 1000., 0);
+    Domain d = open_domain();
+    Walls  w;
+    w.planes.push_back(PlaneWall{Vec3::Zero(), Vec3::UnitZ(), Vec3::Zero()});
+    DemSettings s;
+    s.gravity = Vec3(0., 0., -9.81e5);
+    s.dt      = DemStepper::time_step(p, laws, 50., true);
+    s.skin    = 0.1 * R;
+    DemStepper st(p, d, w, laws, s);
+    bool       stopped = false;
+    try
+      {
+        for (int i = 0; i < 20000; ++i)
+          st.step();
+      }
+    catch (const NumericalError &e)
+      {
+        stopped = true;
+        EXPECT_NE(std::string(e.what()).find("overlaps by"), std::string::npos) << e.what();
+      }
+    EXPECT_TRUE(stopped);
+    EXPECT_GT(p.x[0].z(), -2. * R); // stopped before it went through (at most a 1000-step check late)
+  }
 }

@@ -94,6 +94,8 @@ void DemStepper::step(bool want_virial)
   p_.update_sphere_positions();
   if (list_.needs_rebuild(p_, d_))
     rebuild();
+  else if (steps_ % 1000 == 0) // a static packing rebuilds rarely: its contacts are checked anyway
+    check_contacts();
   compute_forces(want_virial);
   kick(0.5 * h);
 }
@@ -150,7 +152,9 @@ void DemStepper::wall_forces()
 {
   const unsigned nw = w_.size(), np = static_cast<unsigned>(w_.planes.size());
   ContactPoint   c;
-  c.dt = s_.dt;
+  c.dt          = s_.dt;
+  wall_w2max_   = 0.;
+  wall_overlap_ = 0.;
   for (unsigned w = 0; w < nw; ++w)
     {
       Vec3 total = Vec3::Zero();
@@ -197,7 +201,10 @@ void DemStepper::wall_forces()
           c.m_eff           = p_.mass[b];
           rotate_into_tangent_plane(xi[s], c.n);
           const unsigned     m   = p_.material[s];
-          const ContactForce f   = laws_->of(m, laws_->n_materials).force(laws_->wall_pair(m), c, xi[s]);
+          const ContactLaw  &law = laws_->of(m, laws_->n_materials);
+          const ContactForce f   = law.force(laws_->wall_pair(m), c, xi[s]);
+          wall_w2max_   = std::max(wall_w2max_, law.normal_stiffness(laws_->wall_pair(m), c.delta, c.R_eff) / c.m_eff);
+          wall_overlap_ = std::max(wall_overlap_, c.delta / R);
           const Vec3         fw  = f.fn * c.n + f.ft; // on the wall
           force_[b] -= fw;
           torque_[b] -= br.cross(fw);
@@ -209,7 +216,8 @@ void DemStepper::wall_forces()
 
 void DemStepper::check_contacts() const
 {
-  double w2max = 0., worst_overlap = 0.;
+  // The walls' contacts as of the last force evaluation, the pairs' now.
+  double w2max = wall_w2max_, worst_overlap = wall_overlap_;
   for (std::size_t k = 0; k < laws_->laws.size(); ++k)
     for (const PairEntry &e : list_.by_law[k])
       {
@@ -237,7 +245,7 @@ void DemStepper::check_contacts() const
     {
       std::ostringstream m;
       m << "DEM: a contact overlaps by " << worst_overlap
-        << " times the smaller sphere's radius (> 1: its centre is inside the other sphere): the contact stiffness "
+        << " times the smaller sphere's radius (> 1: its centre is inside the other sphere or beyond a wall): the contact stiffness "
            "is too small for the load (raise the law's stiffness or lower the pressure/strain)";
       throw NumericalError(m.str());
     }

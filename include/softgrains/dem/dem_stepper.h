@@ -5,7 +5,8 @@
 // is not zero, background damping if its coefficients are not zero (Göncü & Luding, Table 1:
 // gamma_r, gamma_rot).
 //
-// Invariant checked as it runs: the time step resolves the stiffest contact (omega dt <= 0.5 with
+// Invariant checked at every list build and every 1000 steps, sphere pairs and wall contacts
+// alike: the time step resolves the stiffest contact (omega dt <= 0.5 with
 // omega^2 = k_n(delta)/m_eff) and no overlap exceeds the smaller sphere's radius (its centre would
 // be inside the other; Göncü & Luding's softest packings reach 0.3 R in force chains); otherwise it stops
 // with NumericalError naming the parameter to change, rather than integrating an unstable step.
@@ -67,6 +68,7 @@ private:
   std::vector<Vec3>  force_, torque_;
   std::vector<std::vector<Vec3>> wall_xi_; ///< per wall, per sphere
   std::vector<Vec3>  L_world_; ///< clumps: angular momentum about the centre of mass, world frame
+  double             wall_w2max_ = 0., wall_overlap_ = 0.; ///< of the wall contacts at the last force evaluation
   Mat3               virial_ = Mat3::Zero();
   double             time_   = 0.;
   unsigned long      steps_  = 0;
