@@ -8,16 +8,12 @@ GONCU_DATA holds cycles_mu<mu>/ (summary.json, compaction.csv of a compression-d
 cycle) and biaxial_s<s>/ (summary.json, biaxial.csv of a dense biaxial test at size dispersion
 s); JERVES_DATA (data/jerves2021) gives the biaxial peak against mu (its n1438_mu* runs) and the
 s = 0.664 point (n1438_mu0.5)."""
-import csv
-import json
-import math
 import os
-import re
 import sys
 
 import numpy as np
 
-from plot_common import plt, read_columns, save, tolerances, write_text
+from plot_common import complete_runs as folders, fmt, plt, read_columns, save, tolerances, write_text
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 # Seed 002, Table 2, "Extrapolation" rows (3D, polydispersity w = 1.5): mu: (v_c, Z0, Z1, alpha,
@@ -28,25 +24,6 @@ PAPER_TABLE2 = {0.0: (0.650, 5.98, 8.71, 0.572, 0.024, 37.71, 0.0430, 0.114),
                 0.5: (0.605, 4.77, 7.09, 0.553, 0.166, 22.93, 0.0455, 0.439),
                 1.0: (0.601, 4.68, 7.09, 0.562, 0.170, 20.66, 0.0450, 0.417),
                 10.0: (0.599, 4.60, 7.21, 0.569, 0.191, 21.90, 0.0446, 0.440)}
-
-
-def folders(data, pattern):
-    out = {}
-    if not data or not os.path.isdir(data):
-        return out
-    for name in sorted(os.listdir(data)):
-        m = re.fullmatch(pattern, name)
-        path = os.path.join(data, name)
-        if m and os.path.isfile(os.path.join(path, "summary.json")):
-            with open(os.path.join(path, "summary.json")) as f:
-                s = json.load(f)
-            if s.get("complete"):
-                out[float(m.group(1))] = (path, s)
-    return out
-
-
-def fmt(x, spec):
-    return "" if x is None or (isinstance(x, float) and not math.isfinite(x)) else format(x, spec)
 
 
 def report(gdata, jdata, docs):

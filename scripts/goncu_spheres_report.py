@@ -7,14 +7,12 @@ usage: /usr/bin/python3 scripts/goncu_spheres_report.py [--docs DIR] DATA
 
 DATA holds cycle_mu<mu>/ (summary.json, cycle.csv)."""
 import json
-import math
 import os
-import re
 import sys
 
 import numpy as np
 
-from plot_common import plt, read_columns, save, write_text
+from plot_common import complete_runs, fmt, plt, read_columns, save, write_text
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 # Seed 002, Table 2: mu: (v_c, Z0, Z1, alpha, phi_c, phi_v, lambda, gamma_p), "Energy" and
@@ -42,31 +40,7 @@ TABLE3 = {0.0: (142.6, 4.00, 0, 8.01, -1.51, -15.81, 8.88, -2916.24), 0.01: (153
 
 
 def runs(data, kind="cycle"):
-    out = {}
-    if not os.path.isdir(data):
-        return out
-    for name in sorted(os.listdir(data)):
-        m = re.fullmatch(kind + r"_mu([0-9.]+)", name)
-        path = os.path.join(data, name)
-        if m and os.path.isfile(os.path.join(path, "summary.json")):
-            with open(os.path.join(path, "summary.json")) as f:
-                s = json.load(f)
-            if s.get("complete"):
-                out[float(m.group(1))] = (path, s)
-    return out
-
-
-def read_cycle(path):
-    """cycle.csv as columns of floats, and its phase column."""
-    import csv
-    with open(path) as f:
-        rows = list(csv.DictReader(f))
-    cols = {k: [float(r[k]) if r[k] != "" else float("nan") for r in rows] for k in rows[0] if k != "phase"}
-    return cols, [r["phase"] for r in rows]
-
-
-def fmt(x, spec):
-    return "" if x is None or (isinstance(x, float) and not math.isfinite(x)) else format(x, spec)
+    return complete_runs(data, kind + r"_mu([0-9.]+)")
 
 
 def report(data, docs):
@@ -111,8 +85,8 @@ def report(data, docs):
         w("with mu.\n")
         fig, axs = plt.subplots(2, 2, figsize=(11, 8))
         for mu, (path, s) in sorted(cyc.items()):
-            c, phase = read_cycle(os.path.join(path, "cycle.csv"))
-            dec = np.array([p == "decompression" for p in phase])
+            c = read_columns(os.path.join(path, "cycle.csv"))
+            dec = np.array([p == "decompression" for p in c["phase"]])
             v, p, Z, Zs, fr = (np.array(c[k])[dec] for k in ("volume_fraction", "p", "Z", "Z_star", "rattler_fraction"))
             vc = s["fit"]["phi_c"] or s.get("v_c_energy") or 0.
             line = axs[0, 0].plot(v, p, ".-", ms=3, lw=0.8, label=f"mu = {mu:g}")[0]

@@ -24,13 +24,45 @@ def write_text(path, text):
 
 
 def read_columns(path):
-    """The columns of a CSV file by header name, as floats (an empty field is NaN); None without rows."""
+    """The columns of a CSV file by header name, as floats (an empty field is NaN; a column with text,
+    e.g. cycle.csv's `phase`, as strings); None without rows."""
     import csv
     with open(path) as f:
         rows = list(csv.DictReader(f))
     if not rows:
         return None
-    return {k: [float(r[k]) if r[k] != "" else float("nan") for r in rows] for k in rows[0]}
+
+    def column(k):
+        try:
+            return [float(r[k]) if r[k] != "" else float("nan") for r in rows]
+        except ValueError:
+            return [r[k] for r in rows]
+    return {k: column(k) for k in rows[0]}
+
+
+def complete_runs(data, pattern):
+    """{x: (folder, summary)} of the folders of `data` named by `pattern` (one group: the number x)
+    whose summary.json says the run is complete."""
+    import json
+    import re
+    out = {}
+    if not data or not os.path.isdir(data):
+        return out
+    for name in sorted(os.listdir(data)):
+        m = re.fullmatch(pattern, name)
+        path = os.path.join(data, name)
+        if m and os.path.isfile(os.path.join(path, "summary.json")):
+            with open(os.path.join(path, "summary.json")) as f:
+                s = json.load(f)
+            if s.get("complete"):
+                out[float(m.group(1))] = (path, s)
+    return out
+
+
+def fmt(x, spec):
+    """x formatted by spec; "" for None and values that are not finite."""
+    import math
+    return "" if x is None or (isinstance(x, float) and not math.isfinite(x)) else format(x, spec)
 
 
 def tolerance(summary):
