@@ -54,9 +54,7 @@ void NeighbourList::build(const Particles &p, const Domain &dom, double skin, co
           lo[k]  = n ? bmin[k] : 0.;
           ext[k] = n ? std::max(bmax[k] - bmin[k], 1e-300) : 1.;
         }
-      nc[k] = std::max(1, std::min(static_cast<int>(ext[k] / range), 1 << 10));
-      if (!dom.periodic[k] && nc[k] > 1 && ext[k] / nc[k] < range)
-        --nc[k];
+      nc[k] = std::max(1, std::min(static_cast<int>(ext[k] / range), 1 << 10)); // cells >= range
     }
   const long ncells = static_cast<long>(nc[0]) * nc[1] * nc[2];
   if (ncells > 64L * std::max(n, 1u) + 64)

@@ -8,7 +8,7 @@
 
 namespace softgrains
 {
-double SphereSample::solid_volume() const
+double sphere_volume(const std::vector<double> &radii)
 {
   double v = 0.;
   for (double r : radii)

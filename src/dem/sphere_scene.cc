@@ -97,9 +97,7 @@ void SphereSceneSettings::parse_parameters(ParameterHandler &prm, RunParameters 
   for (double r : s.sizes.ratio)
     if (!(r > 0.))
       invalid(f, "subsection Spheres, parameter 'Material radius ratios'", "every ratio must be > 0");
-  s.materials = MaterialTable(p.materials, p.friction_rule, p.wall_friction);
-  for (const auto &[ma, mb, mu] : p.friction_table)
-    s.materials.set_pair(ma, mb, mu);
+  s.materials = MaterialTable(p.materials, p.friction_rule, p.wall_friction, p.friction_table);
   s.laws = std::make_shared<const ContactLaws>(parse_contact_laws(prm, s.materials, f));
 }
 
@@ -114,9 +112,7 @@ SphereScene periodic_gas(const RunParameters &p)
   const SphereSceneSettings  &s = p.spheres;
   const std::vector<unsigned> m = assign_materials(s.n, p.material_fractions, s.seed);
   const std::vector<double>   r = sphere_radii(s.sizes, m, s.seed);
-  double                      solid = 0.;
-  for (double x : r)
-    solid += 4. / 3. * M_PI * x * x * x;
+  const double                solid = sphere_volume(r);
   // Sides in the ratio of the aspect, volume solid / v_gas.
   const double unit = std::cbrt(solid / s.gas_fraction / s.aspect.prod());
   SphereScene  scene;

@@ -134,9 +134,7 @@ Scene prepared_scene(const RunParameters &p, const DiskSample &sample, std::ostr
 
 std::vector<unsigned> add_grains(const RunParameters &p, const DiskSample &sample, Scene &s)
 {
-  s.materials = MaterialTable(p.materials, p.friction_rule, p.wall_friction);
-  for (const auto &[a, b, mu] : p.friction_table)
-    s.materials.set_pair(a, b, mu);
+  s.materials = MaterialTable(p.materials, p.friction_rule, p.wall_friction, p.friction_table);
   s.gravity = p.gravity;
 
   // Material k for round(fraction_k N) grains, in a shuffled order.

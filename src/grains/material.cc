@@ -17,6 +17,14 @@ MaterialTable::MaterialTable(std::vector<Material> materials, FrictionRule rule,
       }
 }
 
+MaterialTable::MaterialTable(std::vector<Material> materials, FrictionRule rule, double wall_friction,
+                             const std::vector<std::tuple<unsigned, unsigned, double>> &pairs)
+  : MaterialTable(std::move(materials), rule, wall_friction)
+{
+  for (const auto &[a, b, mu] : pairs)
+    set_pair(a, b, mu);
+}
+
 void MaterialTable::set_pair(unsigned a, unsigned b, double mu)
 {
   pair_mu_[a * n_ + b] = mu;

@@ -1,4 +1,3 @@
-#include <softgrains/core/interrupt.h>
 #include <softgrains/dem/sphere_observables.h>
 #include <softgrains/dem/sphere_scene.h>
 #include <softgrains/dem/sphere_snapshots.h>
@@ -105,14 +104,12 @@ int IsotropicCycleProtocol::run(const RunParameters &p, bool resume) const
   const ContactLaws             prep  = c.preparation.laws(p);
   RunOutput out(p);
   install_interrupt_handlers();
-  out.log() << "softgrains " << source_version() << ": " << p.file << "\n  isotropic cycle: " << P.n_bodies()
-            << " spheres, gas v = " << p.spheres.gas_fraction << " -> v_0 = " << c.preparation.initial_fraction
-            << " -> v_max = " << c.maximum_fraction << " -> v_0\n";
-  describe_sphere_scene(out.log(), p, scene, ds);
-  if (p.spheres.write_lammps_data)
-    out.write("initial.data", lammps_data(p, scene));
-  DemStepper st(P, D, scene.walls, prep, ds);
-  const double tc = ds.dt * (p.spheres.time_step > 0. ? 1. : p.spheres.steps_per_contact);
+  std::ostringstream what;
+  what << "isotropic cycle: " << P.n_bodies() << " spheres, gas v = " << p.spheres.gas_fraction
+       << " -> v_0 = " << c.preparation.initial_fraction << " -> v_max = " << c.maximum_fraction << " -> v_0";
+  open_sphere_run(out, p, scene, ds, what.str());
+  DemStepper   st(P, D, scene.walls, prep, ds);
+  const double tc = DemStepper::time_step(P, laws, 1., !scene.walls.empty()); // of the lightest pair
   {
     char line[300];
     std::snprintf(line, sizeof line,
@@ -142,13 +139,11 @@ int IsotropicCycleProtocol::run(const RunParameters &p, bool resume) const
   // The box's scale from a to b along a cosine in T, a row at every output interval of v crossed
   // (and at the end) when rows_on.
   auto leg = [&](const char *phase, double a, double b, double T, bool rows_on) {
-    const unsigned long n = std::max(1l, std::lround(T / ds.dt));
-    legs.push_back({{"phase", phase}, {"side_from", a}, {"side_to", b}, {"duration", T}, {"steps", n}});
     const double v_a  = solid / (a * a * a * shape.prod());
     const bool   up   = b < a;
     double       next = up ? v_a + c.output_interval : v_a - c.output_interval; // the next v a row is due at
     bool         due  = false;
-    run.cosine_leg(
+    const unsigned long n = run.cosine_leg(
       phase, a, b, T,
       [&](unsigned long k, unsigned long m) {
         const double v = solid / D.volume();
@@ -162,6 +157,7 @@ int IsotropicCycleProtocol::run(const RunParameters &p, bool resume) const
             next += up ? c.output_interval : -c.output_interval;
           }
       });
+    legs.push_back({{"phase", phase}, {"side_from", a}, {"side_to", b}, {"duration", T}, {"steps", n}});
     if (rows_on)
       record(phase);
   };

@@ -1,5 +1,6 @@
 #include <softgrains/core/interrupt.h>
 #include <softgrains/dem/sphere_observables.h>
+#include <softgrains/io/atomic_file.h>
 #include <softgrains/io/parameter_helpers.h>
 #include <softgrains/io/parameters.h>
 #include <softgrains/io/run_output.h>
@@ -87,7 +88,7 @@ void SphereRun::step(const char *phase, bool want_virial)
     }
 }
 
-void SphereRun::cosine_leg(const char *phase, double a, double b, double T,
+unsigned long SphereRun::cosine_leg(const char *phase, double a, double b, double T,
                            const std::function<bool(unsigned long, unsigned long)> &wants_virial,
                            const std::function<void(unsigned long, unsigned long)> &after_step)
 {
@@ -104,5 +105,15 @@ void SphereRun::cosine_leg(const char *phase, double a, double b, double T,
       after_step(k, n);
     }
   d_.rate.setZero();
+  return n;
+}
+
+void open_sphere_run(RunOutput &out, const RunParameters &p, const SphereScene &scene, const DemSettings &ds,
+                     const std::string &what)
+{
+  out.log() << "softgrains " << source_version() << ": " << p.file << "\n  " << what << "\n";
+  describe_sphere_scene(out.log(), p, scene, ds);
+  if (p.spheres.write_lammps_data)
+    out.write("initial.data", lammps_data(p, scene));
 }
 } // namespace softgrains

@@ -167,10 +167,11 @@ int TriaxialProtocol::run(const RunParameters &p, bool resume) const
   const ContactLaws       prep  = c.preparation.laws(p);
   RunOutput out(p);
   install_interrupt_handlers();
-  out.log() << "softgrains " << source_version() << ": " << p.file << "\n  triaxial: " << P.n_bodies()
-            << " spheres, gas v = " << p.spheres.gas_fraction << " -> v_0 = " << c.preparation.initial_fraction
-            << ", then eps_a to " << c.final_strain << " at " << c.strain_rate << " /s with sigma_xx = sigma_yy = p0\n";
-  describe_sphere_scene(out.log(), p, scene, ds);
+  std::ostringstream what;
+  what << "triaxial: " << P.n_bodies() << " spheres, gas v = " << p.spheres.gas_fraction << " -> v_0 = "
+       << c.preparation.initial_fraction << ", then eps_a to " << c.final_strain << " at " << c.strain_rate
+       << " /s with sigma_xx = sigma_yy = p0";
+  open_sphere_run(out, p, scene, ds, what.str());
   DemStepper       st(P, D, scene.walls, prep, ds);
   std::vector<Row> rows;
   auto             write_rows = [&] { out.write("triaxial.csv", rows_csv(rows)); };

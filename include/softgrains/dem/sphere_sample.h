@@ -28,8 +28,10 @@ struct SphereSample
   std::vector<Vec3>     centres;
   std::vector<double>   radii;
   std::vector<unsigned> material;
-  double solid_volume() const;
 };
+
+/// Sum of 4/3 pi r^3.
+double sphere_volume(const std::vector<double> &radii);
 
 /// Radii for n spheres with the given materials (uniform: the material does not matter).
 std::vector<double> sphere_radii(const SphereSizes &sizes, const std::vector<unsigned> &material, unsigned seed);

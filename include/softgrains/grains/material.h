@@ -1,6 +1,7 @@
 #pragma once
 // Materials and the friction coefficient of each pair of materials.
 #include <softgrains/core/types.h>
+#include <tuple>
 #include <vector>
 
 namespace softgrains
@@ -25,6 +26,9 @@ class MaterialTable
 public:
   MaterialTable() = default;
   MaterialTable(std::vector<Material> materials, FrictionRule rule, double wall_friction);
+  /// The same with explicit pair coefficients (a, b, mu) over the rule's (Materials/Friction table).
+  MaterialTable(std::vector<Material> materials, FrictionRule rule, double wall_friction,
+                const std::vector<std::tuple<unsigned, unsigned, double>> &pairs);
 
   /// Overrides one pair (only meaningful with FrictionRule::table, but allowed always).
   void set_pair(unsigned a, unsigned b, double mu);

@@ -12,6 +12,13 @@
 
 namespace softgrains
 {
+class RunOutput;
+
+/// What every sphere protocol writes first: its line in the log (code, file, then `what`), the
+/// scene's lines, and the starting gas as LAMMPS data when Spheres/Write LAMMPS data asks for it.
+void open_sphere_run(RunOutput &out, const RunParameters &p, const SphereScene &scene, const DemSettings &ds,
+                     const std::string &what);
+
 /// How a sphere protocol prepares its sample: the random gas compressed along a cosine to v_0 in
 /// 'Preparation time', relaxed at constant volume for 'Relaxation time', with a friction of its own
 /// for every pair (< 0: the materials') and the tangential springs scaled.
@@ -47,7 +54,8 @@ public:
   /// The box's sides (the periodic ones, all by the same factor) from scale a to b along a cosine
   /// in T seconds: rate = (ds/dt) / s at each step's midpoint. `at_step(k, n)` is asked before each
   /// step whether it wants the virial and called after it with the step done (k from 0 to n - 1).
-  void cosine_leg(const char *phase, double a, double b, double T,
+  /// Returns n, the leg's steps.
+  unsigned long cosine_leg(const char *phase, double a, double b, double T,
                   const std::function<bool(unsigned long k, unsigned long n)> &wants_virial,
                   const std::function<void(unsigned long k, unsigned long n)> &after_step);
 
