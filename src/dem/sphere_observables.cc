@@ -6,6 +6,18 @@
 
 namespace softgrains
 {
+std::vector<std::pair<unsigned, unsigned>> touching_bodies(const Particles &p, const Domain &d, const DemStepper &st)
+{
+  std::vector<std::pair<unsigned, unsigned>> touching;
+  for_each_sphere_contact(p, d, st, [&](const PairEntry &e, std::size_t, double) {
+    const unsigned a = p.body[e.i], b = p.body[e.j];
+    touching.emplace_back(std::min(a, b), std::max(a, b));
+  });
+  std::sort(touching.begin(), touching.end());
+  touching.erase(std::unique(touching.begin(), touching.end()), touching.end());
+  return touching;
+}
+
 SphereState measure_spheres(const Particles &p, const Domain &d, const DemStepper &st, unsigned rattler_contacts)
 {
   SphereState s;
@@ -16,25 +28,16 @@ SphereState measure_spheres(const Particles &p, const Domain &d, const DemSteppe
   s.pressure        = s.stress.trace() / 3.;
   const unsigned nb = p.n_bodies();
   // Touching body pairs (the sphere pairs of two clumps are one contact), their sliding share.
-  std::vector<std::pair<unsigned, unsigned>> touching;
-  unsigned                                   sphere_contacts = 0, sliding = 0;
-  double                                     elastic = 0.;
-  const ContactLaws                         &laws    = st.laws();
-  for (std::size_t k = 0; k < laws.laws.size(); ++k)
-    for (const PairEntry &e : st.pairs().by_law[k])
-      {
-        const Vec3   dx = separation(p, d, e);
-        const double Ri = p.radius[e.i], Rj = p.radius[e.j], delta = Ri + Rj - dx.norm();
-        if (delta <= 0.)
-          continue;
-        ++sphere_contacts;
-        sliding += e.sliding;
-        elastic += laws.laws[k]->elastic_energy(laws.pair(p.material[e.i], p.material[e.j]), delta, Ri * Rj / (Ri + Rj), e.xi);
-        const unsigned a = p.body[e.i], b = p.body[e.j];
-        touching.emplace_back(std::min(a, b), std::max(a, b));
-      }
-  std::sort(touching.begin(), touching.end());
-  touching.erase(std::unique(touching.begin(), touching.end()), touching.end());
+  unsigned           sphere_contacts = 0, sliding = 0;
+  double             elastic = 0.;
+  const ContactLaws &laws    = st.laws();
+  for_each_sphere_contact(p, d, st, [&](const PairEntry &e, std::size_t k, double delta) {
+    const double Ri = p.radius[e.i], Rj = p.radius[e.j];
+    ++sphere_contacts;
+    sliding += e.sliding;
+    elastic += laws.laws[k]->elastic_energy(laws.pair(p.material[e.i], p.material[e.j]), delta, Ri * Rj / (Ri + Rj), e.xi);
+  });
+  const std::vector<std::pair<unsigned, unsigned>> touching = touching_bodies(p, d, st);
   s.contacts         = static_cast<unsigned>(touching.size());
   s.Z                = nb ? 2. * s.contacts / nb : 0.;
   s.sliding_fraction = sphere_contacts ? double(sliding) / sphere_contacts : 0.;

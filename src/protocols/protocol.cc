@@ -3,6 +3,7 @@
 #include <softgrains/protocols/biaxial.h>
 #include <softgrains/protocols/calibration.h>
 #include <softgrains/protocols/compaction.h>
+#include <softgrains/protocols/deposition.h>
 #include <softgrains/protocols/dynamics.h>
 #include <softgrains/protocols/isotropic_cycle.h>
 #include <softgrains/protocols/triaxial.h>
@@ -65,6 +66,17 @@ const Entry protocols[] = {
    "angle, sliding fraction and Z there, and the hypoplastic C1-C4 in summary.json (subsections Triaxial, Spheres, "
    "DEM, Contact laws)",
    &TriaxialProtocol::declare_parameters, &TriaxialProtocol::parse_parameters, &make<TriaxialProtocol>, true},
+  {"box compression",
+   "3D spheres (DEM) under gravity: a random gas in a box periodic in x and y with a floor settles, x and y shrink "
+   "at 'Strain rate' to 'Final side', the packing settles; its bulk packing fraction and Z in summary.json, the "
+   "profile in profile.csv (seed 003; subsections Box compression, Spheres, DEM, Contact laws)",
+   &BoxCompressionProtocol::declare_parameters, &BoxCompressionProtocol::parse_parameters,
+   &make<BoxCompressionProtocol>, true},
+  {"pouring",
+   "3D spheres (DEM) under gravity: a random gas in a vertical cylinder falls onto its floor and settles; the bulk "
+   "packing fraction and Z in summary.json, the profile in profile.csv (seed 003; subsections Pouring, Spheres, DEM, "
+   "Contact laws)",
+   &PouringProtocol::declare_parameters, &PouringProtocol::parse_parameters, &make<PouringProtocol>, true},
 };
 } // namespace
 

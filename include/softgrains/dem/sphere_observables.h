@@ -7,6 +7,9 @@
 // energies.
 #include <softgrains/dem/dem_stepper.h>
 
+#include <utility>
+#include <vector>
+
 namespace softgrains
 {
 struct SphereState
@@ -19,6 +22,23 @@ struct SphereState
   double   Z = 0., Z_star = 0., rattler_fraction = 0., sliding_fraction = 0.;
   double   elastic_energy = 0., kinetic_energy = 0.; ///< per body [J]
 };
+
+/// f(e, law, delta) for every sphere pair of the stepper's list that touches (delta > 0).
+template <class F>
+void for_each_sphere_contact(const Particles &p, const Domain &d, const DemStepper &st, F &&f)
+{
+  const ContactLaws &laws = st.laws();
+  for (std::size_t k = 0; k < laws.laws.size(); ++k)
+    for (const PairEntry &e : st.pairs().by_law[k])
+      {
+        const double delta = p.radius[e.i] + p.radius[e.j] - separation(p, d, e).norm();
+        if (delta > 0.)
+          f(e, k, delta);
+      }
+}
+
+/// The touching body pairs (a < b, each once: the sphere pairs of two clumps are one contact).
+std::vector<std::pair<unsigned, unsigned>> touching_bodies(const Particles &p, const Domain &d, const DemStepper &st);
 
 /// The state after a step that computed the virial (DemStepper::step(true)).
 SphereState measure_spheres(const Particles &p, const Domain &d, const DemStepper &stepper, unsigned rattler_contacts = 4);

@@ -13,6 +13,7 @@
 #include <softgrains/observables/state_observables.h>
 #include <softgrains/dem/sphere_scene.h>
 #include <softgrains/protocols/biaxial.h>
+#include <softgrains/protocols/deposition.h>
 #include <softgrains/protocols/isotropic_cycle.h>
 #include <softgrains/protocols/triaxial.h>
 #include <softgrains/protocols/dynamics.h>
@@ -44,6 +45,8 @@ struct RunParameters
   SphereSceneSettings    spheres;         ///< 3D sphere protocols: subsections Spheres, DEM, Contact laws
   IsotropicCycleSettings isotropic_cycle; ///< subsection Isotropic cycle
   TriaxialSettings       triaxial;        ///< subsection Triaxial
+  BoxCompressionSettings box_compression; ///< subsection Box compression
+  PouringSettings        pouring;         ///< subsection Pouring
   SampleSpec  sample;
   std::string positions_file;
   double      box_width = 0., box_height = 0.;

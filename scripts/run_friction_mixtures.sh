@@ -1,0 +1,88 @@
+#!/usr/bin/env bash
+# Seed 003 (binary friction mixtures, issue #25): packings of equal or bidisperse spheres with
+# species friction made by box compression and by pouring (cases/deposition/), their bulk packing
+# fraction against friction, the effective friction of the mixtures; then docs/friction_mixtures.md.
+#   scripts/run_friction_mixtures.sh [jobs, default 1] [sets, default "single binary sizes rates"]
+# Sets (each run: cases/deposition/<protocol>.prm with --set overrides -> results/friction_mixtures/
+# <name>/; a complete run's summary.json, profile.csv and provenance go to data/friction_mixtures/
+# <name>/, in git; complete runs are skipped: delete to rerun):
+#   single  one friction mu for all, both protocols (box_mu<mu>, pour_mu<mu>), mu in MUS
+#   binary  x = 0.5, 0.8 of A (box_x<x>_<muA>_<muB>, pour_x...), mu_A != mu_B in MUS_BINARY,
+#           geometric mixing mu_AB = sqrt(mu_A mu_B)
+#   sizes   pouring with d_B = alpha d_A, alpha = 1.2, 1.4, x = 0.2, 0.5, 0.8, mu_A, mu_B in
+#           MUS_SIZES, the diagonal included (pour_a<alpha>_x<x>_<muA>_<muB>)
+#   rates   box compression at strain rates 0.0025 (the paper's), 0.04 / tau for mu = 0.01, 0.5, 1
+#           (box_rate<r>_mu<mu>; 0.01 is the study's rate: box_mu<mu>)
+# About 100 s per box compression (2000 spheres, 0.01 / tau) and 10-30 s per pouring (1500) on one core.
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+jobs="${1:-1}"
+sets="${2-single binary sizes rates}"
+MUS="${MUS-0.01 0.1 0.2 0.3 0.4 0.5 0.6 0.7 0.8 0.9 1}"
+MUS_BINARY="${MUS_BINARY-0.01 0.1 0.3 1}"
+MUS_SIZES="${MUS_SIZES-0.01 0.3 1}"
+[[ "$jobs" =~ ^[1-9][0-9]*$ ]] || { echo "$0: jobs must be a positive integer, got '$jobs'" >&2; exit 2; }
+for s in $sets; do
+  case "$s" in single|binary|sizes|rates) ;; *) echo "$0: unknown set '$s' (single binary sizes rates)" >&2; exit 2;; esac
+done
+mkdir -p "$here/results"
+"$here/scripts/setup.sh" > "$here/results/setup.log" 2>&1 || { cat "$here/results/setup.log"; exit 1; }
+cd "$here"
+sg="${SOFTGRAINS:-build/softgrains}"; export sg
+complete() { [ -f "$1/summary.json" ] && grep -q '"complete": true' "$1/summary.json"; }
+# One job: "<name> <protocol> <--set arguments ...>".
+run_one() {
+  local name="$1" protocol="$2" out to rc=0 t0 f
+  shift 2
+  out="results/friction_mixtures/$name"
+  to="data/friction_mixtures/$name"
+  if complete "$to"; then echo "friction_mixtures: $to is complete, skipped"; return 0; fi
+  if ! complete "$out"; then
+    echo "friction_mixtures: running $name"
+    mkdir -p "$out"
+    echo "$(date -u +%FT%TZ) $("$sg" --version | cut -d' ' -f2-), $(nproc) cores" >> "$out/provenance.txt"
+    t0="$(date +%s)"
+    local args=()
+    for f in "$@"; do args+=(--set "$f"); done
+    "$sg" "cases/deposition/$protocol.prm" "${args[@]}" --set "Output/Directory=$out" \
+      --set "Output/Snapshots=false" --set "Output/Plots=false" > /dev/null || rc=$?
+    if [ "$rc" -ne 0 ]; then echo "friction_mixtures: $name FAILED (exit code $rc; see $out/log)"; return 1; fi
+    echo "friction_mixtures: $name done in $(( $(date +%s) - t0 )) s"
+  fi
+  mkdir -p "$to"
+  for f in profile.csv provenance.txt summary.json; do # summary.json last: it marks the copy complete
+    cp "$out/$f" "$to/.$f.tmp" && mv "$to/.$f.tmp" "$to/$f"
+  done
+}
+export -f complete run_one
+binary() { # name protocol x muA muB alpha
+  echo "$1 $2 Materials/Number_of_materials=2 Materials/Material_fractions=$3,$(/usr/bin/python3 -c "print(round(1-$3,6))")" \
+       "Materials/Material_friction=$4,$5 Spheres/Material_radius_ratios=1,$6"
+}
+jobs_list() {
+  local mu a b x al
+  for s in $sets; do
+    case "$s" in
+      single) for mu in $MUS; do
+                echo "box_mu$mu box_compression Materials/Grain_friction=$mu"
+                echo "pour_mu$mu pouring Materials/Grain_friction=$mu"
+              done;;
+      binary) for x in 0.5 0.8; do for a in $MUS_BINARY; do for b in $MUS_BINARY; do
+                [ "$a" = "$b" ] && continue
+                binary "box_x${x}_${a}_${b}" box_compression "$x" "$a" "$b" 1
+                binary "pour_x${x}_${a}_${b}" pouring "$x" "$a" "$b" 1
+              done; done; done;;
+      sizes)  for al in 1.2 1.4; do for x in 0.2 0.5 0.8; do for a in $MUS_SIZES; do for b in $MUS_SIZES; do
+                binary "pour_a${al}_x${x}_${a}_${b}" pouring "$x" "$a" "$b" "$al"
+              done; done; done; done;;
+      rates)  for r in 0.0025 0.04; do for mu in 0.01 0.5 1; do
+                echo "box_rate${r}_mu$mu box_compression Materials/Grain_friction=$mu Box_compression/Strain_rate=$r"
+              done; done;;
+    esac
+  done
+}
+status=0
+# Spaces inside a parameter's path are written as '_' in the list and restored here.
+jobs_list | xargs -P "$jobs" -I{} bash -c 'set -- {}; n=$1; p=$2; shift 2; a=(); for f in "$@"; do k="${f%%=*}"; a+=("${k//_/ }=${f#*=}"); done; run_one "$n" "$p" "${a[@]}"' || status=$?
+/usr/bin/python3 scripts/friction_mixtures_report.py data/friction_mixtures
+exit "$status"

@@ -1,0 +1,341 @@
+#include <softgrains/io/checkpoint.h>
+#include <softgrains/dem/packing_region.h>
+#include <softgrains/dem/sphere_observables.h>
+#include <softgrains/dem/sphere_scene.h>
+#include <softgrains/dem/sphere_snapshots.h>
+#include <softgrains/io/atomic_file.h>
+#include <softgrains/io/parameter_helpers.h>
+#include <softgrains/io/parameters.h>
+#include <softgrains/io/run_output.h>
+#include <softgrains/protocols/deposition.h>
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <nlohmann/json.hpp>
+#include <sys/resource.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+
+namespace softgrains
+{
+using dealii::ParameterHandler;
+namespace Patterns = dealii::Patterns;
+
+void DepositionSettings::declare_parameters(ParameterHandler &prm, const char *settling_doc)
+{
+  prm.declare_entry("Settling time", "100", Patterns::Double(0.), settling_doc);
+  prm.declare_entry("Settled kinetic energy", "1e-6", Patterns::Double(0.),
+                    "The packing is settled when the kinetic energy per body falls below this times m g d (m the mean "
+                    "body mass, d = 2 <r>) [-], > 0.");
+  prm.declare_entry("Wall exclusion", "2", Patterns::Double(0.),
+                    "The bulk where the packing fraction and Z are measured stays this far from the floor and the "
+                    "container's wall [d].");
+  prm.declare_entry("Surface exclusion", "2", Patterns::Double(0.),
+                    "... and this far below the free surface (the median over columns of 2 d of the highest sphere top) [d].");
+  prm.declare_entry("Line spacing", "0.05", Patterns::Double(0.),
+                    "Spacing of the vertical lines the solid volume is measured on (exact along them) [d], > 0: the "
+                    "packing fraction's discretisation error (docs/accuracy_vs_cost.md).");
+  prm.declare_entry("Output interval", "2", Patterns::Double(0.), "Time between rows of deposition.csv [tau], > 0.");
+}
+
+DepositionSettings DepositionSettings::parse_parameters(ParameterHandler &prm, const RunParameters &p,
+                                                        const std::string &where, bool selected)
+{
+  DepositionSettings s;
+  s.settling_time     = prm.get_double("Settling time");
+  s.settled_energy    = prm.get_double("Settled kinetic energy");
+  s.wall_exclusion    = prm.get_double("Wall exclusion");
+  s.surface_exclusion = prm.get_double("Surface exclusion");
+  s.line_spacing      = prm.get_double("Line spacing");
+  s.output_interval   = prm.get_double("Output interval");
+  if (!selected)
+    return s;
+  const std::string w = where + ", parameter ";
+  if (!(s.settled_energy > 0.))
+    invalid(p.file, w + "'Settled kinetic energy'", "must be > 0");
+  if (!(s.line_spacing > 0.) || s.line_spacing > 0.5)
+    invalid(p.file, w + "'Line spacing'", "must be in (0, 0.5] (diameters)");
+  if (!(s.output_interval > 0.))
+    invalid(p.file, w + "'Output interval'", "must be > 0 (tau)");
+  const Vec3 g = p.spheres.gravity;
+  if (!(g.z() < 0.) || std::hypot(g.x(), g.y()) > 1e-12 * std::abs(g.z()))
+    invalid(p.file, "subsection DEM, parameter 'Gravity'", where.substr(where.find(' ') + 1) +
+                                                               " needs gravity along -z (e.g. 0, 0, -9.81)");
+  return s;
+}
+
+void BoxCompressionProtocol::declare_parameters(ParameterHandler &prm)
+{
+  prm.enter_subsection("Box compression");
+  prm.declare_entry("Initial side", "140", Patterns::Double(0.), "Side of the box in x and y at the start [d] (seed 003: 140).");
+  prm.declare_entry("Final side", "30", Patterns::Double(0.), "... at the end of the compression [d] (seed 003: 30).");
+  prm.declare_entry("Height", "50", Patterns::Double(0.),
+                    "Height of the box, floor to ceiling (fixed) [d] (seed 003: 50); the starting gas fills it.");
+  prm.declare_entry("Strain rate", "0.0025", Patterns::Double(0.),
+                    "True strain rate of the x and y sides, -dL/dt / L [1/tau] (seed 003: 0.0025).");
+  prm.declare_entry("Relaxation time", "100", Patterns::Double(0.),
+                    "At most this long after the compression for the packing to settle [tau] (seed 003: 100).");
+  DepositionSettings::declare_parameters(prm, "Time under gravity before the compression [tau] (seed 003: 100).");
+  prm.leave_subsection();
+}
+
+void BoxCompressionProtocol::parse_parameters(ParameterHandler &prm, RunParameters &p, bool selected)
+{
+  BoxCompressionSettings &c = p.box_compression;
+  prm.enter_subsection("Box compression");
+  c.initial_side    = prm.get_double("Initial side");
+  c.final_side      = prm.get_double("Final side");
+  c.height          = prm.get_double("Height");
+  c.strain_rate     = prm.get_double("Strain rate");
+  c.relaxation_time = prm.get_double("Relaxation time");
+  c.deposition      = DepositionSettings::parse_parameters(prm, p, "subsection Box compression", selected);
+  prm.leave_subsection();
+  if (!selected)
+    return;
+  const std::string w = "subsection Box compression, parameter ";
+  if (!(c.final_side > 0.) || !(c.initial_side > c.final_side))
+    invalid(p.file, w + "'Final side'", "must be > 0 and below 'Initial side'");
+  if (!(c.height > 0.))
+    invalid(p.file, w + "'Height'", "must be > 0");
+  if (!(c.strain_rate > 0.))
+    invalid(p.file, w + "'Strain rate'", "must be > 0 (1/tau)");
+}
+
+void PouringProtocol::declare_parameters(ParameterHandler &prm)
+{
+  prm.enter_subsection("Pouring");
+  prm.declare_entry("Container diameter", "40", Patterns::Double(0.), "Inner diameter of the cylinder [d] (seed 003: 40).");
+  DepositionSettings::declare_parameters(prm, "At most this long for the packing to settle [tau] (seed 003: 100 with the fall).");
+  prm.leave_subsection();
+}
+
+void PouringProtocol::parse_parameters(ParameterHandler &prm, RunParameters &p, bool selected)
+{
+  PouringSettings &c = p.pouring;
+  prm.enter_subsection("Pouring");
+  c.container_diameter = prm.get_double("Container diameter");
+  c.deposition         = DepositionSettings::parse_parameters(prm, p, "subsection Pouring", selected);
+  prm.leave_subsection();
+  if (selected && !(c.container_diameter > 2. * c.deposition.wall_exclusion + 2.))
+    invalid(p.file, "subsection Pouring, parameter 'Container diameter'",
+            "must exceed twice 'Wall exclusion' plus 2 (diameters): the bulk needs room");
+}
+
+namespace
+{
+std::string num(double x) { return csv_number(x, 10); }
+
+struct Row
+{
+  std::string phase;
+  double      t = 0., side = 0., surface = 0., energy = 0., Z = 0.; ///< tau, d, d, m g d, -
+};
+
+/// The spheres' random gas in the region: a cuboid [lo, lo + L] with the given periodic axes,
+/// further bounded by a cylinder of radius R_c > 0 about the z axis through its centre.
+SphereScene gas_in(const RunParameters &p, const Vec3 &lo, const Vec3 &L, std::array<bool, 3> periodic, double R_c)
+{
+  const SphereSceneSettings  &s = p.spheres;
+  const std::vector<unsigned> m = assign_materials(s.n, p.material_fractions, s.seed);
+  const std::vector<double>   r = sphere_radii(s.sizes, m, s.seed);
+  SphereScene                 scene;
+  scene.domain.lo       = lo;
+  scene.domain.L        = L;
+  scene.domain.periodic = periodic;
+  add_spheres(p, place_spheres(r, m, lo, L, periodic, R_c, s.seed), scene.particles);
+  return scene;
+}
+
+/// What the two protocols share after their scene is built: the phases, the bulk measurement,
+/// the outputs. compression: the box's; nullptr for pouring (R_c: the container's radius).
+int deposit(const RunParameters &p, SphereScene scene, const DepositionSettings &m, const BoxCompressionSettings *box,
+            double R_c, const std::string &what)
+{
+  const auto         t0 = std::chrono::steady_clock::now();
+  Particles         &P  = scene.particles;
+  Domain            &D  = scene.domain;
+  const DemSettings  ds = dem_settings(p, scene);
+  const double       d  = 2. * p.spheres.sizes.mean_radius, g = -p.spheres.gravity.z(), tau = std::sqrt(d / g);
+  double             m_mean = 0.;
+  for (double mb : P.mass)
+    m_mean += mb / P.n_bodies();
+  const double e_unit = m_mean * g * d;
+  RunOutput    out(p);
+  install_interrupt_handlers();
+  open_sphere_run(out, p, scene, ds, what);
+  {
+    char line[200];
+    std::snprintf(line, sizeof line, "  units: d = %.4g m, tau = sqrt(d/g) = %.4g s = %.0f steps, m g d = %.4g J\n", d, tau,
+                  tau / ds.dt, e_unit);
+    out.log() << line;
+  }
+  DemStepper       st(P, D, scene.walls, *p.spheres.laws, ds);
+  std::vector<Row> rows;
+  auto             write_rows = [&] {
+    std::ostringstream o;
+    o << "phase,time,side,surface_height,kinetic_energy,Z\n";
+    for (const Row &r : rows)
+      o << r.phase << "," << num(r.t) << "," << num(r.side) << "," << num(r.surface) << "," << num(r.energy) << "," << num(r.Z)
+        << "\n";
+    out.write("deposition.csv", o.str());
+  };
+  PackingRegion xy; // the whole x, y extent of the packing
+  xy.radius = R_c;
+  xy.centre_x = D.lo.x() + 0.5 * D.L.x();
+  xy.centre_y = D.lo.y() + 0.5 * D.L.y();
+  auto record = [&](const char *phase) {
+    Row r;
+    r.phase   = phase;
+    r.t       = st.time() / tau;
+    r.side    = D.L.x() / d;
+    r.surface = free_surface_height(P, D, xy, 2. * d) / d;
+    r.energy  = P.kinetic_energy() / P.n_bodies() / e_unit;
+    r.Z       = 2. * touching_bodies(P, D, st).size() / P.n_bodies();
+    rows.push_back(r);
+    return r.energy;
+  };
+  SphereRun       run(st, D, P, out.log(), p.progress_every, write_rows, p.spheres.rattler_contacts);
+  SphereSnapshots snapshots(out.directory(), p.snapshots);
+  snapshots.write(P, D, st);
+  const long every = std::max(1l, std::lround(m.output_interval * tau / ds.dt));
+  // A phase of at most T tau; `until_settled`: it ends at the first row below the settled energy.
+  // Returns whether it ended settled.
+  auto phase = [&](const char *name, double T, bool until_settled) {
+    const long n = std::lround(T * tau / ds.dt);
+    for (long k = 1; k <= n; ++k)
+      {
+        run.step(name, false);
+        if (k % every == 0 || k == n)
+          if (record(name) < m.settled_energy && until_settled)
+            return true;
+      }
+    return rows.empty() ? false : rows.back().energy < m.settled_energy;
+  };
+  bool settled = false;
+  if (box)
+    {
+      phase("settling", m.settling_time, false);
+      snapshots.write(P, D, st);
+      const double rate = box->strain_rate / tau, T = std::log(box->initial_side / box->final_side) / box->strain_rate;
+      D.rate            = Vec3(-rate, -rate, 0.);
+      phase("compression", T, false);
+      D.rate.setZero();
+      snapshots.write(P, D, st);
+      settled = phase("relaxation", box->relaxation_time, true);
+    }
+  else
+    settled = phase("settling", m.settling_time, true);
+  snapshots.write(P, D, st);
+  write_rows();
+
+  // The bulk.
+  const double  h_s = free_surface_height(P, D, xy, 2. * d);
+  PackingRegion bulk = xy;
+  bulk.z_lo          = m.wall_exclusion * d;
+  bulk.z_hi          = h_s - m.surface_exclusion * d;
+  if (R_c > 0.)
+    bulk.radius = R_c - m.wall_exclusion * d;
+  const bool   thick = bulk.z_hi - bulk.z_lo >= 2. * d;
+  const double phi   = thick ? packing_fraction(P, D, bulk, m.line_spacing * d) : 0.;
+  const auto [Z, n_bulk] = region_coordination(P, D, st, bulk);
+  // The profile over the whole x, y extent (walls included), slabs of d / 4.
+  std::vector<double> edges;
+  for (double z = 0.; z < h_s + d; z += 0.25 * d)
+    edges.push_back(z);
+  const std::vector<double> prof = packing_profile(P, D, xy, edges, m.line_spacing * d);
+  {
+    std::ostringstream o;
+    o << "z,volume_fraction\n";
+    for (std::size_t k = 0; k < prof.size(); ++k)
+      o << num(0.5 * (edges[k] + edges[k + 1]) / d) << "," << num(prof[k]) << "\n";
+    out.write("profile.csv", o.str());
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  using Json        = nlohmann::ordered_json;
+  Json o;
+  o["parameter_file"]   = p.file;
+  o["driver"]           = p.driver;
+  o["complete"]         = settled && thick;
+  o["settled"]          = settled;
+  o["source"]           = source_version();
+  o["machine"]          = machine_description();
+  o["settings"]         = fingerprint_settings(p.fingerprint);
+  o["n_spheres"]        = P.n_spheres();
+  o["diameter"]         = d;
+  o["tau"]              = tau;
+  o["time_step"]        = ds.dt;
+  o["steps"]            = st.steps();
+  o["neighbour_builds"] = st.pairs().builds();
+  o["time"]             = st.time() / tau;
+  o["final_side"]       = D.L.x() / d;
+  o["surface_height"]   = h_s / d;
+  o["bulk"]             = {{"z_lo", bulk.z_lo / d}, {"z_hi", bulk.z_hi / d}, {"radius", bulk.radius / d}, {"bodies", n_bulk}};
+  o["packing_fraction"] = thick ? Json(phi) : Json(nullptr);
+  o["Z"]                = Z;
+  o["kinetic_energy"]   = rows.empty() ? 0. : rows.back().energy;
+  o["wall_time"]        = {{"total", wall}, {"per_particle_step", wall / std::max(1.0, double(st.steps()) * P.n_bodies())}};
+  struct rusage usage;
+  getrusage(RUSAGE_SELF, &usage);
+  o["peak_memory_mb"] = usage.ru_maxrss / 1024.;
+  out.write("summary.json", o.dump(2) + "\n");
+  char line[300];
+  std::snprintf(line, sizeof line,
+                "done: %lu steps in %.1f s (%.3g us per particle-step); surface at %.2f d, bulk %.2f-%.2f d (%u bodies): "
+                "packing fraction %.4f, Z %.3f\n",
+                st.steps(), wall, 1e6 * wall / std::max(1.0, double(st.steps()) * P.n_bodies()), h_s / d, bulk.z_lo / d,
+                bulk.z_hi / d, n_bulk, phi, Z);
+  out.log() << line << "results: " << out.directory() << "/deposition.csv, profile.csv, summary.json"
+            << (p.snapshots ? ", snapshots.pvd" : "") << "\n";
+  if (!thick)
+    throw NumericalError("the packing's bulk is thinner than 2 d (surface at " + std::to_string(h_s / d) +
+                         " d, exclusions included): no packing fraction; use more spheres or smaller exclusions");
+  if (!settled)
+    throw NumericalError("the packing did not settle: kinetic energy per body " + std::to_string(rows.back().energy) +
+                         " m g d at the end, above 'Settled kinetic energy' (" + std::to_string(m.settled_energy) +
+                         "); its packing fraction is written but it is not a static state (allow more time)");
+  return 0;
+}
+} // namespace
+
+int BoxCompressionProtocol::run(const RunParameters &p, bool resume) const
+{
+  if (resume)
+    std::cout << "softgrains: box compression runs take no checkpoints; starting from the beginning\n";
+  const BoxCompressionSettings &c = p.box_compression;
+  const double                  d = 2. * p.spheres.sizes.mean_radius;
+  const Vec3                    L(c.initial_side * d, c.initial_side * d, c.height * d);
+  SphereScene                   scene = gas_in(p, Vec3::Zero(), L, {{true, true, false}}, 0.);
+  PlaneWall                     floor, ceiling;
+  ceiling.point  = Vec3(0., 0., L.z());
+  ceiling.normal = -Vec3::UnitZ();
+  scene.walls.planes = {floor, ceiling};
+  std::ostringstream what;
+  what << "box compression: " << scene.particles.n_bodies() << " spheres in " << c.initial_side << " d x " << c.initial_side
+       << " d x " << c.height << " d (gas v = " << scene.particles.solid_volume() / L.prod() << "), settled "
+       << c.deposition.settling_time << " tau, x and y at " << c.strain_rate << " / tau to " << c.final_side << " d";
+  return deposit(p, std::move(scene), c.deposition, &c, 0., what.str());
+}
+
+int PouringProtocol::run(const RunParameters &p, bool resume) const
+{
+  if (resume)
+    std::cout << "softgrains: pouring runs take no checkpoints; starting from the beginning\n";
+  const PouringSettings &c   = p.pouring;
+  const double           d   = 2. * p.spheres.sizes.mean_radius, R_c = 0.5 * c.container_diameter * d;
+  const double           solid = sphere_volume(sphere_radii(p.spheres.sizes, assign_materials(p.spheres.n, p.material_fractions, p.spheres.seed), p.spheres.seed));
+  const double           H   = solid / (p.spheres.gas_fraction * M_PI * R_c * R_c);
+  SphereScene            scene = gas_in(p, Vec3(-R_c, -R_c, 0.), Vec3(2. * R_c, 2. * R_c, H), {{false, false, false}}, R_c);
+  scene.walls.planes.push_back(PlaneWall());
+  CylinderWall cyl;
+  cyl.radius = R_c;
+  scene.walls.cylinders.push_back(cyl);
+  std::ostringstream what;
+  what << "pouring: " << scene.particles.n_bodies() << " spheres, a gas of v = " << p.spheres.gas_fraction << " " << H / d
+       << " d high, into a cylinder of " << c.container_diameter << " d";
+  return deposit(p, std::move(scene), c.deposition, nullptr, R_c, what.str());
+}
+} // namespace softgrains
