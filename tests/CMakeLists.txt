@@ -30,6 +30,7 @@ set(SOFTGRAINS_TESTS
   dem_contact
   dem_jamming
   dem_clumps
+  dem_deposition
   hypoplastic
 )
 foreach(t ${SOFTGRAINS_TESTS})
@@ -71,6 +72,7 @@ bad_input(overlapping_walls "overlapping_walls.prm.*Box width.*walls would overl
 bad_input(disk_outside_box "disk_outside_box.prm: subsection Sample: .*two_disks.txt:3: disk overlaps a wall")
 bad_input(missing_file "missing_file.prm.*Positions file.*no_such_file.txt.*does not exist")
 bad_input(decreasing_levels "decreasing_levels.prm.*Pressure levels.*must increase")
+bad_input(pouring_without_gravity "pouring_without_gravity.prm: subsection DEM, parameter 'Gravity': Pouring needs gravity along -z")
 bad_input(mass_scaling_rigid "mass_scaling_rigid.prm: subsection Compaction, parameter .Mass scaling.: applies to deformable grains only")
 add_test(NAME bad_input_missing_prm
   COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:softgrains> -DPRM=/nonexistent/case.prm
@@ -115,6 +117,11 @@ false_result(huge_grain single_grain_pressure_step.prm "Sample/Mean diameter=1e8
 # A step 1/1000 of the case's: nothing moves in the step budget, phi stays constant at Z = 0.
 false_result(tiny_step quickstart.prm "Sample/Number of grains=300@@Time stepping/Time step=2e-8@@Compaction/Maximum steps per level=1500@@Compaction/Pressure levels=1e-5, 1e-4"
              "NOT STABLE .step cap. level 1/2.*not stable: no force-carrying contacts .Z = 0.*finished with 2 of 2 pressure levels NOT STABLE")
+
+# A pouring given 2 tau to settle (it needs about 25): its packing fraction is written, the run is
+# not a success.
+false_result(pouring_not_settled deposition/pouring.prm "Pouring/Settling time=2"
+             "the packing did not settle: kinetic energy per body .* m g d at the end")
 
 # Snapshots read by meshio (and ParaView's default reader when pvpython is installed), checked
 # against the HDF5 files of the same states (Debian's python3-meshio and python3-h5py).
