@@ -121,7 +121,7 @@ false_result(tiny_step quickstart.prm "Sample/Number of grains=300@@Time steppin
 # A pouring given 2 tau to settle (it needs about 25): its packing fraction is written, the run is
 # not a success.
 false_result(pouring_not_settled deposition/pouring.prm "Pouring/Settling time=2"
-             "the packing did not settle: kinetic energy per body .* m g d at the end")
+             "the packing did not settle: translational kinetic energy per body .* m g d at the end")
 
 # Snapshots read by meshio (and ParaView's default reader when pvpython is installed), checked
 # against the HDF5 files of the same states (Debian's python3-meshio and python3-h5py).

@@ -29,7 +29,7 @@ void DepositionSettings::declare_parameters(ParameterHandler &prm, const char *s
 {
   prm.declare_entry("Settling time", "100", Patterns::Double(0.), settling_doc);
   prm.declare_entry("Settled kinetic energy", "1e-6", Patterns::Double(0.),
-                    "The packing is settled when the kinetic energy per body falls below this times m g d (m the mean "
+                    "The packing is settled when the translational kinetic energy per body falls below this times m g d (m the mean "
                     "body mass, d = 2 <r>) [-], > 0.");
   prm.declare_entry("Wall exclusion", "2", Patterns::Double(0.),
                     "The bulk where the packing fraction and Z are measured stays this far from the floor and the "
@@ -177,7 +177,7 @@ int deposit(const RunParameters &p, SphereScene scene, const DepositionSettings 
   std::vector<Row> rows;
   auto             write_rows = [&] {
     std::ostringstream o;
-    o << "phase,time,side,surface_height,kinetic_energy,Z\n";
+    o << "phase,time,side,surface_height,translational_energy,Z\n";
     for (const Row &r : rows)
       o << r.phase << "," << num(r.t) << "," << num(r.side) << "," << num(r.surface) << "," << num(r.energy) << "," << num(r.Z)
         << "\n";
@@ -193,7 +193,10 @@ int deposit(const RunParameters &p, SphereScene scene, const DepositionSettings 
     r.t       = st.time() / tau;
     r.side    = D.L.x() / d;
     r.surface = free_surface_height(P, D, xy, 2. * d) / d;
-    r.energy  = P.kinetic_energy() / P.n_bodies() / e_unit;
+    double ke = 0.; // translational: see deposition.h
+    for (unsigned b = 0; b < P.n_bodies(); ++b)
+      ke += 0.5 * P.mass[b] * P.v[b].squaredNorm();
+    r.energy = ke / P.n_bodies() / e_unit;
     r.Z       = 2. * touching_bodies(P, D, st).size() / P.n_bodies();
     rows.push_back(r);
     return r.energy;
@@ -276,7 +279,7 @@ int deposit(const RunParameters &p, SphereScene scene, const DepositionSettings 
   o["bulk"]             = {{"z_lo", bulk.z_lo / d}, {"z_hi", bulk.z_hi / d}, {"radius", bulk.radius / d}, {"bodies", n_bulk}};
   o["packing_fraction"] = thick ? Json(phi) : Json(nullptr);
   o["Z"]                = Z;
-  o["kinetic_energy"]   = rows.empty() ? 0. : rows.back().energy;
+  o["translational_energy"] = rows.empty() ? 0. : rows.back().energy;
   o["wall_time"]        = {{"total", wall}, {"per_particle_step", wall / std::max(1.0, double(st.steps()) * P.n_bodies())}};
   struct rusage usage;
   getrusage(RUSAGE_SELF, &usage);
@@ -290,13 +293,13 @@ int deposit(const RunParameters &p, SphereScene scene, const DepositionSettings 
                 bulk.z_hi / d, n_bulk, phi, Z);
   out.log() << line << "results: " << out.directory() << "/deposition.csv, profile.csv, summary.json"
             << (p.snapshots ? ", snapshots.pvd" : "") << "\n";
+  if (!settled)
+    throw NumericalError("the packing did not settle: translational kinetic energy per body " + std::to_string(rows.back().energy) +
+                         " m g d at the end, above 'Settled kinetic energy' (" + std::to_string(m.settled_energy) +
+                         "); its packing fraction is written but it is not a static state (allow more time)");
   if (!thick)
     throw NumericalError("the packing's bulk is thinner than 2 d (surface at " + std::to_string(h_s / d) +
                          " d, exclusions included): no packing fraction; use more spheres or smaller exclusions");
-  if (!settled)
-    throw NumericalError("the packing did not settle: kinetic energy per body " + std::to_string(rows.back().energy) +
-                         " m g d at the end, above 'Settled kinetic energy' (" + std::to_string(m.settled_energy) +
-                         "); its packing fraction is written but it is not a static state (allow more time)");
   return 0;
 }
 } // namespace

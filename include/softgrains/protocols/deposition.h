@@ -12,8 +12,10 @@
 // a container of 40 d).
 //
 // Times are in tau = sqrt(d / |g|), lengths in d = 2 <r> (seed 003's units with d_A = d). Gravity
-// must point along -z. The packing is settled when the kinetic energy per body falls below
-// 'Settled kinetic energy' times m g d (m: the mean body mass); a run that does not settle in the
+// must point along -z. The packing is settled when the translational kinetic energy per body falls
+// below 'Settled kinetic energy' times m g d (m: the mean body mass; spins are left out: a sphere
+// spinning in its cage among nearly frictionless contacts keeps its spin, 2e-6 m g d per body at
+// mu = 0.01, without moving the packing); a run that does not settle in the
 // time allowed writes its rows and stops with NumericalError (not a success). The packing fraction
 // and the coordination number are those of the bulk: 'Wall exclusion' away from the floor and the
 // cylinder, 'Surface exclusion' below the free surface (packing_region.h).
@@ -25,7 +27,7 @@ namespace softgrains
 struct DepositionSettings
 {
   double settling_time     = 100.; ///< tau: box compression: before it (fixed); pouring: at most
-  double settled_energy    = 1e-6; ///< kinetic energy per body / (m g d)
+  double settled_energy    = 1e-6; ///< translational kinetic energy per body / (m g d)
   double wall_exclusion    = 2.;   ///< d
   double surface_exclusion = 2.;   ///< d
   double line_spacing      = 0.05; ///< d: the x, y grid of the packing-fraction lines
