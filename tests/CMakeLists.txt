@@ -73,6 +73,7 @@ bad_input(disk_outside_box "disk_outside_box.prm: subsection Sample: .*two_disks
 bad_input(missing_file "missing_file.prm.*Positions file.*no_such_file.txt.*does not exist")
 bad_input(decreasing_levels "decreasing_levels.prm.*Pressure levels.*must increase")
 bad_input(pouring_without_gravity "pouring_without_gravity.prm: subsection DEM, parameter 'Gravity': Pouring needs gravity along -z")
+bad_input(rod_with_gaps "rod_with_gaps.prm: subsection Spheres, parameter 'Spheres per arm': 2 spheres over 'Arm length' 6 leave gaps \\(spacing 4 r > 2 r\\): use at least 3 spheres per arm")
 bad_input(mass_scaling_rigid "mass_scaling_rigid.prm: subsection Compaction, parameter .Mass scaling.: applies to deformable grains only")
 add_test(NAME bad_input_missing_prm
   COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:softgrains> -DPRM=/nonexistent/case.prm

@@ -14,8 +14,10 @@
 //   - mu = 1: a loose packing, [0.55, 0.61] (Silbert's random loose packing 0.555 without gravity,
 //     seed 003's higher under gravity), Z in [4.0, 5.2] (Silbert: 4.5 at mu = 1), and at least 0.03
 //     below the mu = 0.01 one (seed 003: phi falls with mu, Fig. 2).
-// Measured (2026-12-24): 0.6380, Z 6.085 (mu = 0.01); 0.5872, Z 4.722 (mu = 1).
+// Grain shapes (seed 000): see the last test.
+// Measured (2026-12-24): 0.6380, Z 6.071 (mu = 0.01); 0.5872, Z 4.720 (mu = 1).
 #include <softgrains/dem/packing_region.h>
+#include <softgrains/dem/sphere_scene.h>
 #include <softgrains/drivers/case_runner.h>
 #include <softgrains/io/parameters.h>
 
@@ -116,4 +118,47 @@ TEST(Pouring, PackingFractionFallsWithFriction)
   EXPECT_GE(Z1, 4.0);
   EXPECT_LE(Z1, 5.2);
   EXPECT_GE(phi0 - phi1, 0.03);
+}
+
+// Seed 000's grains: an arm of n spheres spanning L = 6 r has its centres (L - 2r)/(n - 1) apart;
+// crosses and stars share the centre sphere; mu_meso = 1 - sqrt(1 - (s/2r)^2) (touching spheres:
+// 1). Placed at random, no two bodies' spheres overlap (checked pair by pair) and the bodies'
+// volume is the union's (the lens of two touching spheres is 0: 3 spheres' volume for a rod of 3).
+TEST(GrainShapes, ArmsBumpinessAndPlacement)
+{
+  GrainShape g;
+  g.kind = GrainShape::Kind::rod;
+  EXPECT_EQ(g.spheres().size(), 3u);
+  EXPECT_DOUBLE_EQ(g.spacing(), 2.);
+  EXPECT_DOUBLE_EQ(g.bumpiness(), 1.);
+  g.kind = GrainShape::Kind::cross;
+  EXPECT_EQ(g.spheres().size(), 5u);
+  g.kind = GrainShape::Kind::star;
+  EXPECT_EQ(g.spheres().size(), 7u);
+  g.spheres_per_arm = 5;
+  EXPECT_EQ(g.spheres().size(), 13u);
+  EXPECT_NEAR(g.bumpiness(), 1. - std::sqrt(0.75), 1e-15);
+  g.kind            = GrainShape::Kind::rod;
+  g.spheres_per_arm = 4; // even: no centre sphere
+  EXPECT_EQ(g.spheres().size(), 4u);
+
+  RunParameters p = read_parameters(std::string(SOFTGRAINS_SOURCE_DIR) + "/cases/deposition/shapes.prm",
+                                    {"Spheres/Number of spheres=300", "Spheres/Grain shape=star", "Output/Plots=false"});
+  const double      r = p.spheres.sizes.mean_radius, half = 4. * r * 5.;
+  const SphereScene s = random_gas(p, Vec3(-half, -half, 0.), Vec3(2 * half, 2 * half, 20. * r * 5.), {{false, false, false}}, 0.);
+  const Particles  &P = s.particles;
+  ASSERT_EQ(P.n_bodies(), 300u);
+  ASSERT_EQ(P.n_spheres(), 2100u);
+  unsigned overlaps = 0;
+  for (unsigned i = 0; i < P.n_spheres(); ++i)
+    for (unsigned j = i + 1; j < P.n_spheres(); ++j)
+      overlaps += P.body[i] != P.body[j] && (P.sphere_x[i] - P.sphere_x[j]).norm() < P.radius[i] + P.radius[j];
+  EXPECT_EQ(overlaps, 0u);
+  // A star of 3 per arm: 7 spheres touching the centre one, no two overlapping: 7 sphere volumes.
+  EXPECT_NEAR(P.body_volume[0] / (7. * 4. / 3. * M_PI * r * r * r), 1., 2e-3);
+  // Every body is inside the box, turned (its arms not all along the axes).
+  unsigned turned = 0;
+  for (unsigned b = 0; b < P.n_bodies(); ++b)
+    turned += std::abs(P.q[b].w()) < 0.999;
+  EXPECT_GT(turned, 290u);
 }

@@ -26,25 +26,22 @@ struct LineGrid
       throw std::invalid_argument("packing region: the spacing must be > 0");
     for (int k = 0; k < 2; ++k)
       {
-        double lo = d.lo[k], L = d.L[k];
-        periodic[k] = d.periodic[k] && !(r.radius > 0.);
-        if (r.radius > 0.)
+        double       lo = d.lo[k], L = d.L[k];
+        const double half = r.radius > 0. ? r.radius : r.half_x > 0. ? (k == 0 ? r.half_x : r.half_y) : 0.;
+        periodic[k]       = d.periodic[k] && !(half > 0.);
+        if (half > 0.)
           {
-            lo = (k == 0 ? r.centre_x : r.centre_y) - r.radius;
-            L  = 2. * r.radius;
+            lo = (k == 0 ? r.centre_x : r.centre_y) - half;
+            L  = 2. * half;
           }
         n[k] = std::max(1, static_cast<int>(std::ceil(L / spacing)));
         h[k] = L / n[k];
         o[k] = lo;
       }
     inside.assign(static_cast<std::size_t>(n[0]) * n[1], 1);
-    if (r.radius > 0.)
-      for (int j = 0; j < n[1]; ++j)
-        for (int i = 0; i < n[0]; ++i)
-          {
-            const double x = o[0] + (i + 0.5) * h[0] - r.centre_x, y = o[1] + (j + 0.5) * h[1] - r.centre_y;
-            inside[static_cast<std::size_t>(j) * n[0] + i] = x * x + y * y < r.radius * r.radius;
-          }
+    for (int j = 0; j < n[1]; ++j)
+      for (int i = 0; i < n[0]; ++i)
+        inside[static_cast<std::size_t>(j) * n[0] + i] = r.inside_xy(o[0] + (i + 0.5) * h[0], o[1] + (j + 0.5) * h[1]);
     n_inside = static_cast<unsigned>(std::count(inside.begin(), inside.end(), 1));
   }
   /// The cell of column index i along axis k (wrapped when periodic), -1 outside.
@@ -177,9 +174,8 @@ std::pair<double, unsigned> region_coordination(const Particles &p, const Domain
   unsigned          n = 0;
   for (unsigned b = 0; b < p.n_bodies(); ++b)
     {
-      const Vec3   x  = d.wrap(p.x[b]);
-      const double dx = x.x() - r.centre_x, dy = x.y() - r.centre_y;
-      in[b] = x.z() >= r.z_lo && x.z() <= r.z_hi && (!(r.radius > 0.) || dx * dx + dy * dy < r.radius * r.radius);
+      const Vec3 x = d.wrap(p.x[b]);
+      in[b]        = x.z() >= r.z_lo && x.z() <= r.z_hi && r.inside_xy(x.x(), x.y());
       n += in[b];
     }
   unsigned ends = 0;

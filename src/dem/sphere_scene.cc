@@ -1,6 +1,8 @@
+#include <softgrains/dem/clump.h>
 #include <softgrains/dem/sphere_scene.h>
 #include <softgrains/io/parameter_helpers.h>
 #include <softgrains/io/parameters.h>
+#include <softgrains/io/run_output.h>
 
 #include <deal.II/base/parameter_handler.h>
 
@@ -29,7 +31,17 @@ void SphereSceneSettings::declare_parameters(ParameterHandler &prm)
                     "sequential addition jams near 0.38 for equal spheres).");
   prm.declare_entry("Box aspect", "1, 1, 1", Patterns::List(Patterns::Double(0.), 3, 3),
                     "The periodic box's sides relative to each other (x, y, z).");
-  prm.declare_entry("Seed", "1", Patterns::Integer(0), "Random seed of the radii, materials and positions.");
+  prm.declare_entry("Seed", "1", Patterns::Integer(0), "Random seed of the radii, materials, positions and orientations.");
+  prm.declare_entry("Grain shape", "sphere", Patterns::Selection("sphere|rod|cross|star|bumpy sphere"),
+                    "sphere; or rigid clumps of spheres of the body's radius r: rod (one arm along x), cross (arms "
+                    "along x and y), star (x, y, z) of 'Spheres per arm' spheres spanning 'Arm length' (seed 000), "
+                    "or bumpy sphere (a core and 'Bumps' spheres on its surface). 'Number of spheres' counts bodies.");
+  prm.declare_entry("Spheres per arm", "3", Patterns::Integer(2, 64),
+                    "Spheres along an arm of a rod, cross or star, >= 2; their spacing (L - 2r)/(n - 1) must not "
+                    "exceed 2r (touching), and sets seed 000's bumpiness mu_meso = 1 - sqrt(1 - (s/2r)^2).");
+  prm.declare_entry("Arm length", "6", Patterns::Double(2.), "An arm's length end to end over r [-] (seed 000: 6), >= 2.");
+  prm.declare_entry("Bumps", "12", Patterns::Integer(1, 1000), "Bumps of a bumpy sphere, spread evenly on its core.");
+  prm.declare_entry("Bump radius ratio", "0.4", Patterns::Double(0.), "A bump's radius over the core's [-], > 0.");
   prm.declare_entry("Rattler contacts", "4", Patterns::Integer(1, 12),
                     "A body with fewer contacts is a rattler (removed until none is left) for Z* [-] (Göncü & Luding: 4).");
   prm.declare_entry("Write LAMMPS data", "false", Patterns::Bool(),
@@ -68,6 +80,18 @@ void SphereSceneSettings::parse_parameters(ParameterHandler &prm, RunParameters 
   const auto a        = doubles(prm.get("Box aspect"));
   s.aspect            = Vec3(a[0], a[1], a[2]);
   s.seed              = prm.get_integer("Seed");
+  {
+    const std::string k = prm.get("Grain shape");
+    s.shape.kind = k == "rod"            ? GrainShape::Kind::rod
+                   : k == "cross"        ? GrainShape::Kind::cross
+                   : k == "star"         ? GrainShape::Kind::star
+                   : k == "bumpy sphere" ? GrainShape::Kind::bumpy
+                                         : GrainShape::Kind::sphere;
+    s.shape.spheres_per_arm = prm.get_integer("Spheres per arm");
+    s.shape.arm_length      = prm.get_double("Arm length");
+    s.shape.bumps           = prm.get_integer("Bumps");
+    s.shape.bump_ratio      = prm.get_double("Bump radius ratio");
+  }
   s.rattler_contacts  = prm.get_integer("Rattler contacts");
   s.write_lammps_data = prm.get_bool("Write LAMMPS data");
   prm.leave_subsection();
@@ -97,29 +121,140 @@ void SphereSceneSettings::parse_parameters(ParameterHandler &prm, RunParameters 
   for (double r : s.sizes.ratio)
     if (!(r > 0.))
       invalid(f, "subsection Spheres, parameter 'Material radius ratios'", "every ratio must be > 0");
+  const GrainShape &gs = s.shape;
+  if ((gs.kind == GrainShape::Kind::rod || gs.kind == GrainShape::Kind::cross || gs.kind == GrainShape::Kind::star) &&
+      gs.spacing() > 2. + 1e-12)
+    invalid(f, "subsection Spheres, parameter 'Spheres per arm'",
+            std::to_string(gs.spheres_per_arm) + " spheres over 'Arm length' " + csv_number(gs.arm_length) +
+              " leave gaps (spacing " + csv_number(gs.spacing(), 4) + " r > 2 r): use at least " +
+              std::to_string(static_cast<unsigned>(std::ceil((gs.arm_length - 2.) / 2.)) + 1) + " spheres per arm");
+  if (gs.kind == GrainShape::Kind::bumpy && !(gs.bump_ratio > 0.))
+    invalid(f, "subsection Spheres, parameter 'Bump radius ratio'", "must be > 0");
+  if (gs.kind != GrainShape::Kind::sphere && s.write_lammps_data)
+    invalid(f, "subsection Spheres, parameter 'Write LAMMPS data'", "writes single spheres only ('Grain shape' is " + gs.name() + ")");
   s.materials = MaterialTable(p.materials, p.friction_rule, p.wall_friction, p.friction_table);
   s.laws = std::make_shared<const ContactLaws>(parse_contact_laws(prm, s.materials, f));
 }
 
-void add_spheres(const RunParameters &p, const SphereSample &sample, Particles &particles)
+std::vector<SphereSpec> GrainShape::spheres() const
 {
-  for (std::size_t i = 0; i < sample.radii.size(); ++i)
-    particles.add_sphere(sample.centres[i], sample.radii[i], p.materials[sample.material[i]].density, sample.material[i]);
+  using K = Kind;
+  if (kind == K::sphere)
+    return {{Vec3::Zero(), 1.}};
+  if (kind == K::bumpy)
+    return bumpy_sphere(1., bumps, bump_ratio);
+  const int               arms = kind == K::rod ? 1 : kind == K::cross ? 2 : 3;
+  const unsigned          n    = spheres_per_arm;
+  const double            half = 0.5 * arm_length - 1., s = spacing();
+  std::vector<SphereSpec> out;
+  for (int a = 0; a < arms; ++a)
+    for (unsigned k = 0; k < n; ++k)
+      {
+        const double t = -half + k * s;
+        if (a > 0 && std::abs(t) < 1e-9 * half) // the centre sphere, shared
+          continue;
+        Vec3 x = Vec3::Zero();
+        x[a]   = t;
+        out.push_back({x, 1.});
+      }
+  return out;
+}
+
+double GrainShape::spacing() const { return spheres_per_arm > 1 ? (arm_length - 2.) / (spheres_per_arm - 1) : 0.; }
+
+double GrainShape::bumpiness() const
+{
+  if (kind == Kind::sphere || kind == Kind::bumpy)
+    return 0.;
+  const double h = 0.5 * spacing();
+  return 1. - std::sqrt(std::max(0., 1. - h * h));
+}
+
+std::string GrainShape::name() const
+{
+  switch (kind)
+    {
+    case Kind::sphere: return "sphere";
+    case Kind::rod: return "rod";
+    case Kind::cross: return "cross";
+    case Kind::star: return "star";
+    case Kind::bumpy: return "bumpy sphere";
+    }
+  return "?";
+}
+
+namespace
+{
+/// The bodies of the settings before they are placed: materials, radii, the unit clump.
+struct GasBodies
+{
+  std::vector<unsigned> material;
+  std::vector<double>   radius;
+  ClumpShape            unit; ///< at r = 1 (clumps only)
+  bool                  clumps = false;
+  explicit GasBodies(const RunParameters &p)
+  {
+    const SphereSceneSettings &s = p.spheres;
+    material = assign_materials(s.n, p.material_fractions, s.seed);
+    radius   = sphere_radii(s.sizes, material, s.seed);
+    clumps   = s.shape.kind != GrainShape::Kind::sphere;
+    if (clumps)
+      unit = clump_shape(s.shape.spheres());
+  }
+  double volume() const
+  {
+    const double v = sphere_volume(radius);
+    return clumps ? v * unit.volume / (4. / 3. * M_PI) : v;
+  }
+};
+} // namespace
+
+double gas_solid_volume(const RunParameters &p) { return GasBodies(p).volume(); }
+
+SphereScene random_gas(const RunParameters &p, const Vec3 &lo, const Vec3 &L, std::array<bool, 3> periodic, double R_c)
+{
+  const GasBodies g(p);
+  SphereScene     scene;
+  scene.domain.lo       = lo;
+  scene.domain.L        = L;
+  scene.domain.periodic = periodic;
+  if (!g.clumps)
+    {
+      const SphereSample sample = place_spheres(g.radius, g.material, lo, L, periodic, R_c, p.spheres.seed);
+      for (std::size_t i = 0; i < g.radius.size(); ++i)
+        scene.particles.add_sphere(sample.centres[i], g.radius[i], p.materials[g.material[i]].density, g.material[i]);
+      return scene;
+    }
+  std::vector<ClumpShape>              shapes(g.radius.size(), g.unit);
+  std::vector<std::vector<SphereSpec>> bodies(g.radius.size());
+  for (std::size_t i = 0; i < g.radius.size(); ++i)
+    {
+      ClumpShape  &c = shapes[i]; // scaled to r
+      const double r = g.radius[i];
+      for (SphereSpec &sp : c.spheres)
+        {
+          sp.offset *= r;
+          sp.radius *= r;
+        }
+      c.volume *= r * r * r;
+      c.inertia *= std::pow(r, 5);
+      c.bounding_radius *= r;
+      bodies[i] = c.spheres;
+    }
+  const BodySample sample = place_bodies(bodies, lo, L, periodic, R_c, p.spheres.seed);
+  for (std::size_t i = 0; i < g.radius.size(); ++i)
+    add_clump(scene.particles, shapes[i], p.materials[g.material[i]].density, sample.centres[i], sample.orientations[i],
+              g.material[i]);
+  scene.particles.update_sphere_positions();
+  return scene;
 }
 
 SphereScene periodic_gas(const RunParameters &p)
 {
-  const SphereSceneSettings  &s = p.spheres;
-  const std::vector<unsigned> m = assign_materials(s.n, p.material_fractions, s.seed);
-  const std::vector<double>   r = sphere_radii(s.sizes, m, s.seed);
-  const double                solid = sphere_volume(r);
+  const SphereSceneSettings &s = p.spheres;
   // Sides in the ratio of the aspect, volume solid / v_gas.
-  const double unit = std::cbrt(solid / s.gas_fraction / s.aspect.prod());
-  SphereScene  scene;
-  scene.domain.L = unit * s.aspect;
-  const SphereSample sample = place_spheres(r, m, scene.domain.lo, scene.domain.L, scene.domain.periodic, 0., s.seed);
-  add_spheres(p, sample, scene.particles);
-  return scene;
+  const double unit = std::cbrt(gas_solid_volume(p) / s.gas_fraction / s.aspect.prod());
+  return random_gas(p, Vec3::Zero(), unit * s.aspect, {{true, true, true}}, 0.);
 }
 
 DemSettings dem_settings(const RunParameters &p, const SphereScene &scene)
@@ -169,9 +304,9 @@ void describe_sphere_scene(std::ostream &log, const RunParameters &p, const Sphe
     mmin = std::min(mmin, m);
   char line[400];
   std::snprintf(line, sizeof line,
-                "  scene: %u bodies (%u spheres), radii %.4g-%.4g m, box %.4g x %.4g x %.4g m, %u walls; time step "
+                "  scene: %u bodies (%u spheres; %s), radii %.4g-%.4g m, box %.4g x %.4g x %.4g m, %u walls; time step "
                 "%.4g s%s; skin %.3g m\n",
-                P.n_bodies(), P.n_spheres(), rmin, rmax, scene.domain.L.x(), scene.domain.L.y(), scene.domain.L.z(),
+                P.n_bodies(), P.n_spheres(), s.shape.name().c_str(), rmin, rmax, scene.domain.L.x(), scene.domain.L.y(), scene.domain.L.z(),
                 scene.walls.size(), d.dt, s.time_step > 0. ? " (given)" : " (t_c / steps per contact time)", d.skin);
   log << line;
   const ContactLaws &laws = *s.laws;

@@ -108,7 +108,10 @@ void BoxCompressionProtocol::parse_parameters(ParameterHandler &prm, RunParamete
 void PouringProtocol::declare_parameters(ParameterHandler &prm)
 {
   prm.enter_subsection("Pouring");
-  prm.declare_entry("Container diameter", "40", Patterns::Double(0.), "Inner diameter of the cylinder [d] (seed 003: 40).");
+  prm.declare_entry("Container", "cylinder", Patterns::Selection("cylinder|box"),
+                    "A vertical cylinder (seed 003) or a square box of four walls (seed 000), on a floor.");
+  prm.declare_entry("Container diameter", "40", Patterns::Double(0.),
+                    "Inner diameter of the cylinder, or the box's side [d] (seed 003: 40; seed 000: a box of 0.1 m).");
   DepositionSettings::declare_parameters(prm, "At most this long for the packing to settle [tau] (seed 003: 100 with the fall).");
   prm.leave_subsection();
 }
@@ -117,6 +120,7 @@ void PouringProtocol::parse_parameters(ParameterHandler &prm, RunParameters &p, 
 {
   PouringSettings &c = p.pouring;
   prm.enter_subsection("Pouring");
+  c.container          = prm.get("Container");
   c.container_diameter = prm.get_double("Container diameter");
   c.deposition         = DepositionSettings::parse_parameters(prm, p, "subsection Pouring", selected);
   prm.leave_subsection();
@@ -135,25 +139,12 @@ struct Row
   double      t = 0., side = 0., surface = 0., energy = 0., Z = 0.; ///< tau, d, d, m g d, -
 };
 
-/// The spheres' random gas in the region: a cuboid [lo, lo + L] with the given periodic axes,
-/// further bounded by a cylinder of radius R_c > 0 about the z axis through its centre.
-SphereScene gas_in(const RunParameters &p, const Vec3 &lo, const Vec3 &L, std::array<bool, 3> periodic, double R_c)
-{
-  const SphereSceneSettings  &s = p.spheres;
-  const std::vector<unsigned> m = assign_materials(s.n, p.material_fractions, s.seed);
-  const std::vector<double>   r = sphere_radii(s.sizes, m, s.seed);
-  SphereScene                 scene;
-  scene.domain.lo       = lo;
-  scene.domain.L        = L;
-  scene.domain.periodic = periodic;
-  add_spheres(p, place_spheres(r, m, lo, L, periodic, R_c, s.seed), scene.particles);
-  return scene;
-}
-
 /// What the two protocols share after their scene is built: the phases, the bulk measurement,
-/// the outputs. compression: the box's; nullptr for pouring (R_c: the container's radius).
+/// the outputs. box: the compression's settings, nullptr for pouring; container: the x, y extent
+/// of the packing (its centre, and the cylinder's radius or the box's half sides; none: the
+/// periodic box's whole extent).
 int deposit(const RunParameters &p, SphereScene scene, const DepositionSettings &m, const BoxCompressionSettings *box,
-            double R_c, const std::string &what)
+            const PackingRegion &container, const std::string &what)
 {
   const auto         t0 = std::chrono::steady_clock::now();
   Particles         &P  = scene.particles;
@@ -183,10 +174,7 @@ int deposit(const RunParameters &p, SphereScene scene, const DepositionSettings 
         << "\n";
     out.write("deposition.csv", o.str());
   };
-  PackingRegion xy; // the whole x, y extent of the packing
-  xy.radius = R_c;
-  xy.centre_x = D.lo.x() + 0.5 * D.L.x();
-  xy.centre_y = D.lo.y() + 0.5 * D.L.y();
+  const PackingRegion &xy = container;
   auto record = [&](const char *phase) {
     Row r;
     r.phase   = phase;
@@ -240,8 +228,14 @@ int deposit(const RunParameters &p, SphereScene scene, const DepositionSettings 
   PackingRegion bulk = xy;
   bulk.z_lo          = m.wall_exclusion * d;
   bulk.z_hi          = h_s - m.surface_exclusion * d;
-  if (R_c > 0.)
-    bulk.radius = R_c - m.wall_exclusion * d;
+  const double  e    = m.wall_exclusion * d;
+  if (bulk.radius > 0.)
+    bulk.radius -= e;
+  if (bulk.half_x > 0.)
+    {
+      bulk.half_x -= e;
+      bulk.half_y -= e;
+    }
   const bool   thick = bulk.z_hi - bulk.z_lo >= 2. * d;
   const double phi   = thick ? packing_fraction(P, D, bulk, m.line_spacing * d) : 0.;
   const auto [Z, n_bulk] = region_coordination(P, D, st, bulk);
@@ -267,7 +261,12 @@ int deposit(const RunParameters &p, SphereScene scene, const DepositionSettings 
   o["source"]           = source_version();
   o["machine"]          = machine_description();
   o["settings"]         = fingerprint_settings(p.fingerprint);
+  o["n_bodies"]         = P.n_bodies();
   o["n_spheres"]        = P.n_spheres();
+  o["grain"]            = {{"shape", p.spheres.shape.name()},
+                           {"spheres_per_body", double(P.n_spheres()) / P.n_bodies()},
+                           {"bumpiness", p.spheres.shape.bumpiness()},
+                           {"volume", P.solid_volume() / P.n_bodies()}};
   o["diameter"]         = d;
   o["tau"]              = tau;
   o["time_step"]        = ds.dt;
@@ -276,7 +275,8 @@ int deposit(const RunParameters &p, SphereScene scene, const DepositionSettings 
   o["time"]             = st.time() / tau;
   o["final_side"]       = D.L.x() / d;
   o["surface_height"]   = h_s / d;
-  o["bulk"]             = {{"z_lo", bulk.z_lo / d}, {"z_hi", bulk.z_hi / d}, {"radius", bulk.radius / d}, {"bodies", n_bulk}};
+  o["bulk"] = {{"z_lo", bulk.z_lo / d}, {"z_hi", bulk.z_hi / d}, {"radius", bulk.radius / d},
+               {"half_side", bulk.half_x / d}, {"bodies", n_bulk}};
   o["packing_fraction"] = thick ? Json(phi) : Json(nullptr);
   o["Z"]                = Z;
   o["translational_energy"] = rows.empty() ? 0. : rows.back().energy;
@@ -311,7 +311,7 @@ int BoxCompressionProtocol::run(const RunParameters &p, bool resume) const
   const BoxCompressionSettings &c = p.box_compression;
   const double                  d = 2. * p.spheres.sizes.mean_radius;
   const Vec3                    L(c.initial_side * d, c.initial_side * d, c.height * d);
-  SphereScene                   scene = gas_in(p, Vec3::Zero(), L, {{true, true, false}}, 0.);
+  SphereScene                   scene = random_gas(p, Vec3::Zero(), L, {{true, true, false}}, 0.);
   PlaneWall                     floor, ceiling;
   ceiling.point  = Vec3(0., 0., L.z());
   ceiling.normal = -Vec3::UnitZ();
@@ -320,25 +320,48 @@ int BoxCompressionProtocol::run(const RunParameters &p, bool resume) const
   what << "box compression: " << scene.particles.n_bodies() << " spheres in " << c.initial_side << " d x " << c.initial_side
        << " d x " << c.height << " d (gas v = " << scene.particles.solid_volume() / L.prod() << "), settled "
        << c.deposition.settling_time << " tau, x and y at " << c.strain_rate << " / tau to " << c.final_side << " d";
-  return deposit(p, std::move(scene), c.deposition, &c, 0., what.str());
+  PackingRegion whole; // the periodic box's x, y extent
+  return deposit(p, std::move(scene), c.deposition, &c, whole, what.str());
 }
 
 int PouringProtocol::run(const RunParameters &p, bool resume) const
 {
   if (resume)
     std::cout << "softgrains: pouring runs take no checkpoints; starting from the beginning\n";
-  const PouringSettings &c   = p.pouring;
-  const double           d   = 2. * p.spheres.sizes.mean_radius, R_c = 0.5 * c.container_diameter * d;
-  const double           solid = sphere_volume(sphere_radii(p.spheres.sizes, assign_materials(p.spheres.n, p.material_fractions, p.spheres.seed), p.spheres.seed));
-  const double           H   = solid / (p.spheres.gas_fraction * M_PI * R_c * R_c);
-  SphereScene            scene = gas_in(p, Vec3(-R_c, -R_c, 0.), Vec3(2. * R_c, 2. * R_c, H), {{false, false, false}}, R_c);
-  scene.walls.planes.push_back(PlaneWall());
-  CylinderWall cyl;
-  cyl.radius = R_c;
-  scene.walls.cylinders.push_back(cyl);
+  const PouringSettings &c = p.pouring;
+  const double           d = 2. * p.spheres.sizes.mean_radius, half = 0.5 * c.container_diameter * d;
+  const bool             cylinder = c.container == "cylinder";
+  // The gas fills the container from the floor up: the height its volume fraction asks for (the
+  // cylinder's area, or the box's).
+  const double H     = gas_solid_volume(p) / (p.spheres.gas_fraction * (cylinder ? M_PI : 4.) * half * half);
+  SphereScene  scene = random_gas(p, Vec3(-half, -half, 0.), Vec3(2. * half, 2. * half, H), {{false, false, false}},
+                                  cylinder ? half : 0.);
+  scene.walls.planes.push_back(PlaneWall()); // the floor
+  PackingRegion xy;
+  if (cylinder)
+    {
+      CylinderWall cyl;
+      cyl.radius = half;
+      scene.walls.cylinders.push_back(cyl);
+      xy.radius = half;
+    }
+  else
+    {
+      for (int k = 0; k < 2; ++k)
+        for (double side : {-1., 1.})
+          {
+            PlaneWall w;
+            w.point[k]  = side * half;
+            w.normal[k] = -side;
+            w.normal.z() = 0.;
+            scene.walls.planes.push_back(w);
+          }
+      xy.half_x = xy.half_y = half;
+    }
   std::ostringstream what;
-  what << "pouring: " << scene.particles.n_bodies() << " spheres, a gas of v = " << p.spheres.gas_fraction << " " << H / d
-       << " d high, into a cylinder of " << c.container_diameter << " d";
-  return deposit(p, std::move(scene), c.deposition, nullptr, R_c, what.str());
+  what << "pouring: " << scene.particles.n_bodies() << " " << p.spheres.shape.name() << "s (" << scene.particles.n_spheres()
+       << " spheres), a gas of v = " << p.spheres.gas_fraction << " " << H / d << " d high, into a " << c.container << " of "
+       << c.container_diameter << " d";
+  return deposit(p, std::move(scene), c.deposition, nullptr, xy, what.str());
 }
 } // namespace softgrains

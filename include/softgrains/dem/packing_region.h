@@ -1,8 +1,9 @@
 #pragma once
 // Packing fraction of a settled sphere packing away from its walls and its free surface (seed 003:
 // compression in a box with a floor, pouring into a cylinder; seed 000: deposition). The region is
-// a horizontal slab z_lo <= z <= z_hi over either the domain's x, y extent (periodic or not) or,
-// with radius > 0, a vertical cylinder about (centre_x, centre_y).
+// a horizontal slab z_lo <= z <= z_hi over the domain's x, y extent (periodic or not), or, with
+// radius > 0, a vertical cylinder about (centre_x, centre_y), or, with half_x, half_y > 0, the
+// rectangle of those half sides about it.
 //
 // The solid volume inside is measured exactly along z and sampled in x, y: vertical lines on a
 // square grid of spacing <= `spacing` (an exact divisor of a periodic side), on each line the
@@ -14,6 +15,8 @@
 #include <softgrains/dem/domain.h>
 #include <softgrains/dem/particles.h>
 
+#include <cmath>
+#include <utility>
 #include <vector>
 
 namespace softgrains
@@ -24,7 +27,18 @@ struct PackingRegion
 {
   double z_lo = 0., z_hi = 0.;
   double radius = 0.;                ///< > 0: inside the cylinder of this radius about the centre
+  double half_x = 0., half_y = 0.;   ///< > 0 (and radius 0): inside this rectangle about the centre
   double centre_x = 0., centre_y = 0.;
+  /// Whether (x, y) is inside the region's x, y extent (the domain's: always).
+  bool inside_xy(double x, double y) const
+  {
+    const double dx = x - centre_x, dy = y - centre_y;
+    if (radius > 0.)
+      return dx * dx + dy * dy < radius * radius;
+    if (half_x > 0.)
+      return std::abs(dx) < half_x && std::abs(dy) < half_y;
+    return true;
+  }
 };
 
 /// Solid volume fraction in the slabs [z_edges[k], z_edges[k+1]] of the region's x, y extent

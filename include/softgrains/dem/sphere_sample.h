@@ -3,7 +3,7 @@
 // overlapping (random sequential addition, largest first, with a cell grid), in a cuboid or a
 // cylinder: the "random granular gas" of Göncü & Luding (seed 002, Sec. 2) and the generation
 // region of a pouring (seed 003). Deterministic for a given seed.
-#include <softgrains/core/types.h>
+#include <softgrains/dem/particles.h>
 
 #include <array>
 #include <vector>
@@ -44,6 +44,23 @@ std::vector<unsigned> assign_materials(unsigned n, const std::vector<double> &fr
 /// a cylinder of radius `cylinder_radius` > 0 about the z axis through the cuboid's centre
 /// further bounds x, y). Throws NumericalError when a sphere finds no place in 10^5 tries (the
 /// gas is too dense for random addition: lower the volume fraction).
+/// Bodies placed at random: centres and orientations.
+struct BodySample
+{
+  std::vector<Vec3> centres;
+  std::vector<Quat> orientations; ///< identity for a sphere at its body's centre
+};
+
+/// Random sequential addition of bodies made of spheres (offsets from the body's centre in its
+/// frame, at their final size): each at a random position and, unless it is one sphere at its
+/// centre, a random orientation (uniform on SO(3)), kept when none of its spheres overlaps a
+/// sphere placed before; largest bounding sphere first; the bounding sphere inside the region's
+/// faces and cylinder as for place_spheres. A clump's bumps may interlock with a neighbour's in
+/// the gas: the test is sphere by sphere, not by bounding spheres, so a gas of rods can be as
+/// dense as 0.2. Throws NumericalError as place_spheres.
+BodySample place_bodies(const std::vector<std::vector<SphereSpec>> &bodies, const Vec3 &lo, const Vec3 &L,
+                        const std::array<bool, 3> &periodic, double cylinder_radius, unsigned seed);
+
 SphereSample place_spheres(const std::vector<double> &radii, const std::vector<unsigned> &material, const Vec3 &lo,
                            const Vec3 &L, const std::array<bool, 3> &periodic, double cylinder_radius, unsigned seed);
 } // namespace softgrains

@@ -8,17 +8,51 @@
 #include <softgrains/dem/sphere_sample.h>
 #include <softgrains/grains/material.h>
 
+#include <array>
 #include <memory>
 #include <ostream>
+#include <string>
+#include <vector>
 
 namespace softgrains
 {
 struct RunParameters;
 
+/// The grains a scene is made of: spheres, or rigid clumps of spheres of one radius r (the
+/// radius the size distribution gives the body): rods, crosses and stars of 'Spheres per arm'
+/// spheres whose arms span 'Arm length' end to end (seed 000: L = 6 R), or bumpy spheres (a core
+/// of radius r and 'Bumps' spheres of 'Bump radius ratio' r centred on its surface).
+struct GrainShape
+{
+  enum class Kind
+  {
+    sphere,
+    rod,   ///< one arm along x
+    cross, ///< arms along x and y
+    star,  ///< arms along x, y and z
+    bumpy  ///< bumpy sphere
+  };
+  Kind     kind            = Kind::sphere;
+  unsigned spheres_per_arm = 3;
+  double   arm_length      = 6.;  ///< in sphere radii, end to end
+  unsigned bumps           = 12;
+  double   bump_ratio      = 0.4;
+  /// The spheres at r = 1 (an arm's centres from -(L/2 - 1) to L/2 - 1, the shared centre once).
+  std::vector<SphereSpec> spheres() const;
+  /// Centre spacing of an arm over the sphere radius, (L - 2) / (n - 1).
+  double spacing() const;
+  /// Seed 000's bumpiness mu_meso = 1 - f_n / R, f_n = sqrt(R^2 - (s/2)^2) the radius of the neck
+  /// between two neighbours of an arm (0: smooth, 1: touching spheres); 0 for spheres and bumpy
+  /// spheres.
+  double bumpiness() const;
+  std::string name() const;
+};
+
 struct SphereSceneSettings
 {
-  unsigned    n            = 1000;
+  unsigned    n            = 1000; ///< bodies
   SphereSizes sizes;
+  GrainShape  shape;
   double      gas_fraction = 0.3;           ///< volume fraction of the random gas
   Vec3        aspect       = Vec3::Ones();  ///< box sides relative to each other
   unsigned    seed         = 1;
@@ -48,8 +82,12 @@ struct SphereScene
 
 /// The random gas of the settings in a periodic box of the given aspect (Göncü & Luding, Sec. 2).
 SphereScene periodic_gas(const RunParameters &p);
-/// The particles of a sample (densities from the materials).
-void add_spheres(const RunParameters &p, const SphereSample &sample, Particles &particles);
+/// The random gas of the settings in the cuboid [lo, lo + L] (periodic per axis; inside a
+/// cylinder of radius R_c > 0 about the z axis through its centre): the bodies' bounding spheres
+/// placed by random sequential addition, clumps turned at random (uniform rotations).
+SphereScene random_gas(const RunParameters &p, const Vec3 &lo, const Vec3 &L, std::array<bool, 3> periodic, double R_c);
+/// The solid volume of the settings' bodies (before they are placed).
+double gas_solid_volume(const RunParameters &p);
 /// The stepper's settings for a scene: the time step given, or min t_c / steps per contact.
 DemSettings dem_settings(const RunParameters &p, const SphereScene &scene);
 /// The bodies (single spheres) as a LAMMPS data file, atom_style sphere (id type diameter density

@@ -7,9 +7,10 @@
 // for 'Settling time' into a loose layer, then x and y shrink at the true strain rate 'Strain rate'
 // (z fixed) down to 'Final side', and the packing relaxes until it is settled (seed 003: 140 d x
 // 140 d x 50 d, 0.0025 / tau down to 30 d, 100 tau before and after).
-// Pouring: the spheres start as a random gas in a vertical cylinder of 'Container diameter' above
-// a floor (Spheres/Gas volume fraction sets its height) and fall into it until settled (seed 003:
-// a container of 40 d).
+// Pouring: the spheres start as a random gas in a vertical cylinder (or square box) of 'Container
+// diameter' above a floor (Spheres/Gas volume fraction sets its height) and fall into it until
+// settled (seed 003: a cylinder of 40 d; seed 000: a box of 0.1 m, clumps of spheres). Clumps
+// (Spheres/Grain shape) deposit the same way.
 //
 // Times are in tau = sqrt(d / |g|), lengths in d = 2 <r> (seed 003's units with d_A = d). Gravity
 // must point along -z. The packing is settled when the translational kinetic energy per body falls
@@ -21,6 +22,8 @@
 // cylinder, 'Surface exclusion' below the free surface (packing_region.h).
 #include <softgrains/protocols/protocol.h>
 #include <softgrains/protocols/sphere_run.h>
+
+#include <string>
 
 namespace softgrains
 {
@@ -50,7 +53,8 @@ struct BoxCompressionSettings
 
 struct PouringSettings
 {
-  double container_diameter = 40.; ///< d
+  std::string container      = "cylinder"; ///< cylinder | box
+  double      container_diameter = 40.; ///< d: the cylinder's diameter or the box's side
   DepositionSettings deposition;
 };
 
