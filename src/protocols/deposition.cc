@@ -275,6 +275,8 @@ int deposit(const RunParameters &p, SphereScene scene, const DepositionSettings 
   o["time"]             = st.time() / tau;
   o["final_side"]       = D.L.x() / d;
   o["surface_height"]   = h_s / d;
+  o["area"] = (xy.radius > 0. ? M_PI * xy.radius * xy.radius : xy.half_x > 0. ? 4. * xy.half_x * xy.half_y : D.L.x() * D.L.y()) /
+              (d * d); // the container's floor [d^2]
   o["bulk"] = {{"z_lo", bulk.z_lo / d}, {"z_hi", bulk.z_hi / d}, {"radius", bulk.radius / d},
                {"half_side", bulk.half_x / d}, {"bodies", n_bulk}};
   o["packing_fraction"] = thick ? Json(phi) : Json(nullptr);

@@ -1,0 +1,49 @@
+#!/usr/bin/env bash
+# Seed 000 (particle roughness and packing, issue #25): rods, crosses and stars of spheres poured
+# into a square box under gravity, their bumpiness set by the spheres per arm; the bulk and column
+# packing fractions and the packing height against the bumpiness; then docs/roughness_packing.md.
+#   scripts/run_roughness_packing.sh [jobs, default 1] [spheres per arm, default "3 4 5 7 9"]
+# Runs: cases/deposition/shapes.prm with Spheres/Grain shape and Spheres per arm (945 rods, 567
+# crosses, 405 stars: the paper's 3780, 2268, 1620 in a quarter of its box) ->
+# results/roughness_packing/<shape>_n<n>/; a complete run's summary.json, profile.csv and
+# provenance go to data/roughness_packing/<shape>_n<n>/ (in git; complete runs are skipped).
+# About 1-4 minutes per run on one core.
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+jobs="${1:-1}"
+arms="${2-3 4 5 7 9}"
+[[ "$jobs" =~ ^[1-9][0-9]*$ ]] || { echo "$0: jobs must be a positive integer, got '$jobs'" >&2; exit 2; }
+for n in $arms; do [[ "$n" =~ ^[0-9]+$ ]] || { echo "$0: spheres per arm are integers, got '$n'" >&2; exit 2; }; done
+mkdir -p "$here/results"
+"$here/scripts/setup.sh" > "$here/results/setup.log" 2>&1 || { cat "$here/results/setup.log"; exit 1; }
+cd "$here"
+sg="${SOFTGRAINS:-build/softgrains}"; export sg
+complete() { [ -f "$1/summary.json" ] && grep -q '"complete": true' "$1/summary.json"; }
+run_one() {
+  local shape="${1% *}" n="${1#* }" name out to rc=0 t0 f count
+  case "$shape" in rod) count=945;; cross) count=567;; star) count=405;; esac
+  name="${shape}_n$n"
+  out="results/roughness_packing/$name"
+  to="data/roughness_packing/$name"
+  if complete "$to"; then echo "roughness_packing: $to is complete, skipped"; return 0; fi
+  if ! complete "$out"; then
+    echo "roughness_packing: running $name"
+    mkdir -p "$out"
+    echo "$(date -u +%FT%TZ) $("$sg" --version | cut -d' ' -f2-), $(nproc) cores" >> "$out/provenance.txt"
+    t0="$(date +%s)"
+    "$sg" cases/deposition/shapes.prm --set "Spheres/Grain shape=$shape" --set "Spheres/Spheres per arm=$n" \
+      --set "Spheres/Number of spheres=$count" --set "Output/Directory=$out" --set "Output/Snapshots=false" \
+      --set "Output/Plots=false" > /dev/null || rc=$?
+    if [ "$rc" -ne 0 ]; then echo "roughness_packing: $name FAILED (exit code $rc; see $out/log)"; return 1; fi
+    echo "roughness_packing: $name done in $(( $(date +%s) - t0 )) s"
+  fi
+  mkdir -p "$to"
+  for f in profile.csv provenance.txt summary.json; do # summary.json last: it marks the copy complete
+    cp "$out/$f" "$to/.$f.tmp" && mv "$to/.$f.tmp" "$to/$f"
+  done
+}
+export -f complete run_one
+status=0
+{ for s in star cross rod; do for n in $arms; do echo "$s $n"; done; done; } | xargs -P "$jobs" -I{} bash -c 'run_one "{}"' || status=$?
+/usr/bin/python3 scripts/roughness_packing_report.py data/roughness_packing
+exit "$status"
