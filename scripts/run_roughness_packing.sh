@@ -4,7 +4,8 @@
 # packing fractions and the packing height against the bumpiness; then docs/roughness_packing.md.
 #   scripts/run_roughness_packing.sh [jobs, default 1] [spheres per arm, default "3 4 5 7 9"]
 # Runs: cases/deposition/shapes.prm with Spheres/Grain shape and Spheres per arm (945 rods, 567
-# crosses, 405 stars: the paper's 3780, 2268, 1620 in a quarter of its box) ->
+# crosses, 405 stars: the paper's 3780, 2268, 1620 in a quarter of its box; starting gas 0.15, 0.1,
+# 0.07) ->
 # results/roughness_packing/<shape>_n<n>/; a complete run's summary.json, profile.csv and
 # provenance go to data/roughness_packing/<shape>_n<n>/ (in git; complete runs are skipped).
 # About 1-4 minutes per run on one core.
@@ -20,8 +21,9 @@ cd "$here"
 sg="${SOFTGRAINS:-build/softgrains}"; export sg
 complete() { [ -f "$1/summary.json" ] && grep -q '"complete": true' "$1/summary.json"; }
 run_one() {
-  local shape="${1% *}" n="${1#* }" name out to rc=0 t0 f count
-  case "$shape" in rod) count=945;; cross) count=567;; star) count=405;; esac
+  local shape="${1% *}" n="${1#* }" name out to rc=0 t0 f count gas
+  # The starting gas as dense as random addition allows in the narrow box (stars interlock least).
+  case "$shape" in rod) count=945 gas=0.15;; cross) count=567 gas=0.1;; star) count=405 gas=0.07;; esac
   name="${shape}_n$n"
   out="results/roughness_packing/$name"
   to="data/roughness_packing/$name"
@@ -32,7 +34,7 @@ run_one() {
     echo "$(date -u +%FT%TZ) $("$sg" --version | cut -d' ' -f2-), $(nproc) cores" >> "$out/provenance.txt"
     t0="$(date +%s)"
     "$sg" cases/deposition/shapes.prm --set "Spheres/Grain shape=$shape" --set "Spheres/Spheres per arm=$n" \
-      --set "Spheres/Number of spheres=$count" --set "Output/Directory=$out" --set "Output/Snapshots=false" \
+      --set "Spheres/Number of spheres=$count" --set "Spheres/Gas volume fraction=$gas" --set "Output/Directory=$out" --set "Output/Snapshots=false" \
       --set "Output/Plots=false" > /dev/null || rc=$?
     if [ "$rc" -ne 0 ]; then echo "roughness_packing: $name FAILED (exit code $rc; see $out/log)"; return 1; fi
     echo "roughness_packing: $name done in $(( $(date +%s) - t0 )) s"

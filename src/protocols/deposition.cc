@@ -361,8 +361,8 @@ int PouringProtocol::run(const RunParameters &p, bool resume) const
       xy.half_x = xy.half_y = half;
     }
   std::ostringstream what;
-  what << "pouring: " << scene.particles.n_bodies() << " " << p.spheres.shape.name() << "s (" << scene.particles.n_spheres()
-       << " spheres), a gas of v = " << p.spheres.gas_fraction << " " << H / d << " d high, into a " << c.container << " of "
+  what << "pouring: " << scene.particles.n_bodies() << " bodies (" << p.spheres.shape.name() << ", "
+       << scene.particles.n_spheres() << " spheres), a gas of v = " << p.spheres.gas_fraction << " " << H / d << " d high, into a " << c.container << " of "
        << c.container_diameter << " d";
   return deposit(p, std::move(scene), c.deposition, nullptr, xy, what.str());
 }
