@@ -16,7 +16,7 @@ import sys
 import numpy as np
 from scipy.optimize import curve_fit
 
-from plot_common import fmt, plt, save, write_text
+from plot_common import report_main, sources_line, fmt, plt, save, write_text
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 P0_PAPER, P1_PAPER = 0.924, -2.984  # seed 003, Eq. 3 (compression protocol)
@@ -301,26 +301,12 @@ def report(data, docs):
             w(f"| {mu:g} | {r:g} | {s['packing_fraction']:.4f} | {fmt(err, '+.4f')} | {s['Z']:.2f} | {s['steps']} | "
               f"{s['wall_time']['total']:.0f} |")
         w("")
-    src = {}
-    for s in R.values():
-        src[s.get("source", "?")] = src.get(s.get("source", "?"), 0) + 1
-    w("Code of the runs: " + ", ".join(f"{k} ({v} runs)" for k, v in sorted(src.items())) +
-      "; machine in each summary.json (`machine`).")
+    w(sources_line(R.values()))
     path = os.path.join(docs, "friction_mixtures.md")
     write_text(path, "\n".join(L) + "\n")
     print(f"friction_mixtures_report: {path} ({len(R)} runs)")
     return 0
 
 
-def main(argv):
-    docs = os.path.join(HERE, "..", "docs")
-    if len(argv) >= 3 and argv[1] == "--docs":
-        docs, argv = argv[2], [argv[0]] + argv[3:]
-    if len(argv) != 2:
-        print(__doc__)
-        return 2
-    return report(argv[1], docs)
-
-
 if __name__ == "__main__":
-    sys.exit(main(sys.argv))
+    sys.exit(report_main(report, __doc__, HERE))

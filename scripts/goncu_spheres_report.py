@@ -12,7 +12,7 @@ import sys
 
 import numpy as np
 
-from plot_common import complete_runs, fmt, plt, read_columns, save, write_text
+from plot_common import report_main, sources_line, complete_runs, fmt, plt, read_columns, save, write_text
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 # Seed 002, Table 2: mu: (v_c, Z0, Z1, alpha, phi_c, phi_v, lambda, gamma_p), "Energy" and
@@ -182,26 +182,13 @@ def report(data, docs):
                        f"{100 * s['peak']['sliding_fraction']:.1f} %, Z at the peak {s['peak']['Z']:.2f}")
             w(f"| {name[8:]} | {s['driver']} | {s.get('variant', '')} | {res} |")
         w("")
-    src = {}
-    for path, s in list(cyc.values()) + list(tri.values()):
-        src[s.get("source", "?")] = src.get(s.get("source", "?"), 0) + 1
-    w("Code of the runs: " + ", ".join(f"{k} ({v} runs)" for k, v in sorted(src.items())) +
-      "; machine in each summary.json (`machine`). Wall times are single runs, two at a time on the machine's two cores.")
+    w(sources_line([s for _, s in list(cyc.values()) + list(tri.values())],
+                   "Wall times are single runs, two at a time on the machine's two cores."))
     path = os.path.join(docs, "goncu_spheres.md")
     write_text(path, "\n".join(L) + "\n")
     print(f"goncu_spheres_report: {path} ({len(cyc)} cycles, {len(tri)} triaxial tests)")
     return 0
 
 
-def main(argv):
-    docs = os.path.join(HERE, "..", "docs")
-    if len(argv) >= 3 and argv[1] == "--docs":
-        docs, argv = argv[2], [argv[0]] + argv[3:]
-    if len(argv) != 2:
-        print(__doc__)
-        return 2
-    return report(argv[1], docs)
-
-
 if __name__ == "__main__":
-    sys.exit(main(sys.argv))
+    sys.exit(report_main(report, __doc__, HERE))

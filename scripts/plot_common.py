@@ -90,3 +90,24 @@ def cli(main, doc):
         print(f"{sys.argv[0]}: {sys.argv[1]} is not a run folder\n\n{doc}", file=sys.stderr)
         sys.exit(2)
     sys.exit(main(sys.argv[1]))
+
+
+def sources_line(summaries, wall_note=""):
+    """The report's closing line: the commits of the runs with their counts, then wall_note."""
+    src = {}
+    for s in summaries:
+        src[s.get("source", "?")] = src.get(s.get("source", "?"), 0) + 1
+    return ("Code of the runs: " + ", ".join(f"{k} ({v} runs)" for k, v in sorted(src.items())) +
+            "; machine in each summary.json (`machine`)." + (" " + wall_note if wall_note else ""))
+
+
+def report_main(report, doc, here):
+    """The study reports' command line: [--docs DIR] DATA; docs default to <here>/../docs."""
+    argv = sys.argv
+    docs = os.path.join(here, "..", "docs")
+    if len(argv) >= 3 and argv[1] == "--docs":
+        docs, argv = argv[2], [argv[0]] + argv[3:]
+    if len(argv) != 2:
+        print(doc)
+        return 2
+    return report(argv[1], docs)

@@ -14,11 +14,12 @@ import sys
 
 import numpy as np
 
-from plot_common import fmt, plt, save, write_text
+from plot_common import report_main, sources_line, fmt, plt, save, write_text
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 MU_MACRO = {"rod": 0.88, "cross": 0.94, "star": 0.99}  # seed 000: mu_macro ~ {0.88, 0.94, 0.99}
 SHAPES = ("rod", "cross", "star")
+PLURAL = {"rod": "Rods", "cross": "Crosses", "star": "Stars"}
 
 
 def runs(data):
@@ -80,7 +81,7 @@ def report(data, docs):
         if shape not in R:
             continue
         pts = R[shape]
-        w(f"## {shape}s")
+        w(f"## {PLURAL[shape]}")
         w("")
         w("| spheres per arm | mu_meso | spheres per body | body volume / sphere's | H_max [d] | column phi | bulk phi | Z (bulk) | wall time [s] |")
         w("|---|---|---|---|---|---|---|---|---|")
@@ -132,27 +133,13 @@ def report(data, docs):
     w("")
     w("![H_max and the packing fractions against the bumpiness](roughness_packing/roughness.png)")
     w("")
-    src = {}
-    for v in R.values():
-        for _, s in v:
-            src[s.get("source", "?")] = src.get(s.get("source", "?"), 0) + 1
-    w("Code of the runs: " + ", ".join(f"{k} ({v} runs)" for k, v in sorted(src.items())) +
-      "; machine in each summary.json (`machine`). Wall times are single runs, two at a time on the machine's two cores.")
+    w(sources_line([s for v in R.values() for _, s in v], "Wall times are single runs beside others on the machine's "
+                   "two cores (up to three at a time: an upper bound)."))
     path = os.path.join(docs, "roughness_packing.md")
     write_text(path, "\n".join(L) + "\n")
     print(f"roughness_packing_report: {path} ({sum(len(v) for v in R.values())} runs)")
     return 0
 
 
-def main(argv):
-    docs = os.path.join(HERE, "..", "docs")
-    if len(argv) >= 3 and argv[1] == "--docs":
-        docs, argv = argv[2], [argv[0]] + argv[3:]
-    if len(argv) != 2:
-        print(__doc__)
-        return 2
-    return report(argv[1], docs)
-
-
 if __name__ == "__main__":
-    sys.exit(main(sys.argv))
+    sys.exit(report_main(report, __doc__, HERE))
