@@ -112,11 +112,12 @@ def report(data, docs):
               f"the model with phi_1 = {col[i1]:.4f} and this mu_macro is within {err:.4f} of the column fractions.")
             w("")
             mm = np.linspace(0., 1., 51)
-            ax[0].plot(x, H, "o", label=shape)
-            ax[0].plot(1. - mm, H1 + HD * (1. - mm), "-", lw=0.8)
-            ax[1].plot(mu, col, "o", label=f"{shape} (column)")
-            ax[1].plot(mu, bulk, "x", label=f"{shape} (bulk)")
-            ax[1].plot(mm, [model(col[i1], m, mac) for m in mm], "-", lw=0.8)
+            c = f"C{SHAPES.index(shape)}"
+            ax[0].plot(x, H, "o", color=c, label=shape)
+            ax[0].plot(1. - mm, H1 + HD * (1. - mm), "-", lw=0.8, color=c)
+            ax[1].plot(mu, col, "o", color=c, label=f"{shape}: column (model: line)")
+            ax[1].plot(mu, bulk, "x", color=c, label=f"{shape}: bulk")
+            ax[1].plot(mm, [model(col[i1], m, mac) for m in mm], "-", lw=0.8, color=c)
     ax[0].set_xlabel("1 - mu_meso")
     ax[0].set_ylabel("H_max [d]")
     ax[1].set_xlabel("mu_meso")
@@ -131,6 +132,14 @@ def report(data, docs):
     for shape, n, H1, HD, mac, p1, err in summary:
         w(f"| {shape} | {n} | {H1:.2f} | {HD:.2f} | {mac:.3f} | {MU_MACRO[shape]} | {p1:.4f} | {err:.4f} |")
     w("")
+    if len(summary) == 3:
+        ours = [t[4] for t in summary]
+        same = ours == sorted(ours)
+        w(f"Our mu_macro {'orders' if same else 'does not order'} the shapes as the paper's (rod < cross < star); "
+          "the bumpier the arms (mu_meso -> 1), the lower the packing, mostly because a bumpy grain holds less volume "
+          "(3/4 of the smooth one at mu_meso = 1, the paper's v_n) in a packing of nearly the same height. The "
+          "smoothest arms (n = 7, 9) scatter by about 0.005 in phi: one run each, a few hundred bodies in the bulk.")
+        w("")
     w("![H_max and the packing fractions against the bumpiness](roughness_packing/roughness.png)")
     w("")
     w(sources_line([s for v in R.values() for _, s in v], "Wall times are single runs beside others on the machine's "
