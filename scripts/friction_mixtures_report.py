@@ -39,6 +39,22 @@ def runs(data):
     return out
 
 
+def scatter(R, key):
+    """The standard deviation of phi over the seeds of one friction (seed 1: <key>_mu<mu>), the largest over
+    the frictions with seeds: (std, seeds, frictions) or None."""
+    out = None
+    mus = sorted({m.group(1) for n in R if (m := re.fullmatch(key + r"_mu([0-9.]+)_seed[0-9]+", n))}, key=float)
+    worst, counts = 0., []
+    for mu in mus:
+        v = [s["packing_fraction"] for n, s in R.items() if re.fullmatch(key + r"_mu" + re.escape(mu) + r"(_seed[0-9]+)?", n)]
+        if len(v) >= 2:
+            worst = max(worst, float(np.std(v, ddof=1)))
+            counts.append(len(v))
+    if counts:
+        out = (worst, min(counts), ", ".join(mus))
+    return out
+
+
 def exp_fit(mu, phibar):
     """P0, P1 of phi_bar = P0 exp(P1 mu) (least squares on phi_bar, as the paper's Fig. 3a)."""
     (p0, p1), _ = curve_fit(lambda m, a, b: a * np.exp(b * m), np.asarray(mu), np.asarray(phibar), p0=(1., -3.))
@@ -82,6 +98,13 @@ def power_law(points):
     return coef[1], coef[2], coef[0], r2
 
 
+def constrained_exponent(points):
+    """a of mu_e = mu_A^a mu_B^(1-a) by least squares in log mu_e (the paper's Eq. 4 with a + b = 1)."""
+    u = np.array([math.log(a) - math.log(b) for a, b, _ in points])
+    y = np.array([math.log(e) - math.log(b) for a, b, e in points])
+    return float(u @ y / (u @ u)) if len(u) and u @ u > 0. else float("nan")
+
+
 def r2_of(measured, predicted):
     m, p = np.asarray(measured), np.asarray(predicted)
     return 1. - np.sum((m - p) ** 2) / np.sum((m - m.mean()) ** 2) if len(m) > 1 else float("nan")
@@ -112,6 +135,8 @@ def report(data, docs):
     w("kinetic energy per sphere is below 1e-6 m g d; phi and Z are measured in the bulk, 2 d from the")
     w("floor and the cylinder, 2 d below the free surface (docs/outputs.md, `packing_region.h`).")
     w("")
+    at_findings = len(L)
+    findings = []
     refs = {}
     # ---- one friction
     w("## One friction: phi(mu) and Eq. 3")
@@ -153,6 +178,12 @@ def report(data, docs):
             w(f"| {mu:g} | " + " | ".join(c) + f" | {P0_PAPER * math.exp(P1_PAPER * mu):.3f} |")
         w("")
         for key, ref in refs.items():
+            sc = scatter(R, key)
+            findings.append(f"- One friction, {PROTOCOLS[key]}: phi falls from {ref.hi:.3f} to {ref.lo:.3f}; Eq. 3 fitted P0 = "
+                            f"{ref.P0:.3f}, P1 = {ref.P1:.2f} (the paper's compression: 0.924, -2.98)." +
+                            (f" Single runs scatter by {sc[0]:.4f} in phi (standard deviation over {sc[1]} seeds at mu = "
+                             f"{sc[2]}): above mu = 0.5, where phi changes by less than that, phi_bar is mostly noise."
+                             if sc else ""))
             w(f"- {PROTOCOLS[key]}: phi from {ref.hi:.4f} to {ref.lo:.4f}; Eq. 3 fitted: P0 = {ref.P0:.3f}, "
               f"P1 = {ref.P1:.3f} (R^2 = {ref.r2:.3f}); the paper: P0 = 0.924, P1 = -2.984 (compression).")
         w("")
@@ -201,10 +232,12 @@ def report(data, docs):
                     law.append((a, b, me))
             ax[i].semilogy([a ** x * b ** (1 - x) for a, b, _ in pts], meas, "o" if x == 0.5 else "s", label=f"x = {x:g}")
             A, B, _, r2l = power_law(law) if len(law) >= 3 else (float("nan"),) * 4
+            a1 = constrained_exponent(law)
             r2 = r2_of(meas, pred)
-            summary.append((label, x, A, B, r2, len(pts)))
+            summary.append((label, x, A, B, a1, r2, len(pts)))
             w("")
-            w(f"Fitted exponents a = {fmt(A, '.2f')}, b = {fmt(B, '.2f')} (paper: {x:g}, {1 - x:g}); R^2 of Eq. 5: {fmt(r2, '.3f')}.")
+            w(f"Fitted exponents a = {fmt(A, '.2f')}, b = {fmt(B, '.2f')}; with a + b = 1: a = {fmt(a1, '.2f')} (paper: a = {x:g}, "
+              f"b = {1 - x:g}); R^2 of Eq. 5: {fmt(r2, '.3f')}.")
             w("")
         mm = np.linspace(0., 1., 101)
         ax[i].semilogy(mm, ref.P0 * np.exp(ref.P1 * mm), "k-", lw=0.8, label="one friction (fit)")
@@ -213,12 +246,16 @@ def report(data, docs):
         ax[i].set_title(label)
         if ax[i].get_legend_handles_labels()[0]:
             ax[i].legend(fontsize=8)
+    for label, x, A, B, a1, r2, n in summary:
+        findings.append(f"- Mixtures, {label}, x = {x:g}: mu_e = mu_A^a mu_B^(1-a) with a = {a1:.2f} (Eq. 5: {x:g}); "
+                        f"R^2 of Eq. 5 {r2:.3f} over {n} mixtures.")
     if summary:
         save(fig, os.path.join(figs, "binary.png"))
-        w("| protocol | x | mixtures | a | b | R^2 of Eq. 5 |")
-        w("|---|---|---|---|---|---|")
-        for label, x, A, B, r2, n in summary:
-            w(f"| {label} | {x:g} | {n} | {fmt(A, '.2f')} (paper {x:g}) | {fmt(B, '.2f')} (paper {1 - x:g}) | {fmt(r2, '.3f')} |")
+        w("| protocol | x | mixtures | a | b | a with a + b = 1 | R^2 of Eq. 5 |")
+        w("|---|---|---|---|---|---|---|")
+        for label, x, A, B, a1, r2, n in summary:
+            w(f"| {label} | {x:g} | {n} | {fmt(A, '.2f')} (paper {x:g}) | {fmt(B, '.2f')} (paper {1 - x:g}) | "
+              f"{fmt(a1, '.2f')} (paper {x:g}) | {fmt(r2, '.3f')} |")
         w("")
         w("![phi_bar against Eq. 5](friction_mixtures/binary.png)")
         w("")
@@ -267,6 +304,11 @@ def report(data, docs):
         if ax[j].get_legend_handles_labels()[0]:
             ax[j].legend(fontsize=8)
     if size_rows:
+        wins = sum(r6 < r5 for _, _, _, _, r6, r5, _, _ in size_rows)
+        findings.append(f"- Size ratios 1.2, 1.4 (pouring): Eq. 6 predicts mu_e better than Eq. 5 in {wins} of "
+                        f"{len(size_rows)} (alpha, x) cases (rms of ln mu_e {min(r[4] for r in size_rows):.2f}-"
+                        f"{max(r[4] for r in size_rows):.2f} against {min(r[5] for r in size_rows):.2f}-"
+                        f"{max(r[5] for r in size_rows):.2f}); each reference line has three points only.")
         save(fig, os.path.join(figs, "sizes.png"))
         w("| alpha | x | Eq. 6 exponent a | mixtures | rms ln(mu_e / Eq. 6) | rms ln(mu_e / Eq. 5) | phi at mu = 0.01 | at mu = 1 |")
         w("|---|---|---|---|---|---|---|---|")
@@ -290,17 +332,29 @@ def report(data, docs):
         if f"box_mu{mu:g}" in R:
             rate_rows.append((mu, 0.01, R[f"box_mu{mu:g}"]))
     if rate_rows:
-        w("Box compression, 2000 spheres; error against the paper's rate 0.0025 / tau. Wall time: single")
-        w("runs, two at a time on the two cores of the machine in summary.json.")
+        w("Box compression, 2000 spheres; error against the paper's rate 0.0025 / tau. The steps are the exact")
+        w("cost (the same per step at every rate); wall times are single runs beside another run (and at")
+        w("times a build) on the two cores of the machine in summary.json.")
         w("")
         w("| mu | rate [1/tau] | phi | error | Z | steps | wall time [s] |")
         w("|---|---|---|---|---|---|---|")
         ref_phi = {mu: s["packing_fraction"] for mu, r, s in rate_rows if abs(r - 0.0025) < 1e-12}
+        e01 = [abs(s["packing_fraction"] - ref_phi[mu]) for mu, r, s in rate_rows if abs(r - 0.01) < 1e-12 and mu in ref_phi]
+        st = {(mu, r): s["steps"] for mu, r, s in rate_rows}
+        ratio = [st[(mu, 0.0025)] / st[(mu, 0.01)] for mu in ref_phi if (mu, 0.01) in st]
+        if e01 and ratio:
+            findings.append(f"- Rate: the study compresses at 0.01 / tau, 4 times the paper's rate, for {min(ratio):.1f}-"
+                            f"{max(ratio):.1f} times fewer steps; "
+                            f"its phi is up to {max(e01):.3f} off the paper's rate (the slower compression packs the nearly "
+                            "frictionless spheres denser and the frictional ones looser: the range of phi widens), more than "
+                            "the scatter of seeds: the fitted P1 and mu_e are those of this rate.")
         for mu, r, s in sorted(rate_rows):
             err = s["packing_fraction"] - ref_phi[mu] if mu in ref_phi else None
             w(f"| {mu:g} | {r:g} | {s['packing_fraction']:.4f} | {fmt(err, '+.4f')} | {s['Z']:.2f} | {s['steps']} | "
               f"{s['wall_time']['total']:.0f} |")
         w("")
+    if findings:
+        L[at_findings:at_findings] = ["## What the runs show", ""] + findings + [""]
     w(sources_line(R.values()))
     path = os.path.join(docs, "friction_mixtures.md")
     write_text(path, "\n".join(L) + "\n")

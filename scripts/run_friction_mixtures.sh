@@ -2,7 +2,7 @@
 # Seed 003 (binary friction mixtures, issue #25): packings of equal or bidisperse spheres with
 # species friction made by box compression and by pouring (cases/deposition/), their bulk packing
 # fraction against friction, the effective friction of the mixtures; then docs/friction_mixtures.md.
-#   scripts/run_friction_mixtures.sh [jobs, default 1] [sets, default "single binary sizes rates"]
+#   scripts/run_friction_mixtures.sh [jobs, default 1] [sets, default "single binary sizes rates seeds"]
 # Sets (each run: cases/deposition/<protocol>.prm with --set overrides -> results/friction_mixtures/
 # <name>/; a complete run's summary.json, profile.csv and provenance go to data/friction_mixtures/
 # <name>/, in git; complete runs are skipped: delete to rerun):
@@ -13,17 +13,19 @@
 #           MUS_SIZES, the diagonal included (pour_a<alpha>_x<x>_<muA>_<muB>)
 #   rates   box compression at strain rates 0.0025 (the paper's), 0.04 / tau for mu = 0.01, 0.5, 1
 #           (box_rate<r>_mu<mu>; 0.01 is the study's rate: box_mu<mu>)
+#   seeds   the scatter of single runs: seeds 2-4 at mu = 0.5 and 1 (<protocol>_mu<mu>_seed<s>;
+#           box compression seeds 2, 3 at mu = 0.5)
 # About 100 s per box compression (2000 spheres, 0.01 / tau) and 10-30 s per pouring (1500) on one core.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 jobs="${1:-1}"
-sets="${2-single binary sizes rates}"
+sets="${2-single binary sizes rates seeds}"
 MUS="${MUS-0.01 0.1 0.2 0.3 0.4 0.5 0.6 0.7 0.8 0.9 1}"
 MUS_BINARY="${MUS_BINARY-0.01 0.1 0.3 1}"
 MUS_SIZES="${MUS_SIZES-0.01 0.3 1}"
 [[ "$jobs" =~ ^[1-9][0-9]*$ ]] || { echo "$0: jobs must be a positive integer, got '$jobs'" >&2; exit 2; }
 for s in $sets; do
-  case "$s" in single|binary|sizes|rates) ;; *) echo "$0: unknown set '$s' (single binary sizes rates)" >&2; exit 2;; esac
+  case "$s" in single|binary|sizes|rates|seeds) ;; *) echo "$0: unknown set '$s' (single binary sizes rates seeds)" >&2; exit 2;; esac
 done
 mkdir -p "$here/results"
 "$here/scripts/setup.sh" > "$here/results/setup.log" 2>&1 || { cat "$here/results/setup.log"; exit 1; }
@@ -78,6 +80,10 @@ jobs_list() {
       rates)  for r in 0.0025 0.04; do for mu in 0.01 0.5 1; do
                 echo "box_rate${r}_mu$mu box_compression Materials/Grain_friction=$mu Box_compression/Strain_rate=$r"
               done; done;;
+      seeds)  for mu in 0.5 1; do for sd in 2 3 4; do
+                echo "pour_mu${mu}_seed$sd pouring Materials/Grain_friction=$mu Spheres/Seed=$sd"
+              done; done
+              for sd in 2 3; do echo "box_mu0.5_seed$sd box_compression Materials/Grain_friction=0.5 Spheres/Seed=$sd"; done;;
     esac
   done
 }
