@@ -31,32 +31,15 @@ mkdir -p "$here/results"
 "$here/scripts/setup.sh" > "$here/results/setup.log" 2>&1 || { cat "$here/results/setup.log"; exit 1; }
 cd "$here"
 sg="${SOFTGRAINS:-build/softgrains}"; export sg
-complete() { [ -f "$1/summary.json" ] && grep -q '"complete": true' "$1/summary.json"; }
+source "$here/scripts/study_lib.sh"
 # One job: "<name> <protocol> <--set arguments ...>".
 run_one() {
-  local name="$1" protocol="$2" out to rc=0 t0 f
+  local name="$1" protocol="$2" f args=()
   shift 2
-  out="results/friction_mixtures/$name"
-  to="data/friction_mixtures/$name"
-  if complete "$to"; then echo "friction_mixtures: $to is complete, skipped"; return 0; fi
-  if ! complete "$out"; then
-    echo "friction_mixtures: running $name"
-    mkdir -p "$out"
-    echo "$(date -u +%FT%TZ) $("$sg" --version | cut -d' ' -f2-), $(nproc) cores" >> "$out/provenance.txt"
-    t0="$(date +%s)"
-    local args=()
-    for f in "$@"; do args+=(--set "$f"); done
-    "$sg" "cases/deposition/$protocol.prm" "${args[@]}" --set "Output/Directory=$out" \
-      --set "Output/Snapshots=false" --set "Output/Plots=false" > /dev/null || rc=$?
-    if [ "$rc" -ne 0 ]; then echo "friction_mixtures: $name FAILED (exit code $rc; see $out/log)"; return 1; fi
-    echo "friction_mixtures: $name done in $(( $(date +%s) - t0 )) s"
-  fi
-  mkdir -p "$to"
-  for f in profile.csv provenance.txt summary.json; do # summary.json last: it marks the copy complete
-    cp "$out/$f" "$to/.$f.tmp" && mv "$to/.$f.tmp" "$to/$f"
-  done
+  for f in "$@"; do args+=(--set "$f"); done
+  study_run friction_mixtures "$name" "cases/deposition/$protocol.prm" profile.csv "${args[@]}" --set "Output/Snapshots=false"
 }
-export -f complete run_one
+export -f run_one
 binary() { # name protocol x muA muB alpha
   echo "$1 $2 Materials/Number_of_materials=2 Materials/Material_fractions=$3,$(/usr/bin/python3 -c "print(round(1-$3,6))")" \
        "Materials/Material_friction=$4,$5 Spheres/Material_radius_ratios=1,$6"

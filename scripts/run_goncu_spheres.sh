@@ -20,32 +20,14 @@ done
 mkdir -p "$here/results"
 "$here/scripts/setup.sh" > "$here/results/setup.log" 2>&1 || { cat "$here/results/setup.log"; exit 1; }
 cd "$here"
-complete() { [ -f "$1/summary.json" ] && grep -q '"complete": true' "$1/summary.json"; }
+sg=build/softgrains; export sg
+source "$here/scripts/study_lib.sh"
 run_one() {
-  local kind="${1% *}" mu="${1#* }" name out rc=0 t0 to f csv prm
-  name="${kind}_mu$mu"
-  if [ "$kind" = cycle ]; then csv=cycle.csv; else csv=triaxial.csv; fi
-  out="results/goncu_spheres/$name"
-  to="data/goncu_spheres/$name"
-  if complete "$to"; then echo "goncu_spheres: $to is complete, skipped"; return 0; fi
-  if ! complete "$out"; then
-    echo "goncu_spheres: running $name -> $out"
-    mkdir -p "$out"
-    echo "$(date -u +%FT%TZ) $(build/softgrains --version | cut -d' ' -f2-), $(nproc) cores" >> "$out/provenance.txt"
-    t0="$(date +%s)"
-    if [ "$kind" = cycle ]; then prm=cases/goncu_spheres/isotropic_cycle.prm; else prm=cases/goncu_spheres/triaxial.prm; fi
-    build/softgrains "$prm" --set "Materials/Grain friction=$mu" \
-      --set "Output/Directory=$out" --set "Output/Plots=false" > /dev/null || rc=$?
-    if [ "$rc" -ne 0 ]; then echo "goncu_spheres: $name FAILED (exit code $rc; see $out/log)"; return 1; fi
-    echo "goncu_spheres: $name done in $(( $(date +%s) - t0 )) s"
-  fi
-  mkdir -p "$to"
-  for f in "$csv" provenance.txt summary.json; do # summary.json last: it marks the copy complete
-    cp "$out/$f" "$to/.$f.tmp" && mv "$to/.$f.tmp" "$to/$f"
-  done
-  echo "goncu_spheres: $out archived in $to"
+  local kind="${1% *}" mu="${1#* }" csv=triaxial.csv prm=cases/goncu_spheres/triaxial.prm
+  if [ "$kind" = cycle ]; then csv=cycle.csv prm=cases/goncu_spheres/isotropic_cycle.prm; fi
+  study_run goncu_spheres "${kind}_mu$mu" "$prm" "$csv" --set "Materials/Grain friction=$mu"
 }
-export -f complete run_one
+export -f run_one
 status=0
 { for mu in $frictions; do echo "cycle $mu"; done; for mu in $triaxial; do echo "triaxial $mu"; done; } | xargs -P "$jobs" -I{} bash -c 'run_one "{}"' || status=$?
 /usr/bin/python3 scripts/goncu_spheres_report.py data/goncu_spheres

@@ -19,32 +19,16 @@ mkdir -p "$here/results"
 "$here/scripts/setup.sh" > "$here/results/setup.log" 2>&1 || { cat "$here/results/setup.log"; exit 1; }
 cd "$here"
 sg="${SOFTGRAINS:-build/softgrains}"; export sg
-complete() { [ -f "$1/summary.json" ] && grep -q '"complete": true' "$1/summary.json"; }
+source "$here/scripts/study_lib.sh"
 run_one() {
-  local shape="${1% *}" n="${1#* }" name out to rc=0 t0 f count gas
+  local shape="${1% *}" n="${1#* }" count gas
   # The starting gas as dense as random addition allows in the narrow box (stars interlock least).
   case "$shape" in rod) count=945 gas=0.15;; cross) count=567 gas=0.1;; star) count=405 gas=0.07;; esac
-  name="${shape}_n$n"
-  out="results/roughness_packing/$name"
-  to="data/roughness_packing/$name"
-  if complete "$to"; then echo "roughness_packing: $to is complete, skipped"; return 0; fi
-  if ! complete "$out"; then
-    echo "roughness_packing: running $name"
-    mkdir -p "$out"
-    echo "$(date -u +%FT%TZ) $("$sg" --version | cut -d' ' -f2-), $(nproc) cores" >> "$out/provenance.txt"
-    t0="$(date +%s)"
-    "$sg" cases/deposition/shapes.prm --set "Spheres/Grain shape=$shape" --set "Spheres/Spheres per arm=$n" \
-      --set "Spheres/Number of spheres=$count" --set "Spheres/Gas volume fraction=$gas" --set "Output/Directory=$out" --set "Output/Snapshots=false" \
-      --set "Output/Plots=false" > /dev/null || rc=$?
-    if [ "$rc" -ne 0 ]; then echo "roughness_packing: $name FAILED (exit code $rc; see $out/log)"; return 1; fi
-    echo "roughness_packing: $name done in $(( $(date +%s) - t0 )) s"
-  fi
-  mkdir -p "$to"
-  for f in profile.csv provenance.txt summary.json; do # summary.json last: it marks the copy complete
-    cp "$out/$f" "$to/.$f.tmp" && mv "$to/.$f.tmp" "$to/$f"
-  done
+  study_run roughness_packing "${shape}_n$n" cases/deposition/shapes.prm profile.csv --set "Spheres/Grain shape=$shape" \
+    --set "Spheres/Spheres per arm=$n" --set "Spheres/Number of spheres=$count" --set "Spheres/Gas volume fraction=$gas" \
+    --set "Output/Snapshots=false"
 }
-export -f complete run_one
+export -f run_one
 status=0
 { for s in star cross rod; do for n in $arms; do echo "$s $n"; done; done; } | xargs -P "$jobs" -I{} bash -c 'run_one "{}"' || status=$?
 /usr/bin/python3 scripts/roughness_packing_report.py data/roughness_packing

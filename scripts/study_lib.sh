@@ -1,0 +1,31 @@
+# Sourced by the study scripts (run_friction_mixtures.sh, run_roughness_packing.sh, run_goncu_spheres.sh):
+# one run of a study with its provenance, skipped when complete, archived in data/.
+# Needs $sg (the softgrains executable) and the working directory at the checkout.
+
+# Whether the run folder $1 holds a summary.json of a complete run.
+complete() { [ -f "$1/summary.json" ] && grep -q '"complete": true' "$1/summary.json"; }
+
+# study_run TAG NAME PRM "FILES" [softgrains arguments...]: runs PRM with the arguments into
+# results/TAG/NAME/ (unless data/TAG/NAME/ or that folder is complete), then copies FILES,
+# provenance.txt and summary.json (last: it marks the copy complete) to data/TAG/NAME/.
+study_run() {
+  local tag="$1" name="$2" prm="$3" files="$4" out to rc=0 t0 f
+  shift 4
+  out="results/$tag/$name"
+  to="data/$tag/$name"
+  if complete "$to"; then echo "$tag: $to is complete, skipped"; return 0; fi
+  if ! complete "$out"; then
+    echo "$tag: running $name"
+    mkdir -p "$out"
+    echo "$(date -u +%FT%TZ) $("$sg" --version | cut -d' ' -f2-), $(nproc) cores" >> "$out/provenance.txt"
+    t0="$(date +%s)"
+    "$sg" "$prm" "$@" --set "Output/Directory=$out" --set "Output/Plots=false" > /dev/null || rc=$?
+    if [ "$rc" -ne 0 ]; then echo "$tag: $name FAILED (exit code $rc; see $out/log)"; return 1; fi
+    echo "$tag: $name done in $(( $(date +%s) - t0 )) s"
+  fi
+  mkdir -p "$to"
+  for f in $files provenance.txt summary.json; do
+    cp "$out/$f" "$to/.$f.tmp" && mv "$to/.$f.tmp" "$to/$f"
+  done
+}
+export -f complete study_run
