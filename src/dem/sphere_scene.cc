@@ -39,7 +39,7 @@ void SphereSceneSettings::declare_parameters(ParameterHandler &prm)
   prm.declare_entry("Spheres per arm", "3", Patterns::Integer(2, 64),
                     "Spheres along an arm of a rod, cross or star, >= 2; their spacing (L - 2r)/(n - 1) must not "
                     "exceed 2r (touching), and sets seed 000's bumpiness mu_meso = 1 - sqrt(1 - (s/2r)^2).");
-  prm.declare_entry("Arm length", "6", Patterns::Double(2.), "An arm's length end to end over r [-] (seed 000: 6), >= 2.");
+  prm.declare_entry("Arm length", "6", Patterns::Double(2.), "An arm's length end to end over r [-] (seed 000: 6), > 2.");
   prm.declare_entry("Bumps", "12", Patterns::Integer(1, 1000), "Bumps of a bumpy sphere, spread evenly on its core.");
   prm.declare_entry("Bump radius ratio", "0.4", Patterns::Double(0.), "A bump's radius over the core's [-], > 0.");
   prm.declare_entry("Rattler contacts", "4", Patterns::Integer(1, 12),
@@ -121,9 +121,11 @@ void SphereSceneSettings::parse_parameters(ParameterHandler &prm, RunParameters 
   for (double r : s.sizes.ratio)
     if (!(r > 0.))
       invalid(f, "subsection Spheres, parameter 'Material radius ratios'", "every ratio must be > 0");
-  const GrainShape &gs = s.shape;
-  if ((gs.kind == GrainShape::Kind::rod || gs.kind == GrainShape::Kind::cross || gs.kind == GrainShape::Kind::star) &&
-      gs.spacing() > 2. + 1e-12)
+  const GrainShape &gs   = s.shape;
+  const bool        arms = gs.kind == GrainShape::Kind::rod || gs.kind == GrainShape::Kind::cross || gs.kind == GrainShape::Kind::star;
+  if (arms && !(gs.arm_length > 2. + 1e-9))
+    invalid(f, "subsection Spheres, parameter 'Arm length'", "must exceed 2 (an arm 2 r long is one sphere: use 'Grain shape' = sphere)");
+  if (arms && gs.spacing() > 2. + 1e-12)
     invalid(f, "subsection Spheres, parameter 'Spheres per arm'",
             std::to_string(gs.spheres_per_arm) + " spheres over 'Arm length' " + csv_number(gs.arm_length) +
               " leave gaps (spacing " + csv_number(gs.spacing(), 4) + " r > 2 r): use at least " +
