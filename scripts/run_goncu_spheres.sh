@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # Göncü & Luding (seed 002) in 3D (issue #25): isotropic compression-decompression cycles of
 # polydisperse spheres with the linear spring-dashpot law, one per friction, with the Eq. 1-3 fits,
-# and triaxial tests per friction with the hypoplastic calibration; then docs/goncu_spheres.md.
+# and triaxial tests per friction with the hypoplastic calibration, and per polydispersity w at
+# mu = 0.4 from frictionless preparations at v_0 = 0.70 (their Table 4); then docs/goncu_spheres.md.
 #   scripts/run_goncu_spheres.sh [jobs, default 1] [cycle frictions, default "0 0.01 0.1 0.5 1 10"]
 #                                [triaxial frictions, default "0 0.01 0.05 0.1 0.2 0.3 0.5 1 10"]
+#                                [triaxial polydispersities, default "1 1.5 2 2.5 3 3.5 4 4.5 5"]
 # Runs: cases/goncu_spheres/isotropic_cycle.prm (or triaxial.prm) with Materials/Grain friction =
 # mu -> results/goncu_spheres/cycle_mu<mu>/ (triaxial_mu<mu>/); a complete run's summary.json and
 # CSV go to data/goncu_spheres/<name>/ (in git; complete runs are skipped: delete to rerun).
@@ -13,22 +15,29 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 jobs="${1:-1}"
 frictions="${2-0 0.01 0.1 0.5 1 10}"
 triaxial="${3-0 0.01 0.05 0.1 0.2 0.3 0.5 1 10}"
+poly="${4-1 1.5 2 2.5 3 3.5 4 4.5 5}"
 [[ "$jobs" =~ ^[1-9][0-9]*$ ]] || { echo "$0: jobs must be a positive integer, got '$jobs'" >&2; exit 2; }
-for x in $frictions $triaxial; do
-  [[ "$x" =~ ^[0-9]*\.?[0-9]+$ ]] || { echo "$0: frictions are numbers >= 0, got '$x'" >&2; exit 2; }
+for x in $frictions $triaxial $poly; do
+  [[ "$x" =~ ^[0-9]*\.?[0-9]+$ ]] || { echo "$0: frictions and polydispersities are numbers >= 0, got '$x'" >&2; exit 2; }
 done
 mkdir -p "$here/results"
 "$here/scripts/setup.sh" > "$here/results/setup.log" 2>&1 || { cat "$here/results/setup.log"; exit 1; }
 cd "$here"
-sg=build/softgrains; export sg
+sg="${SOFTGRAINS:-build/softgrains}"; export sg
 source "$here/scripts/study_lib.sh"
 run_one() {
   local kind="${1% *}" mu="${1#* }" csv=triaxial.csv prm=cases/goncu_spheres/triaxial.prm
   if [ "$kind" = cycle ]; then csv=cycle.csv prm=cases/goncu_spheres/isotropic_cycle.prm; fi
+  if [ "$kind" = poly ]; then # Table 4: v_0 = 0.70 prepared without friction, sheared at mu = 0.4
+    study_run goncu_spheres "triaxial_w$mu" "$prm" "$csv" --set "Spheres/Polydispersity=$mu" \
+      --set "Materials/Grain friction=0.4" --set "Triaxial/Preparation friction=0"
+    return
+  fi
   study_run goncu_spheres "${kind}_mu$mu" "$prm" "$csv" --set "Materials/Grain friction=$mu"
 }
 export -f run_one
 status=0
-{ for mu in $frictions; do echo "cycle $mu"; done; for mu in $triaxial; do echo "triaxial $mu"; done; } | xargs -P "$jobs" -I{} bash -c 'run_one "{}"' || status=$?
+{ for mu in $frictions; do echo "cycle $mu"; done; for mu in $triaxial; do echo "triaxial $mu"; done
+  for w in $poly; do echo "poly $w"; done; } | xargs -P "$jobs" -I{} bash -c 'run_one "{}"' || status=$?
 /usr/bin/python3 scripts/goncu_spheres_report.py data/goncu_spheres
 exit "$status"
