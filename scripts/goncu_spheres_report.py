@@ -38,6 +38,17 @@ TABLE3 = {0.0: (142.6, 4.00, 0, 8.01, -1.51, -15.81, 8.88, -2916.24), 0.01: (153
           0.5: (167.0, 21.53, 0.7, 6.96, -3.72, -44.63, 29.51, -598.60), 1.0: (174.5, 20.57, 0.1, 6.83, -3.24, -36.43, 24.52, -526.73),
           10.0: (171.0, 20.65, 0.03, 6.66, -3.39, -32.32, 23.73, -515.17)}
 
+# Table 4 (v_0 = 0.70 prepared without friction, triaxial at mu = 0.4): w: (p0 [kPa], phi_f, psi0, psi [deg], C1-C4).
+TABLE4 = {1.0: (154.1, 22.49, -21.18, 33.04, -4.04, -52.49, 31.83, -635.31),
+          1.5: (142.7, 22.87, -23.53, 32.53, -4.62, -64.63, 39.58, -755.70),
+          2.0: (118.6, 23.39, -24.33, 35.57, -5.25, -72.51, 45.42, -846.88),
+          2.5: (105.6, 23.61, -21.72, 35.33, -5.58, -78.61, 46.16, -881.38),
+          3.0: (91.1, 23.95, -20.30, 36.15, -6.22, -88.75, 50.12, -965.39),
+          3.5: (85.4, 23.67, -20.43, 36.00, -6.24, -86.22, 49.70, -963.43),
+          4.0: (77.9, 24.09, -20.03, 33.52, -7.06, -109.96, 58.86, -1130.95),
+          4.5: (73.9, 23.67, -19.17, 36.46, -6.96, -93.98, 53.27, -1050.91),
+          5.0: (75.2, 23.67, -20.20, 34.20, -7.03, -101.93, 56.93, -1105.46)}
+
 
 def runs(data, kind="cycle"):
     return complete_runs(data, kind + r"_mu([0-9.]+)")
@@ -160,6 +171,26 @@ def report(data, docs):
         w("frictionless C4 land near theirs; C2-C4 follow the larger strength at high friction. The paper does not give")
         w("its strain rate or how its samples reach v_0 = 0.70 with friction; we report the difference rather than tune")
         w("to it.\n")
+    poly = complete_runs(data, r"triaxial_w([0-9.]+)")
+    if poly:
+        w("## Polydispersity: Table 4 beside ours\n")
+        w("Samples of w = r_max / r_min prepared without friction at v_0 = 0.70, then the triaxial test at mu = 0.4")
+        w("(their Sec. 5.2; the rest as above). psi0, psi: compactancy and dilatancy angles of the 5th-order")
+        w("polynomial of eps_v at the start and at the peak (ours / paper).\n")
+        w("| w | p0 [kPa] | phi_f [deg] | psi0 [deg] | psi [deg] | C1 | C2 | C3 | C4 | wall [s] |")
+        w("|" + "---|" * 10)
+        for wv, (path, s) in sorted(poly.items()):
+            t = TABLE4.get(wv, (None,) * 8)
+            h = s.get("hypoplastic") or {}
+            w(f"| {wv:g} | {s['isotropic']['p0'] / 1e3:.1f} / {fmt(t[0], '.1f')} | {s['peak']['phi_deg']:.2f} / {fmt(t[1], '.2f')} | "
+              f"{fmt(h.get('compactancy_deg'), '.2f')} / {fmt(t[2], '.2f')} | {fmt(h.get('dilatancy_deg'), '.2f')} / {fmt(t[3], '.2f')} | "
+              + " | ".join(f"{fmt(h.get('C%d' % (k + 1)), '.2f')} / {fmt(t[4 + k], '.2f')}" for k in range(4)) +
+              f" | {s['wall_time']['total']:.0f} |")
+        w("")
+        w("Reading the table: the initial pressure p0 and its fall with w are theirs (the frictionless preparation")
+        w("sets them); the friction angle is some 7 degrees above theirs at every w, as in the friction sweep at mu >=")
+        w("0.3, and rises a little with w as theirs; the dilatancy at the peak is lower than theirs. C2-C4 scale with")
+        w("the shape of q(eps_a) at the start and are far from theirs; C1 follows theirs within about 30 %.\n")
     variants = []
     for name in sorted(os.listdir(data)) if os.path.isdir(data) else []:
         f = os.path.join(data, name, "summary.json")
@@ -182,7 +213,7 @@ def report(data, docs):
                        f"{100 * s['peak']['sliding_fraction']:.1f} %, Z at the peak {s['peak']['Z']:.2f}")
             w(f"| {name[8:]} | {s['driver']} | {s.get('variant', '')} | {res} |")
         w("")
-    w(sources_line([s for _, s in list(cyc.values()) + list(tri.values())],
+    w(sources_line([s for _, s in list(cyc.values()) + list(tri.values()) + list(poly.values())],
                    "Wall times are single runs, two at a time on the machine's two cores."))
     path = os.path.join(docs, "goncu_spheres.md")
     write_text(path, "\n".join(L) + "\n")
