@@ -27,11 +27,8 @@ MUS_SIZES="${MUS_SIZES-0.01 0.3 1}"
 for s in $sets; do
   case "$s" in single|binary|sizes|rates|seeds) ;; *) echo "$0: unknown set '$s' (single binary sizes rates seeds)" >&2; exit 2;; esac
 done
-mkdir -p "$here/results"
-"$here/scripts/setup.sh" > "$here/results/setup.log" 2>&1 || { cat "$here/results/setup.log"; exit 1; }
-cd "$here"
-sg="${SOFTGRAINS:-build/softgrains}"; export sg
 source "$here/scripts/study_lib.sh"
+study_setup "$here"
 # One job: "<name> <protocol> <--set arguments ...>".
 run_one() {
   local name="$1" protocol="$2" f args=()

@@ -20,11 +20,8 @@ poly="${4-1 1.5 2 2.5 3 3.5 4 4.5 5}"
 for x in $frictions $triaxial $poly; do
   [[ "$x" =~ ^[0-9]*\.?[0-9]+$ ]] || { echo "$0: frictions and polydispersities are numbers >= 0, got '$x'" >&2; exit 2; }
 done
-mkdir -p "$here/results"
-"$here/scripts/setup.sh" > "$here/results/setup.log" 2>&1 || { cat "$here/results/setup.log"; exit 1; }
-cd "$here"
-sg="${SOFTGRAINS:-build/softgrains}"; export sg
 source "$here/scripts/study_lib.sh"
+study_setup "$here"
 run_one() {
   local kind="${1% *}" mu="${1#* }" csv=triaxial.csv prm=cases/goncu_spheres/triaxial.prm
   if [ "$kind" = cycle ]; then csv=cycle.csv prm=cases/goncu_spheres/isotropic_cycle.prm; fi

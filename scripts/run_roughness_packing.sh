@@ -15,11 +15,8 @@ jobs="${1:-1}"
 arms="${2-3 4 5 7 9}"
 [[ "$jobs" =~ ^[1-9][0-9]*$ ]] || { echo "$0: jobs must be a positive integer, got '$jobs'" >&2; exit 2; }
 for n in $arms; do [[ "$n" =~ ^[0-9]+$ ]] || { echo "$0: spheres per arm are integers, got '$n'" >&2; exit 2; }; done
-mkdir -p "$here/results"
-"$here/scripts/setup.sh" > "$here/results/setup.log" 2>&1 || { cat "$here/results/setup.log"; exit 1; }
-cd "$here"
-sg="${SOFTGRAINS:-build/softgrains}"; export sg
 source "$here/scripts/study_lib.sh"
+study_setup "$here"
 run_one() {
   local shape="${1% *}" n="${1#* }" count gas
   # The starting gas as dense as random addition allows in the narrow box (stars interlock least).

@@ -1,6 +1,16 @@
 # Sourced by the study scripts (run_friction_mixtures.sh, run_roughness_packing.sh, run_goncu_spheres.sh):
 # one run of a study with its provenance, skipped when complete, archived in data/.
-# Needs $sg (the softgrains executable) and the working directory at the checkout.
+# study_setup (or $sg, the softgrains executable, and the working directory at the checkout) first.
+
+# study_setup CHECKOUT: builds (scripts/setup.sh, its log in results/setup.log), enters the checkout,
+# sets sg to $SOFTGRAINS or build/softgrains.
+study_setup() {
+  mkdir -p "$1/results"
+  "$1/scripts/setup.sh" > "$1/results/setup.log" 2>&1 || { cat "$1/results/setup.log"; exit 1; }
+  cd "$1"
+  sg="${SOFTGRAINS:-build/softgrains}"
+  export sg
+}
 
 # Whether the run folder $1 holds a summary.json of a complete run.
 complete() { [ -f "$1/summary.json" ] && grep -q '"complete": true' "$1/summary.json"; }

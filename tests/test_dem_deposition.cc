@@ -145,7 +145,7 @@ TEST(GrainShapes, ArmsBumpinessAndPlacement)
   RunParameters p = read_parameters(std::string(SOFTGRAINS_SOURCE_DIR) + "/cases/deposition/shapes.prm",
                                     {"Spheres/Number of spheres=300", "Spheres/Grain shape=star", "Output/Plots=false"});
   const double      r = p.spheres.sizes.mean_radius, half = 4. * r * 5.;
-  const SphereScene s = random_gas(p, Vec3(-half, -half, 0.), Vec3(2 * half, 2 * half, 20. * r * 5.), {{false, false, false}}, 0.);
+  const SphereScene s = RandomGas(p).place(Vec3(-half, -half, 0.), Vec3(2 * half, 2 * half, 20. * r * 5.), {{false, false, false}}, 0.);
   const Particles  &P = s.particles;
   ASSERT_EQ(P.n_bodies(), 300u);
   ASSERT_EQ(P.n_spheres(), 2100u);

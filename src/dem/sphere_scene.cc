@@ -1,4 +1,3 @@
-#include <softgrains/dem/clump.h>
 #include <softgrains/dem/sphere_scene.h>
 #include <softgrains/io/parameter_helpers.h>
 #include <softgrains/io/parameters.h>
@@ -185,54 +184,42 @@ std::string GrainShape::name() const
   return "?";
 }
 
-namespace
+RandomGas::RandomGas(const RunParameters &p) : p_(p)
 {
-/// The bodies of the settings before they are placed: materials, radii, the unit clump.
-struct GasBodies
-{
-  std::vector<unsigned> material;
-  std::vector<double>   radius;
-  ClumpShape            unit; ///< at r = 1 (clumps only)
-  bool                  clumps = false;
-  explicit GasBodies(const RunParameters &p)
-  {
-    const SphereSceneSettings &s = p.spheres;
-    material = assign_materials(s.n, p.material_fractions, s.seed);
-    radius   = sphere_radii(s.sizes, material, s.seed);
-    clumps   = s.shape.kind != GrainShape::Kind::sphere;
-    if (clumps)
-      unit = clump_shape(s.shape.spheres());
-  }
-  double volume() const
-  {
-    const double v = sphere_volume(radius);
-    return clumps ? v * unit.volume / (4. / 3. * M_PI) : v;
-  }
-};
-} // namespace
+  const SphereSceneSettings &s = p.spheres;
+  material_                    = assign_materials(s.n, p.material_fractions, s.seed);
+  radius_                      = sphere_radii(s.sizes, material_, s.seed);
+  clumps_                      = s.shape.kind != GrainShape::Kind::sphere;
+  if (clumps_)
+    unit_ = clump_shape(s.shape.spheres());
+}
 
-double gas_solid_volume(const RunParameters &p) { return GasBodies(p).volume(); }
-
-SphereScene random_gas(const RunParameters &p, const Vec3 &lo, const Vec3 &L, std::array<bool, 3> periodic, double R_c)
+double RandomGas::solid_volume() const
 {
-  const GasBodies g(p);
-  SphereScene     scene;
+  const double v = sphere_volume(radius_);
+  return clumps_ ? v * unit_.volume / (4. / 3. * M_PI) : v;
+}
+
+SphereScene RandomGas::place(const Vec3 &lo, const Vec3 &L, std::array<bool, 3> periodic, double R_c) const
+{
+  const RunParameters &p = p_;
+  SphereScene          scene;
   scene.domain.lo       = lo;
   scene.domain.L        = L;
   scene.domain.periodic = periodic;
-  if (!g.clumps)
+  if (!clumps_)
     {
-      const SphereSample sample = place_spheres(g.radius, g.material, lo, L, periodic, R_c, p.spheres.seed);
-      for (std::size_t i = 0; i < g.radius.size(); ++i)
-        scene.particles.add_sphere(sample.centres[i], g.radius[i], p.materials[g.material[i]].density, g.material[i]);
+      const SphereSample sample = place_spheres(radius_, material_, lo, L, periodic, R_c, p.spheres.seed);
+      for (std::size_t i = 0; i < radius_.size(); ++i)
+        scene.particles.add_sphere(sample.centres[i], radius_[i], p.materials[material_[i]].density, material_[i]);
       return scene;
     }
-  std::vector<ClumpShape>              shapes(g.radius.size(), g.unit);
-  std::vector<std::vector<SphereSpec>> bodies(g.radius.size());
-  for (std::size_t i = 0; i < g.radius.size(); ++i)
+  std::vector<ClumpShape>              shapes(radius_.size(), unit_);
+  std::vector<std::vector<SphereSpec>> bodies(radius_.size());
+  for (std::size_t i = 0; i < radius_.size(); ++i)
     {
       ClumpShape  &c = shapes[i]; // scaled to r
-      const double r = g.radius[i];
+      const double r = radius_[i];
       for (SphereSpec &sp : c.spheres)
         {
           sp.offset *= r;
@@ -244,9 +231,9 @@ SphereScene random_gas(const RunParameters &p, const Vec3 &lo, const Vec3 &L, st
       bodies[i] = c.spheres;
     }
   const BodySample sample = place_bodies(bodies, lo, L, periodic, R_c, p.spheres.seed);
-  for (std::size_t i = 0; i < g.radius.size(); ++i)
-    add_clump(scene.particles, shapes[i], p.materials[g.material[i]].density, sample.centres[i], sample.orientations[i],
-              g.material[i]);
+  for (std::size_t i = 0; i < radius_.size(); ++i)
+    add_clump(scene.particles, shapes[i], p.materials[material_[i]].density, sample.centres[i], sample.orientations[i],
+              material_[i]);
   scene.particles.update_sphere_positions();
   return scene;
 }
@@ -255,8 +242,9 @@ SphereScene periodic_gas(const RunParameters &p)
 {
   const SphereSceneSettings &s = p.spheres;
   // Sides in the ratio of the aspect, volume solid / v_gas.
-  const double unit = std::cbrt(gas_solid_volume(p) / s.gas_fraction / s.aspect.prod());
-  return random_gas(p, Vec3::Zero(), unit * s.aspect, {{true, true, true}}, 0.);
+  const RandomGas gas(p);
+  const double    unit = std::cbrt(gas.solid_volume() / s.gas_fraction / s.aspect.prod());
+  return gas.place(Vec3::Zero(), unit * s.aspect, {{true, true, true}}, 0.);
 }
 
 DemSettings dem_settings(const RunParameters &p, const SphereScene &scene)

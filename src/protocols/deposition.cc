@@ -313,7 +313,7 @@ int BoxCompressionProtocol::run(const RunParameters &p, bool resume) const
   const BoxCompressionSettings &c = p.box_compression;
   const double                  d = 2. * p.spheres.sizes.mean_radius;
   const Vec3                    L(c.initial_side * d, c.initial_side * d, c.height * d);
-  SphereScene                   scene = random_gas(p, Vec3::Zero(), L, {{true, true, false}}, 0.);
+  SphereScene                   scene = RandomGas(p).place(Vec3::Zero(), L, {{true, true, false}}, 0.);
   PlaneWall                     floor, ceiling;
   ceiling.point  = Vec3(0., 0., L.z());
   ceiling.normal = -Vec3::UnitZ();
@@ -335,8 +335,9 @@ int PouringProtocol::run(const RunParameters &p, bool resume) const
   const bool             cylinder = c.container == "cylinder";
   // The gas fills the container from the floor up: the height its volume fraction asks for (the
   // cylinder's area, or the box's).
-  const double H     = gas_solid_volume(p) / (p.spheres.gas_fraction * (cylinder ? M_PI : 4.) * half * half);
-  SphereScene  scene = random_gas(p, Vec3(-half, -half, 0.), Vec3(2. * half, 2. * half, H), {{false, false, false}},
+  const RandomGas gas(p);
+  const double    H     = gas.solid_volume() / (p.spheres.gas_fraction * (cylinder ? M_PI : 4.) * half * half);
+  SphereScene     scene = gas.place(Vec3(-half, -half, 0.), Vec3(2. * half, 2. * half, H), {{false, false, false}},
                                   cylinder ? half : 0.);
   scene.walls.planes.push_back(PlaneWall()); // the floor
   PackingRegion xy;

@@ -3,6 +3,7 @@
 // "Spheres" (the sample), "DEM" (time step, skin, background damping, gravity) and "Contact laws"
 // (contact_law.h). Materials (density, friction per pair, walls) come from subsection Materials
 // as for disks. A protocol builds its scene from these and drives a DemStepper.
+#include <softgrains/dem/clump.h>
 #include <softgrains/dem/contact_law.h>
 #include <softgrains/dem/dem_stepper.h>
 #include <softgrains/dem/sphere_sample.h>
@@ -82,12 +83,26 @@ struct SphereScene
 
 /// The random gas of the settings in a periodic box of the given aspect (Göncü & Luding, Sec. 2).
 SphereScene periodic_gas(const RunParameters &p);
-/// The random gas of the settings in the cuboid [lo, lo + L] (periodic per axis; inside a
-/// cylinder of radius R_c > 0 about the z axis through its centre): the bodies' bounding spheres
-/// placed by random sequential addition, clumps turned at random (uniform rotations).
-SphereScene random_gas(const RunParameters &p, const Vec3 &lo, const Vec3 &L, std::array<bool, 3> periodic, double R_c);
-/// The solid volume of the settings' bodies (before they are placed).
-double gas_solid_volume(const RunParameters &p);
+/// The random gas of the settings: its bodies drawn once (materials, radii, a clump's shape at
+/// r = 1), then placed in a region.
+class RandomGas
+{
+public:
+  explicit RandomGas(const RunParameters &p);
+  /// The bodies' solid volume (before they are placed).
+  double solid_volume() const;
+  /// The bodies in the cuboid [lo, lo + L] (periodic per axis; inside a cylinder of radius R_c > 0
+  /// about the z axis through its centre): their bounding spheres kept inside the faces, placed
+  /// by random sequential addition, clumps turned at random (uniform rotations).
+  SphereScene place(const Vec3 &lo, const Vec3 &L, std::array<bool, 3> periodic, double R_c) const;
+
+private:
+  const RunParameters  &p_;
+  std::vector<unsigned> material_;
+  std::vector<double>   radius_;
+  ClumpShape            unit_; ///< at r = 1 (clumps only)
+  bool                  clumps_ = false;
+};
 /// The stepper's settings for a scene: the time step given, or min t_c / steps per contact.
 DemSettings dem_settings(const RunParameters &p, const SphereScene &scene);
 /// The bodies (single spheres) as a LAMMPS data file, atom_style sphere (id type diameter density
