@@ -178,6 +178,14 @@ add_test(NAME mpi
 # machine they would wait for the core more than they compute.
 set_tests_properties(mpi PROPERTIES LABELS "unit" TIMEOUT 900 PROCESSORS 2)
 
+# MPI for the 3D sphere protocols (issue #25): the isotropic cycle at np = 2 and 3, the triaxial
+# test, a box compression and a pouring of rods at np = 2 write the serial runs' rows field for
+# field; the pairs were split; SIGTERM stops an np = 2 run with exit 130 (about a minute).
+add_test(NAME mpi_spheres
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_mpi_spheres.py $<TARGET_FILE:softgrains> ${CMAKE_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/mpi_spheres)
+set_tests_properties(mpi_spheres PROPERTIES LABELS "unit" TIMEOUT 600 PROCESSORS 2)
+
 # The hard end of the Cantor study (issue #21): 50 frictional grains jumped to P/E 0.5, every
 # level stable and balanced to 0.5 %, no inverted element, at most two step cuts (15 s).
 add_test(NAME high_pressure

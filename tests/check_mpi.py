@@ -36,10 +36,13 @@ import time
 
 import h5py
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from mpi_helpers import MPIRUN, rank_pid  # noqa: E402
+
 exe, src, work = sys.argv[1:4]
 shutil.rmtree(work, ignore_errors=True)
 os.makedirs(work)
-mpirun = ["mpirun", "--allow-run-as-root", "--oversubscribe", "--bind-to", "none"]
+mpirun = MPIRUN
 deformable = os.path.join(src, "tests", "input", "mpi_deformable.prm")
 rigid = os.path.join(src, "cases", "quickstart.prm")
 rigid_set = ["--set", "Sample/Number of grains=120", "--set", "Output/Plots=false", "--set", "Output/Progress interval=0"]
@@ -207,20 +210,6 @@ def resume_serially(out, what, ref=None, extra=()):
         return
     if ok(run(deformable, out, 1, ["--resume"] + list(extra)), what + ", resumed at np = 1"):
         same(ref or ref_d, out, what + ", resumed at np = 1")
-
-
-def rank_pid(parent, rank):
-    """The pid of the process of `rank` among the children of mpirun."""
-    for d in glob.glob("/proc/[0-9]*"):
-        try:
-            if int(open(d + "/stat").read().split(")")[1].split()[1]) != parent:
-                continue
-            env = open(d + "/environ", "rb").read().split(b"\0")
-        except (OSError, ValueError, IndexError):
-            continue
-        if b"OMPI_COMM_WORLD_RANK=%d" % rank in env:
-            return int(os.path.basename(d))
-    return None
 
 
 # SIGTERM to every process, as a batch system's time limit sends it (SLURM signals the tasks),

@@ -78,6 +78,22 @@ unsigned node_size()
 std::vector<double> all_gather(const std::vector<double> &mine) { return gather(mine, MPI_DOUBLE); }
 std::vector<std::uint64_t> all_gather(const std::vector<std::uint64_t> &mine) { return gather(mine, MPI_UINT64_T); }
 
+void all_gather(const std::vector<double> &mine, const std::vector<int> &counts, std::vector<double> &all)
+{
+  if (size() == 1)
+    {
+      all = mine;
+      return;
+    }
+  const int        n = int(size());
+  std::vector<int> offsets(n + 1, 0);
+  for (int r = 0; r < n; ++r)
+    offsets[r + 1] = offsets[r] + counts[r];
+  all.resize(offsets[n]);
+  MPI_Allgatherv(mine.data(), int(mine.size()), MPI_DOUBLE, all.data(), counts.data(), offsets.data(), MPI_DOUBLE,
+                 MPI_COMM_WORLD);
+}
+
 std::uint64_t sum(std::uint64_t x) { return reduce(x, MPI_UINT64_T, MPI_SUM); }
 std::uint64_t min(std::uint64_t x) { return reduce(x, MPI_UINT64_T, MPI_MIN); }
 double        max(double x) { return reduce(x, MPI_DOUBLE, MPI_MAX); }

@@ -1,12 +1,35 @@
+#include <softgrains/core/parallel.h>
 #include <softgrains/dem/contact_loop.h>
 #include <softgrains/dem/dem_stepper.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <sstream>
+#include <utility>
 
 namespace softgrains
 {
+namespace
+{
+/// Bodies per chunk of the force split: small enough to balance a few thousand bodies over a
+/// dozen processes, large enough that the per-chunk sums cost nothing.
+constexpr unsigned chunk_size = 32;
+
+/// 10 bits of each of u's coordinates in [0, 1), interleaved (a Morton code).
+std::uint32_t morton(const Vec3 &u)
+{
+  std::uint32_t code = 0;
+  unsigned      c[3];
+  for (int k = 0; k < 3; ++k)
+    c[k] = static_cast<unsigned>(std::clamp(u[k], 0., 1.) * 1023.);
+  for (int bit = 9; bit >= 0; --bit)
+    for (int k = 0; k < 3; ++k)
+      code = (code << 1) | ((c[k] >> bit) & 1u);
+  return code;
+}
+} // namespace
+
 DemStepper::DemStepper(Particles &particles, Domain &domain, Walls &walls, const ContactLaws &laws, const DemSettings &s)
   : p_(particles), d_(domain), w_(walls), laws_(&laws), s_(s)
 {
@@ -22,8 +45,135 @@ DemStepper::DemStepper(Particles &particles, Domain &domain, Walls &walls, const
       for (unsigned b = 0; b < p_.n_bodies(); ++b)
         L_world_[b] = p_.world_inertia(b) * p_.omega[b];
     }
+  partition();
   rebuild();
   compute_forces(false);
+}
+
+void DemStepper::partition()
+{
+  // Chunks of neighbours: the bodies in the Morton order of their positions in the box (a
+  // bounded axis: the bodies' extent along it), cut into runs of chunk_size. The chunks depend on
+  // the scene only, not on the process count.
+  const unsigned nb = p_.n_bodies();
+  Vec3           lo = d_.lo, len = d_.L;
+  if (nb > 0)
+    for (int k = 0; k < 3; ++k)
+      if (!d_.periodic[k])
+        {
+          double a = p_.x[0][k], b = a;
+          for (const Vec3 &x : p_.x)
+            a = std::min(a, x[k]), b = std::max(b, x[k]);
+          lo[k]  = a;
+          len[k] = b > a ? b - a : 1.;
+        }
+  std::vector<std::pair<std::uint32_t, unsigned>> key(nb);
+  for (unsigned b = 0; b < nb; ++b)
+    key[b] = {morton((d_.wrap(p_.x[b]) - lo).cwiseQuotient(len)), b};
+  std::sort(key.begin(), key.end());
+  const unsigned nc = (nb + chunk_size - 1) / chunk_size;
+  chunk_bodies_.resize(nb);
+  chunk_of_.resize(nb);
+  chunk_start_.resize(nc + 1);
+  for (unsigned k = 0; k < nb; ++k)
+    {
+      chunk_bodies_[k]          = key[k].second;
+      chunk_of_[key[k].second] = k / chunk_size;
+    }
+  for (unsigned c = 0; c <= nc; ++c)
+    chunk_start_[c] = std::min(nb, c * chunk_size);
+  // Process r owns the chunks [rank_begin_[r], rank_begin_[r + 1]) (parallel::owner's blocks).
+  const unsigned np = parallel::size();
+  rank_begin_.assign(np + 1, nc);
+  for (unsigned c = nc; c-- > 0;)
+    rank_begin_[parallel::owner(c, nc)] = c;
+  for (unsigned r = np; r-- > 0;)
+    rank_begin_[r] = std::min(rank_begin_[r], rank_begin_[r + 1]);
+  my_begin_ = rank_begin_[parallel::rank()];
+  my_end_   = rank_begin_[parallel::rank() + 1];
+  mine_.assign(nb, 0);
+  for (unsigned k = chunk_start_[my_begin_]; k < chunk_start_[my_end_]; ++k)
+    mine_[chunk_bodies_[k]] = 1;
+  chunk_virial_.assign(nc, Mat3::Zero());
+  chunk_wall_.assign(std::size_t(nc) * w_.size(), Vec3::Zero());
+  counts_.assign(np, 0);
+}
+
+void DemStepper::select_local_pairs()
+{
+  const std::size_t nl = list_.by_law.size();
+  local_.assign(nl, {});
+  local_index_.assign(nl, {});
+  for (std::size_t k = 0; k < nl; ++k)
+    for (std::size_t m = 0; m < list_.by_law[k].size(); ++m)
+      {
+        const PairEntry &e = list_.by_law[k][m];
+        if (mine_[p_.body[e.i]] || mine_[p_.body[e.j]])
+          {
+            local_[k].push_back(e);
+            local_index_[k].push_back(m);
+          }
+      }
+}
+
+void DemStepper::save_local_pairs() const
+{
+  for (std::size_t k = 0; k < local_.size(); ++k)
+    for (std::size_t m = 0; m < local_[k].size(); ++m)
+      {
+        PairEntry &e = list_.by_law[k][local_index_[k][m]];
+        e.xi         = local_[k][m].xi;
+        e.sliding    = local_[k][m].sliding;
+      }
+}
+
+double DemStepper::pair_share() const
+{
+  const std::size_t n = list_.n_pairs();
+  if (parallel::size() == 1 || n == 0)
+    return 1.;
+  std::size_t m = 0;
+  for (const auto &l : local_)
+    m += l.size();
+  return parallel::max(double(m) / double(n));
+}
+
+const NeighbourList &DemStepper::pairs() const
+{
+  if (pairs_shared_)
+    return list_;
+  // Each pair from the process of its first sphere's body (which computes it: the pair touches
+  // that body), in the list's order: xi and the sliding flag.
+  save_local_pairs();
+  const unsigned        np = parallel::size(), me = parallel::rank();
+  std::vector<unsigned> chunk_owner(chunk_start_.size() - 1);
+  for (unsigned r = 0; r < np; ++r)
+    for (unsigned c = rank_begin_[r]; c < rank_begin_[r + 1]; ++c)
+      chunk_owner[c] = r;
+  std::vector<int> counts(np, 0);
+  send_.clear();
+  for (const auto &list : list_.by_law)
+    for (const PairEntry &e : list)
+      {
+        const unsigned r = chunk_owner[chunk_of_[p_.body[e.i]]];
+        counts[r] += 4;
+        if (r == me)
+          send_.insert(send_.end(), {e.xi.x(), e.xi.y(), e.xi.z(), double(e.sliding)});
+      }
+  parallel::all_gather(send_, counts, receive_);
+  std::vector<std::size_t> at(np, 0);
+  for (unsigned r = 1; r < np; ++r)
+    at[r] = at[r - 1] + counts[r - 1];
+  for (auto &list : list_.by_law)
+    for (PairEntry &e : list)
+      {
+        const double *v = &receive_[at[chunk_owner[chunk_of_[p_.body[e.i]]]]];
+        at[chunk_owner[chunk_of_[p_.body[e.i]]]] += 4;
+        e.xi      = Vec3(v[0], v[1], v[2]);
+        e.sliding = static_cast<std::uint8_t>(v[3]);
+      }
+  pairs_shared_ = true;
+  return list_;
 }
 
 double DemStepper::time_step(const Particles &p, const ContactLaws &laws, double steps_per_contact, bool walls)
@@ -55,10 +205,15 @@ void DemStepper::rebuild()
 {
   // Bodies back into the box: the pairs' images are fixed at the build, and bounded coordinates
   // keep their precision.
+  const bool split = parallel::size() > 1;
+  if (split && list_.builds() > 0)
+    save_local_pairs(); // the histories the new list takes over
   for (unsigned b = 0; b < p_.n_bodies(); ++b)
     p_.x[b] = d_.wrap(p_.x[b]);
   p_.update_sphere_positions();
   list_.build(p_, d_, s_.skin, laws_->of_pair, laws_->n_materials, static_cast<unsigned>(laws_->laws.size()));
+  if (split)
+    select_local_pairs();
   check_contacts();
 }
 
@@ -118,34 +273,101 @@ void DemStepper::kick(double h)
 
 void DemStepper::compute_forces(bool want_virial)
 {
-  const unsigned nb = p_.n_bodies();
-  if (s_.gravity.squaredNorm() > 0.)
-    for (unsigned b = 0; b < nb; ++b)
-      force_[b] = p_.mass[b] * s_.gravity;
-  else
-    std::fill(force_.begin(), force_.end(), Vec3::Zero());
-  std::fill(torque_.begin(), torque_.end(), Vec3::Zero());
-  if (s_.translational_damping > 0.)
-    for (unsigned b = 0; b < nb; ++b)
-      force_[b] -= s_.translational_damping * p_.v[b];
-  if (s_.rotational_damping > 0.)
-    for (unsigned b = 0; b < nb; ++b)
-      {
-        const double r = p_.radius[p_.first_sphere[b]];
-        torque_[b] -= s_.rotational_damping * r * r * p_.omega[b];
-      }
+  // The body forces of this process's bodies (all of them with one process; the others' come
+  // from share_forces).
+  const bool     split = parallel::size() > 1;
+  const unsigned nb = split ? chunk_start_[my_end_] - chunk_start_[my_begin_] : p_.n_bodies();
+  const unsigned *body = split ? &chunk_bodies_[chunk_start_[my_begin_]] : nullptr;
+  const bool      gravity = s_.gravity.squaredNorm() > 0.;
+  for (unsigned k = 0; k < nb; ++k)
+    {
+      const unsigned b = split ? body[k] : k;
+      force_[b]        = gravity ? Vec3(p_.mass[b] * s_.gravity) : Vec3::Zero();
+      torque_[b].setZero();
+      if (s_.translational_damping > 0.)
+        force_[b] -= s_.translational_damping * p_.v[b];
+      if (s_.rotational_damping > 0.)
+        {
+          const double r = p_.radius[p_.first_sphere[b]];
+          torque_[b] -= s_.rotational_damping * r * r * p_.omega[b];
+        }
+    }
   virial_.setZero();
+  if (want_virial)
+    std::fill(chunk_virial_.begin(), chunk_virial_.end(), Mat3::Zero());
   PairForceTarget t;
   t.particles = &p_;
   t.domain    = &d_;
   t.dt        = s_.dt;
   t.force     = &force_;
   t.torque    = &torque_;
-  t.virial    = want_virial ? &virial_ : nullptr;
+  t.virial    = want_virial ? &chunk_virial_ : nullptr;
+  t.chunk_of  = chunk_of_.data();
   for (std::size_t k = 0; k < laws_->laws.size(); ++k)
-    laws_->laws[k]->add_pair_forces(list_.by_law[k], t);
+    laws_->laws[k]->add_pair_forces(split ? local_[k] : list_.by_law[k], t);
   if (!w_.empty())
     wall_forces();
+  share_forces(want_virial);
+  pairs_shared_ = !split;
+}
+
+void DemStepper::share_forces(bool want_virial)
+{
+  const unsigned nw = w_.size(), nc = static_cast<unsigned>(chunk_start_.size() - 1);
+  const unsigned extra = (want_virial ? 9 : 0) + 3 * nw; // per chunk, after its bodies' 6 numbers each
+  if (parallel::size() > 1)
+    {
+      for (unsigned r = 0; r + 1 < rank_begin_.size(); ++r)
+        counts_[r] = int(6 * (chunk_start_[rank_begin_[r + 1]] - chunk_start_[rank_begin_[r]]) +
+                         extra * (rank_begin_[r + 1] - rank_begin_[r]));
+      send_.resize(counts_[parallel::rank()]);
+      double *o = send_.data();
+      for (unsigned c = my_begin_; c < my_end_; ++c)
+        {
+          for (unsigned k = chunk_start_[c]; k < chunk_start_[c + 1]; ++k, o += 6)
+            {
+              const unsigned b = chunk_bodies_[k];
+              Eigen::Map<Vec3>{o}     = force_[b];
+              Eigen::Map<Vec3>{o + 3} = torque_[b];
+            }
+          if (want_virial)
+            {
+              Eigen::Map<Mat3>{o} = chunk_virial_[c];
+              o += 9;
+            }
+          for (unsigned w = 0; w < nw; ++w, o += 3)
+            Eigen::Map<Vec3>{o} = chunk_wall_[c * nw + w];
+        }
+      parallel::all_gather(send_, counts_, receive_);
+      const double *v = receive_.data();
+      for (unsigned c = 0; c < nc; ++c)
+        {
+          for (unsigned k = chunk_start_[c]; k < chunk_start_[c + 1]; ++k, v += 6)
+            {
+              const unsigned b = chunk_bodies_[k];
+              force_[b]        = Vec3(v[0], v[1], v[2]);
+              torque_[b]       = Vec3(v[3], v[4], v[5]);
+            }
+          if (want_virial)
+            {
+              chunk_virial_[c] = Eigen::Map<const Mat3>(v);
+              v += 9;
+            }
+          for (unsigned w = 0; w < nw; ++w, v += 3)
+            chunk_wall_[c * nw + w] = Vec3(v[0], v[1], v[2]);
+        }
+    }
+  // The sums over bodies, chunk by chunk in order.
+  if (want_virial)
+    for (unsigned c = 0; c < nc; ++c)
+      virial_ += chunk_virial_[c];
+  for (unsigned w = 0; w < nw; ++w)
+    {
+      Vec3 total = Vec3::Zero();
+      for (unsigned c = 0; c < nc; ++c)
+        total += chunk_wall_[c * nw + w];
+      w_.force[w] = total;
+    }
 }
 
 void DemStepper::wall_forces()
@@ -155,71 +377,78 @@ void DemStepper::wall_forces()
   c.dt          = s_.dt;
   wall_w2max_   = 0.;
   wall_overlap_ = 0.;
-  for (unsigned w = 0; w < nw; ++w)
+  // This process's chunks, body by body, sphere by sphere, wall by wall; the force on each wall
+  // summed per chunk (share_forces adds the chunks).
+  for (unsigned ch = my_begin_; ch < my_end_; ++ch)
     {
-      Vec3 total = Vec3::Zero();
-      std::vector<Vec3> &xi = wall_xi_[w];
-      for (unsigned s = 0; s < p_.n_spheres(); ++s)
+      Vec3 *total = &chunk_wall_[std::size_t(ch) * nw];
+      std::fill(total, total + nw, Vec3::Zero());
+      for (unsigned k = chunk_start_[ch]; k < chunk_start_[ch + 1]; ++k)
         {
-          const Vec3  &x = p_.sphere_x[s];
-          const double R = p_.radius[s];
-          Vec3         wall_v = Vec3::Zero();
-          if (w < np)
-            {
-              const PlaneWall &pl   = w_.planes[w];
-              const double     dist = (x - pl.point).dot(pl.normal);
-              if (dist >= R)
-                {
-                  xi[s].setZero();
-                  continue;
-                }
-              c.delta = R - dist;
-              c.n     = -pl.normal;
-              c.R_eff = R;
-              wall_v  = pl.velocity;
-            }
-          else
-            {
-              const CylinderWall &cy  = w_.cylinders[w - np];
-              Vec3                rp  = x - cy.point;
-              rp -= rp.dot(cy.axis) * cy.axis;
-              const double rho = rp.norm();
-              if (rho + R <= cy.radius || rho == 0.)
-                {
-                  xi[s].setZero();
-                  continue;
-                }
-              c.delta = rho + R - cy.radius;
-              c.n     = rp / rho;
-              c.R_eff = R * cy.radius / (cy.radius - R); // concave: 1/R* = 1/R - 1/R_c
-            }
-          const unsigned b   = p_.body[s];
-          const Vec3     br  = (x - p_.x[b]) + (R - 0.5 * c.delta) * c.n;
-          const Vec3     vrel = wall_v - p_.v[b] - p_.omega[b].cross(br);
-          c.vn              = vrel.dot(c.n);
-          c.vt              = vrel - c.vn * c.n;
-          c.m_eff           = p_.mass[b];
-          rotate_into_tangent_plane(xi[s], c.n);
-          const unsigned     m   = p_.material[s];
-          const ContactLaw  &law = laws_->of(m, laws_->n_materials);
-          const ContactForce f   = law.force(laws_->wall_pair(m), c, xi[s]);
-          wall_w2max_   = std::max(wall_w2max_, law.normal_stiffness(laws_->wall_pair(m), c.delta, c.R_eff) / c.m_eff);
-          wall_overlap_ = std::max(wall_overlap_, c.delta / R);
-          const Vec3         fw  = f.fn * c.n + f.ft; // on the wall
-          force_[b] -= fw;
-          torque_[b] -= br.cross(fw);
-          total += fw;
+          const unsigned b = chunk_bodies_[k];
+          for (unsigned s = p_.first_sphere[b]; s < p_.first_sphere[b] + p_.sphere_count[b]; ++s)
+            for (unsigned w = 0; w < nw; ++w)
+              {
+                Vec3        &xi = wall_xi_[w][s];
+                const Vec3  &x  = p_.sphere_x[s];
+                const double R  = p_.radius[s];
+                Vec3         wall_v = Vec3::Zero();
+                if (w < np)
+                  {
+                    const PlaneWall &pl   = w_.planes[w];
+                    const double     dist = (x - pl.point).dot(pl.normal);
+                    if (dist >= R)
+                      {
+                        xi.setZero();
+                        continue;
+                      }
+                    c.delta = R - dist;
+                    c.n     = -pl.normal;
+                    c.R_eff = R;
+                    wall_v  = pl.velocity;
+                  }
+                else
+                  {
+                    const CylinderWall &cy = w_.cylinders[w - np];
+                    Vec3                rp = x - cy.point;
+                    rp -= rp.dot(cy.axis) * cy.axis;
+                    const double rho = rp.norm();
+                    if (rho + R <= cy.radius || rho == 0.)
+                      {
+                        xi.setZero();
+                        continue;
+                      }
+                    c.delta = rho + R - cy.radius;
+                    c.n     = rp / rho;
+                    c.R_eff = R * cy.radius / (cy.radius - R); // concave: 1/R* = 1/R - 1/R_c
+                  }
+                const Vec3 br   = (x - p_.x[b]) + (R - 0.5 * c.delta) * c.n;
+                const Vec3 vrel = wall_v - p_.v[b] - p_.omega[b].cross(br);
+                c.vn            = vrel.dot(c.n);
+                c.vt            = vrel - c.vn * c.n;
+                c.m_eff         = p_.mass[b];
+                rotate_into_tangent_plane(xi, c.n);
+                const unsigned     m   = p_.material[s];
+                const ContactLaw  &law = laws_->of(m, laws_->n_materials);
+                const ContactForce f   = law.force(laws_->wall_pair(m), c, xi);
+                wall_w2max_   = std::max(wall_w2max_, law.normal_stiffness(laws_->wall_pair(m), c.delta, c.R_eff) / c.m_eff);
+                wall_overlap_ = std::max(wall_overlap_, c.delta / R);
+                const Vec3 fw = f.fn * c.n + f.ft; // on the wall
+                force_[b] -= fw;
+                torque_[b] -= br.cross(fw);
+                total[w] += fw;
+              }
         }
-      w_.force[w] = total;
     }
 }
 
 void DemStepper::check_contacts() const
 {
-  // The walls' contacts as of the last force evaluation, the pairs' now.
+  // The walls' contacts as of the last force evaluation, the pairs' now; each process its own
+  // (the pairs touching its bodies), the largest of all.
   double w2max = wall_w2max_, worst_overlap = wall_overlap_;
   for (std::size_t k = 0; k < laws_->laws.size(); ++k)
-    for (const PairEntry &e : list_.by_law[k])
+    for (const PairEntry &e : parallel::size() > 1 ? local_[k] : list_.by_law[k])
       {
         const Vec3   d  = separation(p_, d_, e);
         const double Ri = p_.radius[e.i], Rj = p_.radius[e.j], delta = Ri + Rj - d.norm();
@@ -232,6 +461,8 @@ void DemStepper::check_contacts() const
         w2max                = std::max(w2max, laws_->laws[k]->normal_stiffness(pair, delta, R_eff) / m_eff);
         worst_overlap        = std::max(worst_overlap, delta / std::min(Ri, Rj));
       }
+  w2max         = parallel::max(w2max);
+  worst_overlap = parallel::max(worst_overlap);
   const double wdt = std::sqrt(w2max) * s_.dt;
   if (wdt > 0.5)
     {

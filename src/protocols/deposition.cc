@@ -1,3 +1,4 @@
+#include <softgrains/core/parallel.h>
 #include <softgrains/io/checkpoint.h>
 #include <softgrains/dem/packing_region.h>
 #include <softgrains/dem/sphere_observables.h>
@@ -272,6 +273,8 @@ int deposit(const RunParameters &p, SphereScene scene, const DepositionSettings 
   o["time_step"]        = ds.dt;
   o["steps"]            = st.steps();
   o["neighbour_builds"] = st.pairs().builds();
+  o["processes"]      = parallel::size();
+  o["pair_share"]     = st.pair_share(); // the most of the pair list one process computes
   o["time"]             = st.time() / tau;
   o["final_side"]       = D.L.x() / d;
   o["surface_height"]   = h_s / d;

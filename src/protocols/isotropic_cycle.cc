@@ -1,3 +1,4 @@
+#include <softgrains/core/parallel.h>
 #include <softgrains/dem/sphere_observables.h>
 #include <softgrains/dem/sphere_scene.h>
 #include <softgrains/dem/sphere_snapshots.h>
@@ -227,6 +228,8 @@ int IsotropicCycleProtocol::run(const RunParameters &p, bool resume) const
   o["contact_time"]   = tc;
   o["steps"]          = st.steps();
   o["neighbour_builds"] = st.pairs().builds();
+  o["processes"]      = parallel::size();
+  o["pair_share"]     = st.pair_share(); // the most of the pair list one process computes
   o["skin"]           = ds.skin;
   o["box_shape"]      = {shape.x(), shape.y(), shape.z()};
   o["solid_volume"]   = solid;

@@ -111,7 +111,7 @@ unsigned long SphereRun::cosine_leg(const char *phase, double a, double b, doubl
 void open_sphere_run(RunOutput &out, const RunParameters &p, const SphereScene &scene, const DemSettings &ds,
                      const std::string &what)
 {
-  out.log() << "softgrains " << source_version() << ": " << p.file << "\n  " << what << "\n";
+  out.log() << "softgrains " << source_version() << ": " << p.file << mpi_log_line() << "\n  " << what << "\n";
   describe_sphere_scene(out.log(), p, scene, ds);
   if (p.spheres.write_lammps_data)
     out.write("initial.data", lammps_data(p, scene));

@@ -1,3 +1,4 @@
+#include <softgrains/core/parallel.h>
 #include <softgrains/dem/sphere_observables.h>
 #include <softgrains/dem/sphere_scene.h>
 #include <softgrains/dem/sphere_snapshots.h>
@@ -278,6 +279,8 @@ int TriaxialProtocol::run(const RunParameters &p, bool resume) const
   o["n_spheres"]      = P.n_spheres();
   o["time_step"]      = ds.dt;
   o["steps"]          = st.steps();
+  o["processes"]      = parallel::size();
+  o["pair_share"]     = st.pair_share(); // the most of the pair list one process computes
   o["isotropic"]      = {{"volume_fraction", iso.volume_fraction}, {"p0", p0}, {"Z", iso.Z}, {"Z_star", iso.Z_star}};
   const Row &pk       = rows[ip];
   o["peak"]           = {{"sin_phi", pk.sin_phi()}, {"phi_deg", std::asin(std::clamp(pk.sin_phi(), -1., 1.)) * 180. / M_PI},

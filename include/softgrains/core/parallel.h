@@ -22,6 +22,9 @@ inline bool is_root() { return rank() == 0; }
 /// Every process's `mine` concatenated in rank order (MPI_Allgatherv).
 std::vector<double>        all_gather(const std::vector<double> &mine);
 std::vector<std::uint64_t> all_gather(const std::vector<std::uint64_t> &mine);
+/// The same into `all` when every process's count is known (counts[r] values from process r):
+/// one collective instead of two, and no allocation once `all` is large enough.
+void all_gather(const std::vector<double> &mine, const std::vector<int> &counts, std::vector<double> &all);
 /// The processes on this machine (sharing its memory; 1 without MPI).
 unsigned node_size();
 /// Sums, minima and maxima over the processes.

@@ -30,14 +30,17 @@ struct Domain;
 struct PairEntry;
 
 /// Where a law's pair loop adds its forces: the bodies' force and torque arrays, and (when
-/// virial is set) the contacts' sum of f_j ⊗ d_ij, with d_ij = x_j - x_i (the stress times V).
+/// virial is set) the contacts' sum of f_j ⊗ d_ij, with d_ij = x_j - x_i (the stress times V),
+/// one sum per chunk of bodies: a pair adds to virial[chunk_of[body of i]] (the stepper sums the
+/// chunks in order, so that the sum does not depend on how the pairs are split between processes).
 struct PairForceTarget
 {
-  const Particles  *particles = nullptr;
-  const Domain     *domain    = nullptr;
-  double            dt        = 0.;
-  std::vector<Vec3> *force = nullptr, *torque = nullptr;
-  Mat3             *virial   = nullptr;
+  const Particles       *particles = nullptr;
+  const Domain          *domain    = nullptr;
+  double                 dt        = 0.;
+  std::vector<Vec3>     *force = nullptr, *torque = nullptr;
+  std::vector<Mat3>     *virial   = nullptr;
+  const unsigned        *chunk_of = nullptr;
 };
 
 /// What a law sees of one contact between body i and body j (or a wall, j).

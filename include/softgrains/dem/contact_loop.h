@@ -51,7 +51,7 @@ public:
     const bool       single = p.all_single_spheres(), deforming = dom.deforming();
     const unsigned   nm1 = n_pair_materials_;
     std::vector<Vec3> &F = *t.force, &T = *t.torque;
-    Mat3               virial = Mat3::Zero();
+    Mat3              *virial = t.virial ? t.virial->data() : nullptr;
     ContactPoint       c;
     c.dt = t.dt;
     for (PairEntry &e : pairs)
@@ -96,11 +96,9 @@ public:
         F[bi] -= fj;
         T[bj] += brj.cross(fj);
         T[bi] -= bri.cross(fj);
-        if (t.virial)
-          virial.noalias() += fj * d.transpose();
+        if (virial)
+          virial[t.chunk_of[bi]].noalias() += fj * d.transpose();
       }
-    if (t.virial)
-      *t.virial += virial;
   }
 
 protected:

@@ -10,6 +10,14 @@
 // omega^2 = k_n(delta)/m_eff) and no overlap exceeds the smaller sphere's radius (its centre would
 // be inside the other; Göncü & Luding's softest packings reach 0.3 R in force chains); otherwise it stops
 // with NumericalError naming the parameter to change, rather than integrating an unstable step.
+//
+// Under MPI (core/parallel.h) every process holds every body and integrates all of them; the forces
+// are split: the bodies are grouped, once, into chunks of neighbours in space (Morton order of
+// their positions at construction), each process owns a contiguous run of chunks and computes the
+// pairs and wall contacts that touch its bodies, and the forces and torques of its bodies are
+// gathered by all (one MPI_Allgatherv per step). A body's force is summed in the serial pair order
+// and the sums over bodies (the virial, the wall forces) are summed chunk by chunk, so a run is the
+// same bit for bit whatever the process count (docs/design.md, "MPI for spheres").
 #include <softgrains/dem/contact_law.h>
 #include <softgrains/dem/domain.h>
 #include <softgrains/dem/neighbour_list.h>
@@ -45,9 +53,14 @@ public:
   /// Sum over contacts of f_j ⊗ (x_j - x_i) (sphere pairs; walls not included) [N m]: the
   /// contact stress is virial() / V, compressive positive.
   const Mat3 &virial() const { return virial_; }
-  NeighbourList       &pairs() { return list_; }
-  const NeighbourList &pairs() const { return list_; }
+  /// The pairs with their histories and sliding flags as of the last step. Collective under MPI:
+  /// the first call after a step gathers the pairs of the other processes' bodies (every process
+  /// runs the same protocol, so all call it at the same points).
+  const NeighbourList &pairs() const;
   const ContactLaws   &laws() const { return *laws_; }
+  /// The largest share of the pair list one process computes (1 with one process; the pairs
+  /// between two processes' bodies are computed by both). Collective under MPI.
+  double pair_share() const;
   /// Other laws from the next step on (the same pairs: e.g. other friction); the histories stay.
   void set_laws(const ContactLaws &laws) { laws_ = &laws; }
 
@@ -58,13 +71,31 @@ private:
   void wall_forces();
   void check_contacts() const;
   void rebuild();
+  void partition();
+  void select_local_pairs();
+  void save_local_pairs() const;
+  void share_forces(bool want_virial);
 
   Particles         &p_;
   Domain            &d_;
   Walls             &w_;
   const ContactLaws *laws_;
   DemSettings        s_;
-  NeighbourList      list_;
+  mutable NeighbourList list_;
+  // The force split (see above). Bodies of chunk c: chunk_bodies_[chunk_start_[c] .. chunk_start_[c + 1]);
+  // this process's chunks [my_begin_, my_end_); the chunks of process r [rank_begin_[r], rank_begin_[r + 1]).
+  std::vector<unsigned>       chunk_of_, chunk_bodies_, chunk_start_, rank_begin_;
+  unsigned                    my_begin_ = 0, my_end_ = 0;
+  std::vector<char>           mine_;        ///< per body: of this process's chunks
+  // With several processes: the pairs touching this process's bodies (copies, the list's order)
+  // and their places in the list; one process computes on the list itself.
+  mutable std::vector<std::vector<PairEntry>> local_;
+  std::vector<std::vector<std::size_t>> local_index_;
+  mutable bool                pairs_shared_ = true;
+  std::vector<Mat3>           chunk_virial_;
+  std::vector<Vec3>           chunk_wall_;  ///< [chunk * walls + wall]
+  mutable std::vector<double> send_, receive_;
+  std::vector<int>            counts_;
   std::vector<Vec3>  force_, torque_;
   std::vector<std::vector<Vec3>> wall_xi_; ///< per wall, per sphere
   std::vector<Vec3>  L_world_; ///< clumps: angular momentum about the centre of mass, world frame
