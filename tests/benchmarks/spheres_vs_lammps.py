@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Side by side with LAMMPS (Debian's lmp): the same isotropic compression-decompression cycle of
 the same spheres (softgrains writes its starting gas as a LAMMPS data file), with the same law,
-time step, skin and box path, in softgrains and in LAMMPS, one process each.
+time step, skin and box path, in softgrains and in LAMMPS, one process each (--np 1,2: also
+under mpirun with 2 processes, both codes; one thread per process).
 
 Laws: 'hooke' = softgrains' linear spring-dashpot with effective-mass damping against LAMMPS
 gran/hooke/history; 'hertz' = softgrains' Hertz-Mindlin with Tsuji damping against LAMMPS
@@ -24,7 +25,11 @@ ap.add_argument("--half-period", type=float, default=0.05)
 ap.add_argument("--friction", type=float, default=0.5)
 ap.add_argument("--laws", default="hooke,hertz")
 ap.add_argument("--repeats", type=int, default=3)
+ap.add_argument("--np", default="1", help="process counts, e.g. 1,2")
 a = ap.parse_args()
+MPIRUN = ["mpirun", "--allow-run-as-root", "--oversubscribe", "--bind-to", "none", "-x", "OMP_NUM_THREADS=1"]
+def launcher(np):
+    return [] if np == 1 else MPIRUN + ["-np", str(np)]
 os.makedirs(a.out, exist_ok=True)
 
 R, RHO = 1e-3, 2000.0
@@ -50,8 +55,8 @@ def sg_settings(law):
               "Contact laws/Hertz-Mindlin/Reference impact velocity=1"]
     return s
 
-def run_softgrains(law, d):
-    cmd = [a.softgrains, a.case, "--set", f"Output/Directory={d}", "--set", "Output/Plots=false"]
+def run_softgrains(law, d, np=1):
+    cmd = launcher(np) + [a.softgrains, a.case, "--set", f"Output/Directory={d}", "--set", "Output/Plots=false"]
     for s in sg_settings(law):
         cmd += ["--set", s]
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
@@ -103,13 +108,13 @@ def lammps_input(law, summary, d):
             lines.append(f"run {n}")
     return "\n".join(lines) + "\n"
 
-def run_lammps(law, summary, d):
+def run_lammps(law, summary, d, np=1):
     os.makedirs(d, exist_ok=True)
     inp = os.path.join(d, "in.cycle")
     with open(inp, "w") as f:
         f.write(lammps_input(law, summary, d))
     log = os.path.join(d, "log.lammps")
-    subprocess.run([a.lmp, "-in", inp, "-log", log, "-screen", "none", "-nocite"], check=True, cwd=d)
+    subprocess.run(launcher(np) + [a.lmp, "-in", inp, "-log", log, "-screen", "none", "-nocite"], check=True, cwd=d)
     rows, loop, phase, reading = [], {}, None, False
     with open(log) as f:
         for line in f:
@@ -120,7 +125,7 @@ def run_lammps(law, summary, d):
             if line.startswith("   Step") or line.startswith("Step"):
                 reading = True
                 continue
-            m = re.match(r"Loop time of ([0-9.eE+-]+) on 1 procs for (\d+) steps with (\d+) atoms", line)
+            m = re.match(r"Loop time of ([0-9.eE+-]+) on \d+ procs for (\d+) steps with (\d+) atoms", line)
             if m:
                 reading = False
                 loop[phase] = (float(m.group(1)), int(m.group(2)), int(m.group(3)))
@@ -141,16 +146,17 @@ def interp(branch, v):
             return p0 + (p1 - p0) * (v - v0) / (v1 - v0)
     return float("nan")
 
-report = ["| law | spheres | steps | softgrains us/particle-step | LAMMPS us/particle-step | LAMMPS / softgrains | "
-          "decompression P, median abs. difference (P > 1 % of max) | v_c softgrains / LAMMPS |", "|" + "---|" * 8]
+report = ["| law | spheres | processes | steps | softgrains us/particle-step | LAMMPS us/particle-step | LAMMPS / softgrains | "
+          "decompression P, median abs. difference (P > 1 % of max) | v_c softgrains / LAMMPS |", "|" + "---|" * 9]
 for law in a.laws.split(","):
-    base = os.path.join(a.out, law)
+  for np in [int(x) for x in a.np.split(",")]:
+    base = os.path.join(a.out, law if np == 1 else "%s_np%d" % (law, np))
     sg_times, lmp_times = [], []
     for k in range(a.repeats):
-        s = run_softgrains(law, os.path.join(base, "softgrains"))
+        s = run_softgrains(law, os.path.join(base, "softgrains"), np)
         steps = sum(l["steps"] for l in s["legs"] if l["phase"] in ("compression", "decompression"))
         sg_times.append(s["wall_time"]["cycle"] / (steps * s["n_spheres"]))
-        lr, loop = run_lammps(law, s, os.path.join(base, "lammps"))
+        lr, loop = run_lammps(law, s, os.path.join(base, "lammps"), np)
         t = sum(loop[p][0] for p in ("compression", "decompression"))
         n = sum(loop[p][1] for p in ("compression", "decompression"))
         lmp_times.append(t / (n * s["n_spheres"]))
@@ -170,7 +176,7 @@ for law in a.laws.split(","):
         jammed = [r[1] for r in branch if r[2] > 1e-4 * pmax]
         return min(jammed) if jammed else float("nan")
     ts, tl = statistics.median(sg_times), statistics.median(lmp_times)
-    report.append(f"| {law} | {s['n_spheres']} | {steps} | {ts * 1e6:.3f} | {tl * 1e6:.3f} | {tl / ts:.1f} | "
+    report.append(f"| {law} | {s['n_spheres']} | {np} | {steps} | {ts * 1e6:.3f} | {tl * 1e6:.3f} | {tl / ts:.1f} | "
                   f"{100 * statistics.median(diffs):.1f} % ({len(diffs)} states) | {vc(sd):.4f} / {vc(ld):.4f} |")
     print(report[-1], flush=True)
 with open(os.path.join(a.out, "spheres_vs_lammps.md"), "w") as f:
