@@ -49,6 +49,19 @@ TABLE4 = {1.0: (154.1, 22.49, -21.18, 33.04, -4.04, -52.49, 31.83, -635.31),
           4.5: (73.9, 23.67, -19.17, 36.46, -6.96, -93.98, 53.27, -1050.91),
           5.0: (75.2, 23.67, -20.20, 34.20, -7.03, -101.93, 56.93, -1105.46)}
 
+# Table 5 (the same samples brought to p0 = 154.1 kPa): w: (v_0, phi_f, psi0, psi [deg], C1-C4).
+TABLE5 = {1.0: (0.700, 22.49, -21.28, 33.04, -4.04, -52.57, 31.94, -636.66),
+          1.5: (0.703, 22.71, -23.98, 32.18, -4.38, -60.73, 37.69, -719.80),
+          2.0: (0.711, 22.91, -24.38, 31.35, -4.31, -62.90, 38.36, -722.66),
+          2.5: (0.716, 22.92, -23.03, 31.48, -4.20, -60.75, 36.20, -692.63),
+          3.0: (0.722, 23.00, -23.36, 31.22, -4.30, -63.39, 37.66, -715.27),
+          3.5: (0.725, 22.69, -22.36, 33.19, -4.02, -53.68, 32.91, -642.44),
+          4.0: (0.727, 22.83, -23.35, 31.14, -4.03, -58.15, 34.90, -667.14),
+          4.5: (0.729, 22.55, -22.48, 31.57, -3.87, -53.22, 32.20, -629.29),
+          5.0: (0.730, 22.34, -23.44, 31.33, -3.91, -52.94, 32.94, -641.60)}
+
+TABLE5_READING = "(reading to come)\n"
+
 
 def runs(data, kind="cycle"):
     return complete_runs(data, kind + r"_mu([0-9.]+)")
@@ -191,6 +204,24 @@ def report(data, docs):
         w("sets them); the friction angle is some 7 degrees above theirs at every w, as in the friction sweep at mu >=")
         w("0.3, and rises a little with w as theirs; the dilatancy at the peak is lower than theirs. C2-C4 scale with")
         w("the shape of q(eps_a) at the start and are far from theirs; C1 follows theirs within about 30 %.\n")
+    poly_p0 = complete_runs(data, r"triaxial_p0_w([0-9.]+)")
+    if poly_p0:
+        w("## Polydispersity at one initial pressure: Table 5 beside ours\n")
+        w("The same frictionless preparations at v_0 = 0.70, then all three sides under pressure control to")
+        w("p0 = 154.1 kPa (`Triaxial/Initial pressure`, their monodisperse p0), then the test at mu = 0.4. v_0: the")
+        w("volume fraction at p0 (ours / paper).\n")
+        w("| w | v_0 | p0 [kPa] | phi_f [deg] | psi0 [deg] | psi [deg] | C1 | C2 | C3 | C4 | wall [s] |")
+        w("|" + "---|" * 11)
+        for wv, (path, s) in sorted(poly_p0.items()):
+            t = TABLE5.get(wv, (None,) * 8)
+            h = s.get("hypoplastic") or {}
+            w(f"| {wv:g} | {s['isotropic']['volume_fraction']:.4f} / {fmt(t[0], '.3f')} | {s['isotropic']['p0'] / 1e3:.1f} | "
+              f"{s['peak']['phi_deg']:.2f} / {fmt(t[1], '.2f')} | "
+              f"{fmt(h.get('compactancy_deg'), '.2f')} / {fmt(t[2], '.2f')} | {fmt(h.get('dilatancy_deg'), '.2f')} / {fmt(t[3], '.2f')} | "
+              + " | ".join(f"{fmt(h.get('C%d' % (k + 1)), '.2f')} / {fmt(t[4 + k], '.2f')}" for k in range(4)) +
+              f" | {s['wall_time']['total']:.0f} |")
+        w("")
+        w(TABLE5_READING)
     variants = []
     for name in sorted(os.listdir(data)) if os.path.isdir(data) else []:
         f = os.path.join(data, name, "summary.json")
@@ -213,7 +244,7 @@ def report(data, docs):
                        f"{100 * s['peak']['sliding_fraction']:.1f} %, Z at the peak {s['peak']['Z']:.2f}")
             w(f"| {name[8:]} | {s['driver']} | {s.get('variant', '')} | {res} |")
         w("")
-    w(sources_line([s for _, s in list(cyc.values()) + list(tri.values()) + list(poly.values())],
+    w(sources_line([s for _, s in list(cyc.values()) + list(tri.values()) + list(poly.values()) + list(poly_p0.values())],
                    "Wall times are single runs, two at a time on the machine's two cores."))
     path = os.path.join(docs, "goncu_spheres.md")
     write_text(path, "\n".join(L) + "\n")

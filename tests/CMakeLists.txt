@@ -123,6 +123,11 @@ false_result(tiny_step quickstart.prm "Sample/Number of grains=300@@Time steppin
 # not a success.
 false_result(pouring_not_settled deposition/pouring.prm "Pouring/Settling time=2"
              "the packing did not settle: translational kinetic energy per body .* m g d at the end")
+# A triaxial sample asked for twice its pressure with 1 ms of pressure control (a strain of 1e-3 at
+# most): it ends some 50 % short, and the test does not start from a wrong p0.
+false_result(triaxial_pressure_not_reached goncu_spheres/triaxial.prm
+             "Spheres/Number of spheres=300@@Triaxial/Initial pressure=3e5@@Triaxial/Pressure control time=1e-3"
+             "the pressure control ended at p = .* Pa, more than 2 % off subsection Triaxial, 'Initial pressure'")
 
 # Snapshots read by meshio (and ParaView's default reader when pvpython is installed), checked
 # against the HDF5 files of the same states (Debian's python3-meshio and python3-h5py).

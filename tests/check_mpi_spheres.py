@@ -6,7 +6,8 @@ bodies' chunks and the forces gathered each step, summed in the serial order (do
   - the isotropic cycle (friction: tangential histories, sliding flags and elastic energies of
     pairs computed by two processes) at np = 2 and 3: cycle.csv, the last snapshot byte for byte,
     the steps and list builds; the pairs were split (summary.json pair_share below 0.75 at np = 2);
-  - the triaxial test (stress control from the virial of every step) at np = 2;
+  - the triaxial test (brought to an initial pressure, then stress control from the virial of
+    every step) at np = 2;
   - a box compression (floor and ceiling, gravity, the box's affine strain) at np = 2;
   - a pouring of rods (clumps) into a cylinder at np = 2: deposition.csv and profile.csv;
   - SIGTERM to an np = 2 cycle stops it with exit 130 and the rows written so far are the
@@ -35,7 +36,8 @@ cases = {
               ["Spheres/Number of spheres=400", "Materials/Grain friction=0.5", "Output/Progress interval=2000"],
               ["cycle.csv"]),
     "triaxial": (os.path.join(src, "cases", "goncu_spheres", "triaxial.prm"),
-                 ["Spheres/Number of spheres=400", "Materials/Grain friction=0.5", "Triaxial/Final axial strain=0.02"],
+                 ["Spheres/Number of spheres=400", "Materials/Grain friction=0.5", "Triaxial/Final axial strain=0.02",
+                  "Triaxial/Initial pressure=1.5e5"],
                  ["triaxial.csv"]),
     "box": (os.path.join(src, "cases", "deposition", "box_compression.prm"),
             ["Spheres/Number of spheres=500", "Box compression/Final side=8", "Box compression/Initial side=16",

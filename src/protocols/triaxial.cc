@@ -36,6 +36,13 @@ void TriaxialProtocol::declare_parameters(ParameterHandler &prm)
                     "The x and y sides move at the strain rate gain * (axial rate) * (sigma_kk - p0) / p0 [-], > 0: "
                     "sigma_xx and sigma_yy follow p0, the mean stress of the relaxed sample (a lateral rate of half the "
                     "axial one needs an error of 0.5 / gain; 10 kept them within 11 %, 2026-12-24).");
+  prm.declare_entry("Initial pressure", "0", Patterns::Double(0.),
+                    "0: the test starts from the relaxed sample at v_0, p0 its pressure (Göncü & Luding, Table 4). > 0: "
+                    "after the relaxation all three sides follow this p0 for 'Pressure control time' [Pa] (Table 5: "
+                    "154.1e3 for every polydispersity), each at the strain rate gain * (axial rate) * (p - p0) / p0, at "
+                    "most the axial rate; a sample more than 2 % off p0 at the end stops the run.");
+  prm.declare_entry("Pressure control time", "0.05", Patterns::Double(0.),
+                    "Duration of that pressure control [s], > 0 (at the axial rate, enough for a strain of this times it).");
   PreparationSettings::declare_parameters(prm, "0.7", "v_0 of the isotropic sample the test starts from (Göncü & Luding: 0.70).");
   prm.leave_subsection();
 }
@@ -48,6 +55,8 @@ void TriaxialProtocol::parse_parameters(ParameterHandler &prm, RunParameters &p,
   c.final_strain     = prm.get_double("Final axial strain");
   c.output_interval  = prm.get_double("Output interval");
   c.gain             = prm.get_double("Stress control gain");
+  c.initial_pressure = prm.get_double("Initial pressure");
+  c.pressure_time    = prm.get_double("Pressure control time");
   c.preparation      = PreparationSettings::parse_parameters(prm, p, "subsection Triaxial", selected);
   prm.leave_subsection();
   if (!selected)
@@ -61,6 +70,8 @@ void TriaxialProtocol::parse_parameters(ParameterHandler &prm, RunParameters &p,
     invalid(p.file, where + "'Output interval'", "must be > 0");
   if (!(c.gain > 0.))
     invalid(p.file, where + "'Stress control gain'", "must be > 0");
+  if (!(c.pressure_time > 0.))
+    invalid(p.file, where + "'Pressure control time'", "must be > 0 (s)");
 }
 
 std::vector<double> polynomial_fit(const std::vector<double> &x, const std::vector<double> &y, unsigned degree)
@@ -183,9 +194,31 @@ int TriaxialProtocol::run(const RunParameters &p, bool resume) const
   auto             nop   = [](unsigned long, unsigned long) {};
   run.cosine_leg("preparation", a_gas, a0, c.preparation.time, none, nop);
   run.cosine_leg("relaxation", a0, a0, std::max(c.preparation.relaxation_time, ds.dt), [](unsigned long k, unsigned long n) { return k + 1 == n; }, nop);
+  if (c.initial_pressure > 0.)
+    {
+      // Göncü & Luding, Table 5: samples of one initial pressure. All three sides follow
+      // p = tr(sigma)/3 -> p0 (the preparation's laws still act), the box's only control.
+      const double        target = c.initial_pressure, v_before = P.solid_volume() / D.volume();
+      const unsigned long n      = std::max(1l, std::lround(c.pressure_time / ds.dt));
+      double              p_now  = st.virial().trace() / (3. * D.volume()), p_start = p_now;
+      for (unsigned long k = 0; k < n; ++k)
+        {
+          D.rate.setConstant(std::clamp(c.gain * c.strain_rate * (p_now - target) / target, -c.strain_rate, c.strain_rate));
+          run.step("pressure control", true);
+          p_now = st.virial().trace() / (3. * D.volume());
+        }
+      D.rate.setZero();
+      char line[200];
+      std::snprintf(line, sizeof line, "  pressure control: p %.5g -> %.5g Pa (target %.5g), v %.4f -> %.4f in %lu steps\n", p_start,
+                    p_now, target, v_before, P.solid_volume() / D.volume(), n);
+      out.log() << line;
+    }
   st.set_laws(laws);
   const SphereState iso = measure_spheres(P, D, st, p.spheres.rattler_contacts);
   const double      p0  = iso.pressure;
+  if (c.initial_pressure > 0. && !(std::abs(p0 / c.initial_pressure - 1.) <= 0.02))
+    throw NumericalError("triaxial: the pressure control ended at p = " + num(p0) + " Pa, more than 2 % off subsection Triaxial, "
+                         "'Initial pressure' = " + num(c.initial_pressure) + " Pa: raise 'Pressure control time' (or the 'Stress control gain')");
   if (!(p0 > 0.))
     throw NumericalError("triaxial: the relaxed sample at v_0 = " + num(c.preparation.initial_fraction) +
                          " carries no pressure (p0 = " + num(p0) + " Pa): it is below jamming; raise 'Initial volume fraction'");
@@ -281,7 +314,8 @@ int TriaxialProtocol::run(const RunParameters &p, bool resume) const
   o["steps"]          = st.steps();
   o["processes"]      = parallel::size();
   o["pair_share"]     = st.pair_share(); // the most of the pair list one process computes
-  o["isotropic"]      = {{"volume_fraction", iso.volume_fraction}, {"p0", p0}, {"Z", iso.Z}, {"Z_star", iso.Z_star}};
+  o["isotropic"]      = {{"volume_fraction", iso.volume_fraction}, {"p0", p0}, {"Z", iso.Z}, {"Z_star", iso.Z_star},
+                         {"p0_target", c.initial_pressure > 0. ? Json(c.initial_pressure) : Json(nullptr)}};
   const Row &pk       = rows[ip];
   o["peak"]           = {{"sin_phi", pk.sin_phi()}, {"phi_deg", std::asin(std::clamp(pk.sin_phi(), -1., 1.)) * 180. / M_PI},
                          {"eps_a", pk.eps_a}, {"sliding_fraction", pk.s.sliding_fraction}, {"Z", pk.s.Z}};

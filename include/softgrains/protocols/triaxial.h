@@ -1,7 +1,8 @@
 #pragma once
 // Protocol "triaxial" (3D spheres, Göncü & Luding, seed 002, Sec. 5 and Appendix A): a random gas
 // compressed in a periodic box to the volume fraction v_0 (friction 'Preparation friction') and
-// relaxed; p0 = tr(sigma)/3 there. Then the box is shortened along z at a constant true strain rate
+// relaxed; p0 = tr(sigma)/3 there (or, with 'Initial pressure', all three sides then follow that
+// p0: their Table 5's samples of one pressure). Then the box is shortened along z at a constant true strain rate
 // while its x and y sides follow sigma_xx = sigma_yy = p0 (a proportional controller on their
 // strain rates). One row per 'Output interval' of axial strain; summary.json has the peak friction
 // angle phi_f = asin((sigma1 - sigma2)/(sigma1 + sigma2))_max with the sliding fraction and Z there,
@@ -21,6 +22,8 @@ struct TriaxialSettings
   double final_strain       = 0.1;   ///< axial strain at the end
   double output_interval    = 0.002; ///< axial strain between rows
   double gain               = 100.;  ///< lateral rate = gain * rate * (sigma_kk - p0) / p0
+  double initial_pressure   = 0.;    ///< > 0: p0 the relaxed sample is brought to [Pa] (Table 5)
+  double pressure_time      = 0.05;  ///< s of that isotropic pressure control
   PreparationSettings preparation;
 };
 
