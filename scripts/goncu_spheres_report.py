@@ -60,7 +60,14 @@ TABLE5 = {1.0: (0.700, 22.49, -21.28, 33.04, -4.04, -52.57, 31.94, -636.66),
           4.5: (0.729, 22.55, -22.48, 31.57, -3.87, -53.22, 32.20, -629.29),
           5.0: (0.730, 22.34, -23.44, 31.33, -3.91, -52.94, 32.94, -641.60)}
 
-TABLE5_READING = "(reading to come)\n"
+TABLE5_READING = (
+    "Reading the table: the volume fraction each w needs for p0 = 154.1 kPa is theirs within 0.002 at every w\n"
+    "(0.698-0.729 against 0.700-0.730): the frictionless preparations have their pressure-density relation. The\n"
+    "friction angle is again some 6-7 degrees above theirs, and, as theirs, it hardly changes with w at one\n"
+    "pressure (28.0-30.0 degrees against 22.3-23.0): their conclusion that polydispersity matters much less at a\n"
+    "constant initial pressure than at a constant volume fraction holds here too. psi0 is within 1-6 degrees of\n"
+    "theirs, psi lower (17-21 against 31-33), C1 within 20-40 %; C2-C4 follow the start of q(eps_a) and are far\n"
+    "from theirs, as in Table 4.\n")
 
 
 def runs(data, kind="cycle"):
