@@ -6,6 +6,7 @@ scripts/run_goncu_spheres.sh, beside the paper's Table 2.
 usage: /usr/bin/python3 scripts/goncu_spheres_report.py [--docs DIR] DATA
 
 DATA holds cycle_mu<mu>/ (summary.json, cycle.csv)."""
+import csv
 import json
 import os
 import sys
@@ -67,7 +68,10 @@ TABLE5_READING = (
     "pressure (28.0-30.0 degrees against 22.3-23.0): their conclusion that polydispersity matters much less at a\n"
     "constant initial pressure than at a constant volume fraction holds here too. psi0 is within 1-6 degrees of\n"
     "theirs, psi lower (17-21 against 31-33), C1 within 20-40 %; C2-C4 follow the start of q(eps_a) and are far\n"
-    "from theirs, as in Table 4.\n")
+    "from theirs, as in Table 4. Where the difference sits: our peak comes late (eps_a 0.11-0.13) and at\n"
+    "the test's end (eps_a = 0.2) our angle is 23.5-26.3 degrees, near their peak values; their dilatancy at the peak (31-33\n"
+    "degrees, ours 17-21) says their peak comes early, while the sample still dilates fast. The paper gives\n"
+    "neither its strain rate nor the strain of its peak.\n")
 
 
 def runs(data, kind="cycle"):
@@ -217,13 +221,16 @@ def report(data, docs):
         w("The same frictionless preparations at v_0 = 0.70, then all three sides under pressure control to")
         w("p0 = 154.1 kPa (`Triaxial/Initial pressure`, their monodisperse p0), then the test at mu = 0.4. v_0: the")
         w("volume fraction at p0 (ours / paper).\n")
-        w("| w | v_0 | p0 [kPa] | phi_f [deg] | psi0 [deg] | psi [deg] | C1 | C2 | C3 | C4 | wall [s] |")
-        w("|" + "---|" * 11)
+        w("| w | v_0 | p0 [kPa] | phi_f [deg] | eps_a at the peak | phi at the end [deg] | psi0 [deg] | psi [deg] | C1 | C2 | C3 | C4 | wall [s] |")
+        w("|" + "---|" * 13)
         for wv, (path, s) in sorted(poly_p0.items()):
             t = TABLE5.get(wv, (None,) * 8)
             h = s.get("hypoplastic") or {}
+            with open(os.path.join(path, "triaxial.csv")) as fh:
+                last = list(csv.DictReader(fh))[-1]
             w(f"| {wv:g} | {s['isotropic']['volume_fraction']:.4f} / {fmt(t[0], '.3f')} | {s['isotropic']['p0'] / 1e3:.1f} | "
-              f"{s['peak']['phi_deg']:.2f} / {fmt(t[1], '.2f')} | "
+              f"{s['peak']['phi_deg']:.2f} / {fmt(t[1], '.2f')} | {s['peak']['eps_a']:.3f} | "
+              f"{float(last['phi_deg']):.2f} (eps_a {float(last['eps_a']):.2f}) | "
               f"{fmt(h.get('compactancy_deg'), '.2f')} / {fmt(t[2], '.2f')} | {fmt(h.get('dilatancy_deg'), '.2f')} / {fmt(t[3], '.2f')} | "
               + " | ".join(f"{fmt(h.get('C%d' % (k + 1)), '.2f')} / {fmt(t[4 + k], '.2f')}" for k in range(4)) +
               f" | {s['wall_time']['total']:.0f} |")
