@@ -92,6 +92,11 @@ bad_set(name "Sample/Numbr of grains=3" "--set 'Sample/Numbr of grains=3': subse
 bad_set(newton_regularisation "Contact solver/Newton regularisation=2" "--set 'Contact solver/Newton regularisation=2'.*Double 0...1")
 bad_set(calibration_rigid "Grain model=rigid" "parameter 'Grain model': Driver = calibration runs one deformable finite-element grain")
 bad_set(calibration_walls "Scene/Walls=none" "subsection Scene, parameter 'Walls': Driver = calibration drives the four walls")
+# Disks (Spheres/Dimension = 2) run the isotropic cycle only, as single spheres in the plane.
+bad_set(disks_triaxial "Driver=triaxial@@Spheres/Dimension=2" "subsection Spheres, parameter 'Dimension': must be 3 for the triaxial test")
+bad_set(disks_pouring "Driver=pouring@@Spheres/Dimension=2@@DEM/Gravity=0, -9.81, 0" "subsection Spheres, parameter 'Dimension': must be 3 for Pouring")
+bad_set(disks_clumps "Driver=isotropic cycle@@Spheres/Dimension=2@@Spheres/Grain shape=rod" "subsection Spheres, parameter 'Grain shape': must be sphere .disks. with 'Dimension' = 2, not rod")
+bad_set(disks_gravity "Driver=isotropic cycle@@Spheres/Dimension=2@@DEM/Gravity=0, 0, -9.81" "subsection DEM, parameter 'Gravity': must lie in the plane")
 bad_set(wall_syntax "Scene/Walls=floor: point 0 0" "subsection Scene, parameter 'Walls': wall 'floor' needs 'point x y' and 'normal nx ny'")
 bad_set(unloading_order "Compaction/Unloading levels=1e-5, 1e-4" "subsection Compaction, parameter 'Unloading levels': values must decrease")
 bad_set(unloading_above "Compaction/Unloading levels=1e-3" "subsection Compaction, parameter 'Unloading levels': the first value must be below the last 'Pressure levels' one")
@@ -135,6 +140,12 @@ add_test(NAME snapshot_readers
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_snapshot_readers.py $<TARGET_FILE:softgrains> ${CMAKE_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/snapshot_readers)
 set_tests_properties(snapshot_readers PROPERTIES LABELS "unit" TIMEOUT 900)
+# The contact lines of a sphere snapshot (3D, issue #25) read with meshio give back the row's
+# pressure, the spheres' contact counts and the Coulomb limit (a few seconds).
+add_test(NAME sphere_snapshot_contacts
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_sphere_snapshots.py $<TARGET_FILE:softgrains> ${CMAKE_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/sphere_snapshot_contacts)
+set_tests_properties(sphere_snapshot_contacts PROPERTIES LABELS "unit" TIMEOUT 600)
 # A full output disk (a small tmpfs; skipped where mounting is not allowed): exit 3, nothing
 # corrupt under a final name, the checkpoint resumes.
 add_test(NAME disk_full

@@ -54,3 +54,59 @@ TEST(DemJamming, FrictionlessPolydisperseSpheresJamIsostatically)
   EXPECT_NE(last.find("NumberOfPoints=\"500\""), std::string::npos);
   fs::remove_all(dir);
 }
+
+// The same protocol in 2D (`Spheres/Dimension = 2`, cases/spheres/isotropic_cycle_disks.prm): 500
+// frictionless disks, w = 1.5, the 3D test's cycle and damping in contact times (the case scales the
+// stiffness and the damping coefficients with the disk's mass). References: frictionless disks
+// jam at the random close packing of 2D, 0.84 (O'Hern et al. 2003: 0.842 for a 1:1.4 binary
+// mixture; a broader size distribution packs a little denser), isostatic at Z* = 2d = 4; the disks
+// stay in their plane exactly (every z position 0 in the last snapshot). The margins were measured
+// (2026-12-25): seeds 1-3 at 500 disks gave v_c 0.8451-0.8480, phi_c 0.8441-0.8471, Z0 3.75-3.99
+// (seed 1: 3.75; a 2D packing of 500 is noisier than the 3D one: 0.35 on Z0).
+TEST(DemJamming, FrictionlessPolydisperseDisksJamIsostatically)
+{
+  const fs::path dir = fs::temp_directory_path() / "softgrains_test_dem_jamming_disks";
+  fs::remove_all(dir);
+  RunParameters p = read_parameters(std::string(SOFTGRAINS_SOURCE_DIR) + "/cases/spheres/isotropic_cycle_disks.prm",
+                                    {"Spheres/Number of spheres=500", "Spheres/Seed=1", "Isotropic cycle/Half period=1",
+                                     "DEM/Translational damping=7.5", "DEM/Rotational damping=7.5",
+                                     "Output/Progress interval=0", "Output/Plots=false", "Output/Directory=" + dir.string()});
+  ASSERT_EQ(run_case(p), 0);
+  boost::property_tree::ptree s;
+  boost::property_tree::read_json((dir / "summary.json").string(), s);
+  const double v_c = s.get<double>("v_c_energy"), phi_c = s.get<double>("fit.phi_c"), Z0 = s.get<double>("fit.Z0");
+  std::printf("disks: v_c (energy) %.4f, phi_c (Eq. 1) %.4f, Z0 %.3f\n", v_c, phi_c, Z0);
+  EXPECT_EQ(s.get<unsigned>("dimension"), 2u);
+  EXPECT_GE(v_c, 0.83);
+  EXPECT_LE(v_c, 0.86);
+  EXPECT_GE(phi_c, 0.83);
+  EXPECT_LE(phi_c, 0.86);
+  EXPECT_NEAR(Z0, 4., 0.35);
+  std::ifstream vtu(dir / "snapshots" / "spheres_0002.vtu");
+  std::string   line;
+  bool          points = false;
+  unsigned      n = 0, off_plane = 0;
+  while (std::getline(vtu, line))
+    {
+      if (line.find("<Points>") != std::string::npos)
+        {
+          points = true;
+          std::getline(vtu, line); // the DataArray line
+          continue;
+        }
+      if (points && line.find("</DataArray>") != std::string::npos)
+        break;
+      if (points)
+        {
+          double x, y, z;
+          if (std::sscanf(line.c_str(), "%lf %lf %lf", &x, &y, &z) == 3)
+            {
+              ++n;
+              off_plane += z != 0.;
+            }
+        }
+    }
+  EXPECT_EQ(n, 500u);
+  EXPECT_EQ(off_plane, 0u);
+  fs::remove_all(dir);
+}

@@ -14,6 +14,15 @@ unsigned Particles::add_sphere(const Vec3 &xc, double R, double density, unsigne
   return b;
 }
 
+unsigned Particles::add_disk(const Vec3 &xc, double R, double density, unsigned mat)
+{
+  const double   m = M_PI * density * R * R;
+  const unsigned b =
+    add_clump(xc, Quat::Identity(), {SphereSpec{Vec3::Zero(), R}}, m, Vec3::Constant(0.5 * m * R * R), m / density, mat);
+  --clumps_;
+  return b;
+}
+
 unsigned Particles::add_clump(const Vec3 &xc, const Quat &qc, const std::vector<SphereSpec> &spheres, double m,
                               const Vec3 &I, double volume, unsigned mat)
 {

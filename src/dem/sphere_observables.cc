@@ -1,3 +1,4 @@
+#include <softgrains/dem/contact_loop.h>
 #include <softgrains/dem/sphere_observables.h>
 
 #include <algorithm>
@@ -6,6 +7,34 @@
 
 namespace softgrains
 {
+std::vector<PairContactForce> pair_contact_forces(const Particles &p, const Domain &d, const DemStepper &st)
+{
+  std::vector<PairContactForce> out;
+  const ContactLaws   &laws = st.laws();
+  const NeighbourList &list = st.pairs();
+  const bool           single = p.all_single_spheres(), deforming = d.deforming();
+  for (std::size_t k = 0; k < laws.laws.size(); ++k)
+    for (const PairEntry &e : list.by_law[k])
+      {
+        ContactPoint     c;
+        PairContactForce f;
+        Vec3             bri, brj;
+        if (!pair_contact_point(p, d, e, single, deforming, c, f.d, bri, brj))
+          continue;
+        c.dt    = 0.;
+        Vec3 xi = e.xi;
+        rotate_into_tangent_plane(xi, c.n);
+        const ContactForce cf = laws.laws[k]->force(laws.pair(p.material[e.i], p.material[e.j]), c, xi);
+        f.i                   = e.i;
+        f.j                   = e.j;
+        f.fn                  = cf.fn;
+        f.ft                  = cf.ft;
+        f.sliding             = cf.sliding;
+        out.push_back(f);
+      }
+  return out;
+}
+
 std::vector<std::pair<unsigned, unsigned>> touching_bodies(const Particles &p, const Domain &d, const DemStepper &st)
 {
   std::vector<std::pair<unsigned, unsigned>> touching;
@@ -25,7 +54,7 @@ SphereState measure_spheres(const Particles &p, const Domain &d, const DemSteppe
   const double V    = d.volume();
   s.volume_fraction = p.solid_volume() / V;
   s.stress          = st.virial() / V;
-  s.pressure        = s.stress.trace() / 3.;
+  s.pressure        = s.stress.trace() / d.dimension(); // 2D: sigma_zz = 0
   const unsigned nb = p.n_bodies();
   // Touching body pairs (the sphere pairs of two clumps are one contact), their sliding share.
   unsigned           sphere_contacts = 0, sliding = 0;

@@ -55,7 +55,7 @@ std::vector<double> sphere_radii(const SphereSizes &s, const std::vector<unsigne
 }
 
 BodySample place_bodies(const std::vector<std::vector<SphereSpec>> &bodies, const Vec3 &lo, const Vec3 &L,
-                        const std::array<bool, 3> &periodic, double cylinder_radius, unsigned seed)
+                        const std::array<bool, 3> &periodic, double cylinder_radius, unsigned seed, bool planar)
 {
   const unsigned      n = static_cast<unsigned>(bodies.size());
   std::vector<double> bounding(n, 0.);
@@ -72,7 +72,7 @@ BodySample place_bodies(const std::vector<std::vector<SphereSpec>> &bodies, cons
   // A grid of cells of side >= 2 r_max: a new sphere can only overlap spheres of the 27 cells around it.
   int nc[3];
   for (int k = 0; k < 3; ++k)
-    nc[k] = std::max(1, std::min(static_cast<int>(L[k] / (2. * rmax)), 512));
+    nc[k] = planar && k == 2 ? 1 : std::max(1, std::min(static_cast<int>(L[k] / (2. * rmax)), 512));
   struct Placed
   {
     Vec3   x;
@@ -134,7 +134,9 @@ BodySample place_bodies(const std::vector<std::vector<SphereSpec>> &bodies, cons
         {
           Vec3 x;
           for (int k = 0; k < 3; ++k)
-            x[k] = periodic[k] ? lo[k] + u(rng) * L[k] : lo[k] + R + u(rng) * (L[k] - 2. * R);
+            x[k] = planar && k == 2 ? lo[k] + 0.5 * L[k]
+                   : periodic[k]    ? lo[k] + u(rng) * L[k]
+                                    : lo[k] + R + u(rng) * (L[k] - 2. * R);
           if (cylinder_radius > 0. && std::hypot(x[0] - centre[0], x[1] - centre[1]) > cylinder_radius - R)
             continue;
           Quat q = Quat::Identity();
@@ -172,13 +174,14 @@ BodySample place_bodies(const std::vector<std::vector<SphereSpec>> &bodies, cons
 }
 
 SphereSample place_spheres(const std::vector<double> &radii, const std::vector<unsigned> &material, const Vec3 &lo,
-                           const Vec3 &L, const std::array<bool, 3> &periodic, double cylinder_radius, unsigned seed)
+                           const Vec3 &L, const std::array<bool, 3> &periodic, double cylinder_radius, unsigned seed,
+                           bool planar)
 {
   std::vector<std::vector<SphereSpec>> bodies(radii.size());
   for (std::size_t i = 0; i < radii.size(); ++i)
     bodies[i] = {{Vec3::Zero(), radii[i]}};
   SphereSample out;
-  out.centres  = place_bodies(bodies, lo, L, periodic, cylinder_radius, seed).centres;
+  out.centres  = place_bodies(bodies, lo, L, periodic, cylinder_radius, seed, planar).centres;
   out.radii    = radii;
   out.material = material;
   return out;

@@ -17,6 +17,12 @@ void SphereSceneSettings::declare_parameters(ParameterHandler &prm)
 {
   prm.enter_subsection("Spheres");
   prm.declare_entry("Number of spheres", "1000", Patterns::Integer(2), "Number of spheres N (3D sphere protocols).");
+  prm.declare_entry("Dimension", "3", Patterns::Integer(2, 3),
+                    "3: spheres in a 3D box. 2: disks in the plane z = 0, per unit thickness (m = pi rho R^2, I = m R^2 / 2, "
+                    "the box periodic in x and y and 1 m deep, so that volume fractions are area fractions and "
+                    "the pressure is (sigma_xx + sigma_yy) / 2 [N/m^2 per metre]); the same contact laws (a disk contact "
+                    "is a sphere contact in the plane; Hertz-Mindlin between disks is the sphere law, not a 2D line "
+                    "contact). Isotropic cycle only, single spheres only.");
   prm.declare_entry("Mean radius", "1e-3", Patterns::Double(0.), "Mean radius <r> [m], > 0.");
   prm.declare_entry("Size distribution", "uniform", Patterns::Selection("uniform|by material"),
                     "uniform: radii uniform in [r_min, r_max] with r_max / r_min = 'Polydispersity' and mean <r> "
@@ -41,8 +47,9 @@ void SphereSceneSettings::declare_parameters(ParameterHandler &prm)
   prm.declare_entry("Arm length", "6", Patterns::Double(2.), "An arm's length end to end over r [-] (seed 000: 6), > 2.");
   prm.declare_entry("Bumps", "12", Patterns::Integer(1, 1000), "Bumps of a bumpy sphere, spread evenly on its core.");
   prm.declare_entry("Bump radius ratio", "0.4", Patterns::Double(0.), "A bump's radius over the core's [-], > 0.");
-  prm.declare_entry("Rattler contacts", "4", Patterns::Integer(1, 12),
-                    "A body with fewer contacts is a rattler (removed until none is left) for Z* [-] (Göncü & Luding: 4).");
+  prm.declare_entry("Rattler contacts", "0", Patterns::Integer(0, 12),
+                    "A body with fewer contacts is a rattler (removed until none is left) for Z* [-]; 0: the dimension "
+                    "plus one (4 for spheres, Göncü & Luding; 3 for disks).");
   prm.declare_entry("Write LAMMPS data", "false", Patterns::Bool(),
                     "Write the starting spheres as a LAMMPS data file <output>/initial.data (atom_style sphere), for "
                     "a side-by-side run from the same configuration (scripts/lammps_isotropic.py).");
@@ -71,6 +78,7 @@ void SphereSceneSettings::parse_parameters(ParameterHandler &prm, RunParameters 
   SphereSceneSettings &s = p.spheres;
   prm.enter_subsection("Spheres");
   s.n                 = prm.get_integer("Number of spheres");
+  s.dimension         = prm.get_integer("Dimension");
   s.sizes.mean_radius = prm.get_double("Mean radius");
   s.sizes.kind        = prm.get("Size distribution") == "uniform" ? SphereSizes::Kind::uniform : SphereSizes::Kind::by_material;
   s.sizes.w           = prm.get_double("Polydispersity");
@@ -92,6 +100,8 @@ void SphereSceneSettings::parse_parameters(ParameterHandler &prm, RunParameters 
     s.shape.bump_ratio      = prm.get_double("Bump radius ratio");
   }
   s.rattler_contacts  = prm.get_integer("Rattler contacts");
+  if (s.rattler_contacts == 0)
+    s.rattler_contacts = s.dimension + 1;
   s.write_lammps_data = prm.get_bool("Write LAMMPS data");
   prm.leave_subsection();
   prm.enter_subsection("DEM");
@@ -131,6 +141,12 @@ void SphereSceneSettings::parse_parameters(ParameterHandler &prm, RunParameters 
               std::to_string(static_cast<unsigned>(std::ceil((gs.arm_length - 2.) / 2.)) + 1) + " spheres per arm");
   if (gs.kind == GrainShape::Kind::bumpy && !(gs.bump_ratio > 0.))
     invalid(f, "subsection Spheres, parameter 'Bump radius ratio'", "must be > 0");
+  if (s.dimension == 2 && gs.kind != GrainShape::Kind::sphere)
+    invalid(f, "subsection Spheres, parameter 'Grain shape'", "must be sphere (disks) with 'Dimension' = 2, not " + gs.name());
+  if (s.dimension == 2 && s.gravity.z() != 0.)
+    invalid(f, "subsection DEM, parameter 'Gravity'", "must lie in the plane (z = 0) with subsection Spheres, 'Dimension' = 2");
+  if (s.dimension == 2 && s.write_lammps_data)
+    invalid(f, "subsection Spheres, parameter 'Write LAMMPS data'", "writes 3D spheres only ('Dimension' is 2)");
   if (gs.kind != GrainShape::Kind::sphere && s.write_lammps_data)
     invalid(f, "subsection Spheres, parameter 'Write LAMMPS data'", "writes single spheres only ('Grain shape' is " + gs.name() + ")");
   s.materials = MaterialTable(p.materials, p.friction_rule, p.wall_friction, p.friction_table);
@@ -196,6 +212,13 @@ RandomGas::RandomGas(const RunParameters &p) : p_(p)
 
 double RandomGas::solid_volume() const
 {
+  if (p_.spheres.dimension == 2) // disks of unit thickness
+    {
+      double a = 0.;
+      for (double r : radius_)
+        a += M_PI * r * r;
+      return a;
+    }
   const double v = sphere_volume(radius_);
   return clumps_ ? v * unit_.volume / (4. / 3. * M_PI) : v;
 }
@@ -207,11 +230,16 @@ SphereScene RandomGas::place(const Vec3 &lo, const Vec3 &L, std::array<bool, 3> 
   scene.domain.lo       = lo;
   scene.domain.L        = L;
   scene.domain.periodic = periodic;
+  scene.domain.planar   = p.spheres.dimension == 2;
   if (!clumps_)
     {
-      const SphereSample sample = place_spheres(radius_, material_, lo, L, periodic, R_c, p.spheres.seed);
+      const bool         planar = scene.domain.planar;
+      const SphereSample sample = place_spheres(radius_, material_, lo, L, periodic, R_c, p.spheres.seed, planar);
       for (std::size_t i = 0; i < radius_.size(); ++i)
-        scene.particles.add_sphere(sample.centres[i], radius_[i], p.materials[material_[i]].density, material_[i]);
+        if (planar)
+          scene.particles.add_disk(sample.centres[i], radius_[i], p.materials[material_[i]].density, material_[i]);
+        else
+          scene.particles.add_sphere(sample.centres[i], radius_[i], p.materials[material_[i]].density, material_[i]);
       return scene;
     }
   std::vector<ClumpShape>              shapes(radius_.size(), unit_);
@@ -243,7 +271,12 @@ SphereScene periodic_gas(const RunParameters &p)
   const SphereSceneSettings &s = p.spheres;
   // Sides in the ratio of the aspect, volume solid / v_gas.
   const RandomGas gas(p);
-  const double    unit = std::cbrt(gas.solid_volume() / s.gas_fraction / s.aspect.prod());
+  if (s.dimension == 2) // x and y in the ratio of the aspect, area solid / v_gas; 1 m deep about z = 0
+    {
+      const double unit = std::sqrt(gas.solid_volume() / s.gas_fraction / (s.aspect.x() * s.aspect.y()));
+      return gas.place(Vec3(0., 0., -0.5), Vec3(unit * s.aspect.x(), unit * s.aspect.y(), 1.), {{true, true, false}}, 0.);
+    }
+  const double unit = std::cbrt(gas.solid_volume() / s.gas_fraction / s.aspect.prod());
   return gas.place(Vec3::Zero(), unit * s.aspect, {{true, true, true}}, 0.);
 }
 
@@ -294,9 +327,9 @@ void describe_sphere_scene(std::ostream &log, const RunParameters &p, const Sphe
     mmin = std::min(mmin, m);
   char line[400];
   std::snprintf(line, sizeof line,
-                "  scene: %u bodies (%u spheres; %s), radii %.4g-%.4g m, box %.4g x %.4g x %.4g m, %u walls; time step "
+                "  scene: %u bodies (%u %s; %s), radii %.4g-%.4g m, box %.4g x %.4g x %.4g m, %u walls; time step "
                 "%.4g s%s; skin %.3g m\n",
-                P.n_bodies(), P.n_spheres(), s.shape.name().c_str(), rmin, rmax, scene.domain.L.x(), scene.domain.L.y(), scene.domain.L.z(),
+                P.n_bodies(), P.n_spheres(), scene.domain.planar ? "disks in the plane z = 0" : "spheres", s.shape.name().c_str(), rmin, rmax, scene.domain.L.x(), scene.domain.L.y(), scene.domain.L.z(),
                 scene.walls.size(), d.dt, s.time_step > 0. ? " (given)" : " (t_c / steps per contact time)", d.skin);
   log << line;
   const ContactLaws &laws = *s.laws;

@@ -55,6 +55,8 @@ DepositionSettings DepositionSettings::parse_parameters(ParameterHandler &prm, c
   s.output_interval   = prm.get_double("Output interval");
   if (!selected)
     return s;
+  if (p.spheres.dimension != 3)
+    invalid(p.file, "subsection Spheres, parameter 'Dimension'", "must be 3 for " + where.substr(11) + " (disks: the isotropic cycle only)");
   const std::string w = where + ", parameter ";
   if (!(s.settled_energy > 0.))
     invalid(p.file, w + "'Settled kinetic energy'", "must be > 0");

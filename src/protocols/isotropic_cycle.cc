@@ -106,7 +106,7 @@ int IsotropicCycleProtocol::run(const RunParameters &p, bool resume) const
   RunOutput out(p);
   install_interrupt_handlers();
   std::ostringstream what;
-  what << "isotropic cycle: " << P.n_bodies() << " spheres, gas v = " << p.spheres.gas_fraction
+  what << "isotropic cycle: " << P.n_bodies() << (D.planar ? " disks (2D)" : " spheres") << ", gas v = " << p.spheres.gas_fraction
        << " -> v_0 = " << c.preparation.initial_fraction << " -> v_max = " << c.maximum_fraction << " -> v_0";
   open_sphere_run(out, p, scene, ds, what.str());
   DemStepper   st(P, D, scene.walls, prep, ds);
@@ -121,10 +121,16 @@ int IsotropicCycleProtocol::run(const RunParameters &p, bool resume) const
     out.log() << line;
   }
   const double solid   = P.solid_volume();
-  const Vec3   shape   = D.L / std::cbrt(D.volume()); // sides at unit volume
+  // The periodic sides are shape_k a, a the box's scale: V = a^d prod(shape) (times the unit
+  // depth of a 2D box, whose z side does not move).
+  const bool   planar  = D.planar;
+  auto         root    = [&](double x) { return planar ? std::sqrt(x) : std::cbrt(x); };
+  const double depth   = planar ? D.L.z() : 1.;
+  const Vec3   shape   = D.L / root(D.volume() / depth); // sides at unit volume (area)
+  const double shape_p = planar ? shape.x() * shape.y() : shape.prod();
   const double r_mean  = p.spheres.sizes.mean_radius;
   const double p_scale = laws.laws[0]->stress_scale(laws.pair(0, 0), r_mean);
-  auto         side    = [&](double v) { return std::cbrt(solid / v); };
+  auto         side    = [&](double v) { return root(solid / v / depth); };
 
   std::vector<Row> rows;
   nlohmann::ordered_json legs = nlohmann::ordered_json::array(); // for side-by-side runs (LAMMPS)
@@ -140,7 +146,7 @@ int IsotropicCycleProtocol::run(const RunParameters &p, bool resume) const
   // The box's scale from a to b along a cosine in T, a row at every output interval of v crossed
   // (and at the end) when rows_on.
   auto leg = [&](const char *phase, double a, double b, double T, bool rows_on) {
-    const double v_a  = solid / (a * a * a * shape.prod());
+    const double v_a  = solid / ((planar ? a * a : a * a * a) * shape_p * depth);
     const bool   up   = b < a;
     double       next = up ? v_a + c.output_interval : v_a - c.output_interval; // the next v a row is due at
     bool         due  = false;
@@ -162,8 +168,8 @@ int IsotropicCycleProtocol::run(const RunParameters &p, bool resume) const
     if (rows_on)
       record(phase);
   };
-  const double L_gas = std::cbrt(D.volume()), L0 = side(c.preparation.initial_fraction) / std::cbrt(shape.prod()),
-               Lmax = side(c.maximum_fraction) / std::cbrt(shape.prod());
+  const double L_gas = root(D.volume() / depth), L0 = side(c.preparation.initial_fraction) / root(shape_p),
+               Lmax = side(c.maximum_fraction) / root(shape_p);
   const auto t_prep = std::chrono::steady_clock::now();
   leg("preparation", L_gas, L0, c.preparation.time, false);
   leg("relaxation", L0, L0, std::max(c.preparation.relaxation_time, ds.dt), false);
@@ -224,6 +230,7 @@ int IsotropicCycleProtocol::run(const RunParameters &p, bool resume) const
   o["machine"]        = machine_description();
   o["settings"]       = fingerprint_settings(p.fingerprint);
   o["n_spheres"]      = P.n_spheres();
+  o["dimension"]      = D.dimension();
   o["time_step"]      = ds.dt;
   o["contact_time"]   = tc;
   o["steps"]          = st.steps();
@@ -246,15 +253,17 @@ int IsotropicCycleProtocol::run(const RunParameters &p, bool resume) const
   getrusage(RUSAGE_SELF, &usage);
   o["peak_memory_mb"] = usage.ru_maxrss / 1024.;
   out.write("summary.json", o.dump(2) + "\n");
-  char line[400];
+  char line[400], vc_text[40] = "not found";
+  if (v_c > 0.)
+    std::snprintf(vc_text, sizeof vc_text, "= %.4f", v_c);
   std::snprintf(line, sizeof line,
-                "done: %lu steps in %.1f s (cycle %.3g us per particle-step); v_c (energy) = %.4f; Eq. 1: phi_c = %.4f, "
+                "done: %lu steps in %.1f s (cycle %.3g us per particle-step); v_c (energy) %s; Eq. 1: phi_c = %.4f, "
                 "lambda = %.4g, gamma_p = %.3g; Eq. 2: Z0 = %.3f, Z1 = %.3f, alpha = %.3f; Eq. 3: phi_r,c = %.3f, "
                 "phi_v = %.3g\n",
-                st.steps(), wall, 1e6 * cycle_seconds / std::max(1.0, double(cycle_steps) * P.n_bodies()), v_c, g.phi_c,
+                st.steps(), wall, 1e6 * cycle_seconds / std::max(1.0, double(cycle_steps) * P.n_bodies()), vc_text, g.phi_c,
                 g.lambda, g.gamma_p, g.Z0, g.Z1, g.alpha, g.phi_r_c, g.phi_v);
   out.log() << line << "results: " << out.directory() << "/cycle.csv, summary.json"
-            << (p.snapshots ? ", snapshots.pvd (ParaView: Glyph, sphere, scale by radius)" : "") << "\n";
+            << (p.snapshots ? ", snapshots.pvd (ParaView: Glyph, sphere, scale by radius; contacts: Tube by normal_force)" : "") << "\n";
   if (v_c == 0.)
     out.log() << "warning: the elastic energy per body never fell below 'Jamming energy threshold' on the "
                  "decompression: no v_c (decompress further, or raise the threshold)\n";

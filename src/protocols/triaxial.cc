@@ -61,6 +61,8 @@ void TriaxialProtocol::parse_parameters(ParameterHandler &prm, RunParameters &p,
   prm.leave_subsection();
   if (!selected)
     return;
+  if (p.spheres.dimension != 3)
+    invalid(p.file, "subsection Spheres, parameter 'Dimension'", "must be 3 for the triaxial test (disks: the isotropic cycle only)");
   const std::string where = "subsection Triaxial, parameter ";
   if (!(c.strain_rate > 0.))
     invalid(p.file, where + "'Axial strain rate'", "must be > 0 (1/s)");

@@ -29,6 +29,43 @@ namespace softgrains
     }
 }
 
+/// The contact of a listed pair: false when the spheres do not touch; else c (all but dt), the
+/// separation d = x_j - x_i (of the pair's image) and the branches from the bodies' centres of
+/// mass to the contact point x_i + (R_i - delta/2) n. single: every body is one sphere at its
+/// centre; deforming: the box's strain rate adds its affine velocity rate ∘ d.
+[[gnu::always_inline]] inline bool pair_contact_point(const Particles &p, const Domain &dom, const PairEntry &e, bool single,
+                                                      bool deforming, ContactPoint &c, Vec3 &d, Vec3 &bri, Vec3 &brj)
+{
+  const unsigned i = e.i, j = e.j;
+  d = p.sphere_x[j] - p.sphere_x[i];
+  if (e.shift[0] | e.shift[1] | e.shift[2])
+    for (int k = 0; k < 3; ++k)
+      d[k] += e.shift[k] * dom.L[k];
+  const double Ri = p.radius[i], Rj = p.radius[j], touch = Ri + Rj, r2 = d.squaredNorm();
+  if (r2 >= touch * touch)
+    return false;
+  const double r = std::sqrt(r2);
+  c.n            = d / r;
+  c.delta        = touch - r;
+  const unsigned bi = single ? i : p.body[i], bj = single ? j : p.body[j];
+  const double   ai = Ri - 0.5 * c.delta, aj = Rj - 0.5 * c.delta;
+  bri = ai * c.n;
+  brj = -aj * c.n;
+  if (!single)
+    {
+      bri += p.sphere_x[i] - p.x[bi];
+      brj += p.sphere_x[j] - p.x[bj];
+    }
+  Vec3 vrel = p.v[bj] + p.omega[bj].cross(brj) - p.v[bi] - p.omega[bi].cross(bri);
+  if (deforming)
+    vrel += dom.rate.cwiseProduct(d);
+  c.vn    = vrel.dot(c.n);
+  c.vt    = vrel - c.vn * c.n;
+  c.m_eff = p.mass[bi] * p.mass[bj] / (p.mass[bi] + p.mass[bj]);
+  c.R_eff = Ri * Rj / touch;
+  return true;
+}
+
 /// Law provides `ContactForce force_inline(unsigned pair, const ContactPoint &, Vec3 &xi) const`,
 /// marked always_inline: in the shared library GCC otherwise calls it through the PLT (measured:
 /// 24 % of a frictional run in the call itself, 2026-12-24).
@@ -57,36 +94,14 @@ public:
     for (PairEntry &e : pairs)
       {
         const unsigned i = e.i, j = e.j;
-        Vec3 d = p.sphere_x[j] - p.sphere_x[i];
-        if (e.shift[0] | e.shift[1] | e.shift[2])
-          for (int k = 0; k < 3; ++k)
-            d[k] += e.shift[k] * dom.L[k];
-        const double Ri = p.radius[i], Rj = p.radius[j], touch = Ri + Rj, r2 = d.squaredNorm();
-        if (r2 >= touch * touch)
+        Vec3           d, bri, brj;
+        if (!pair_contact_point(p, dom, e, single, deforming, c, d, bri, brj))
           {
             e.xi.setZero();
             e.sliding = 0;
             continue;
           }
-        const double r = std::sqrt(r2);
-        c.n            = d / r;
-        c.delta        = touch - r;
         const unsigned bi = single ? i : p.body[i], bj = single ? j : p.body[j];
-        // Branches from the centres of mass to the contact point x_i + (R_i - delta/2) n.
-        const double ai = Ri - 0.5 * c.delta, aj = Rj - 0.5 * c.delta;
-        Vec3         bri = ai * c.n, brj = -aj * c.n;
-        if (!single)
-          {
-            bri += p.sphere_x[i] - p.x[bi];
-            brj += p.sphere_x[j] - p.x[bj];
-          }
-        Vec3 vrel = p.v[bj] + p.omega[bj].cross(brj) - p.v[bi] - p.omega[bi].cross(bri);
-        if (deforming)
-          vrel += dom.rate.cwiseProduct(d);
-        c.vn    = vrel.dot(c.n);
-        c.vt    = vrel - c.vn * c.n;
-        c.m_eff = p.mass[bi] * p.mass[bj] / (p.mass[bi] + p.mass[bj]);
-        c.R_eff = Ri * Rj / touch;
         rotate_into_tangent_plane(e.xi, c.n);
         const unsigned     pair = p.material[i] * nm1 + p.material[j];
         const ContactForce f    = law.force_inline(pair, c, e.xi);

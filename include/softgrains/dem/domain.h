@@ -17,6 +17,12 @@ struct Domain
   Vec3                L        = Vec3::Ones();
   std::array<bool, 3> periodic = {{true, true, true}};
   Vec3                rate     = Vec3::Zero(); ///< dL_k/dt / L_k [1/s] of the periodic axes
+  /// A 2D scene: disks in the plane z = lo_z + L_z / 2 (L_z = 1 m, the unit thickness, so that
+  /// volume() is the area), z bounded. Bodies that start in the plane stay in it exactly: every
+  /// normal, force and velocity has a zero z component and every torque is about z.
+  bool planar = false;
+
+  unsigned dimension() const { return planar ? 2 : 3; }
 
   double volume() const { return L.prod(); }
   bool   deforming() const { return rate.squaredNorm() > 0.; }

@@ -28,6 +28,10 @@ class Particles
 public:
   /// A solid sphere of density rho: m = 4/3 pi rho R^3, I = 2/5 m R^2. Returns its body index.
   unsigned add_sphere(const Vec3 &x, double radius, double density, unsigned material);
+  /// A disk of a planar (2D) scene, per unit thickness: m = pi rho R^2, I = m R^2 / 2 about its
+  /// axis (z; the stepper's isotropic moment: a disk in the plane only turns about z), volume
+  /// pi R^2 (an area times the unit thickness). Returns its body index.
+  unsigned add_disk(const Vec3 &x, double radius, double density, unsigned material);
   /// A rigid clump: the spheres (offsets from the centre of mass, in the body frame whose axes
   /// are the principal axes), its mass, principal moments and volume (clump.h computes them from
   /// the union of the spheres), placed at x with orientation q.

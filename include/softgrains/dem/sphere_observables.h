@@ -37,6 +37,19 @@ void for_each_sphere_contact(const Particles &p, const Domain &d, const DemStepp
       }
 }
 
+/// A touching pair's force at the stepper's current state: its law with the pair's tangential
+/// spring as it is (no increment: dt = 0), on j (on i its opposite); d = x_j - x_i of the image.
+struct PairContactForce
+{
+  unsigned i = 0, j = 0; ///< spheres
+  Vec3     d  = Vec3::Zero();
+  double   fn = 0.;
+  Vec3     ft = Vec3::Zero();
+  bool     sliding = false;
+};
+/// Every touching pair of the stepper's list (collective under MPI: it reads pairs()).
+std::vector<PairContactForce> pair_contact_forces(const Particles &p, const Domain &d, const DemStepper &st);
+
 /// The touching body pairs (a < b, each once: the sphere pairs of two clumps are one contact).
 std::vector<std::pair<unsigned, unsigned>> touching_bodies(const Particles &p, const Domain &d, const DemStepper &st);
 

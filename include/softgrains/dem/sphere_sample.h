@@ -57,10 +57,12 @@ struct BodySample
 /// sphere placed before; largest bounding sphere first; the bounding sphere inside the region's
 /// faces and cylinder as for place_spheres. A clump's bumps may interlock with a neighbour's in
 /// the gas: the test is sphere by sphere, not by bounding spheres, so a gas of rods can be as
-/// dense as 0.2. Throws NumericalError as place_spheres.
+/// dense as 0.2. Throws NumericalError as place_spheres. planar: the centres in the plane
+/// z = lo_z + L_z / 2 (disks of a 2D scene; single spheres only), placed in x and y.
 BodySample place_bodies(const std::vector<std::vector<SphereSpec>> &bodies, const Vec3 &lo, const Vec3 &L,
-                        const std::array<bool, 3> &periodic, double cylinder_radius, unsigned seed);
+                        const std::array<bool, 3> &periodic, double cylinder_radius, unsigned seed, bool planar = false);
 
 SphereSample place_spheres(const std::vector<double> &radii, const std::vector<unsigned> &material, const Vec3 &lo,
-                           const Vec3 &L, const std::array<bool, 3> &periodic, double cylinder_radius, unsigned seed);
+                           const Vec3 &L, const std::array<bool, 3> &periodic, double cylinder_radius, unsigned seed,
+                           bool planar = false);
 } // namespace softgrains

@@ -52,9 +52,10 @@ struct GrainShape
 struct SphereSceneSettings
 {
   unsigned    n            = 1000; ///< bodies
+  unsigned    dimension    = 3;    ///< 2: disks in a plane (Domain::planar)
   SphereSizes sizes;
   GrainShape  shape;
-  double      gas_fraction = 0.3;           ///< volume fraction of the random gas
+  double      gas_fraction = 0.3;           ///< volume (2D: area) fraction of the random gas
   Vec3        aspect       = Vec3::Ones();  ///< box sides relative to each other
   unsigned    seed         = 1;
   double      time_step    = 0.;            ///< s; 0: automatic
@@ -62,7 +63,7 @@ struct SphereSceneSettings
   double      skin         = 0.1;           ///< Verlet skin / mean diameter
   double      translational_damping = 0., rotational_damping = 0.;
   Vec3        gravity      = Vec3::Zero();
-  unsigned    rattler_contacts = 4;
+  unsigned    rattler_contacts = 4; ///< the parameter's 0 (its default): dimension + 1
   bool        write_lammps_data = false; ///< the starting gas as a LAMMPS data file (initial.data)
   std::shared_ptr<const ContactLaws> laws;  ///< set when a sphere protocol is selected
   MaterialTable                      materials;
