@@ -255,8 +255,10 @@ add_test(NAME benchmark_contact_solver
 set_tests_properties(benchmark_contact_solver PROPERTIES LABELS "benchmark_lammps" TIMEOUT 10800)
 # 3D spheres against LAMMPS: the same isotropic cycle of 2000 spheres from the same gas, linear
 # (gran/hooke/history) and Hertz-Mindlin (granular hertz/material + mindlin + tsuji), medians of 3
-# runs each; about 10 minutes. Writes build/benchmarks/spheres_vs_lammps/spheres_vs_lammps.md.
+# runs each, on 1 and 2 processes (mpirun) each; about 20 minutes. Writes
+# build/benchmarks/spheres_vs_lammps/spheres_vs_lammps.md (the 8000-sphere rows of docs/performance.md:
+# --n 8000 --half-period 0.02 --laws hooke).
 add_test(NAME benchmark_spheres_vs_lammps
          COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/benchmarks/spheres_vs_lammps.py
-                 --softgrains $<TARGET_FILE:softgrains> --out ${CMAKE_BINARY_DIR}/benchmarks/spheres_vs_lammps)
+                 --softgrains $<TARGET_FILE:softgrains> --np 1,2 --out ${CMAKE_BINARY_DIR}/benchmarks/spheres_vs_lammps)
 set_tests_properties(benchmark_spheres_vs_lammps PROPERTIES LABELS "benchmark_lammps" TIMEOUT 7200)
