@@ -4,7 +4,8 @@ is the reference. Every process holds every body; the pairs and wall contacts ar
 bodies' chunks and the forces gathered each step, summed in the serial order (docs/design.md,
 "MPI for spheres"), so an MPI run writes the serial run's rows field for field:
   - the isotropic cycle (friction: tangential histories, sliding flags and elastic energies of
-    pairs computed by two processes) at np = 2 and 3: cycle.csv, the last snapshot byte for byte,
+    pairs computed by two processes) at np = 2 and 3: cycle.csv, the last snapshot (spheres and
+    contact forces) byte for byte,
     the steps and list builds; the pairs were split (summary.json pair_share below 0.75 at np = 2);
   - the triaxial test (brought to an initial pressure, then stress control from the virial of
     every step) at np = 2;
@@ -120,13 +121,16 @@ for name in cases:
         elif np == 2:
             print("%s np 2: each process computes at most %.1f %% of the pairs" % (name, 100. * share))
         if name == "cycle":
-            snaps = sorted(os.listdir(os.path.join(ref, "snapshots")))
-            last = snaps[-1] if snaps else None
-            if not last or open(os.path.join(ref, "snapshots", last), "rb").read() != \
-                    open(os.path.join(out, "snapshots", last), "rb").read():
-                fail.append("cycle np %d: the snapshot %s differs from the serial run's" % (np, last))
-            else:
-                print("cycle np %d: snapshot %s byte for byte the serial run's" % (np, last))
+            # The last snapshot's spheres and contacts (the pairs' forces from their histories,
+            # gathered from the processes that computed them).
+            spheres = sorted(f for f in os.listdir(os.path.join(ref, "snapshots")) if f.startswith("spheres_"))
+            snaps = [spheres[-1], spheres[-1].replace("spheres_", "contacts_")] if spheres else []
+            for last in snaps or [None]:
+                if not last or open(os.path.join(ref, "snapshots", last), "rb").read() != \
+                        open(os.path.join(out, "snapshots", last), "rb").read():
+                    fail.append("cycle np %d: the snapshot %s differs from the serial run's" % (np, last))
+                else:
+                    print("cycle np %d: snapshot %s byte for byte the serial run's" % (np, last))
 
 # SIGTERM to every process of an np = 2 cycle (as a batch system's time limit: SLURM signals the
 # tasks): exit 130, and the rows written are the serial run's first rows.
