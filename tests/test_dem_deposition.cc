@@ -15,7 +15,7 @@
 //     seed 003's higher under gravity), Z in [4.0, 5.2] (Silbert: 4.5 at mu = 1), and at least 0.03
 //     below the mu = 0.01 one (seed 003: phi falls with mu, Fig. 2).
 // Grain shapes (seed 000): see the last test.
-// Measured (2026-12-24): 0.6380, Z 6.071 (mu = 0.01); 0.5872, Z 4.720 (mu = 1).
+// Measured (2026-12-25, settled on two rows in a row): 0.6380, Z 6.085 (mu = 0.01); 0.5872, Z 4.722 (mu = 1).
 #include <softgrains/dem/packing_region.h>
 #include <softgrains/dem/sphere_scene.h>
 #include <softgrains/drivers/case_runner.h>

@@ -30,8 +30,8 @@ void DepositionSettings::declare_parameters(ParameterHandler &prm, const char *s
 {
   prm.declare_entry("Settling time", "100", Patterns::Double(0.), settling_doc);
   prm.declare_entry("Settled kinetic energy", "1e-6", Patterns::Double(0.),
-                    "The packing is settled when the translational kinetic energy per body falls below this times m g d (m the mean "
-                    "body mass, d = 2 <r>) [-], > 0.");
+                    "The packing is settled when the translational kinetic energy per body is below this times m g d (m the mean "
+                    "body mass, d = 2 <r>) on two rows in a row [-], > 0.");
   prm.declare_entry("Wall exclusion", "2", Patterns::Double(0.),
                     "The bulk where the packing fraction and Z are measured stays this far from the floor and the "
                     "container's wall [d].");
@@ -196,18 +196,23 @@ int deposit(const RunParameters &p, SphereScene scene, const DepositionSettings 
   SphereSnapshots snapshots(out.directory(), p.snapshots);
   snapshots.write(P, D, st);
   const long every = std::max(1l, std::lround(m.output_interval * tau / ds.dt));
-  // A phase of at most T tau; `until_settled`: it ends at the first row below the settled energy.
-  // Returns whether it ended settled.
+  // A phase of at most T tau; `until_settled`: it ends at the second row in a row below the
+  // settled energy (one row could be a momentary dip, e.g. between two avalanches of the surface).
+  // Returns whether it ended settled: its last two rows below.
   auto phase = [&](const char *name, double T, bool until_settled) {
-    const long n = std::lround(T * tau / ds.dt);
+    const long n     = std::lround(T * tau / ds.dt);
+    int        below = 0;
     for (long k = 1; k <= n; ++k)
       {
         run.step(name, false);
         if (k % every == 0 || k == n)
-          if (record(name) < m.settled_energy && until_settled)
-            return true;
+          {
+            below = record(name) < m.settled_energy ? below + 1 : 0;
+            if (until_settled && below >= 2)
+              return true;
+          }
       }
-    return rows.empty() ? false : rows.back().energy < m.settled_energy;
+    return below >= 2;
   };
   bool settled = false;
   if (box)

@@ -13,8 +13,8 @@
 // (Spheres/Grain shape) deposit the same way.
 //
 // Times are in tau = sqrt(d / |g|), lengths in d = 2 <r> (seed 003's units with d_A = d). Gravity
-// must point along -z. The packing is settled when the translational kinetic energy per body falls
-// below 'Settled kinetic energy' times m g d (m: the mean body mass; spins are left out: a sphere
+// must point along -z. The packing is settled when the translational kinetic energy per body is
+// below 'Settled kinetic energy' times m g d on two rows in a row (m: the mean body mass; spins are left out: a sphere
 // spinning in its cage among nearly frictionless contacts keeps its spin, 2e-6 m g d per body at
 // mu = 0.01, without moving the packing); a run that does not settle in the
 // time allowed writes its rows and stops with NumericalError (not a success). The packing fraction
