@@ -3,11 +3,12 @@
 # polydisperse spheres with the linear spring-dashpot law, one per friction, with the Eq. 1-3 fits,
 # and triaxial tests per friction with the hypoplastic calibration, and per polydispersity w at
 # mu = 0.4 from frictionless preparations at v_0 = 0.70 (their Table 4) and brought to p0 = 154.1 kPa
-# (their Table 5); then docs/goncu_spheres.md.
+# (their Table 5), and the cycle with disks in 2D per friction; then docs/goncu_spheres.md.
 #   scripts/run_goncu_spheres.sh [jobs, default 1] [cycle frictions, default "0 0.01 0.1 0.5 1 10"]
 #                                [triaxial frictions, default "0 0.01 0.05 0.1 0.2 0.3 0.5 1 10"]
 #                                [triaxial polydispersities, default "1 1.5 2 2.5 3 3.5 4 4.5 5"]
 #                                [the same at p0 = 154.1 kPa, default "1 1.5 2 2.5 3 3.5 4 4.5 5"]
+#                                [disk cycle frictions (2D), default "0 0.1 0.5 1"]
 # Runs: cases/goncu_spheres/isotropic_cycle.prm (or triaxial.prm) with Materials/Grain friction =
 # mu -> results/goncu_spheres/cycle_mu<mu>/ (triaxial_mu<mu>/); a complete run's summary.json and
 # CSV go to data/goncu_spheres/<name>/ (in git; complete runs are skipped: delete to rerun).
@@ -19,8 +20,9 @@ frictions="${2-0 0.01 0.1 0.5 1 10}"
 triaxial="${3-0 0.01 0.05 0.1 0.2 0.3 0.5 1 10}"
 poly="${4-1 1.5 2 2.5 3 3.5 4 4.5 5}"
 poly_p0="${5-1 1.5 2 2.5 3 3.5 4 4.5 5}"
+disks="${6-0 0.1 0.5 1}"
 [[ "$jobs" =~ ^[1-9][0-9]*$ ]] || { echo "$0: jobs must be a positive integer, got '$jobs'" >&2; exit 2; }
-for x in $frictions $triaxial $poly $poly_p0; do
+for x in $frictions $triaxial $poly $poly_p0 $disks; do
   [[ "$x" =~ ^[0-9]*\.?[0-9]+$ ]] || { echo "$0: frictions and polydispersities are numbers >= 0, got '$x'" >&2; exit 2; }
 done
 source "$here/scripts/study_lib.sh"
@@ -33,6 +35,11 @@ run_one() {
       --set "Materials/Grain friction=0.4" --set "Triaxial/Preparation friction=0"
     return
   fi
+  if [ "$kind" = disks ]; then # the cycle in 2D (cases/goncu_spheres/isotropic_cycle_disks.prm)
+    study_run goncu_spheres "disks_mu$mu" cases/goncu_spheres/isotropic_cycle_disks.prm cycle.csv \
+      --set "Materials/Grain friction=$mu"
+    return
+  fi
   if [ "$kind" = poly_p0 ]; then # Table 5: the same samples brought to p0 = 154.1 kPa
     study_run goncu_spheres "triaxial_p0_w$mu" "$prm" "$csv" --set "Spheres/Polydispersity=$mu" \
       --set "Materials/Grain friction=0.4" --set "Triaxial/Preparation friction=0" --set "Triaxial/Initial pressure=154.1e3"
@@ -43,6 +50,7 @@ run_one() {
 export -f run_one
 status=0
 { for mu in $frictions; do echo "cycle $mu"; done; for mu in $triaxial; do echo "triaxial $mu"; done
-  for w in $poly; do echo "poly $w"; done; for w in $poly_p0; do echo "poly_p0 $w"; done; } | xargs -P "$jobs" -I{} bash -c 'run_one "{}"' || status=$?
+  for w in $poly; do echo "poly $w"; done; for w in $poly_p0; do echo "poly_p0 $w"; done
+  for mu in $disks; do echo "disks $mu"; done; } | xargs -P "$jobs" -I{} bash -c 'run_one "{}"' || status=$?
 /usr/bin/python3 scripts/goncu_spheres_report.py data/goncu_spheres
 exit "$status"
