@@ -36,8 +36,12 @@ run_one() {
     return
   fi
   if [ "$kind" = disks ]; then # the cycle in 2D (cases/goncu_spheres/isotropic_cycle_disks.prm)
+    # Rattlers: fewer than 3 contacts without friction, 2 with (isostatic Z = 4 and 3 in 2D; as
+    # the NSCD study of docs/goncu2010.md)
+    local rattler=3
+    [ "$mu" = 0 ] || rattler=2
     study_run goncu_spheres "disks_mu$mu" cases/goncu_spheres/isotropic_cycle_disks.prm cycle.csv \
-      --set "Materials/Grain friction=$mu"
+      --set "Materials/Grain friction=$mu" --set "Spheres/Rattler contacts=$rattler"
     return
   fi
   if [ "$kind" = poly_p0 ]; then # Table 5: the same samples brought to p0 = 154.1 kPa
