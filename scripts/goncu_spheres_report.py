@@ -61,6 +61,14 @@ TABLE5 = {1.0: (0.700, 22.49, -21.28, 33.04, -4.04, -52.57, 31.94, -636.66),
           4.5: (0.729, 22.55, -22.48, 31.57, -3.87, -53.22, 32.20, -629.29),
           5.0: (0.730, 22.34, -23.44, 31.33, -3.91, -52.94, 32.94, -641.60)}
 
+DISKS_READING = (
+    "Reading the table: frictionless disks unjam at v_c = 0.844 with Z0 = 3.83, the 2D random close packing\n"
+    "(0.84) near the isostatic 4; friction lowers v_c to 0.782 at mu = 1 with Z0 near the frictional isostatic 3\n"
+    "(2.8), as the 3D cycles fall towards 0.60 and 4. The NSCD cycles of deformable disks (docs/goncu2010.md: a\n"
+    "walled, pressure-driven box, phi_c extrapolated) give 0.825, 0.813, 0.784, 0.785 at these frictions: the\n"
+    "same from mu = 0.5 on, lower without friction, where their walls and the extrapolation weigh most; their Z0\n"
+    "is 0.2-0.6 below ours with the same trend.\n")
+
 TABLE5_READING = (
     "Reading the table: the volume fraction each w needs for p0 = 154.1 kPa is theirs within 0.002 at every w\n"
     "(0.698-0.729 against 0.700-0.730): the frictionless preparations have their pressure-density relation. The\n"
@@ -157,6 +165,28 @@ def report(data, docs):
         w("variant below keeps k_t/k_n = 0.01 through the cycle and lands on their v_c and rattler fraction at mu = 0.5,")
         w("so Table 2's frictional rows are most likely soft-spring cycles. The Z0 of the high-friction fits is an")
         w("extrapolation over the last 0.02 of v, where every body is a rattler by the 4-contact rule.\n")
+    disks = complete_runs(data, r"disks_mu([0-9.]+)")
+    if disks:
+        w("## The same cycle with disks (2D)\n")
+        w("`Spheres/Dimension = 2` (`cases/goncu_spheres/isotropic_cycle_disks.prm`): 1000 disks of the same radii in")
+        w("a periodic square, the same law with stiffness and damping scaled by the disk's mass (the same contact time")
+        w("and restitution), the same preparation and cycle (v_0 = 0.72 -> 0.90 -> 0.72) and the same energy criterion")
+        w("(its threshold scaled the same way); rattlers below 3 contacts. References in 2D: frictionless disks jam at")
+        w("0.84 (O'Hern et al. 2003), isostatic at Z* = 4 (3 at high friction); our NSCD cycles of deformable disks in")
+        w("docs/goncu2010.md extrapolate phi_c 0.825 (mu = 0) to 0.782 (mu = 10) with a pressure-driven box.\n")
+        w("| mu | v_c (energy) | phi_c (Eq. 1) | Z0 | Z1 | alpha | phi_r,c | phi_v | rattlers at v_c | wall [s] |")
+        w("|" + "---|" * 10)
+        for mu, (path, s) in sorted(disks.items()):
+            f = s["fit"]
+            c = read_columns(os.path.join(path, "cycle.csv"))
+            dec = [k for k, ph in enumerate(c["phase"]) if ph == "decompression"]
+            vc = s.get("v_c_energy")
+            near = min(dec, key=lambda k: abs(c["volume_fraction"][k] - vc)) if (dec and vc) else None
+            w(f"| {mu:g} | {fmt(vc, '.4f')} | {fmt(f['phi_c'], '.4f')} | {fmt(f['Z0'], '.2f')} | {fmt(f['Z1'], '.2f')} | "
+              f"{fmt(f['alpha'], '.3f')} | {fmt(f['phi_r_c'], '.3f')} | {fmt(f['phi_v'], '.1f')} | "
+              f"{fmt(c['rattler_fraction'][near] if near is not None else None, '.3f')} | {s['wall_time']['total']:.0f} |")
+        w("")
+        w(DISKS_READING)
     tri = runs(data, "triaxial")
     if tri:
         w("## Triaxial tests: Table 3 beside ours\n")
@@ -259,7 +289,8 @@ def report(data, docs):
                        f"{100 * s['peak']['sliding_fraction']:.1f} %, Z at the peak {s['peak']['Z']:.2f}")
             w(f"| {name[8:]} | {s['driver']} | {s.get('variant', '')} | {res} |")
         w("")
-    w(sources_line([s for _, s in list(cyc.values()) + list(tri.values()) + list(poly.values()) + list(poly_p0.values())],
+    w(sources_line([s for _, s in list(cyc.values()) + list(disks.values()) + list(tri.values()) + list(poly.values()) +
+                    list(poly_p0.values())],
                    "Wall times are single runs, two at a time on the machine's two cores."))
     path = os.path.join(docs, "goncu_spheres.md")
     write_text(path, "\n".join(L) + "\n")
