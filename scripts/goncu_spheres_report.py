@@ -82,6 +82,16 @@ TABLE5_READING = (
     "neither its strain rate nor the strain of its peak.\n")
 
 
+def angle_cells(h, t):
+    """psi0 and psi, ours / paper (t[2], t[3] of Tables 4 and 5)."""
+    return f"{fmt(h.get('compactancy_deg'), '.2f')} / {fmt(t[2], '.2f')} | {fmt(h.get('dilatancy_deg'), '.2f')} / {fmt(t[3], '.2f')}"
+
+
+def c_cells(h, t):
+    """C1-C4 of the hypoplastic calibration, ours / paper (t[4:8] of Tables 3-5)."""
+    return " | ".join(f"{fmt(h.get('C%d' % (k + 1)), '.2f')} / {fmt(t[4 + k], '.2f')}" for k in range(4))
+
+
 def runs(data, kind="cycle"):
     return complete_runs(data, kind + r"_mu([0-9.]+)")
 
@@ -201,7 +211,7 @@ def report(data, docs):
             h = s.get("hypoplastic") or {}
             w(f"| {mu:g} | {s['isotropic']['p0'] / 1e3:.1f} / {fmt(t[0], '.1f')} | {s['peak']['phi_deg']:.2f} / {fmt(t[1], '.2f')} | "
               f"{100 * s['peak']['sliding_fraction']:.1f} / {fmt(t[2], 'g')} | {s['peak']['Z']:.2f} / {fmt(t[3], '.2f')} | {s['peak']['eps_a']:.3f} | "
-              + " | ".join(f"{fmt(h.get('C%d' % (k + 1)), '.2f')} / {fmt(t[4 + k], '.2f')}" for k in range(4)) +
+              + c_cells(h, t) +
               f" | {100 * s['lateral_stress_error_max']:.1f} % | {s['wall_time']['total']:.0f} |")
         w("")
         fig, axs = plt.subplots(1, 2, figsize=(11, 4))
@@ -238,8 +248,8 @@ def report(data, docs):
             t = TABLE4.get(wv, (None,) * 8)
             h = s.get("hypoplastic") or {}
             w(f"| {wv:g} | {s['isotropic']['p0'] / 1e3:.1f} / {fmt(t[0], '.1f')} | {s['peak']['phi_deg']:.2f} / {fmt(t[1], '.2f')} | "
-              f"{fmt(h.get('compactancy_deg'), '.2f')} / {fmt(t[2], '.2f')} | {fmt(h.get('dilatancy_deg'), '.2f')} / {fmt(t[3], '.2f')} | "
-              + " | ".join(f"{fmt(h.get('C%d' % (k + 1)), '.2f')} / {fmt(t[4 + k], '.2f')}" for k in range(4)) +
+              + angle_cells(h, t) + " | "
+              + c_cells(h, t) +
               f" | {s['wall_time']['total']:.0f} |")
         w("")
         w("Reading the table: the initial pressure p0 and its fall with w are theirs (the frictionless preparation")
@@ -262,8 +272,8 @@ def report(data, docs):
             w(f"| {wv:g} | {s['isotropic']['volume_fraction']:.4f} / {fmt(t[0], '.3f')} | {s['isotropic']['p0'] / 1e3:.1f} | "
               f"{s['peak']['phi_deg']:.2f} / {fmt(t[1], '.2f')} | {s['peak']['eps_a']:.3f} | "
               f"{float(last['phi_deg']):.2f} (eps_a {float(last['eps_a']):.2f}) | "
-              f"{fmt(h.get('compactancy_deg'), '.2f')} / {fmt(t[2], '.2f')} | {fmt(h.get('dilatancy_deg'), '.2f')} / {fmt(t[3], '.2f')} | "
-              + " | ".join(f"{fmt(h.get('C%d' % (k + 1)), '.2f')} / {fmt(t[4 + k], '.2f')}" for k in range(4)) +
+              + angle_cells(h, t) + " | "
+              + c_cells(h, t) +
               f" | {s['wall_time']['total']:.0f} |")
         w("")
         w(TABLE5_READING)

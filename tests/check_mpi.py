@@ -26,7 +26,6 @@
 usage: check_mpi.py SOFTGRAINS SOURCE_DIR WORK_DIR"""
 import csv
 import glob
-import json
 import os
 import shutil
 import signal
@@ -37,7 +36,7 @@ import time
 import h5py
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from mpi_helpers import MPIRUN, rank_pid  # noqa: E402
+from mpi_helpers import MPIRUN, rank_pid, summary, rows as shared_rows  # noqa: E402
 
 exe, src, work = sys.argv[1:4]
 shutil.rmtree(work, ignore_errors=True)
@@ -59,12 +58,7 @@ def run(case, out, np=1, extra=(), timeout=600):
 
 
 def rows(folder, name="compaction.csv"):
-    with open(os.path.join(folder, name)) as f:
-        return [{k: v for k, v in r.items() if "wall_time" not in k} for r in csv.DictReader(f)]
-
-
-def summary(folder):
-    return json.load(open(os.path.join(folder, "summary.json")))
+    return shared_rows(folder, name)
 
 
 def same(ref, other, what):

@@ -14,8 +14,6 @@ bodies' chunks and the forces gathered each step, summed in the serial order (do
   - SIGTERM to an np = 2 cycle stops it with exit 130 and the rows written so far are the
     serial run's first rows (sphere runs take no checkpoints).
 usage: check_mpi_spheres.py SOFTGRAINS SOURCE_DIR WORK_DIR"""
-import csv
-import json
 import os
 import shutil
 import signal
@@ -24,7 +22,7 @@ import sys
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from mpi_helpers import MPIRUN, rank_pid  # noqa: E402
+from mpi_helpers import MPIRUN, rank_pid, rows, summary  # noqa: E402
 
 exe, src, work = sys.argv[1:4]
 shutil.rmtree(work, ignore_errors=True)
@@ -68,15 +66,6 @@ def run(name, np):
         return None
     print("%s np %d: %.1f s" % (name, np, time.time() - t))
     return out
-
-
-def rows(folder, f):
-    with open(os.path.join(folder, f)) as h:
-        return list(csv.DictReader(h))
-
-
-def summary(folder):
-    return json.load(open(os.path.join(folder, "summary.json")))
 
 
 def same(name, ref, out, np):

@@ -1,5 +1,7 @@
 """What the MPI checks share (check_mpi.py, check_mpi_spheres.py)."""
+import csv
 import glob
+import json
 import os
 
 MPIRUN = ["mpirun", "--allow-run-as-root", "--oversubscribe", "--bind-to", "none"]
@@ -17,3 +19,14 @@ def rank_pid(parent, rank):
         if b"OMPI_COMM_WORLD_RANK=%d" % rank in env:
             return int(os.path.basename(d))
     return None
+
+
+def rows(folder, name):
+    """The rows of a run's CSV, the wall-time columns left out (they differ from run to run)."""
+    with open(os.path.join(folder, name)) as f:
+        return [{k: v for k, v in r.items() if "wall_time" not in k} for r in csv.DictReader(f)]
+
+
+def summary(folder):
+    with open(os.path.join(folder, "summary.json")) as f:
+        return json.load(f)

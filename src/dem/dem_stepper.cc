@@ -91,6 +91,9 @@ void DemStepper::partition()
     rank_begin_[r] = std::min(rank_begin_[r], rank_begin_[r + 1]);
   my_begin_ = rank_begin_[parallel::rank()];
   my_end_   = rank_begin_[parallel::rank() + 1];
+  chunk_owner_.resize(nc);
+  for (unsigned r = 0; r < np; ++r)
+    std::fill(chunk_owner_.begin() + rank_begin_[r], chunk_owner_.begin() + rank_begin_[r + 1], r);
   mine_.assign(nb, 0);
   for (unsigned k = chunk_start_[my_begin_]; k < chunk_start_[my_end_]; ++k)
     mine_[chunk_bodies_[k]] = 1;
@@ -145,17 +148,13 @@ const NeighbourList &DemStepper::pairs() const
   // Each pair from the process of its first sphere's body (which computes it: the pair touches
   // that body), in the list's order: xi and the sliding flag.
   save_local_pairs();
-  const unsigned        np = parallel::size(), me = parallel::rank();
-  std::vector<unsigned> chunk_owner(chunk_start_.size() - 1);
-  for (unsigned r = 0; r < np; ++r)
-    for (unsigned c = rank_begin_[r]; c < rank_begin_[r + 1]; ++c)
-      chunk_owner[c] = r;
+  const unsigned   np = parallel::size(), me = parallel::rank();
   std::vector<int> counts(np, 0);
   send_.clear();
   for (const auto &list : list_.by_law)
     for (const PairEntry &e : list)
       {
-        const unsigned r = chunk_owner[chunk_of_[p_.body[e.i]]];
+        const unsigned r = chunk_owner_[chunk_of_[p_.body[e.i]]];
         counts[r] += 4;
         if (r == me)
           send_.insert(send_.end(), {e.xi.x(), e.xi.y(), e.xi.z(), double(e.sliding)});
@@ -167,8 +166,9 @@ const NeighbourList &DemStepper::pairs() const
   for (auto &list : list_.by_law)
     for (PairEntry &e : list)
       {
-        const double *v = &receive_[at[chunk_owner[chunk_of_[p_.body[e.i]]]]];
-        at[chunk_owner[chunk_of_[p_.body[e.i]]]] += 4;
+        std::size_t  &next = at[chunk_owner_[chunk_of_[p_.body[e.i]]]];
+        const double *v    = &receive_[next];
+        next += 4;
         e.xi      = Vec3(v[0], v[1], v[2]);
         e.sliding = static_cast<std::uint8_t>(v[3]);
       }
@@ -370,9 +370,39 @@ void DemStepper::share_forces(bool want_virial)
     }
 }
 
+bool DemStepper::wall_contact_point(unsigned w, unsigned s, ContactPoint &c, Vec3 &wall_v) const
+{
+  const unsigned np = static_cast<unsigned>(w_.planes.size());
+  const Vec3    &x  = p_.sphere_x[s];
+  const double   R  = p_.radius[s];
+  if (w < np)
+    {
+      const PlaneWall &pl   = w_.planes[w];
+      const double     dist = (x - pl.point).dot(pl.normal);
+      if (dist >= R)
+        return false;
+      c.delta = R - dist;
+      c.n     = -pl.normal;
+      c.R_eff = R;
+      wall_v  = pl.velocity;
+      return true;
+    }
+  const CylinderWall &cy = w_.cylinders[w - np];
+  Vec3                rp = x - cy.point;
+  rp -= rp.dot(cy.axis) * cy.axis;
+  const double rho = rp.norm();
+  if (rho + R <= cy.radius || rho == 0.)
+    return false;
+  c.delta = rho + R - cy.radius;
+  c.n     = rp / rho;
+  c.R_eff = R * cy.radius / (cy.radius - R); // concave: 1/R* = 1/R - 1/R_c
+  wall_v.setZero();
+  return true;
+}
+
 void DemStepper::wall_forces()
 {
-  const unsigned nw = w_.size(), np = static_cast<unsigned>(w_.planes.size());
+  const unsigned nw = w_.size();
   ContactPoint   c;
   c.dt          = s_.dt;
   wall_w2max_   = 0.;
@@ -389,44 +419,18 @@ void DemStepper::wall_forces()
           for (unsigned s = p_.first_sphere[b]; s < p_.first_sphere[b] + p_.sphere_count[b]; ++s)
             for (unsigned w = 0; w < nw; ++w)
               {
-                Vec3        &xi = wall_xi_[w][s];
-                const Vec3  &x  = p_.sphere_x[s];
-                const double R  = p_.radius[s];
-                Vec3         wall_v = Vec3::Zero();
-                if (w < np)
+                Vec3 &xi = wall_xi_[w][s], wall_v;
+                if (!wall_contact_point(w, s, c, wall_v))
                   {
-                    const PlaneWall &pl   = w_.planes[w];
-                    const double     dist = (x - pl.point).dot(pl.normal);
-                    if (dist >= R)
-                      {
-                        xi.setZero();
-                        continue;
-                      }
-                    c.delta = R - dist;
-                    c.n     = -pl.normal;
-                    c.R_eff = R;
-                    wall_v  = pl.velocity;
+                    xi.setZero();
+                    continue;
                   }
-                else
-                  {
-                    const CylinderWall &cy = w_.cylinders[w - np];
-                    Vec3                rp = x - cy.point;
-                    rp -= rp.dot(cy.axis) * cy.axis;
-                    const double rho = rp.norm();
-                    if (rho + R <= cy.radius || rho == 0.)
-                      {
-                        xi.setZero();
-                        continue;
-                      }
-                    c.delta = rho + R - cy.radius;
-                    c.n     = rp / rho;
-                    c.R_eff = R * cy.radius / (cy.radius - R); // concave: 1/R* = 1/R - 1/R_c
-                  }
-                const Vec3 br   = (x - p_.x[b]) + (R - 0.5 * c.delta) * c.n;
-                const Vec3 vrel = wall_v - p_.v[b] - p_.omega[b].cross(br);
-                c.vn            = vrel.dot(c.n);
-                c.vt            = vrel - c.vn * c.n;
-                c.m_eff         = p_.mass[b];
+                const double R    = p_.radius[s];
+                const Vec3   br   = (p_.sphere_x[s] - p_.x[b]) + (R - 0.5 * c.delta) * c.n;
+                const Vec3   vrel = wall_v - p_.v[b] - p_.omega[b].cross(br);
+                c.vn              = vrel.dot(c.n);
+                c.vt              = vrel - c.vn * c.n;
+                c.m_eff           = p_.mass[b];
                 rotate_into_tangent_plane(xi, c.n);
                 const unsigned     m   = p_.material[s];
                 const ContactLaw  &law = laws_->of(m, laws_->n_materials);

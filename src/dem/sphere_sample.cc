@@ -16,6 +16,14 @@ double sphere_volume(const std::vector<double> &radii)
   return v;
 }
 
+double disk_area(const std::vector<double> &radii)
+{
+  double a = 0.;
+  for (double r : radii)
+    a += M_PI * r * r;
+  return a;
+}
+
 std::vector<unsigned> assign_materials(unsigned n, const std::vector<double> &fractions, unsigned seed)
 {
   std::vector<unsigned> m(n, 0);

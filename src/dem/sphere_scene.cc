@@ -213,12 +213,7 @@ RandomGas::RandomGas(const RunParameters &p) : p_(p)
 double RandomGas::solid_volume() const
 {
   if (p_.spheres.dimension == 2) // disks of unit thickness
-    {
-      double a = 0.;
-      for (double r : radius_)
-        a += M_PI * r * r;
-      return a;
-    }
+    return disk_area(radius_);
   const double v = sphere_volume(radius_);
   return clumps_ ? v * unit_.volume / (4. / 3. * M_PI) : v;
 }

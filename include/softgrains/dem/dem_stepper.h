@@ -69,6 +69,9 @@ private:
   void drift();
   void compute_forces(bool want_virial);
   void wall_forces();
+  /// The contact of sphere s with wall w: false when they do not touch; else c's overlap, normal
+  /// and radius, and the wall's velocity.
+  bool wall_contact_point(unsigned w, unsigned s, ContactPoint &c, Vec3 &wall_v) const;
   void check_contacts() const;
   void rebuild();
   void partition();
@@ -84,7 +87,7 @@ private:
   mutable NeighbourList list_;
   // The force split (see above). Bodies of chunk c: chunk_bodies_[chunk_start_[c] .. chunk_start_[c + 1]);
   // this process's chunks [my_begin_, my_end_); the chunks of process r [rank_begin_[r], rank_begin_[r + 1]).
-  std::vector<unsigned>       chunk_of_, chunk_bodies_, chunk_start_, rank_begin_;
+  std::vector<unsigned>       chunk_of_, chunk_bodies_, chunk_start_, rank_begin_, chunk_owner_;
   unsigned                    my_begin_ = 0, my_end_ = 0;
   std::vector<char>           mine_;        ///< per body: of this process's chunks
   // With several processes: the pairs touching this process's bodies (copies, the list's order)

@@ -32,6 +32,8 @@ struct SphereSample
 
 /// Sum of 4/3 pi r^3.
 double sphere_volume(const std::vector<double> &radii);
+/// Sum of pi r^2 (disks of unit thickness: their volume).
+double disk_area(const std::vector<double> &radii);
 
 /// Radii for n spheres with the given materials (uniform: the material does not matter).
 std::vector<double> sphere_radii(const SphereSizes &sizes, const std::vector<unsigned> &material, unsigned seed);
