@@ -1,6 +1,7 @@
 // softgrains: runs the study a .prm file describes (loaded and started by app/launcher.cc).
 //   softgrains case.prm [--set Subsection/Name=value ...] [--resume]   run it (with overrides;
-//                              --resume continues an interrupted compaction from its checkpoint)
+//                              --resume continues an interrupted compaction or sphere run from its
+//                              checkpoint)
 //   softgrains --print-parameters  every parameter with default, allowed values, documentation
 //   softgrains --version           the git commit the binary was built from
 //   softgrains --help              this usage

@@ -201,6 +201,13 @@ add_test(NAME mpi_spheres
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_mpi_spheres.py $<TARGET_FILE:softgrains> ${CMAKE_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/mpi_spheres)
 set_tests_properties(mpi_spheres PROPERTIES LABELS "unit" TIMEOUT 600 PROCESSORS 2)
+# Checkpoints of the sphere protocols (issue #25): stopped by SIGTERM in each kind of stage (and at
+# np = 2, and by kill -9 after periodic checkpoints), --resume writes the uninterrupted run's
+# results field for field; another case's checkpoint is refused (about 3 minutes).
+add_test(NAME sphere_resume
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_sphere_resume.py $<TARGET_FILE:softgrains> ${CMAKE_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/sphere_resume)
+set_tests_properties(sphere_resume PROPERTIES LABELS "unit" TIMEOUT 900 PROCESSORS 2)
 
 # The hard end of the Cantor study (issue #21): 50 frictional grains jumped to P/E 0.5, every
 # level stable and balanced to 0.5 %, no inverted element, at most two step cuts (15 s).

@@ -12,7 +12,7 @@ bodies' chunks and the forces gathered each step, summed in the serial order (do
   - a box compression (floor and ceiling, gravity, the box's affine strain) at np = 2;
   - a pouring of rods (clumps) into a cylinder at np = 2: deposition.csv and profile.csv;
   - SIGTERM to an np = 2 cycle stops it with exit 130 and the rows written so far are the
-    serial run's first rows (sphere runs take no checkpoints).
+    serial run's first rows (the resume: check_sphere_resume.py).
 usage: check_mpi_spheres.py SOFTGRAINS SOURCE_DIR WORK_DIR"""
 import os
 import shutil

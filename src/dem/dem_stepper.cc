@@ -1,6 +1,7 @@
 #include <softgrains/core/parallel.h>
 #include <softgrains/dem/contact_loop.h>
 #include <softgrains/dem/dem_stepper.h>
+#include <softgrains/io/binary_stream.h>
 
 #include <algorithm>
 #include <cmath>
@@ -50,36 +51,38 @@ DemStepper::DemStepper(Particles &particles, Domain &domain, Walls &walls, const
   compute_forces(false);
 }
 
-void DemStepper::partition()
+void DemStepper::partition(std::vector<unsigned> order)
 {
   // Chunks of neighbours: the bodies in the Morton order of their positions in the box (a
   // bounded axis: the bodies' extent along it), cut into runs of chunk_size. The chunks depend on
   // the scene only, not on the process count.
   const unsigned nb = p_.n_bodies();
-  Vec3           lo = d_.lo, len = d_.L;
-  if (nb > 0)
-    for (int k = 0; k < 3; ++k)
-      if (!d_.periodic[k])
-        {
-          double a = p_.x[0][k], b = a;
-          for (const Vec3 &x : p_.x)
-            a = std::min(a, x[k]), b = std::max(b, x[k]);
-          lo[k]  = a;
-          len[k] = b > a ? b - a : 1.;
-        }
-  std::vector<std::pair<std::uint32_t, unsigned>> key(nb);
-  for (unsigned b = 0; b < nb; ++b)
-    key[b] = {morton((d_.wrap(p_.x[b]) - lo).cwiseQuotient(len)), b};
-  std::sort(key.begin(), key.end());
+  if (order.empty())
+    {
+      Vec3 lo = d_.lo, len = d_.L;
+      if (nb > 0)
+        for (int k = 0; k < 3; ++k)
+          if (!d_.periodic[k])
+            {
+              double a = p_.x[0][k], b = a;
+              for (const Vec3 &x : p_.x)
+                a = std::min(a, x[k]), b = std::max(b, x[k]);
+              lo[k]  = a;
+              len[k] = b > a ? b - a : 1.;
+            }
+      std::vector<std::pair<std::uint32_t, unsigned>> key(nb);
+      for (unsigned b = 0; b < nb; ++b)
+        key[b] = {morton((d_.wrap(p_.x[b]) - lo).cwiseQuotient(len)), b};
+      std::sort(key.begin(), key.end());
+      for (const auto &k : key)
+        order.push_back(k.second);
+    }
   const unsigned nc = (nb + chunk_size - 1) / chunk_size;
-  chunk_bodies_.resize(nb);
+  chunk_bodies_     = std::move(order);
   chunk_of_.resize(nb);
   chunk_start_.resize(nc + 1);
   for (unsigned k = 0; k < nb; ++k)
-    {
-      chunk_bodies_[k]          = key[k].second;
-      chunk_of_[key[k].second] = k / chunk_size;
-    }
+    chunk_of_[chunk_bodies_[k]] = k / chunk_size;
   for (unsigned c = 0; c <= nc; ++c)
     chunk_start_[c] = std::min(nb, c * chunk_size);
   // Process r owns the chunks [rank_begin_[r], rank_begin_[r + 1]) (parallel::owner's blocks).
@@ -100,6 +103,67 @@ void DemStepper::partition()
   chunk_virial_.assign(nc, Mat3::Zero());
   chunk_wall_.assign(std::size_t(nc) * w_.size(), Vec3::Zero());
   counts_.assign(np, 0);
+}
+
+void DemStepper::save_state(BinaryOut &out) const
+{
+  const NeighbourList &list = pairs(); // with every process's histories
+  out.put(p_.n_bodies()), out.put(p_.n_spheres()), out.put(w_.size());
+  out.put(p_.x), out.put(p_.v), out.put(p_.omega), out.put(p_.sphere_x);
+  out.put(std::uint64_t(p_.q.size()));
+  for (const Quat &q : p_.q)
+    out.put(Eigen::Vector4d(q.coeffs()));
+  out.put(d_.lo), out.put(d_.L), out.put(d_.rate);
+  for (const PlaneWall &w : w_.planes)
+    out.put(w.point), out.put(w.velocity);
+  out.put(w_.force);
+  list.save_state(out);
+  out.put(chunk_bodies_);
+  out.put(force_), out.put(torque_), out.put(L_world_);
+  for (const auto &xi : wall_xi_)
+    out.put(xi);
+  out.put(virial_), out.put(wall_w2max_), out.put(wall_overlap_), out.put(time_), out.put(std::uint64_t(steps_));
+}
+
+void DemStepper::load_state(BinaryIn &in)
+{
+  const unsigned nb = in.get<unsigned>(), ns = in.get<unsigned>(), nw = in.get<unsigned>();
+  if (nb != p_.n_bodies() || ns != p_.n_spheres() || nw != w_.size())
+    throw InputError(in.source() + ": written for " + std::to_string(nb) + " bodies, " + std::to_string(ns) + " spheres and " +
+                     std::to_string(nw) + " walls, the case has " + std::to_string(p_.n_bodies()) + ", " +
+                     std::to_string(p_.n_spheres()) + " and " + std::to_string(w_.size()));
+  auto sized = [&](auto &v, std::size_t n, const char *what) {
+    in.get(v);
+    if (v.size() != n)
+      throw InputError(in.source() + ": corrupt (" + what + ")");
+  };
+  sized(p_.x, nb, "positions"), sized(p_.v, nb, "velocities"), sized(p_.omega, nb, "angular velocities");
+  sized(p_.sphere_x, ns, "sphere positions");
+  if (in.count(32) != nb)
+    throw InputError(in.source() + ": corrupt (orientations)");
+  for (Quat &q : p_.q)
+    {
+      Eigen::Vector4d c;
+      in.get(c);
+      q.coeffs() = c;
+    }
+  in.get(d_.lo), in.get(d_.L), in.get(d_.rate);
+  for (PlaneWall &w : w_.planes)
+    in.get(w.point), in.get(w.velocity);
+  sized(w_.force, nw, "wall forces");
+  list_.load_state(in);
+  std::vector<unsigned> order;
+  sized(order, nb, "chunks");
+  partition(std::move(order));
+  sized(force_, nb, "forces"), sized(torque_, nb, "torques");
+  sized(L_world_, p_.all_single_spheres() ? 0 : nb, "angular momenta");
+  for (auto &xi : wall_xi_)
+    sized(xi, ns, "wall springs");
+  in.get(virial_), in.get(wall_w2max_), in.get(wall_overlap_), in.get(time_);
+  steps_ = static_cast<unsigned long>(in.get<std::uint64_t>());
+  if (parallel::size() > 1)
+    select_local_pairs(); // this process's copies, with the histories just read
+  pairs_shared_ = true;
 }
 
 void DemStepper::select_local_pairs()

@@ -1,5 +1,6 @@
 #include <softgrains/dem/neighbour_list.h>
 #include <softgrains/core/types.h>
+#include <softgrains/io/binary_stream.h>
 
 #include <algorithm>
 #include <cmath>
@@ -13,6 +14,39 @@ std::size_t NeighbourList::n_pairs() const
   for (const auto &l : by_law)
     n += l.size();
   return n;
+}
+
+void NeighbourList::save_state(BinaryOut &out) const
+{
+  out.put(skin_), out.put(range_), out.put(x_at_build_), out.put(L_at_build_), out.put(std::uint64_t(builds_));
+  out.put(std::uint64_t(by_law.size()));
+  for (const auto &list : by_law)
+    {
+      out.put(std::uint64_t(list.size()));
+      for (const PairEntry &e : list)
+        {
+          out.put(e.i), out.put(e.j), out.put(e.sliding), out.put(e.xi);
+          for (int k = 0; k < 3; ++k)
+            out.put(e.shift[k]);
+        }
+    }
+}
+
+void NeighbourList::load_state(BinaryIn &in)
+{
+  in.get(skin_), in.get(range_), in.get(x_at_build_), in.get(L_at_build_);
+  builds_ = static_cast<unsigned long>(in.get<std::uint64_t>());
+  by_law.resize(in.count(8));
+  for (auto &list : by_law)
+    {
+      list.resize(in.count(36));
+      for (PairEntry &e : list)
+        {
+          in.get(e.i), in.get(e.j), in.get(e.sliding), in.get(e.xi);
+          for (int k = 0; k < 3; ++k)
+            in.get(e.shift[k]);
+        }
+    }
 }
 
 void NeighbourList::build(const Particles &p, const Domain &dom, double skin, const std::vector<std::uint8_t> &law_of_pair,

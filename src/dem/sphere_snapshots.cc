@@ -1,6 +1,7 @@
 #include <softgrains/dem/sphere_observables.h>
 #include <softgrains/dem/sphere_snapshots.h>
 #include <softgrains/io/atomic_file.h>
+#include <softgrains/io/binary_stream.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -17,6 +18,9 @@ SphereSnapshots::SphereSnapshots(const std::string &run_directory, bool enabled)
   if (ec)
     throw OutputError("cannot create '" + dir_ + "/snapshots': " + ec.message());
 }
+
+void SphereSnapshots::save_state(BinaryOut &out) const { out.put(times_); }
+void SphereSnapshots::load_state(BinaryIn &in) { in.get(times_); }
 
 void SphereSnapshots::write(const Particles &p, const Domain &d, const DemStepper &st)
 {

@@ -28,6 +28,8 @@ constexpr unsigned version  = 10; // 2: total Newton iterations; 3: total factor
                                   // 8: the hold window's kinetic energy sum; 9: the grains' mass boosts;
                                   // 10: the subdomain ordering's parts of the bodies
 constexpr char     prep_magic[8] = {'S', 'G', 'P', 'R', 'E', 'P', '\0', '\0'};
+constexpr char     sphere_magic[8]   = {'S', 'G', 'S', 'P', 'H', 'C', 'K', '\0'};
+constexpr unsigned sphere_version    = 1;
 
 void put_stamp(BinaryOut &out, const char (&stamp)[8])
 {
@@ -172,6 +174,38 @@ CompactionProgress read_checkpoint(const std::string &path, const std::string &f
   if (!in.at_end())
     throw InputError(in.source() + ": unexpected bytes after the end");
   return p;
+}
+
+void write_sphere_checkpoint(const std::string &path, const std::string &fingerprint,
+                             const std::function<void(BinaryOut &)> &body)
+{
+  BinaryOut out;
+  put_stamp(out, sphere_magic);
+  out.put(sphere_version);
+  out.put(fingerprint);
+  body(out);
+  write_file_atomically(path, out.bytes());
+}
+
+bool read_sphere_checkpoint(const std::string &path, const std::string &fingerprint, const std::function<void(BinaryIn &)> &body)
+{
+  std::optional<BinaryIn> opened = open_stamped(path, sphere_magic, "sphere checkpoint");
+  if (!opened)
+    return false;
+  BinaryIn &in = *opened;
+  in.version   = in.get<unsigned>();
+  if (in.version != sphere_version)
+    throw InputError(in.source() + ": format version " + std::to_string(in.version) + ", this build resumes version " +
+                     std::to_string(sphere_version) + " only: run without --resume to start over");
+  const std::string stored = canonical_fingerprint(in.get<std::string>());
+  if (stored != fingerprint)
+    throw InputError(in.source() + " was written for other parameters (first difference: " +
+                     first_difference(stored, fingerprint) +
+                     "); run without --resume to start over, or restore the parameters");
+  body(in);
+  if (!in.at_end())
+    throw InputError(in.source() + ": unexpected bytes after the end");
+  return true;
 }
 
 std::string preparation_path(const std::string &run_directory) { return run_directory + "/preparation"; }

@@ -165,8 +165,9 @@ void declare(ParameterHandler &prm)
   prm.declare_entry("Plots", "true", Patterns::Bool(), "Write PNG plots phi(P) and Z(phi) at the end (python3-matplotlib).");
   prm.declare_entry("Progress interval", "2000", Patterns::Integer(0), "Steps between progress lines (0: none).");
   prm.declare_entry("Checkpoint interval", "10", Patterns::Double(0.),
-                    "Compaction: minutes of wall time between checkpoints inside a level (<dir>/checkpoint, written "
-                    "atomically; one is also written at every stable state and on SIGINT/SIGTERM); 0 = none. "
+                    "Compaction and the sphere protocols: minutes of wall time between checkpoints (<dir>/checkpoint, "
+                    "written atomically; a compaction also writes one at every stable state, every run one on "
+                    "SIGINT/SIGTERM); 0 = none but the one on a signal. "
                     "softgrains case.prm --resume continues from it.");
   prm.leave_subsection();
 }

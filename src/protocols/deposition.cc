@@ -5,6 +5,7 @@
 #include <softgrains/dem/sphere_scene.h>
 #include <softgrains/dem/sphere_snapshots.h>
 #include <softgrains/io/atomic_file.h>
+#include <softgrains/io/binary_stream.h>
 #include <softgrains/io/parameter_helpers.h>
 #include <softgrains/io/parameters.h>
 #include <softgrains/io/run_output.h>
@@ -145,11 +146,10 @@ struct Row
 /// What the two protocols share after their scene is built: the phases, the bulk measurement,
 /// the outputs. box: the compression's settings, nullptr for pouring; container: the x, y extent
 /// of the packing (its centre, and the cylinder's radius or the box's half sides; none: the
-/// periodic box's whole extent).
+/// periodic box's whole extent). resume: from the run folder's checkpoint, if there is one.
 int deposit(const RunParameters &p, SphereScene scene, const DepositionSettings &m, const BoxCompressionSettings *box,
-            const PackingRegion &container, const std::string &what)
+            const PackingRegion &container, const std::string &what, bool resume)
 {
-  const auto         t0 = std::chrono::steady_clock::now();
   Particles         &P  = scene.particles;
   Domain            &D  = scene.domain;
   const DemSettings  ds = dem_settings(p, scene);
@@ -158,7 +158,7 @@ int deposit(const RunParameters &p, SphereScene scene, const DepositionSettings 
   for (double mb : P.mass)
     m_mean += mb / P.n_bodies();
   const double e_unit = m_mean * g * d;
-  RunOutput    out(p);
+  RunOutput    out(p, has_checkpoint(p, resume));
   install_interrupt_handlers();
   open_sphere_run(out, p, scene, ds, what);
   {
@@ -168,7 +168,10 @@ int deposit(const RunParameters &p, SphereScene scene, const DepositionSettings 
     out.log() << line;
   }
   DemStepper       st(P, D, scene.walls, *p.spheres.laws, ds);
+  // The protocol's variables (in the checkpoint).
   std::vector<Row> rows;
+  int              below   = 0;     // rows in a row below the settled energy, in the running phase
+  bool             settled = false;
   auto             write_rows = [&] {
     std::ostringstream o;
     o << "phase,time,side,surface_height,translational_energy,Z\n";
@@ -194,39 +197,66 @@ int deposit(const RunParameters &p, SphereScene scene, const DepositionSettings 
   };
   SphereRun       run(st, D, P, out.log(), p.progress_every, write_rows, p.spheres.rattler_contacts);
   SphereSnapshots snapshots(out.directory(), p.snapshots);
-  snapshots.write(P, D, st);
+  run.enable_checkpoints(
+    p, resume,
+    [&](BinaryOut &o) {
+      o.put(std::uint64_t(rows.size()));
+      for (const Row &r : rows)
+        o.put(r.phase), o.put(r.t), o.put(r.side), o.put(r.surface), o.put(r.energy), o.put(r.Z);
+      o.put(below), o.put(settled);
+      snapshots.save_state(o);
+    },
+    [&](BinaryIn &in) {
+      rows.resize(in.count(8));
+      for (Row &r : rows)
+        in.get(r.phase), in.get(r.t), in.get(r.side), in.get(r.surface), in.get(r.energy), in.get(r.Z);
+      in.get(below), in.get(settled);
+      snapshots.load_state(in);
+    });
+  if (!run.resume())
+    snapshots.write(P, D, st);
   const long every = std::max(1l, std::lround(m.output_interval * tau / ds.dt));
-  // A phase of at most T tau; `until_settled`: it ends at the second row in a row below the
+  // A stage of at most T tau; `until_settled`: it ends at the second row in a row below the
   // settled energy (one row could be a momentary dip, e.g. between two avalanches of the surface).
   // Returns whether it ended settled: its last two rows below.
   auto phase = [&](const char *name, double T, bool until_settled) {
-    const long n     = std::lround(T * tau / ds.dt);
-    int        below = 0;
-    for (long k = 1; k <= n; ++k)
-      {
-        run.step(name, false);
-        if (k % every == 0 || k == n)
+    const unsigned long n = std::max(0l, std::lround(T * tau / ds.dt));
+    run.steps(
+      name, n,
+      [&](unsigned long k) {
+        if (k == 0)
+          below = 0;
+        return false;
+      },
+      [&](unsigned long k) {
+        if ((k + 1) % every == 0 || k + 1 == n)
           {
             below = record(name) < m.settled_energy ? below + 1 : 0;
-            if (until_settled && below >= 2)
-              return true;
+            return until_settled && below >= 2;
           }
-      }
+        return false;
+      });
     return below >= 2;
   };
-  bool settled = false;
   if (box)
     {
-      phase("settling", m.settling_time, false);
-      snapshots.write(P, D, st);
-      const double rate = box->strain_rate / tau, T = std::log(box->initial_side / box->final_side) / box->strain_rate;
-      D.rate            = Vec3(-rate, -rate, 0.);
-      phase("compression", T, false);
-      D.rate.setZero();
-      snapshots.write(P, D, st);
-      settled = phase("relaxation", box->relaxation_time, true);
+      if (run.stage())
+        {
+          phase("settling", m.settling_time, false);
+          snapshots.write(P, D, st);
+        }
+      if (run.stage())
+        {
+          const double rate = box->strain_rate / tau, T = std::log(box->initial_side / box->final_side) / box->strain_rate;
+          D.rate            = Vec3(-rate, -rate, 0.);
+          phase("compression", T, false);
+          D.rate.setZero();
+          snapshots.write(P, D, st);
+        }
+      if (run.stage())
+        settled = phase("relaxation", box->relaxation_time, true);
     }
-  else
+  else if (run.stage())
     settled = phase("settling", m.settling_time, true);
   snapshots.write(P, D, st);
   write_rows();
@@ -259,7 +289,7 @@ int deposit(const RunParameters &p, SphereScene scene, const DepositionSettings 
       o << num(0.5 * (edges[k] + edges[k + 1]) / d) << "," << num(prof[k]) << "\n";
     out.write("profile.csv", o.str());
   }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double wall = run.seconds();
   using Json        = nlohmann::ordered_json;
   Json o;
   o["parameter_file"]   = p.file;
@@ -297,6 +327,7 @@ int deposit(const RunParameters &p, SphereScene scene, const DepositionSettings 
   getrusage(RUSAGE_SELF, &usage);
   o["peak_memory_mb"] = usage.ru_maxrss / 1024.;
   out.write("summary.json", o.dump(2) + "\n");
+  run.finish();
   char line[300];
   std::snprintf(line, sizeof line,
                 "done: %lu steps in %.1f s (%.3g us per particle-step); surface at %.2f d, bulk %.2f-%.2f d (%u bodies): "
@@ -318,8 +349,6 @@ int deposit(const RunParameters &p, SphereScene scene, const DepositionSettings 
 
 int BoxCompressionProtocol::run(const RunParameters &p, bool resume) const
 {
-  if (resume)
-    std::cout << "softgrains: box compression runs take no checkpoints; starting from the beginning\n";
   const BoxCompressionSettings &c = p.box_compression;
   const double                  d = 2. * p.spheres.sizes.mean_radius;
   const Vec3                    L(c.initial_side * d, c.initial_side * d, c.height * d);
@@ -333,13 +362,11 @@ int BoxCompressionProtocol::run(const RunParameters &p, bool resume) const
        << " d x " << c.height << " d (gas v = " << scene.particles.solid_volume() / L.prod() << "), settled "
        << c.deposition.settling_time << " tau, x and y at " << c.strain_rate << " / tau to " << c.final_side << " d";
   PackingRegion whole; // the periodic box's x, y extent
-  return deposit(p, std::move(scene), c.deposition, &c, whole, what.str());
+  return deposit(p, std::move(scene), c.deposition, &c, whole, what.str(), resume);
 }
 
 int PouringProtocol::run(const RunParameters &p, bool resume) const
 {
-  if (resume)
-    std::cout << "softgrains: pouring runs take no checkpoints; starting from the beginning\n";
   const PouringSettings &c = p.pouring;
   const double           d = 2. * p.spheres.sizes.mean_radius, half = 0.5 * c.container_diameter * d;
   const bool             cylinder = c.container == "cylinder";
@@ -375,6 +402,6 @@ int PouringProtocol::run(const RunParameters &p, bool resume) const
   what << "pouring: " << scene.particles.n_bodies() << " bodies (" << p.spheres.shape.name() << ", "
        << scene.particles.n_spheres() << " spheres), a gas of v = " << p.spheres.gas_fraction << " " << H / d << " d high, into a " << c.container << " of "
        << c.container_diameter << " d";
-  return deposit(p, std::move(scene), c.deposition, nullptr, xy, what.str());
+  return deposit(p, std::move(scene), c.deposition, nullptr, xy, what.str(), resume);
 }
 } // namespace softgrains

@@ -3,6 +3,7 @@
 #include <softgrains/dem/sphere_scene.h>
 #include <softgrains/dem/sphere_snapshots.h>
 #include <softgrains/io/atomic_file.h>
+#include <softgrains/io/binary_stream.h>
 #include <softgrains/io/checkpoint.h>
 #include <softgrains/io/parameter_helpers.h>
 #include <softgrains/io/parameters.h>
@@ -93,9 +94,6 @@ std::string rows_csv(const std::vector<Row> &rows)
 
 int IsotropicCycleProtocol::run(const RunParameters &p, bool resume) const
 {
-  if (resume)
-    std::cout << "softgrains: isotropic cycle runs take no checkpoints; starting from the beginning\n";
-  const auto                    t0 = std::chrono::steady_clock::now();
   const IsotropicCycleSettings &c  = p.isotropic_cycle;
   SphereScene                   scene = periodic_gas(p);
   Particles                    &P     = scene.particles;
@@ -103,7 +101,7 @@ int IsotropicCycleProtocol::run(const RunParameters &p, bool resume) const
   const DemSettings             ds    = dem_settings(p, scene);
   const ContactLaws            &laws  = *p.spheres.laws;
   const ContactLaws             prep  = c.preparation.laws(p);
-  RunOutput out(p);
+  RunOutput out(p, has_checkpoint(p, resume));
   install_interrupt_handlers();
   std::ostringstream what;
   what << "isotropic cycle: " << P.n_bodies() << (D.planar ? " disks (2D)" : " spheres") << ", gas v = " << p.spheres.gas_fraction
@@ -132,8 +130,14 @@ int IsotropicCycleProtocol::run(const RunParameters &p, bool resume) const
   const double p_scale = laws.laws[0]->stress_scale(laws.pair(0, 0), r_mean);
   auto         side    = [&](double v) { return root(solid / v / depth); };
 
+  // The protocol's variables (in the checkpoint).
   std::vector<Row> rows;
   nlohmann::ordered_json legs = nlohmann::ordered_json::array(); // for side-by-side runs (LAMMPS)
+  double           next = 0.;       // the v the next row of the running leg is due at
+  bool             cycle_laws = false; // the laws of the cycle in force (else the preparation's)
+  double           prep_seconds = 0., cycle_start = 0.;
+  unsigned long    steps_before = 0;
+  SphereSnapshots  snapshots(out.directory(), p.snapshots);
   auto             record = [&](const char *phase) {
     Row r;
     r.phase = phase;
@@ -143,16 +147,36 @@ int IsotropicCycleProtocol::run(const RunParameters &p, bool resume) const
   };
   auto      write_rows = [&] { out.write("cycle.csv", rows_csv(rows)); };
   SphereRun run(st, D, P, out.log(), p.progress_every, write_rows, p.spheres.rattler_contacts);
-  // The box's scale from a to b along a cosine in T, a row at every output interval of v crossed
-  // (and at the end) when rows_on.
+  run.enable_checkpoints(
+    p, resume,
+    [&](BinaryOut &o) {
+      o.put(std::uint64_t(rows.size()));
+      for (const Row &r : rows)
+        o.put(r.phase), put_state(o, r.s), o.put(r.p);
+      o.put(legs.dump()), o.put(next), o.put(cycle_laws), o.put(prep_seconds), o.put(cycle_start), o.put(std::uint64_t(steps_before));
+      snapshots.save_state(o);
+    },
+    [&](BinaryIn &in) {
+      rows.resize(in.count(8));
+      for (Row &r : rows)
+        in.get(r.phase), get_state(in, r.s), in.get(r.p);
+      legs = nlohmann::ordered_json::parse(in.get<std::string>());
+      in.get(next), in.get(cycle_laws), in.get(prep_seconds), in.get(cycle_start);
+      steps_before = static_cast<unsigned long>(in.get<std::uint64_t>());
+      snapshots.load_state(in);
+    });
+  if (run.resume() && cycle_laws)
+    st.set_laws(laws);
+  // A stage: the box's scale from a to b along a cosine in T, a row at every output interval of
+  // v crossed (and at the end) when rows_on.
   auto leg = [&](const char *phase, double a, double b, double T, bool rows_on) {
-    const double v_a  = solid / ((planar ? a * a : a * a * a) * shape_p * depth);
-    const bool   up   = b < a;
-    double       next = up ? v_a + c.output_interval : v_a - c.output_interval; // the next v a row is due at
-    bool         due  = false;
+    const bool up = b < a;
+    bool       due = false;
     const unsigned long n = run.cosine_leg(
       phase, a, b, T,
       [&](unsigned long k, unsigned long m) {
+        if (k == 0)
+          next = solid / ((planar ? a * a : a * a * a) * shape_p * depth) + (up ? c.output_interval : -c.output_interval);
         const double v = solid / D.volume();
         due            = rows_on && (up ? v >= next : v <= next);
         return due || k + 1 == m;
@@ -170,23 +194,32 @@ int IsotropicCycleProtocol::run(const RunParameters &p, bool resume) const
   };
   const double L_gas = root(D.volume() / depth), L0 = side(c.preparation.initial_fraction) / root(shape_p),
                Lmax = side(c.maximum_fraction) / root(shape_p);
-  const auto t_prep = std::chrono::steady_clock::now();
-  leg("preparation", L_gas, L0, c.preparation.time, false);
-  leg("relaxation", L0, L0, std::max(c.preparation.relaxation_time, ds.dt), false);
-  record("relaxed");
-  SphereSnapshots snapshots(out.directory(), p.snapshots);
-  snapshots.write(P, D, st);
-  st.set_laws(laws);
-  const double prep_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_prep).count();
-  const auto   t_cycle      = std::chrono::steady_clock::now();
-  const unsigned long steps_before = st.steps();
-  leg("compression", L0, Lmax, c.half_period, true);
-  write_rows();
-  snapshots.write(P, D, st);
-  leg("decompression", Lmax, L0, c.half_period, true);
-  write_rows();
-  snapshots.write(P, D, st);
-  const double cycle_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_cycle).count();
+  if (run.stage())
+    leg("preparation", L_gas, L0, c.preparation.time, false);
+  if (run.stage())
+    {
+      leg("relaxation", L0, L0, std::max(c.preparation.relaxation_time, ds.dt), false);
+      record("relaxed");
+      snapshots.write(P, D, st);
+      st.set_laws(laws);
+      cycle_laws   = true;
+      prep_seconds = run.seconds();
+      cycle_start  = prep_seconds;
+      steps_before = st.steps();
+    }
+  if (run.stage())
+    {
+      leg("compression", L0, Lmax, c.half_period, true);
+      write_rows();
+      snapshots.write(P, D, st);
+    }
+  if (run.stage())
+    {
+      leg("decompression", Lmax, L0, c.half_period, true);
+      write_rows();
+      snapshots.write(P, D, st);
+    }
+  const double cycle_seconds = run.seconds() - cycle_start;
 
   // The decompression branch, densest first: v_c where the elastic energy per body first falls
   // below the threshold (linear interpolation in log energy between the rows around it).
@@ -217,7 +250,7 @@ int IsotropicCycleProtocol::run(const RunParameters &p, bool resume) const
         fr.push_back(r->s.rattler_fraction);
       }
   const GoncuFit g = fit_goncu(v, pp, Z, Zs, fr);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double wall = run.seconds();
   const unsigned long cycle_steps = st.steps() - steps_before;
 
   using Json = nlohmann::ordered_json;
@@ -253,6 +286,7 @@ int IsotropicCycleProtocol::run(const RunParameters &p, bool resume) const
   getrusage(RUSAGE_SELF, &usage);
   o["peak_memory_mb"] = usage.ru_maxrss / 1024.;
   out.write("summary.json", o.dump(2) + "\n");
+  run.finish();
   char line[400], vc_text[40] = "not found";
   if (v_c > 0.)
     std::snprintf(vc_text, sizeof vc_text, "= %.4f", v_c);

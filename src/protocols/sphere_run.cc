@@ -1,4 +1,7 @@
 #include <softgrains/core/interrupt.h>
+#include <softgrains/core/parallel.h>
+#include <softgrains/io/binary_stream.h>
+#include <softgrains/io/checkpoint.h>
 #include <softgrains/dem/sphere_observables.h>
 #include <softgrains/io/atomic_file.h>
 #include <softgrains/io/parameter_helpers.h>
@@ -9,6 +12,7 @@
 #include <deal.II/base/parameter_handler.h>
 
 #include <cmath>
+#include <filesystem>
 #include <cstdio>
 #include <cstdlib>
 
@@ -61,49 +65,158 @@ ContactLaws PreparationSettings::laws(const RunParameters &p) const
   return p.spheres.laws->with_materials(m, p.file, kt_factor);
 }
 
+namespace
+{
+template <class State, class F>
+void visit(State &s, F &&f)
+{
+  f(s.time), f(s.volume_fraction), f(s.stress), f(s.pressure), f(s.contacts), f(s.Z), f(s.Z_star), f(s.rattler_fraction),
+    f(s.sliding_fraction), f(s.elastic_energy), f(s.kinetic_energy);
+}
+} // namespace
+
+void put_state(BinaryOut &out, const SphereState &s)
+{
+  visit(s, [&](const auto &x) { out.put(x); });
+}
+void get_state(BinaryIn &in, SphereState &s)
+{
+  visit(s, [&](auto &x) { in.get(x); });
+}
+
+bool has_checkpoint(const RunParameters &p, bool resume)
+{
+  return resume && std::filesystem::exists(checkpoint_path(p.output_directory));
+}
+
 SphereRun::SphereRun(DemStepper &stepper, Domain &domain, const Particles &particles, std::ostream &log,
                      unsigned long progress_every, std::function<void()> save, unsigned rattler_contacts)
   : st_(stepper), d_(domain), p_(particles), log_(log), progress_(progress_every), save_(std::move(save)),
     rattler_contacts_(rattler_contacts)
 {}
 
-void SphereRun::step(const char *phase, bool want_virial)
+void SphereRun::enable_checkpoints(const RunParameters &p, bool resume, std::function<void(BinaryOut &)> save_state,
+                                   std::function<void(BinaryIn &)> load_state)
 {
-  const bool tell = progress_ > 0 && (st_.steps() + 1) % progress_ == 0;
-  st_.step(want_virial || tell);
-  if (tell)
+  path_        = checkpoint_path(p.output_directory);
+  fingerprint_ = p.fingerprint;
+  interval_    = p.checkpoint_seconds;
+  resume_      = resume;
+  save_state_  = std::move(save_state);
+  load_state_  = std::move(load_state);
+  if (!resume)
+    remove_file(path_); // a stale one from an earlier run must not be resumed later
+}
+
+bool SphereRun::resume()
+{
+  if (!resume_ || path_.empty())
+    return false;
+  const bool found = read_sphere_checkpoint(path_, fingerprint_, [&](BinaryIn &in) {
+    st_.load_state(in);
+    in.get(resume_stage_), in.get(resume_step_), in.get(earlier_seconds_);
+    load_state_(in);
+  });
+  if (!found)
     {
-      const SphereState now = measure_spheres(p_, d_, st_, rattler_contacts_);
-      char              line[300];
-      std::snprintf(line, sizeof line, "%s: step %lu  t %.5g s  v %.5f  P %.4g Pa  Z %.3f  KE/body %.3g J  wall %.0f s\n", phase,
-                    st_.steps(), st_.time(), now.volume_fraction, now.pressure, now.Z, now.kinetic_energy, seconds());
-      log_ << line << std::flush;
+      log_ << "  no checkpoint in " << path_ << ": starting from the beginning\n";
+      return false;
     }
-  if (interrupt_requested())
+  char line[300];
+  std::snprintf(line, sizeof line, "  resumed from %s: stage %u, step %lu of it, t = %.6g s (%lu steps, %.0f s of wall time before)\n",
+                path_.c_str(), resume_stage_, resume_step_, st_.time(), st_.steps(), earlier_seconds_);
+  log_ << line << std::flush;
+  last_checkpoint_ = earlier_seconds_;
+  return true;
+}
+
+bool SphereRun::stage()
+{
+  ++stage_;
+  return stage_ >= resume_stage_;
+}
+
+void SphereRun::write_checkpoint(unsigned long next_step)
+{
+  const double now = seconds();
+  write_sphere_checkpoint(path_, fingerprint_, [&](BinaryOut &out) {
+    st_.save_state(out);
+    out.put(stage_), out.put(next_step), out.put(now);
+    save_state_(out);
+  });
+  last_checkpoint_ = now;
+}
+
+void SphereRun::progress_line(const char *phase)
+{
+  const SphereState now = measure_spheres(p_, d_, st_, rattler_contacts_);
+  char              line[300];
+  std::snprintf(line, sizeof line, "%s: step %lu  t %.5g s  v %.5f  P %.4g Pa  Z %.3f  KE/body %.3g J  wall %.0f s\n", phase,
+                st_.steps(), st_.time(), now.volume_fraction, now.pressure, now.Z, now.kinetic_energy, seconds());
+  log_ << line << std::flush;
+}
+
+unsigned long SphereRun::steps(const char *phase, unsigned long n, const std::function<bool(unsigned long)> &before,
+                               const std::function<bool(unsigned long)> &after)
+{
+  unsigned long first = 0;
+  if (stage_ == resume_stage_)
     {
-      save_();
-      throw Interrupted(std::string(phase) + " interrupted at t = " + csv_number(st_.time()) +
-                          " s; the rows so far are written (sphere runs take no checkpoints)",
-                        false);
+      first         = resume_step_;
+      resume_stage_ = 0; // later stages start at their first step
     }
+  const bool checkpoints = !path_.empty();
+  for (unsigned long k = first; k < n; ++k)
+    {
+      const bool tell = progress_ > 0 && (st_.steps() + 1) % progress_ == 0;
+      st_.step(before(k) || tell);
+      if (tell)
+        progress_line(phase);
+      if (after(k))
+        return k + 1;
+      const bool stop = interrupt_requested();
+      // Under MPI the processes agree on the moment (a checkpoint gathers the pairs).
+      const bool due = checkpoints && !stop && interval_ > 0. && (st_.steps() % 256 == 0) &&
+                       parallel::max(seconds() - last_checkpoint_) >= interval_;
+      if (checkpoints && (stop || due))
+        write_checkpoint(k + 1);
+      if (stop)
+        {
+          save_();
+          throw Interrupted(std::string(phase) + " interrupted at t = " + csv_number(st_.time()) + " s; the rows so far are written" +
+                              (checkpoints ? ", and a checkpoint" : " (this protocol takes no checkpoints)"),
+                            checkpoints);
+        }
+    }
+  return n;
+}
+
+void SphereRun::finish()
+{
+  if (!path_.empty())
+    remove_file(path_);
 }
 
 unsigned long SphereRun::cosine_leg(const char *phase, double a, double b, double T,
-                           const std::function<bool(unsigned long, unsigned long)> &wants_virial,
-                           const std::function<void(unsigned long, unsigned long)> &after_step)
+                                    const std::function<bool(unsigned long, unsigned long)> &wants_virial,
+                                    const std::function<void(unsigned long, unsigned long)> &after_step)
 {
   const double        dt = st_.settings().dt;
   const unsigned long n  = std::max(1l, std::lround(T / dt));
-  for (unsigned long k = 0; k < n; ++k)
-    {
+  steps(
+    phase, n,
+    [&](unsigned long k) {
       const double t    = (k + 0.5) * dt;
       const double s    = a + (b - a) * 0.5 * (1. - std::cos(M_PI * t / T));
       const double sdot = (b - a) * 0.5 * M_PI / T * std::sin(M_PI * t / T);
       for (int q = 0; q < 3; ++q)
         d_.rate[q] = d_.periodic[q] ? sdot / s : 0.;
-      step(phase, wants_virial(k, n));
+      return wants_virial(k, n);
+    },
+    [&](unsigned long k) {
       after_step(k, n);
-    }
+      return false;
+    });
   d_.rate.setZero();
   return n;
 }

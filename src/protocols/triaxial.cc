@@ -3,6 +3,7 @@
 #include <softgrains/dem/sphere_scene.h>
 #include <softgrains/dem/sphere_snapshots.h>
 #include <softgrains/io/atomic_file.h>
+#include <softgrains/io/binary_stream.h>
 #include <softgrains/io/checkpoint.h>
 #include <softgrains/io/parameter_helpers.h>
 #include <softgrains/io/parameters.h>
@@ -170,8 +171,6 @@ std::string rows_csv(const std::vector<Row> &rows)
 
 int TriaxialProtocol::run(const RunParameters &p, bool resume) const
 {
-  if (resume)
-    std::cout << "softgrains: triaxial runs take no checkpoints; starting from the beginning\n";
   const TriaxialSettings &c     = p.triaxial;
   SphereScene             scene = periodic_gas(p);
   Particles              &P     = scene.particles;
@@ -179,58 +178,50 @@ int TriaxialProtocol::run(const RunParameters &p, bool resume) const
   const DemSettings       ds    = dem_settings(p, scene);
   const ContactLaws      &laws  = *p.spheres.laws;
   const ContactLaws       prep  = c.preparation.laws(p);
-  RunOutput out(p);
+  RunOutput out(p, has_checkpoint(p, resume));
   install_interrupt_handlers();
   std::ostringstream what;
   what << "triaxial: " << P.n_bodies() << " spheres, gas v = " << p.spheres.gas_fraction << " -> v_0 = "
        << c.preparation.initial_fraction << ", then eps_a to " << c.final_strain << " at " << c.strain_rate
        << " /s with sigma_xx = sigma_yy = p0";
   open_sphere_run(out, p, scene, ds, what.str());
-  DemStepper       st(P, D, scene.walls, prep, ds);
+  DemStepper st(P, D, scene.walls, prep, ds);
+  // The protocol's variables (in the checkpoint).
   std::vector<Row> rows;
+  SphereState      iso;                        // the isotropic state the shear starts from
+  double           Lz0 = 0., V0 = 0.;          // its box
+  Mat3             stress = Mat3::Zero();      // of the last step (the shear's control)
+  double           p_now = 0., p_start = 0., v_before = 0.; // the pressure control's
+  bool             shear_laws = false;         // the laws of the test in force (else the preparation's)
+  double           shear_start = 0.;
+  SphereSnapshots  snapshots(out.directory(), p.snapshots);
   auto             write_rows = [&] { out.write("triaxial.csv", rows_csv(rows)); };
   SphereRun        run(st, D, P, out.log(), p.progress_every, write_rows, p.spheres.rattler_contacts);
-  const double     solid = P.solid_volume();
-  const double     a_gas = std::cbrt(D.volume()), a0 = std::cbrt(solid / c.preparation.initial_fraction);
-  auto             none  = [](unsigned long, unsigned long) { return false; };
-  auto             nop   = [](unsigned long, unsigned long) {};
-  run.cosine_leg("preparation", a_gas, a0, c.preparation.time, none, nop);
-  run.cosine_leg("relaxation", a0, a0, std::max(c.preparation.relaxation_time, ds.dt), [](unsigned long k, unsigned long n) { return k + 1 == n; }, nop);
-  if (c.initial_pressure > 0.)
-    {
-      // Göncü & Luding, Table 5: samples of one initial pressure. All three sides follow
-      // p = tr(sigma)/3 -> p0 (the preparation's laws still act), the box's only control.
-      const double        target = c.initial_pressure, v_before = P.solid_volume() / D.volume();
-      const unsigned long n      = std::max(1l, std::lround(c.pressure_time / ds.dt));
-      double              p_now  = st.virial().trace() / (3. * D.volume()), p_start = p_now;
-      for (unsigned long k = 0; k < n; ++k)
-        {
-          D.rate.setConstant(std::clamp(c.gain * c.strain_rate * (p_now - target) / target, -c.strain_rate, c.strain_rate));
-          run.step("pressure control", true);
-          p_now = st.virial().trace() / (3. * D.volume());
-        }
-      D.rate.setZero();
-      char line[200];
-      std::snprintf(line, sizeof line, "  pressure control: p %.5g -> %.5g Pa (target %.5g), v %.4f -> %.4f in %lu steps\n", p_start,
-                    p_now, target, v_before, P.solid_volume() / D.volume(), n);
-      out.log() << line;
-    }
-  st.set_laws(laws);
-  const SphereState iso = measure_spheres(P, D, st, p.spheres.rattler_contacts);
-  const double      p0  = iso.pressure;
-  if (c.initial_pressure > 0. && !(std::abs(p0 / c.initial_pressure - 1.) <= 0.02))
-    throw NumericalError("triaxial: the pressure control ended at p = " + num(p0) + " Pa, more than 2 % off subsection Triaxial, "
-                         "'Initial pressure' = " + num(c.initial_pressure) + " Pa: raise 'Pressure control time' (or the 'Stress control gain')");
-  if (!(p0 > 0.))
-    throw NumericalError("triaxial: the relaxed sample at v_0 = " + num(c.preparation.initial_fraction) +
-                         " carries no pressure (p0 = " + num(p0) + " Pa): it is below jamming; raise 'Initial volume fraction'");
-  {
-    char line[300];
-    std::snprintf(line, sizeof line, "  isotropic state: v %.4f, p0 %.5g Pa (sigma %.5g %.5g %.5g), Z %.3f, Z* %.3f\n",
-                  iso.volume_fraction, p0, iso.stress(0, 0), iso.stress(1, 1), iso.stress(2, 2), iso.Z, iso.Z_star);
-    out.log() << line;
-  }
-  const double Lz0 = D.L.z(), V0 = D.volume();
+  run.enable_checkpoints(
+    p, resume,
+    [&](BinaryOut &o) {
+      o.put(std::uint64_t(rows.size()));
+      for (const Row &r : rows)
+        o.put(r.eps_a), o.put(r.eps_v), put_state(o, r.s);
+      put_state(o, iso);
+      o.put(Lz0), o.put(V0), o.put(stress), o.put(p_now), o.put(p_start), o.put(v_before), o.put(shear_laws), o.put(shear_start);
+      snapshots.save_state(o);
+    },
+    [&](BinaryIn &in) {
+      rows.resize(in.count(8));
+      for (Row &r : rows)
+        in.get(r.eps_a), in.get(r.eps_v), get_state(in, r.s);
+      get_state(in, iso);
+      in.get(Lz0), in.get(V0), in.get(stress), in.get(p_now), in.get(p_start), in.get(v_before), in.get(shear_laws),
+        in.get(shear_start);
+      snapshots.load_state(in);
+    });
+  if (run.resume() && shear_laws)
+    st.set_laws(laws);
+  const double solid = P.solid_volume();
+  const double a_gas = std::cbrt(D.volume()), a0 = std::cbrt(solid / c.preparation.initial_fraction);
+  auto         none  = [](unsigned long, unsigned long) { return false; };
+  auto         nop   = [](unsigned long, unsigned long) {};
   auto         record = [&] {
     Row r;
     r.s     = measure_spheres(P, D, st, p.spheres.rattler_contacts);
@@ -238,35 +229,92 @@ int TriaxialProtocol::run(const RunParameters &p, bool resume) const
     r.eps_v = std::log(D.volume() / V0);
     rows.push_back(r);
   };
-  record();
-  SphereSnapshots snapshots(out.directory(), p.snapshots);
-  snapshots.write(P, D, st);
+  if (run.stage())
+    run.cosine_leg("preparation", a_gas, a0, c.preparation.time, none, nop);
+  if (run.stage())
+    run.cosine_leg("relaxation", a0, a0, std::max(c.preparation.relaxation_time, ds.dt),
+                   [](unsigned long k, unsigned long n) { return k + 1 == n; }, nop);
+  if (run.stage())
+    {
+      if (c.initial_pressure > 0.)
+        {
+          // Göncü & Luding, Table 5: samples of one initial pressure. All three sides follow
+          // p = tr(sigma)/3 -> p0 (the preparation's laws still act), the box's only control.
+          const double        target = c.initial_pressure;
+          const unsigned long n      = std::max(1l, std::lround(c.pressure_time / ds.dt));
+          run.steps(
+            "pressure control", n,
+            [&](unsigned long k) {
+              if (k == 0)
+                {
+                  v_before = P.solid_volume() / D.volume();
+                  p_now = p_start = st.virial().trace() / (3. * D.volume());
+                }
+              D.rate.setConstant(std::clamp(c.gain * c.strain_rate * (p_now - target) / target, -c.strain_rate, c.strain_rate));
+              return true;
+            },
+            [&](unsigned long) {
+              p_now = st.virial().trace() / (3. * D.volume());
+              return false;
+            });
+          D.rate.setZero();
+          char line[200];
+          std::snprintf(line, sizeof line, "  pressure control: p %.5g -> %.5g Pa (target %.5g), v %.4f -> %.4f in %lu steps\n",
+                        p_start, p_now, target, v_before, P.solid_volume() / D.volume(), n);
+          out.log() << line;
+        }
+      st.set_laws(laws);
+      shear_laws = true;
+      iso        = measure_spheres(P, D, st, p.spheres.rattler_contacts);
+      const double p0 = iso.pressure;
+      if (c.initial_pressure > 0. && !(std::abs(p0 / c.initial_pressure - 1.) <= 0.02))
+        throw NumericalError("triaxial: the pressure control ended at p = " + num(p0) + " Pa, more than 2 % off subsection Triaxial, "
+                             "'Initial pressure' = " + num(c.initial_pressure) + " Pa: raise 'Pressure control time' (or the 'Stress control gain')");
+      if (!(p0 > 0.))
+        throw NumericalError("triaxial: the relaxed sample at v_0 = " + num(c.preparation.initial_fraction) +
+                             " carries no pressure (p0 = " + num(p0) + " Pa): it is below jamming; raise 'Initial volume fraction'");
+      char line[300];
+      std::snprintf(line, sizeof line, "  isotropic state: v %.4f, p0 %.5g Pa (sigma %.5g %.5g %.5g), Z %.3f, Z* %.3f\n",
+                    iso.volume_fraction, p0, iso.stress(0, 0), iso.stress(1, 1), iso.stress(2, 2), iso.Z, iso.Z_star);
+      out.log() << line;
+      Lz0    = D.L.z();
+      V0     = D.volume();
+      stress = iso.stress;
+      record();
+      snapshots.write(P, D, st);
+      shear_start = run.seconds();
+    }
+  const double p0 = iso.pressure;
   // The shear: z shortened at the axial rate; x and y follow p0 through their strain rates.
   const unsigned long n   = std::max(1l, std::lround(c.final_strain / c.strain_rate / ds.dt));
   const unsigned long per = std::max(1l, std::lround(c.output_interval / c.strain_rate / ds.dt));
-  const auto          t_shear = std::chrono::steady_clock::now();
-  Mat3                stress  = iso.stress;
-  for (unsigned long k = 1; k <= n; ++k)
+  if (run.stage())
     {
-      D.rate.z() = -c.strain_rate;
-      for (int a = 0; a < 2; ++a)
-        D.rate[a] = c.gain * c.strain_rate * (stress(a, a) - p0) / p0;
-      // The controller needs the stress of every step.
-      run.step("shear", true);
-      stress = st.virial() / D.volume();
-      if (k % per == 0 || k == n)
-        {
-          record();
-          if (rows.size() % 10 == 0)
-            write_rows();
-          if (rows.size() % 25 == 0)
-            snapshots.write(P, D, st);
-        }
+      run.steps(
+        "shear", n,
+        [&](unsigned long) {
+          D.rate.z() = -c.strain_rate;
+          for (int a = 0; a < 2; ++a)
+            D.rate[a] = c.gain * c.strain_rate * (stress(a, a) - p0) / p0;
+          return true; // the controller needs the stress of every step
+        },
+        [&](unsigned long k) {
+          stress = st.virial() / D.volume();
+          if ((k + 1) % per == 0 || k + 1 == n)
+            {
+              record();
+              if (rows.size() % 10 == 0)
+                write_rows();
+              if (rows.size() % 25 == 0)
+                snapshots.write(P, D, st);
+            }
+          return false;
+        });
+      D.rate.setZero();
+      write_rows();
+      snapshots.write(P, D, st);
     }
-  D.rate.setZero();
-  write_rows();
-  snapshots.write(P, D, st);
-  const double shear_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_shear).count();
+  const double shear_seconds = run.seconds() - shear_start;
 
   // Peak, largest compaction, and the hypoplastic calibration from 5th-order polynomials of
   // q = sigma1 - sigma2 and eps_v against eps_a (their footnote 3: the data are too noisy to
@@ -333,6 +381,7 @@ int TriaxialProtocol::run(const RunParameters &p, bool resume) const
   getrusage(RUSAGE_SELF, &usage);
   o["peak_memory_mb"] = usage.ru_maxrss / 1024.;
   out.write("summary.json", o.dump(2) + "\n");
+  run.finish();
   char line[400];
   std::snprintf(line, sizeof line,
                 "done: %lu steps in %.1f s; peak phi_f = %.2f deg at eps_a %.4f (sliding %.1f %%, Z %.2f); largest "

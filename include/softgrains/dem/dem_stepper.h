@@ -26,6 +26,9 @@
 
 namespace softgrains
 {
+class BinaryOut;
+class BinaryIn;
+
 struct DemSettings
 {
   double dt                  = 0.;  ///< s, > 0
@@ -64,6 +67,15 @@ public:
   /// Other laws from the next step on (the same pairs: e.g. other friction); the histories stay.
   void set_laws(const ContactLaws &laws) { laws_ = &laws; }
 
+  /// Checkpoints: what the steps change, of the stepper and of the bodies, box and walls it
+  /// moves (positions, velocities, orientations, the box's sides and rate, the walls' places;
+  /// the list with its histories, the forces of the last step, the clock, the chunks), so that a
+  /// stepper built on the same scene and loaded continues the saved run bit for bit, with any
+  /// process count. The laws are the caller's (set_laws). save_state is collective under MPI
+  /// (it gathers the pairs); every process loads.
+  void save_state(BinaryOut &out) const;
+  void load_state(BinaryIn &in);
+
 private:
   void kick(double half_dt);
   void drift();
@@ -74,7 +86,9 @@ private:
   bool wall_contact_point(unsigned w, unsigned s, ContactPoint &c, Vec3 &wall_v) const;
   void check_contacts() const;
   void rebuild();
-  void partition();
+  /// The chunks of the bodies in `order` (chunk_bodies_), or in the Morton order of their
+  /// positions when it is empty; then this process's share.
+  void partition(std::vector<unsigned> order = {});
   void select_local_pairs();
   void save_local_pairs() const;
   void share_forces(bool want_virial);

@@ -15,6 +15,9 @@
 
 namespace softgrains
 {
+class BinaryOut;
+class BinaryIn;
+
 /// One candidate pair. d = x_j + shift ∘ L - x_i is the separation of the image of j seen by i.
 struct PairEntry
 {
@@ -48,6 +51,11 @@ public:
   std::vector<std::vector<PairEntry>> by_law; ///< the pairs of each law
   unsigned long builds() const { return builds_; }
   std::size_t   n_pairs() const;
+  /// Checkpoints: the pairs with their images and histories, and what needs_rebuild() compares
+  /// with (the positions and box at the build), so that a resumed run rebuilds when the
+  /// uninterrupted one does.
+  void save_state(BinaryOut &out) const;
+  void load_state(BinaryIn &in);
 
 private:
   double            skin_ = 0., range_ = 0.;

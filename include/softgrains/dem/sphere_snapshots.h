@@ -13,6 +13,9 @@
 
 namespace softgrains
 {
+class BinaryOut;
+class BinaryIn;
+
 class SphereSnapshots
 {
 public:
@@ -20,6 +23,9 @@ public:
   SphereSnapshots(const std::string &run_directory, bool enabled);
   void write(const Particles &p, const Domain &d, const DemStepper &stepper);
   unsigned count() const { return static_cast<unsigned>(times_.size()); }
+  /// Checkpoints: the snapshots written so far (the next one's number, the collection's list).
+  void save_state(BinaryOut &out) const;
+  void load_state(BinaryIn &in);
 
 private:
   void write_contacts(const Particles &p, const Domain &d, const std::vector<PairContactForce> &forces);

@@ -37,6 +37,16 @@ void write_checkpoint(const std::string &path, const std::string &fingerprint, c
 CompactionProgress read_checkpoint(const std::string &path, const std::string &fingerprint, MoreauJean &stepper,
                                    const std::function<void(BinaryIn &)> &output_state = {});
 
+/// Sphere runs (protocols/sphere_run.h): <run folder>/checkpoint with its own stamp and format
+/// version, the parameters' fingerprint, then what `body` writes (the stepper, the protocol's
+/// progress). Atomic, written by the root under MPI.
+void write_sphere_checkpoint(const std::string &path, const std::string &fingerprint,
+                             const std::function<void(BinaryOut &)> &body);
+/// Calls `body` on the bytes after the header and returns true; false when there is no such
+/// file. Throws InputError naming the file when it is not a sphere checkpoint of this case (with
+/// the first parameter line that differs), of another format version, or has bytes left over.
+bool read_sphere_checkpoint(const std::string &path, const std::string &fingerprint, const std::function<void(BinaryIn &)> &body);
+
 /// <run folder>/preparation: the disks as the rigid preparation left them (the deformable
 /// grains' reference positions), written once after the preparation, atomically, with the
 /// fingerprint the caller gives (the preparation's: preparation_fingerprint, case_runner.h). A resumed run reads it instead of repeating the preparation (10-15
