@@ -110,6 +110,34 @@ def r2_of(measured, predicted):
     return 1. - np.sum((m - p) ** 2) / np.sum((m - m.mean()) ** 2) if len(m) > 1 else float("nan")
 
 
+BOX_GRID = (0.01, 0.1, 0.3, 1.)  # the box compression's mu_A, mu_B (scripts/run_friction_mixtures.sh)
+
+
+def mixtures(R, key, x, suffix=""):
+    """[(mu_A, mu_B, summary)] of the equal-size mixtures <key>_x<x>_<muA>_<muB><suffix>, sorted."""
+    pts = []
+    for n, s in R.items():
+        m = re.fullmatch(key + r"_x([0-9.]+)_([0-9.]+)_([0-9.]+)" + re.escape(suffix), n)
+        if m and abs(float(m.group(1)) - x) < 1e-9:
+            pts.append((float(m.group(2)), float(m.group(3)), s))
+    return sorted(pts, key=lambda t: (t[0], t[1]))
+
+
+def fit_mixtures(ref, x, pts):
+    """The exponents of mu_e = c mu_A^a mu_B^b, a with a + b = 1, R^2 of Eq. 5 (phi_bar against
+    P0 exp(P1 mu_e(Eq. 5))), the mixtures and those with a measured mu_e."""
+    meas, pred, law = [], [], []
+    for a, b, s in pts:
+        phi = s["packing_fraction"]
+        me = ref.mu_e(phi)
+        meas.append(ref.phibar(phi))
+        pred.append(ref.P0 * math.exp(ref.P1 * a ** x * b ** (1. - x)))
+        if me is not None and me > 0.:
+            law.append((a, b, me))
+    A, B, _, _ = power_law(law) if len(law) >= 3 else (float("nan"),) * 4
+    return A, B, constrained_exponent(law), r2_of(meas, pred), len(pts), len(law)
+
+
 def report(data, docs):
     R = runs(data)
     figs = os.path.join(docs, "friction_mixtures")
@@ -200,44 +228,53 @@ def report(data, docs):
     w("mu_e: the friction whose one-friction packing (our Eq. 3 fit of the same protocol) is as dense;")
     w("Eq. 5: mu_A^x mu_B^(1-x); geometric mixing mu_AB = sqrt(mu_A mu_B). a, b: the exponents of")
     w("mu_e = c mu_A^a mu_B^b fitted over the mixtures of one x and protocol (the paper: a = x, b = 1 - x).")
-    w("R^2: of phi_bar against P0 exp(P1 mu_e(Eq. 5)), as the paper's residual analysis.")
+    w("R^2: of phi_bar against P0 exp(P1 mu_e(Eq. 5)), as the paper's residual analysis. Pouring runs the")
+    w("paper's grid, mu_A, mu_B in 0.01, 0.1, 0.2, ..., 1 (110 mixtures per x; fitted also on the box's")
+    w("subset); box compression mu_A, mu_B in 0.01, 0.1, 0.3, 1 (12 per x: the full grid would take about")
+    w("6 h on the 2-core machine).")
     w("")
     fig, ax = plt.subplots(1, 2, figsize=(10, 4))
-    summary = []
+    summary, grids = [], []
     for i, (key, label) in enumerate(PROTOCOLS.items()):
         if key not in refs:
             continue
         ref = refs[key]
         for x in (0.5, 0.8):
-            pts = []
-            for n, s in R.items():
-                m = re.fullmatch(key + r"_x([0-9.]+)_([0-9.]+)_([0-9.]+)", n)
-                if m and abs(float(m.group(1)) - x) < 1e-9:
-                    pts.append((float(m.group(2)), float(m.group(3)), s))
+            pts = mixtures(R, key, x)
             if not pts:
                 continue
-            pts.sort()
+            full = len(pts) > 30
             w(f"### {label}, x = {x:g} ({len(pts)} mixtures)")
             w("")
-            w("| mu_A | mu_B | phi | Z | phi_bar | mu_e (measured) | mu_e (Eq. 5) |")
-            w("|---|---|---|---|---|---|---|")
-            meas, pred, law = [], [], []
-            for a, b, s in pts:
-                phi = s["packing_fraction"]
-                me, e5 = ref.mu_e(phi), a ** x * b ** (1. - x)
-                w(f"| {a:g} | {b:g} | {phi:.4f} | {s['Z']:.2f} | {ref.phibar(phi):.3f} | {fmt(me, '.3f')} | {e5:.3f} |")
-                meas.append(ref.phibar(phi))
-                pred.append(ref.P0 * math.exp(ref.P1 * e5))
-                if me is not None and me > 0.:
-                    law.append((a, b, me))
-            ax[i].semilogy([a ** x * b ** (1 - x) for a, b, _ in pts], meas, "o" if x == 0.5 else "s", label=f"x = {x:g}")
-            A, B, _, r2l = power_law(law) if len(law) >= 3 else (float("nan"),) * 4
-            a1 = constrained_exponent(law)
-            r2 = r2_of(meas, pred)
-            summary.append((label, x, A, B, a1, r2, len(pts)))
+            if full:
+                grids.append((key, label, x, pts))
+                w("The grid as a table of mu_e (measured): rows mu_A, columns mu_B; empty where the mixture packs")
+                w("denser than the fit's P0 (no mu_e); Eq. 5 in the figure below.")
+                w("")
+                mus = sorted({a for a, _, _ in pts})
+                w("| mu_A \\ mu_B | " + " | ".join(f"{b:g}" for b in mus) + " |")
+                w("|---" * (len(mus) + 1) + "|")
+                cell = {(a, b): ref.mu_e(s["packing_fraction"]) for a, b, s in pts}
+                for a in mus:
+                    w(f"| {a:g} | " + " | ".join("-" if a == b else fmt(cell.get((a, b)), ".3f") for b in mus) + " |")
+            else:
+                w("| mu_A | mu_B | phi | Z | phi_bar | mu_e (measured) | mu_e (Eq. 5) |")
+                w("|---|---|---|---|---|---|---|")
+                for a, b, s in pts:
+                    phi = s["packing_fraction"]
+                    w(f"| {a:g} | {b:g} | {phi:.4f} | {s['Z']:.2f} | {ref.phibar(phi):.3f} | {fmt(ref.mu_e(phi), '.3f')} | "
+                      f"{a ** x * b ** (1. - x):.3f} |")
+            fits = [("all", fit_mixtures(ref, x, pts))]
+            if full:
+                sub = [t for t in pts if t[0] in BOX_GRID and t[1] in BOX_GRID]
+                fits.append(("the box's 4 x 4", fit_mixtures(ref, x, sub)))
+            ax[i].semilogy([a ** x * b ** (1 - x) for a, b, _ in pts], [ref.phibar(s["packing_fraction"]) for _, _, s in pts],
+                           "o" if x == 0.5 else "s", ms=3 if full else 5, label=f"x = {x:g}")
             w("")
-            w(f"Fitted exponents a = {fmt(A, '.2f')}, b = {fmt(B, '.2f')}; with a + b = 1: a = {fmt(a1, '.2f')} (paper: a = {x:g}, "
-              f"b = {1 - x:g}); R^2 of Eq. 5: {fmt(r2, '.3f')}.")
+            for grid, (A, B, a1, r2, n, nl) in fits:
+                summary.append((label, x, grid, A, B, a1, r2, n, nl))
+                w(f"Fitted exponents ({grid}, {nl} with a mu_e) a = {fmt(A, '.2f')}, b = {fmt(B, '.2f')}; with a + b = 1: "
+                  f"a = {fmt(a1, '.2f')} (paper: a = {x:g}, b = {1 - x:g}); R^2 of Eq. 5: {fmt(r2, '.3f')}.")
             w("")
         mm = np.linspace(0., 1., 101)
         ax[i].semilogy(mm, ref.P0 * np.exp(ref.P1 * mm), "k-", lw=0.8, label="one friction (fit)")
@@ -246,21 +283,81 @@ def report(data, docs):
         ax[i].set_title(label)
         if ax[i].get_legend_handles_labels()[0]:
             ax[i].legend(fontsize=8)
-    for label, x, A, B, a1, r2, n in summary:
-        findings.append(f"- Mixtures, {label}, x = {x:g}: mu_e = mu_A^a mu_B^(1-a) with a = {a1:.2f} (Eq. 5: {x:g}); "
-                        f"R^2 of Eq. 5 {r2:.3f} over {n} mixtures.")
+    for label, x, grid, A, B, a1, r2, n, nl in summary:
+        if grid == "all":
+            findings.append(f"- Mixtures, {label}, x = {x:g}: mu_e = mu_A^a mu_B^(1-a) with a = {a1:.2f} (Eq. 5: {x:g}); "
+                            f"R^2 of Eq. 5 {r2:.3f} over {n} mixtures.")
     if summary:
         save(fig, os.path.join(figs, "binary.png"))
-        w("| protocol | x | mixtures | a | b | a with a + b = 1 | R^2 of Eq. 5 |")
-        w("|---|---|---|---|---|---|---|")
-        for label, x, A, B, a1, r2, n in summary:
-            w(f"| {label} | {x:g} | {n} | {fmt(A, '.2f')} (paper {x:g}) | {fmt(B, '.2f')} (paper {1 - x:g}) | "
+        w("| protocol | x | grid | mixtures | a | b | a with a + b = 1 | R^2 of Eq. 5 |")
+        w("|---|---|---|---|---|---|---|---|")
+        for label, x, grid, A, B, a1, r2, n, nl in summary:
+            w(f"| {label} | {x:g} | {grid} | {n} | {fmt(A, '.2f')} (paper {x:g}) | {fmt(B, '.2f')} (paper {1 - x:g}) | "
               f"{fmt(a1, '.2f')} (paper {x:g}) | {fmt(r2, '.3f')} |")
         w("")
         w("![phi_bar against Eq. 5](friction_mixtures/binary.png)")
         w("")
     else:
         plt.close(fig)
+    if grids:
+        # The paper's Fig. 4: mu_e against mu_A, one line per mu_B (log-log), Eq. 5 beside.
+        fig, ax = plt.subplots(1, len(grids), figsize=(5 * len(grids), 4), squeeze=False)
+        for j, (key, label, x, pts) in enumerate(grids):
+            ref = refs[key]
+            mus = sorted({b for _, b, _ in pts})
+            cmap = plt.get_cmap("viridis")
+            for k, b in enumerate(mus[::2]):
+                line = sorted((a, ref.mu_e(s["packing_fraction"])) for a, bb, s in pts if bb == b)
+                line = [(a, e) for a, e in line if e is not None and e > 0.]
+                c = cmap(k / max(1, len(mus[::2]) - 1))
+                ax[0][j].loglog([a for a, _ in line], [e for _, e in line], "o", color=c, ms=4, label=f"mu_B = {b:g}")
+                aa = np.logspace(-2, 0, 50)
+                ax[0][j].loglog(aa, aa ** x * b ** (1 - x), "-", color=c, lw=0.8)
+            ax[0][j].set_xlabel("mu_A")
+            ax[0][j].set_ylabel("mu_e (measured; lines: Eq. 5)")
+            ax[0][j].set_title(f"{label}, x = {x:g}")
+            ax[0][j].legend(fontsize=7)
+        save(fig, os.path.join(figs, "grid.png"))
+        w("mu_e against mu_A for every other mu_B (the paper's Fig. 4), the lines Eq. 5:")
+        w("")
+        w("![mu_e against mu_A](friction_mixtures/grid.png)")
+        w("")
+
+    # ---- arithmetic mixing (the paper's Fig. 5c, d)
+    arith = []
+    for key, label in PROTOCOLS.items():
+        if key not in refs:
+            continue
+        ref = refs[key]
+        for x in (0.5, 0.8):
+            pa = mixtures(R, key, x, "_arith")
+            if not pa:
+                continue
+            geo = {(a, b): s["packing_fraction"] for a, b, s in mixtures(R, key, x)}
+            d = [s["packing_fraction"] - geo[(a, b)] for a, b, s in pa if (a, b) in geo]
+            A, B, a1, r2, n, nl = fit_mixtures(ref, x, pa)
+            arith.append((label, x, n, a1, r2, d))
+    if arith:
+        w("## Arithmetic mixing: mu_AB = (mu_A + mu_B) / 2")
+        w("")
+        w("The same mixtures (mu_A, mu_B in 0.01, 0.1, 0.3, 1) with the friction between an A and a B sphere the")
+        w("arithmetic mean instead of the geometric one (the paper's Fig. 5c, d: \"nearly identical\"). phi")
+        w("difference: arithmetic minus geometric, mixture by mixture.")
+        w("")
+        w("| protocol | x | mixtures | a with a + b = 1 | R^2 of Eq. 5 | phi difference: mean | largest |")
+        w("|---|---|---|---|---|---|---|")
+        for label, x, n, a1, r2, d in arith:
+            w(f"| {label} | {x:g} | {n} | {fmt(a1, '.2f')} (paper {x:g}) | {fmt(r2, '.3f')} | "
+              f"{fmt(float(np.mean(d)) if d else None, '+.4f')} | {fmt(max(d, key=abs) if d else None, '+.4f')} |")
+        w("")
+        means = [float(np.mean(d)) for *_, d in arith if d]
+        geo_r2 = [r2 for label, x, grid, A, B, a1, r2, n, nl in summary if grid == "all" and n <= 30 or grid != "all"]
+        if means:
+            findings.append(f"- Arithmetic mixing (mu_AB = (mu_A + mu_B) / 2, at least the geometric mean): the mixtures pack looser, "
+                            f"phi {min(means):+.4f} to {max(means):+.4f} on average per protocol and x; a is still near x ("
+                            + ", ".join(f"{r[3]:.2f} at x = {r[1]:g}" for r in arith) + f") but Eq. 5, which knows mu_A and mu_B only, fits them "
+                            f"less well (R^2 {min(r[4] for r in arith):.2f}-{max(r[4] for r in arith):.2f}, the geometric rule's on the same "
+                            f"grid {min(geo_r2):.2f}-{max(geo_r2):.2f}); the paper found the two rules nearly identical.")
 
     # ---- size ratios (pouring)
     w("## Size ratios (pouring): Eq. 6 against Eq. 5")
