@@ -108,7 +108,7 @@ def report(data, docs):
             pred = [model(col[i1], m, mac) for m in mu]
             err = max(abs(p - c) for p, c in zip(pred, col))
             summary.append((shape, len(pts), H1, HD, mac, col[i1], err))
-            w(f"H_max = {H1:.2f} d + {HD:.2f} d (1 - mu_meso): mu_macro = {mac:.3f} (the paper: {MU_MACRO[shape]}); "
+            w(f"H_max = {H1:.2f} d {'+' if HD >= 0 else '-'} {abs(HD):.2f} d (1 - mu_meso): mu_macro = {mac:.3f} (the paper: {MU_MACRO[shape]}); "
               f"the model with phi_1 = {col[i1]:.4f} and this mu_macro is within {err:.4f} of the column fractions.")
             w("")
             mm = np.linspace(0., 1., 51)
@@ -137,8 +137,11 @@ def report(data, docs):
         same = ours == sorted(ours)
         w(f"Our mu_macro {'orders' if same else 'does not order'} the shapes as the paper's (rod < cross < star); "
           "the bumpier the arms (mu_meso -> 1), the lower the packing, mostly because a bumpy grain holds less volume "
-          "(3/4 of the smooth one at mu_meso = 1, the paper's v_n) in a packing of nearly the same height. The "
-          "smoothest arms (n = 7, 9) scatter by about 0.005 in phi: one run each, a few hundred bodies in the bulk.")
+          "(3/4 of the smooth one at mu_meso = 1, the paper's v_n) in a packing of nearly the same height. "
+          "One run per shape and n, a few hundred bodies in the bulk." +
+          "".join(f" The {t[0]}s' mu_macro above 1 (H_Delta < 0: the smoothest arms pack lower than the bumpiest) is "
+                  "outside the model's range; runs with other seeds would tell whether it differs from the paper's "
+                  f"{MU_MACRO[t[0]]}." for t in summary if t[4] > 1.))
         w("")
     w("![H_max and the packing fractions against the bumpiness](roughness_packing/roughness.png)")
     w("")

@@ -15,6 +15,30 @@ study_setup() {
 # Whether the run folder $1 holds a summary.json of a complete run.
 complete() { [ -f "$1/summary.json" ] && grep -q '"complete": true' "$1/summary.json"; }
 
+# stale FOLDER [softgrains arguments...]: true (and a message) when FOLDER's summary.json lists a
+# parameter that one of the --set arguments now gives another value (the study script changed
+# since that run: reusing it would report the old settings as the new ones).
+stale() {
+  local folder="$1"
+  shift
+  /usr/bin/python3 - "$folder/summary.json" "$@" <<'PY'
+import json, sys
+settings = {}
+for line in json.load(open(sys.argv[1])).get("settings", []):
+    k, _, v = line.partition(" = ")
+    settings[k.strip()] = v.strip()
+args, bad = sys.argv[2:], []
+for k in range(len(args) - 1):
+    if args[k] == "--set":
+        key, _, value = args[k + 1].partition("=")
+        if key in settings and settings[key] != value.strip():
+            bad.append("%s = %s (now %s)" % (key, settings[key], value.strip()))
+if bad:
+    print("%s was run with %s" % (sys.argv[1], "; ".join(bad)))
+sys.exit(0 if bad else 1)
+PY
+}
+
 # study_run TAG NAME PRM "FILES" [softgrains arguments...]: runs PRM with the arguments into
 # results/TAG/NAME/ (unless data/TAG/NAME/ or that folder is complete), then copies FILES,
 # provenance.txt and summary.json (last: it marks the copy complete) to data/TAG/NAME/.
@@ -23,6 +47,12 @@ study_run() {
   shift 4
   out="results/$tag/$name"
   to="data/$tag/$name"
+  for f in "$to" "$out"; do
+    if complete "$f" && stale "$f" "$@"; then
+      echo "$tag: $name: the study's settings changed since; delete $to and $out to rerun it"
+      return 1
+    fi
+  done
   if complete "$to"; then echo "$tag: $to is complete, skipped"; return 0; fi
   if ! complete "$out"; then
     echo "$tag: running $name"
@@ -38,4 +68,4 @@ study_run() {
     cp "$out/$f" "$to/.$f.tmp" && mv "$to/.$f.tmp" "$to/$f"
   done
 }
-export -f complete study_run
+export -f complete stale study_run
