@@ -163,6 +163,7 @@ void DemStepper::load_state(BinaryIn &in)
   steps_ = static_cast<unsigned long>(in.get<std::uint64_t>());
   if (parallel::size() > 1)
     select_local_pairs(); // this process's copies, with the histories just read
+  find_wall_candidates();
   pairs_shared_ = true;
 }
 
@@ -278,7 +279,53 @@ void DemStepper::rebuild()
   list_.build(p_, d_, s_.skin, laws_->of_pair, laws_->n_materials, static_cast<unsigned>(laws_->laws.size()));
   if (split)
     select_local_pairs();
+  find_wall_candidates();
   check_contacts();
+}
+
+void DemStepper::find_wall_candidates()
+{
+  const unsigned nw = w_.size(), nc = static_cast<unsigned>(chunk_start_.size() - 1);
+  wall_candidates_.assign(nc, {});
+  wall_travel_.assign(w_.planes.size(), 0.);
+  if (nw == 0)
+    return;
+  // Along a periodic axis the box's affine strain and the wrap move the spheres relative to a
+  // wall that is not normal to it: no candidate list then (every pair is tested), as for a
+  // cylinder in a box with a periodic axis.
+  bool all = false;
+  for (int k = 0; k < 3; ++k)
+    if (d_.periodic[k])
+      {
+        all = all || !w_.cylinders.empty();
+        for (const PlaneWall &pl : w_.planes)
+          all = all || pl.normal[k] != 0.;
+      }
+  const double   margin = 2. * s_.skin;
+  const unsigned np     = static_cast<unsigned>(w_.planes.size());
+  for (unsigned ch = my_begin_; ch < my_end_; ++ch)
+    for (unsigned k = chunk_start_[ch]; k < chunk_start_[ch + 1]; ++k)
+      {
+        const unsigned b = chunk_bodies_[k];
+        for (unsigned s = p_.first_sphere[b]; s < p_.first_sphere[b] + p_.sphere_count[b]; ++s)
+          for (unsigned w = 0; w < nw; ++w)
+            {
+              const Vec3  &x = p_.sphere_x[s];
+              const double R = p_.radius[s];
+              double       gap;
+              if (w < np)
+                gap = (x - w_.planes[w].point).dot(w_.planes[w].normal) - R;
+              else
+                {
+                  const CylinderWall &cy = w_.cylinders[w - np];
+                  Vec3                rp = x - cy.point;
+                  rp -= rp.dot(cy.axis) * cy.axis;
+                  gap = cy.radius - rp.norm() - R;
+                }
+              if (all || gap < margin)
+                wall_candidates_[ch].push_back({s, w});
+            }
+      }
 }
 
 void DemStepper::step(bool want_virial)
@@ -306,15 +353,26 @@ void DemStepper::step(bool want_virial)
         p_.x[b] = d_.lo + (p_.x[b] - d_.lo).cwiseProduct(scale);
       d_.L = d_.L.cwiseProduct(scale);
     }
-  for (PlaneWall &w : w_.planes)
-    w.point += h * w.velocity;
+  bool walls_travelled = false;
+  for (std::size_t w = 0; w < w_.planes.size(); ++w)
+    {
+      PlaneWall &pl = w_.planes[w];
+      pl.point += h * pl.velocity;
+      wall_travel_[w] += h * std::abs(pl.velocity.dot(pl.normal));
+      walls_travelled = walls_travelled || wall_travel_[w] >= 0.5 * s_.skin;
+    }
   time_ += h;
   ++steps_;
   p_.update_sphere_positions();
   if (list_.needs_rebuild(p_, d_))
     rebuild();
-  else if (steps_ % 1000 == 0) // a static packing rebuilds rarely: its contacts are checked anyway
-    check_contacts();
+  else
+    {
+      if (walls_travelled)
+        find_wall_candidates(); // a sphere may be a skin from here now, the wall half a skin more
+      if (steps_ % 1000 == 0) // a static packing rebuilds rarely: its contacts are checked anyway
+        check_contacts();
+    }
   compute_forces(want_virial);
   kick(0.5 * h);
 }
@@ -471,41 +529,37 @@ void DemStepper::wall_forces()
   c.dt          = s_.dt;
   wall_w2max_   = 0.;
   wall_overlap_ = 0.;
-  // This process's chunks, body by body, sphere by sphere, wall by wall; the force on each wall
-  // summed per chunk (share_forces adds the chunks).
+  // This process's chunks, body by body, sphere by sphere, wall by wall (the candidates, in that
+  // order); the force on each wall summed per chunk (share_forces adds the chunks).
   for (unsigned ch = my_begin_; ch < my_end_; ++ch)
     {
       Vec3 *total = &chunk_wall_[std::size_t(ch) * nw];
       std::fill(total, total + nw, Vec3::Zero());
-      for (unsigned k = chunk_start_[ch]; k < chunk_start_[ch + 1]; ++k)
+      for (const auto &[s, w] : wall_candidates_[ch])
         {
-          const unsigned b = chunk_bodies_[k];
-          for (unsigned s = p_.first_sphere[b]; s < p_.first_sphere[b] + p_.sphere_count[b]; ++s)
-            for (unsigned w = 0; w < nw; ++w)
-              {
-                Vec3 &xi = wall_xi_[w][s], wall_v;
-                if (!wall_contact_point(w, s, c, wall_v))
-                  {
-                    xi.setZero();
-                    continue;
-                  }
-                const double R    = p_.radius[s];
-                const Vec3   br   = (p_.sphere_x[s] - p_.x[b]) + (R - 0.5 * c.delta) * c.n;
-                const Vec3   vrel = wall_v - p_.v[b] - p_.omega[b].cross(br);
-                c.vn              = vrel.dot(c.n);
-                c.vt              = vrel - c.vn * c.n;
-                c.m_eff           = p_.mass[b];
-                rotate_into_tangent_plane(xi, c.n);
-                const unsigned     m   = p_.material[s];
-                const ContactLaw  &law = laws_->of(m, laws_->n_materials);
-                const ContactForce f   = law.force(laws_->wall_pair(m), c, xi);
-                wall_w2max_   = std::max(wall_w2max_, law.normal_stiffness(laws_->wall_pair(m), c.delta, c.R_eff) / c.m_eff);
-                wall_overlap_ = std::max(wall_overlap_, c.delta / R);
-                const Vec3 fw = f.fn * c.n + f.ft; // on the wall
-                force_[b] -= fw;
-                torque_[b] -= br.cross(fw);
-                total[w] += fw;
-              }
+          Vec3 &xi = wall_xi_[w][s], wall_v;
+          if (!wall_contact_point(w, s, c, wall_v))
+            {
+              xi.setZero();
+              continue;
+            }
+          const unsigned b    = p_.body[s];
+          const double   R    = p_.radius[s];
+          const Vec3     br   = (p_.sphere_x[s] - p_.x[b]) + (R - 0.5 * c.delta) * c.n;
+          const Vec3     vrel = wall_v - p_.v[b] - p_.omega[b].cross(br);
+          c.vn                = vrel.dot(c.n);
+          c.vt                = vrel - c.vn * c.n;
+          c.m_eff             = p_.mass[b];
+          rotate_into_tangent_plane(xi, c.n);
+          const unsigned     m   = p_.material[s];
+          const ContactLaw  &law = laws_->of(m, laws_->n_materials);
+          const ContactForce f   = law.force(laws_->wall_pair(m), c, xi);
+          wall_w2max_   = std::max(wall_w2max_, law.normal_stiffness(laws_->wall_pair(m), c.delta, c.R_eff) / c.m_eff);
+          wall_overlap_ = std::max(wall_overlap_, c.delta / R);
+          const Vec3 fw = f.fn * c.n + f.ft; // on the wall
+          force_[b] -= fw;
+          torque_[b] -= br.cross(fw);
+          total[w] += fw;
         }
     }
 }

@@ -86,6 +86,9 @@ private:
   bool wall_contact_point(unsigned w, unsigned s, ContactPoint &c, Vec3 &wall_v) const;
   void check_contacts() const;
   void rebuild();
+  /// The sphere-wall pairs that may touch before the next candidate update, per chunk of this
+  /// process, in the loop order of wall_forces (see wall_candidates_).
+  void find_wall_candidates();
   /// The chunks of the bodies in `order` (chunk_bodies_), or in the Morton order of their
   /// positions when it is empty; then this process's share.
   void partition(std::vector<unsigned> order = {});
@@ -115,6 +118,12 @@ private:
   std::vector<int>            counts_;
   std::vector<Vec3>  force_, torque_;
   std::vector<std::vector<Vec3>> wall_xi_; ///< per wall, per sphere
+  // Wall contact candidates: (sphere, wall) with a gap below 2 skins when found (at each list
+  // build, and when a moving wall has travelled half a skin since): a sphere moves less than a
+  // skin between two builds (the list's rebuild criterion), so the others cannot touch. Every
+  // pair is a candidate when a periodic axis is not normal to every wall.
+  std::vector<std::vector<std::pair<unsigned, unsigned>>> wall_candidates_; ///< per chunk
+  std::vector<double> wall_travel_; ///< per plane, since the candidates were found
   std::vector<Vec3>  L_world_; ///< clumps: angular momentum about the centre of mass, world frame
   double             wall_w2max_ = 0., wall_overlap_ = 0.; ///< of the wall contacts at the last force evaluation
   Mat3               virial_ = Mat3::Zero();
