@@ -10,6 +10,8 @@
 //   round-off, and its energy to the time-integration error;
 // - a sphere on an incline rolls at 5/7 g sin(theta) (mu > 2/7 tan) and slides at
 //   g (sin(theta) - mu cos(theta)) (mu < 2/7 tan) (rigid-body mechanics);
+// - a plane wall moving onto a sphere at rest from 20 skins away bounces it off at twice its
+//   speed (elastic impact on an infinite mass): the wall's contact candidates follow the wall;
 // - hard cases stop clearly instead of integrating garbage: a time step 10 times the collision
 //   time, a sphere crushed into a floor by a load its contact cannot carry.
 #include "dem_scene.h"
@@ -86,6 +88,35 @@ TEST(DemContact, LinearSpringDashpotRestitutionAndDuration)
       EXPECT_NEAR(c.restitution, e, 2e-3) << "gamma_n " << gamma;
       EXPECT_NEAR(laws.laws[0]->contact_time(0, m_eff, 0.5 * R), tc, 1e-12 * tc);
     }
+}
+
+TEST(DemContact, MovingWallMeetsASphereFarAhead)
+{
+  // The sphere does not move before the impact, so its list is never rebuilt: only the wall's
+  // travel (a candidate update every half skin) lets the wall find it.
+  const double R = 1e-3, v = 0.1, skin = 0.1 * R;
+  LinearSpringDashpot::Constants k;
+  k.kn      = 1e3;
+  auto laws = one_law(std::make_shared<LinearSpringDashpot>(k), 0., 0.);
+  Particles p;
+  p.add_sphere(Vec3::Zero(), R, 1000., 0);
+  Walls     w;
+  PlaneWall pl;
+  pl.point    = Vec3(-R - 20. * skin, 0., 0.);
+  pl.normal   = Vec3::UnitX();
+  pl.velocity = Vec3(v, 0., 0.);
+  w.planes.push_back(pl);
+  DemSettings s;
+  s.dt   = laws.laws[0]->contact_time(0, p.mass[0], R) / 200.;
+  s.skin = skin;
+  Domain     d = open_domain();
+  DemStepper st(p, d, w, laws, s);
+  while (w.planes[0].point.x() < 3. * R)
+    st.step();
+  std::printf("moving wall: sphere at %.4g m/s (2 v = %.4g), %.3g R ahead of the wall\n", p.v[0].x(), 2. * v,
+              (p.x[0].x() - w.planes[0].point.x()) / R);
+  EXPECT_NEAR(p.v[0].x(), 2. * v, 2e-3 * v);
+  EXPECT_GT(p.x[0].x() - w.planes[0].point.x(), R);
 }
 
 TEST(DemContact, CollisionAcrossThePeriodicBoundaryIsTheSame)
