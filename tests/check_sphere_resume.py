@@ -22,31 +22,14 @@ import sys
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from mpi_helpers import MPIRUN, rank_pid, rows, summary  # noqa: E402
+from mpi_helpers import MPIRUN, rank_pid, rows, sphere_cases, summary  # noqa: E402
 
 exe, src, work = sys.argv[1:4]
 shutil.rmtree(work, ignore_errors=True)
 os.makedirs(work)
 fail = []
 # Progress lines often enough to stop a run in the stage named by the line it is waiting for.
-cases = {
-    "cycle": (os.path.join(src, "cases", "spheres", "isotropic_cycle.prm"),
-              ["Spheres/Number of spheres=400", "Materials/Grain friction=0.5", "Output/Progress interval=500"],
-              ["cycle.csv"]),
-    "triaxial": (os.path.join(src, "cases", "goncu_spheres", "triaxial.prm"),
-                 ["Spheres/Number of spheres=400", "Materials/Grain friction=0.5", "Triaxial/Final axial strain=0.02",
-                  "Triaxial/Initial pressure=1.5e5", "Output/Progress interval=500"],
-                 ["triaxial.csv"]),
-    "box": (os.path.join(src, "cases", "deposition", "box_compression.prm"),
-            ["Spheres/Number of spheres=500", "Box compression/Final side=8", "Box compression/Initial side=16",
-             "Box compression/Height=15", "Box compression/Relaxation time=30", "Box compression/Strain rate=0.02",
-             "Output/Progress interval=2000"],
-            ["deposition.csv", "profile.csv"]),
-    "rods": (os.path.join(src, "cases", "deposition", "shapes.prm"),
-             ["Spheres/Number of spheres=300", "Pouring/Container=cylinder", "Pouring/Container diameter=8",
-              "Pouring/Wall exclusion=2", "Output/Progress interval=2000"],
-             ["deposition.csv", "profile.csv"]),
-}
+cases = sphere_cases(src, progress_every=2000)
 
 
 def command(name, out, np=1, extra=(), resume=False):

@@ -1,4 +1,4 @@
-"""What the MPI checks share (check_mpi.py, check_mpi_spheres.py)."""
+"""What the MPI and restart checks share (check_mpi.py, check_mpi_spheres.py, check_sphere_resume.py)."""
 import csv
 import glob
 import json
@@ -30,3 +30,31 @@ def rows(folder, name):
 def summary(folder):
     with open(os.path.join(folder, "summary.json")) as f:
         return json.load(f)
+
+
+def sphere_cases(src, progress_every=None):
+    """The small cases of the four sphere protocols: {name: (case file, --set values, the CSVs to compare)}:
+    a frictional isotropic cycle of 400 spheres, a triaxial test brought to 150 kPa, a box
+    compression of 500 spheres, a pouring of 300 rods into a cylinder. progress_every: steps between
+    progress lines (the cycle and the triaxial test 4 times as often), else the cases' own."""
+    cases = {
+        "cycle": (os.path.join(src, "cases", "spheres", "isotropic_cycle.prm"),
+                  ["Spheres/Number of spheres=400", "Materials/Grain friction=0.5"], ["cycle.csv"]),
+        "triaxial": (os.path.join(src, "cases", "goncu_spheres", "triaxial.prm"),
+                     ["Spheres/Number of spheres=400", "Materials/Grain friction=0.5", "Triaxial/Final axial strain=0.02",
+                      "Triaxial/Initial pressure=1.5e5"],
+                     ["triaxial.csv"]),
+        "box": (os.path.join(src, "cases", "deposition", "box_compression.prm"),
+                ["Spheres/Number of spheres=500", "Box compression/Final side=8", "Box compression/Initial side=16",
+                 "Box compression/Height=15", "Box compression/Relaxation time=30", "Box compression/Strain rate=0.02"],
+                ["deposition.csv", "profile.csv"]),
+        "rods": (os.path.join(src, "cases", "deposition", "shapes.prm"),
+                 ["Spheres/Number of spheres=300", "Pouring/Container=cylinder", "Pouring/Container diameter=8",
+                  "Pouring/Wall exclusion=2"],
+                 ["deposition.csv", "profile.csv"]),
+    }
+    if progress_every:
+        for name, (_, sets, _) in cases.items():
+            every = progress_every // 4 if name in ("cycle", "triaxial") else progress_every
+            sets.append("Output/Progress interval=%d" % every)
+    return cases
