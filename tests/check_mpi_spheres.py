@@ -22,7 +22,7 @@ import sys
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from mpi_helpers import MPIRUN, rank_pid, rows, sphere_cases, summary  # noqa: E402
+from mpi_helpers import MPIRUN, rank_pid, row_difference, rows, sphere_cases, summary  # noqa: E402
 
 exe, src, work = sys.argv[1:4]
 shutil.rmtree(work, ignore_errors=True)
@@ -57,16 +57,10 @@ def run(name, np):
 def same(name, ref, out, np):
     what = "%s np %d" % (name, np)
     for f in cases[name][2]:
-        a, b = rows(ref, f), rows(out, f)
-        if not a or a != b:
-            for i, (x, y) in enumerate(zip(a, b)):
-                d = [k for k in x if x[k] != y.get(k)]
-                if d:
-                    fail.append("%s: %s row %d differs from the serial run in %s (%s against %s)" %
-                                (what, f, i + 1, d[:4], y[d[0]], x[d[0]]))
-                    break
-            else:
-                fail.append("%s: %s has %d rows, the serial run %d" % (what, f, len(b), len(a)))
+        a = rows(ref, f)
+        diff = row_difference(a, rows(out, f), what, f, "serial run")
+        if diff:
+            fail.append(diff)
             continue
         print("%s: %s, %d rows equal to the serial run's" % (what, f, len(a)))
     sa, sb = summary(ref), summary(out)

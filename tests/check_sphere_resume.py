@@ -22,7 +22,7 @@ import sys
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from mpi_helpers import MPIRUN, rank_pid, rows, sphere_cases, summary  # noqa: E402
+from mpi_helpers import MPIRUN, rank_pid, row_difference, rows, sphere_cases, summary  # noqa: E402
 
 exe, src, work = sys.argv[1:4]
 shutil.rmtree(work, ignore_errors=True)
@@ -87,17 +87,10 @@ def resumed(name, out, np=1, extra=()):
 def same(name, ref, out, what):
     ok = True
     for f in cases[name][2]:
-        a, b = rows(ref, f), rows(out, f)
-        if not a or a != b:
+        diff = row_difference(rows(ref, f), rows(out, f), what, f, "uninterrupted run")
+        if diff:
             ok = False
-            for i, (x, y) in enumerate(zip(a, b)):
-                d = [k for k in x if x[k] != y.get(k)]
-                if d:
-                    fail.append("%s: %s row %d differs from the uninterrupted run in %s (%s against %s)" %
-                                (what, f, i + 1, d[:4], y[d[0]], x[d[0]]))
-                    break
-            else:
-                fail.append("%s: %s has %d rows, the uninterrupted run %d" % (what, f, len(b), len(a)))
+            fail.append(diff)
     sa, sb = summary(ref), summary(out)
     for k in ("steps", "neighbour_builds", "packing_fraction", "Z", "v_c_energy", "fit", "peak", "hypoplastic"):
         if k in sa and sa[k] != sb.get(k):

@@ -27,6 +27,18 @@ def rows(folder, name):
         return [{k: v for k, v in r.items() if "wall_time" not in k} for r in csv.DictReader(f)]
 
 
+def row_difference(a, b, what, name, other):
+    """None when the rows b equal the reference rows a (not empty); else a message naming the first
+    row and fields that differ, or the row counts (`other`: what the reference is)."""
+    if a and a == b:
+        return None
+    for i, (x, y) in enumerate(zip(a, b)):
+        d = [k for k in x if x[k] != y.get(k)]
+        if d:
+            return "%s: %s row %d differs from the %s in %s (%s against %s)" % (what, name, i + 1, other, d[:4], y[d[0]], x[d[0]])
+    return "%s: %s has %d rows, the %s %d" % (what, name, len(b), other, len(a))
+
+
 def summary(folder):
     with open(os.path.join(folder, "summary.json")) as f:
         return json.load(f)
