@@ -6,7 +6,8 @@ field, whatever stage it stopped in and whatever the process count.
     with the uninterrupted run's rows (cycle.csv, triaxial.csv, deposition.csv and profile.csv),
     steps, list builds and (the cycle) its last snapshot of spheres and contacts byte for byte,
     and the checkpoint removed. The isotropic cycle, in its compression and in its decompression;
-    the triaxial test in its pressure control and in its shear; a box compression in its
+    the triaxial test in its pressure control and in its shear; both in their preparation (the
+    box's starting size comes from the scene built, not from the checkpoint's box); a box compression in its
     compression; a pouring of rods (clumps) in its settling.
   - the cycle stopped at np = 2 and resumed by one process (the chunks and histories travel with
     the checkpoint);
@@ -119,7 +120,7 @@ for name in cases:
     refs[name] = out
     print("%s: uninterrupted in %.1f s" % (name, time.time() - t))
 
-stops = [("cycle", "compression: step"), ("cycle", "decompression: step"), ("triaxial", "pressure control: step"),
+stops = [("cycle", "preparation: step"), ("triaxial", "preparation: step"), ("cycle", "compression: step"), ("cycle", "decompression: step"), ("triaxial", "pressure control: step"),
          ("triaxial", "shear: step"), ("box", "compression: step"), ("rods", "settling: step")]
 for k, (name, when) in enumerate(stops):
     if name not in refs:

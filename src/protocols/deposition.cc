@@ -150,6 +150,7 @@ struct Row
 int deposit(const RunParameters &p, SphereScene scene, const DepositionSettings &m, const BoxCompressionSettings *box,
             const PackingRegion &container, const std::string &what, bool resume)
 {
+  const auto         t0 = std::chrono::steady_clock::now();
   Particles         &P  = scene.particles;
   Domain            &D  = scene.domain;
   const DemSettings  ds = dem_settings(p, scene);
@@ -195,7 +196,7 @@ int deposit(const RunParameters &p, SphereScene scene, const DepositionSettings 
     rows.push_back(r);
     return r.energy;
   };
-  SphereRun       run(st, D, P, out.log(), p.progress_every, write_rows, p.spheres.rattler_contacts);
+  SphereRun       run(st, D, P, out.log(), p.progress_every, write_rows, p.spheres.rattler_contacts, t0);
   SphereSnapshots snapshots(out.directory(), p.snapshots);
   run.enable_checkpoints(
     p, resume,

@@ -94,6 +94,7 @@ std::string rows_csv(const std::vector<Row> &rows)
 
 int IsotropicCycleProtocol::run(const RunParameters &p, bool resume) const
 {
+  const auto                    t0 = std::chrono::steady_clock::now();
   const IsotropicCycleSettings &c  = p.isotropic_cycle;
   SphereScene                   scene = periodic_gas(p);
   Particles                    &P     = scene.particles;
@@ -135,7 +136,7 @@ int IsotropicCycleProtocol::run(const RunParameters &p, bool resume) const
   nlohmann::ordered_json legs = nlohmann::ordered_json::array(); // for side-by-side runs (LAMMPS)
   double           next = 0.;       // the v the next row of the running leg is due at
   bool             cycle_laws = false; // the laws of the cycle in force (else the preparation's)
-  double           prep_seconds = 0., cycle_start = 0.;
+  double           cycle_start = 0.; // wall time at the end of the preparation
   unsigned long    steps_before = 0;
   SphereSnapshots  snapshots(out.directory(), p.snapshots);
   auto             record = [&](const char *phase) {
@@ -146,14 +147,14 @@ int IsotropicCycleProtocol::run(const RunParameters &p, bool resume) const
     rows.push_back(r);
   };
   auto      write_rows = [&] { out.write("cycle.csv", rows_csv(rows)); };
-  SphereRun run(st, D, P, out.log(), p.progress_every, write_rows, p.spheres.rattler_contacts);
+  SphereRun run(st, D, P, out.log(), p.progress_every, write_rows, p.spheres.rattler_contacts, t0);
   run.enable_checkpoints(
     p, resume,
     [&](BinaryOut &o) {
       o.put(std::uint64_t(rows.size()));
       for (const Row &r : rows)
         o.put(r.phase), put_state(o, r.s), o.put(r.p);
-      o.put(legs.dump()), o.put(next), o.put(cycle_laws), o.put(prep_seconds), o.put(cycle_start), o.put(std::uint64_t(steps_before));
+      o.put(legs.dump()), o.put(next), o.put(cycle_laws), o.put(cycle_start), o.put(std::uint64_t(steps_before));
       snapshots.save_state(o);
     },
     [&](BinaryIn &in) {
@@ -161,10 +162,13 @@ int IsotropicCycleProtocol::run(const RunParameters &p, bool resume) const
       for (Row &r : rows)
         in.get(r.phase), get_state(in, r.s), in.get(r.p);
       legs = nlohmann::ordered_json::parse(in.get<std::string>());
-      in.get(next), in.get(cycle_laws), in.get(prep_seconds), in.get(cycle_start);
+      in.get(next), in.get(cycle_laws), in.get(cycle_start);
       steps_before = static_cast<unsigned long>(in.get<std::uint64_t>());
       snapshots.load_state(in);
     });
+  // The legs' box scales (the gas's box, before a resume loads the checkpoint's).
+  const double L_gas = root(D.volume() / depth), L0 = side(c.preparation.initial_fraction) / root(shape_p),
+               Lmax = side(c.maximum_fraction) / root(shape_p);
   if (run.resume() && cycle_laws)
     st.set_laws(laws);
   // A stage: the box's scale from a to b along a cosine in T, a row at every output interval of
@@ -192,8 +196,6 @@ int IsotropicCycleProtocol::run(const RunParameters &p, bool resume) const
     if (rows_on)
       record(phase);
   };
-  const double L_gas = root(D.volume() / depth), L0 = side(c.preparation.initial_fraction) / root(shape_p),
-               Lmax = side(c.maximum_fraction) / root(shape_p);
   if (run.stage())
     leg("preparation", L_gas, L0, c.preparation.time, false);
   if (run.stage())
@@ -203,8 +205,7 @@ int IsotropicCycleProtocol::run(const RunParameters &p, bool resume) const
       snapshots.write(P, D, st);
       st.set_laws(laws);
       cycle_laws   = true;
-      prep_seconds = run.seconds();
-      cycle_start  = prep_seconds;
+      cycle_start  = run.seconds();
       steps_before = st.steps();
     }
   if (run.stage())
@@ -280,7 +281,7 @@ int IsotropicCycleProtocol::run(const RunParameters &p, bool resume) const
                          {"alpha", value(g.alpha)}, {"r2_z", value(g.r2_z)},     {"phi_r_c", value(g.phi_r_c)},
                          {"phi_v", value(g.phi_v)}, {"points_p", g.n_p},         {"points_z", g.n_z},
                          {"points_rattlers", g.n_r}};
-  o["wall_time"] = {{"total", wall}, {"preparation", prep_seconds}, {"cycle", cycle_seconds},
+  o["wall_time"] = {{"total", wall}, {"preparation", cycle_start}, {"cycle", cycle_seconds},
                     {"per_particle_step", cycle_seconds / std::max(1.0, double(cycle_steps) * P.n_bodies())}};
   struct rusage usage;
   getrusage(RUSAGE_SELF, &usage);

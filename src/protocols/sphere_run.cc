@@ -90,9 +90,10 @@ bool has_checkpoint(const RunParameters &p, bool resume)
 }
 
 SphereRun::SphereRun(DemStepper &stepper, Domain &domain, const Particles &particles, std::ostream &log,
-                     unsigned long progress_every, std::function<void()> save, unsigned rattler_contacts)
+                     unsigned long progress_every, std::function<void()> save, unsigned rattler_contacts,
+                     std::chrono::steady_clock::time_point started)
   : st_(stepper), d_(domain), p_(particles), log_(log), progress_(progress_every), save_(std::move(save)),
-    rattler_contacts_(rattler_contacts)
+    rattler_contacts_(rattler_contacts), t0_(started)
 {}
 
 void SphereRun::enable_checkpoints(const RunParameters &p, bool resume, std::function<void(BinaryOut &)> save_state,

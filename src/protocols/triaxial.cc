@@ -216,10 +216,11 @@ int TriaxialProtocol::run(const RunParameters &p, bool resume) const
         in.get(shear_start);
       snapshots.load_state(in);
     });
-  if (run.resume() && shear_laws)
-    st.set_laws(laws);
+  // The gas's box, before a resume loads the checkpoint's.
   const double solid = P.solid_volume();
   const double a_gas = std::cbrt(D.volume()), a0 = std::cbrt(solid / c.preparation.initial_fraction);
+  if (run.resume() && shear_laws)
+    st.set_laws(laws);
   auto         none  = [](unsigned long, unsigned long) { return false; };
   auto         nop   = [](unsigned long, unsigned long) {};
   auto         record = [&] {

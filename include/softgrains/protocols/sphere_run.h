@@ -63,9 +63,10 @@ class SphereRun
 {
 public:
   /// progress_every: steps between progress lines (0: none); save: writes the rows so far (called
-  /// before an interrupt is reported).
+  /// before an interrupt is reported); started: when the run's wall time starts.
   SphereRun(DemStepper &stepper, Domain &domain, const Particles &particles, std::ostream &log, unsigned long progress_every,
-            std::function<void()> save, unsigned rattler_contacts);
+            std::function<void()> save, unsigned rattler_contacts,
+            std::chrono::steady_clock::time_point started = std::chrono::steady_clock::now());
 
   /// Takes checkpoints in <run>/checkpoint: on SIGINT/SIGTERM and every 'Checkpoint interval' of
   /// wall time (Output; 0: only on a signal). save_state / load_state write and read the
@@ -113,7 +114,7 @@ private:
   unsigned long                         progress_;
   std::function<void()>                 save_;
   unsigned                              rattler_contacts_;
-  std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
+  std::chrono::steady_clock::time_point t0_;
   double                                earlier_seconds_ = 0.;
   // Checkpoints.
   std::string                           path_, fingerprint_;
