@@ -6,7 +6,8 @@ P0, P1 (Eq. 3) and its effective friction laws (Eq. 5, 6).
 usage: /usr/bin/python3 scripts/friction_mixtures_report.py [--docs DIR] DATA
 
 DATA holds box_mu<mu>/, pour_mu<mu>/, box_x<x>_<muA>_<muB>/, pour_x<x>_<muA>_<muB>/,
-pour_a<alpha>_x<x>_<muA>_<muB>/ and box_rate<r>_mu<mu>/ (summary.json, profile.csv)."""
+pour_a<alpha>_x<x>_<muA>_<muB>/, box_rate<r>_mu<mu>/ and box_spc<n>_mu<mu>_seed<s>/ (summary.json,
+profile.csv)."""
 import json
 import math
 import os
@@ -110,7 +111,16 @@ def r2_of(measured, predicted):
     return 1. - np.sum((m - p) ** 2) / np.sum((m - m.mean()) ** 2) if len(m) > 1 else float("nan")
 
 
-BOX_GRID = (0.01, 0.1, 0.3, 1.)  # the box compression's mu_A, mu_B (scripts/run_friction_mixtures.sh)
+SUBSET = (0.01, 0.1, 0.3, 1.)  # the arithmetic rule's mu_A, mu_B (MUS_ARITH in scripts/run_friction_mixtures.sh)
+
+
+def steps_per_contact(s):
+    """The run's `DEM/Steps per contact time` (30, the default, when not set)."""
+    for line in s.get("settings", []):
+        k, _, v = line.partition(" = ")
+        if k.strip() == "DEM/Steps per contact time":
+            return float(v)
+    return 30.
 
 
 def mixtures(R, key, x, suffix=""):
@@ -156,10 +166,13 @@ def report(data, docs):
     w("")
     w("Ours (cases/deposition/*.prm): d = 1 mm, rho = 2500 kg/m^3, E = 1e7 Pa, nu = 0.3, restitution 0.5,")
     w("walls with mu = 0.5; times in tau = sqrt(d/g). Smaller than the paper's: **box compression** of")
+    spc = {PROTOCOLS[k]: sorted({steps_per_contact(s) for n, s in R.items() if re.fullmatch(k + r"_mu[0-9.]+", n)}) for k in PROTOCOLS}
     w("2000 spheres from 47 d to 10 d (their ratio 140/30; they had 140 d to 30 d and some 50 000")
     w("spheres) in a box 30 d high at 0.01 / tau (4 times their rate: the rate table below), 20 tau")
     w("of settling before; **pouring** of 1500 spheres into a cylinder of 12 d (theirs: 40 d, 20 000-")
-    w("60 000 spheres) from a random gas of volume fraction 0.2. Both end when the translational")
+    w("60 000 spheres) from a random gas of volume fraction 0.2. Time steps: t_c / n with n (`DEM/Steps per")
+    w("contact time`) " + ", ".join(f"{'/'.join(f'{v:g}' for v in vals)} for {label}" for label, vals in spc.items() if vals) +
+      " (the time-step table below). Both end when the translational")
     w("kinetic energy per sphere is below 1e-6 m g d; phi and Z are measured in the bulk, 2 d from the")
     w("floor and the cylinder, 2 d below the free surface (docs/outputs.md, `packing_region.h`).")
     w("")
@@ -172,15 +185,22 @@ def report(data, docs):
     fig, ax = plt.subplots(1, 2, figsize=(10, 4))
     rows = {}
     for key, label in PROTOCOLS.items():
-        pts = sorted((float(m.group(1)), s) for n, s in R.items() if (m := re.fullmatch(key + r"_mu([0-9.]+)", n)))
+        # One point per friction: the mean over its seeds (<key>_mu<mu>, <key>_mu<mu>_seed<s>), so that the
+        # ends phi_min, phi_max of phi_bar are not single runs' scatter.
+        seeds = {}
+        for n, s in R.items():
+            if (m := re.fullmatch(key + r"_mu([0-9.]+)(_seed[0-9]+)?", n)):
+                seeds.setdefault(float(m.group(1)), []).append(s)
+        pts = sorted((mu, float(np.mean([s["packing_fraction"] for s in v])), float(np.mean([s["Z"] for s in v])), len(v))
+                     for mu, v in seeds.items())
         if len(pts) < 3:
             continue
-        ref = Reference([m for m, _ in pts], [s["packing_fraction"] for _, s in pts])
+        ref = Reference([p[0] for p in pts], [p[1] for p in pts])
         refs[key] = ref
-        for (mu, s), b in zip(pts, ref.bar):
-            rows.setdefault(mu, {})[key] = (s, b)
+        for p, b in zip(pts, ref.bar):
+            rows.setdefault(p[0], {})[key] = (p, b)
         mm = np.linspace(0., 1., 101)
-        ax[0].plot([m for m, _ in pts], [s["packing_fraction"] for _, s in pts], "o-", label=label)
+        ax[0].plot([p[0] for p in pts], [p[1] for p in pts], "o-", label=label)
         dots, = ax[1].semilogy(ref.mus, ref.bar, "o", label=f"{label}: P0 {ref.P0:.3f}, P1 {ref.P1:.3f}")
         ax[1].semilogy(mm, ref.P0 * np.exp(ref.P1 * mm), "-", lw=0.8, color=dots.get_color())
     if refs:
@@ -193,24 +213,26 @@ def report(data, docs):
         for a in ax:
             a.legend(fontsize=8)
         save(fig, os.path.join(figs, "single.png"))
-        w("| mu | box: phi | Z | phi_bar | pouring: phi | Z | phi_bar | Eq. 3 (paper) |")
-        w("|---|---|---|---|---|---|---|---|")
+        w("phi and Z: means over the seeds run at that friction (runs).")
+        w("")
+        w("| mu | box: phi | Z | runs | phi_bar | pouring: phi | Z | runs | phi_bar | Eq. 3 (paper) |")
+        w("|---|---|---|---|---|---|---|---|---|---|")
         for mu in sorted(rows):
             c = []
             for key in PROTOCOLS:
                 if key in rows[mu]:
-                    s, b = rows[mu][key]
-                    c += [f"{s['packing_fraction']:.4f}", f"{s['Z']:.2f}", f"{b:.3f}"]
+                    (_, phi, z, nr), b = rows[mu][key]
+                    c += [f"{phi:.4f}", f"{z:.2f}", f"{nr}", f"{b:.3f}"]
                 else:
-                    c += ["", "", ""]
+                    c += ["", "", "", ""]
             w(f"| {mu:g} | " + " | ".join(c) + f" | {P0_PAPER * math.exp(P1_PAPER * mu):.3f} |")
         w("")
         for key, ref in refs.items():
             sc = scatter(R, key)
             findings.append(f"- One friction, {PROTOCOLS[key]}: phi falls from {ref.hi:.3f} to {ref.lo:.3f}; Eq. 3 fitted P0 = "
                             f"{ref.P0:.3f}, P1 = {ref.P1:.2f} (the paper's compression: 0.924, -2.98)." +
-                            (f" Single runs scatter by {sc[0]:.4f} in phi (standard deviation over {sc[1]} seeds at mu = "
-                             f"{sc[2]}): above mu = 0.5, where phi changes by less than that, phi_bar is mostly noise."
+                            (f" Single runs scatter by up to {sc[0]:.4f} in phi (the largest standard deviation over {sc[1]} seeds, at mu = "
+                             f"{sc[2]}): above mu = 0.5, where phi changes by less than that, a single run's phi_bar is mostly noise."
                              if sc else ""))
             w(f"- {PROTOCOLS[key]}: phi from {ref.hi:.4f} to {ref.lo:.4f}; Eq. 3 fitted: P0 = {ref.P0:.3f}, "
               f"P1 = {ref.P1:.3f} (R^2 = {ref.r2:.3f}); the paper: P0 = 0.924, P1 = -2.984 (compression).")
@@ -229,9 +251,8 @@ def report(data, docs):
     w("Eq. 5: mu_A^x mu_B^(1-x); geometric mixing mu_AB = sqrt(mu_A mu_B). a, b: the exponents of")
     w("mu_e = c mu_A^a mu_B^b fitted over the mixtures of one x and protocol (the paper: a = x, b = 1 - x).")
     w("R^2: of phi_bar against P0 exp(P1 mu_e(Eq. 5)), as the paper's residual analysis. Pouring runs the")
-    w("paper's grid, mu_A, mu_B in 0.01, 0.1, 0.2, ..., 1 (110 mixtures per x; fitted also on the box's")
-    w("subset); box compression mu_A, mu_B in 0.01, 0.1, 0.3, 1 (12 per x: the full grid would take about")
-    w("6 h on the 2-core machine).")
+    w("paper's grid in both protocols, mu_A, mu_B in 0.01, 0.1, 0.2, ..., 1 (110 mixtures per x; fitted also on")
+    w("the subset 0.01, 0.1, 0.3, 1 of the arithmetic rule's runs).")
     w("")
     fig, ax = plt.subplots(1, 2, figsize=(10, 4))
     summary, grids = [], []
@@ -266,8 +287,8 @@ def report(data, docs):
                       f"{a ** x * b ** (1. - x):.3f} |")
             fits = [("all", fit_mixtures(ref, x, pts))]
             if full:
-                sub = [t for t in pts if t[0] in BOX_GRID and t[1] in BOX_GRID]
-                fits.append(("the box's 4 x 4", fit_mixtures(ref, x, sub)))
+                sub = [t for t in pts if t[0] in SUBSET and t[1] in SUBSET]
+                fits.append(("the 4 x 4 subset", fit_mixtures(ref, x, sub)))
             ax[i].semilogy([a ** x * b ** (1 - x) for a, b, _ in pts], [ref.phibar(s["packing_fraction"]) for _, _, s in pts],
                            "o" if x == 0.5 else "s", ms=3 if full else 5, label=f"x = {x:g}")
             w("")
@@ -416,6 +437,56 @@ def report(data, docs):
         w("")
     else:
         plt.close(fig)
+
+    # ---- time step (accuracy against cost): box_spc<n>_mu<mu>_seed<s> against the study's run of that seed
+    pairs = []
+    for n, s in R.items():
+        m = re.fullmatch(r"box_spc([0-9.]+)_mu([0-9.]+)_seed([0-9]+)", n)
+        if m:
+            mu, sd = m.group(2), int(m.group(3))
+            run = R.get(f"box_mu{mu}" if sd == 1 else f"box_mu{mu}_seed{sd}")
+            if run is not None and steps_per_contact(run) != float(m.group(1)):
+                pairs.append((float(mu), sd, s, run))
+    if pairs:
+        w("## Time step: accuracy against cost")
+        w("")
+        w("Box compression at 0.01 / tau, the study's time step against a finer one on the same seeds (the same")
+        w("random gas: the difference is the time step's and the chaos of a packing's history). Wall times:")
+        w("single runs, two at a time on the two cores of the machine in summary.json.")
+        w("")
+        w("| mu | seed | steps per contact time: reference | phi | Z | wall time [s] | study | phi | Z | wall time [s] | phi difference |")
+        w("|---|---|---|---|---|---|---|---|---|---|---|")
+        d, cost = [], []
+        for mu, sd, ref_run, run in sorted(pairs, key=lambda t: (t[0], t[1])):
+            dphi = run["packing_fraction"] - ref_run["packing_fraction"]
+            d.append(dphi)
+            cost.append(ref_run["wall_time"]["total"] / run["wall_time"]["total"])
+            w(f"| {mu:g} | {sd} | {steps_per_contact(ref_run):g} | {ref_run['packing_fraction']:.4f} | {ref_run['Z']:.2f} | "
+              f"{ref_run['wall_time']['total']:.0f} | {steps_per_contact(run):g} | {run['packing_fraction']:.4f} | {run['Z']:.2f} | "
+              f"{run['wall_time']['total']:.0f} | {dphi:+.4f} |")
+        w("")
+        sd = float(np.std(d, ddof=1)) if len(d) > 1 else float("nan")
+        mean, se = float(np.mean(d)), sd / math.sqrt(len(d))
+
+        def pooled(which):
+            """The seeds' standard deviation of phi at one time step, pooled over the frictions."""
+            by_mu = {}
+            for mu, _, ref_run, run in pairs:
+                by_mu.setdefault(mu, []).append((ref_run, run)[which]["packing_fraction"])
+            v = [float(np.var(p, ddof=1)) for p in by_mu.values() if len(p) > 1]
+            return math.sqrt(sum(v) / len(v)) if v else float("nan")
+        seeds_ref, seeds_study = pooled(0), pooled(1)
+        w(f"Mean phi difference {mean:+.4f} (standard error {fmt(se, '.4f')}, {len(d)} pairs), largest {max(d, key=abs):+.4f}; "
+          f"standard deviation of the differences {fmt(sd, '.4f')}, against sqrt(2) times the seeds' scatter "
+          f"{fmt(math.sqrt(2.) * seeds_ref, '.4f')} (reference) and {fmt(math.sqrt(2.) * seeds_study, '.4f')} (study; pooled "
+          f"over the frictions): a pair differs as much as two seeds do, the time step changes the trajectory and "
+          f"no bias is resolved at this number of pairs (|mean| below {fmt(abs(mean) + 2. * se, '.4f')} at two "
+          f"standard errors). The study's step is {min(cost):.1f}-{max(cost):.1f} times cheaper.")
+        w("")
+        findings.append(f"- Time step: box compression at {steps_per_contact(pairs[0][3]):g} steps per contact time instead of "
+                        f"{steps_per_contact(pairs[0][2]):g} changes phi by {mean:+.4f} on average (standard error {fmt(se, '.4f')}, "
+                        f"{len(d)} seeds and frictions; largest {max(d, key=abs):+.4f}, as far apart as two seeds) and costs "
+                        f"{np.median(cost):.1f} times less.")
 
     # ---- rate (accuracy against cost)
     w("## Compression rate: accuracy against cost")

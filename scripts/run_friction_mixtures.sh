@@ -2,36 +2,42 @@
 # Seed 003 (binary friction mixtures, issue #25): packings of equal or bidisperse spheres with
 # species friction made by box compression and by pouring (cases/deposition/), their bulk packing
 # fraction against friction, the effective friction of the mixtures; then docs/friction_mixtures.md.
-#   scripts/run_friction_mixtures.sh [jobs, default 1] [sets, default "single binary arithmetic sizes rates seeds"]
+#   scripts/run_friction_mixtures.sh [jobs, default 1] [sets, default "single binary arithmetic sizes rates seeds steps"]
 # Sets (each run: cases/deposition/<protocol>.prm with --set overrides -> results/friction_mixtures/
 # <name>/; a complete run's summary.json, profile.csv and provenance go to data/friction_mixtures/
 # <name>/, in git; complete runs are skipped: delete to rerun):
 #   single  one friction mu for all, both protocols (box_mu<mu>, pour_mu<mu>), mu in MUS
 #   binary  x = 0.5, 0.8 of A (box_x<x>_<muA>_<muB>, pour_x...), mu_A != mu_B, geometric mixing
-#           mu_AB = sqrt(mu_A mu_B); the grid of pouring is MUS_BINARY_POUR (the paper's eleven
-#           frictions, 110 mixtures per x), of box compression MUS_BINARY_BOX (four: 12 mixtures per x,
-#           the full grid would take about 6 h on 2 cores)
-#   arithmetic  as binary on the grid MUS_BINARY_BOX, both protocols, with mu_AB = (mu_A + mu_B) / 2
+#           mu_AB = sqrt(mu_A mu_B); the grids MUS_BINARY_POUR and MUS_BINARY_BOX (both the paper's
+#           eleven frictions by default, 110 mixtures per x)
+#   arithmetic  as binary on the grid MUS_ARITH (0.01 0.1 0.3 1), both protocols, with mu_AB = (mu_A + mu_B) / 2
 #           (<protocol>_x<x>_<muA>_<muB>_arith; the paper's Fig. 5c, d)
 #   sizes   pouring with d_B = alpha d_A, alpha = 1.2, 1.4, x = 0.2, 0.5, 0.8, mu_A, mu_B in
 #           MUS_SIZES, the diagonal included (pour_a<alpha>_x<x>_<muA>_<muB>)
 #   rates   box compression at strain rates 0.0025 (the paper's), 0.04 / tau for mu = 0.01, 0.5, 1
 #           (box_rate<r>_mu<mu>; 0.01 is the study's rate: box_mu<mu>)
 #   seeds   the scatter of single runs: seeds 2-4 at mu = 0.5 and 1 (<protocol>_mu<mu>_seed<s>;
-#           box compression seeds 2, 3 at mu = 0.5)
-# About 170 s per box compression (2000 spheres, 0.01 / tau) and 7-25 s per pouring (1500), two runs at a
-# time on the 2-core vm.
+#           box compression seeds 2, 3 at mu = 0.01, 0.5, 1)
+#   steps   the bias of BOX_SPC: box compression at the case's 30 steps per contact time, mu = 0.01, 0.5,
+#           1, seeds 1-3 (box_spc30_mu<mu>_seed<s>), against the study's runs of the same seeds
+# About 40 s per box compression (2000 spheres, 0.01 / tau, 10 steps per contact time) and 7-25 s per
+# pouring (1500), two runs at a time on the 2-core vm: the default sets take about 2.5 h.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 jobs="${1:-1}"
-sets="${2-single binary arithmetic sizes rates seeds}"
+sets="${2-single binary arithmetic sizes rates seeds steps}"
 MUS="${MUS-0.01 0.1 0.2 0.3 0.4 0.5 0.6 0.7 0.8 0.9 1}"
 MUS_BINARY_POUR="${MUS_BINARY_POUR-$MUS}"
-MUS_BINARY_BOX="${MUS_BINARY_BOX-0.01 0.1 0.3 1}"
+MUS_BINARY_BOX="${MUS_BINARY_BOX-$MUS}"
+MUS_ARITH="${MUS_ARITH-0.01 0.1 0.3 1}"
 MUS_SIZES="${MUS_SIZES-0.01 0.3 1}"
+# Box compression at 10 steps per contact time (the case's 30 costs 2.5 times more for a bias below the
+# seeds' scatter: docs/accuracy_vs_cost.md, deposition); pouring at the case's 30.
+BOX_SPC="${BOX_SPC-10}"
+box="DEM/Steps_per_contact_time=$BOX_SPC"
 [[ "$jobs" =~ ^[1-9][0-9]*$ ]] || { echo "$0: jobs must be a positive integer, got '$jobs'" >&2; exit 2; }
 for s in $sets; do
-  case "$s" in single|binary|arithmetic|sizes|rates|seeds) ;; *) echo "$0: unknown set '$s' (single binary arithmetic sizes rates seeds)" >&2; exit 2;; esac
+  case "$s" in single|binary|arithmetic|sizes|rates|seeds|steps) ;; *) echo "$0: unknown set '$s' (single binary arithmetic sizes rates seeds steps)" >&2; exit 2;; esac
 done
 source "$here/scripts/study_lib.sh"
 study_setup "$here"
@@ -52,32 +58,37 @@ jobs_list() {
   for s in $sets; do
     case "$s" in
       single) for mu in $MUS; do
-                echo "box_mu$mu box_compression Materials/Grain_friction=$mu"
+                echo "box_mu$mu box_compression Materials/Grain_friction=$mu $box"
                 echo "pour_mu$mu pouring Materials/Grain_friction=$mu"
               done;;
       binary) for x in 0.5 0.8; do
                 for a in $MUS_BINARY_BOX; do for b in $MUS_BINARY_BOX; do
-                  [ "$a" = "$b" ] || binary "box_x${x}_${a}_${b}" box_compression "$x" "$a" "$b" 1
+                  [ "$a" = "$b" ] || binary "box_x${x}_${a}_${b}" box_compression "$x" "$a" "$b" 1 "$box"
                 done; done
                 for a in $MUS_BINARY_POUR; do for b in $MUS_BINARY_POUR; do
                   [ "$a" = "$b" ] || binary "pour_x${x}_${a}_${b}" pouring "$x" "$a" "$b" 1
                 done; done
               done;;
-      arithmetic) for x in 0.5 0.8; do for a in $MUS_BINARY_BOX; do for b in $MUS_BINARY_BOX; do
+      arithmetic) for x in 0.5 0.8; do for a in $MUS_ARITH; do for b in $MUS_ARITH; do
                 [ "$a" = "$b" ] && continue
                 binary "pour_x${x}_${a}_${b}_arith" pouring "$x" "$a" "$b" 1 Materials/Friction_mixing_rule=arithmetic
-                binary "box_x${x}_${a}_${b}_arith" box_compression "$x" "$a" "$b" 1 Materials/Friction_mixing_rule=arithmetic
+                binary "box_x${x}_${a}_${b}_arith" box_compression "$x" "$a" "$b" 1 Materials/Friction_mixing_rule=arithmetic "$box"
               done; done; done;;
       sizes)  for al in 1.2 1.4; do for x in 0.2 0.5 0.8; do for a in $MUS_SIZES; do for b in $MUS_SIZES; do
                 binary "pour_a${al}_x${x}_${a}_${b}" pouring "$x" "$a" "$b" "$al"
               done; done; done; done;;
       rates)  for r in 0.0025 0.04; do for mu in 0.01 0.5 1; do
-                echo "box_rate${r}_mu$mu box_compression Materials/Grain_friction=$mu Box_compression/Strain_rate=$r"
+                echo "box_rate${r}_mu$mu box_compression Materials/Grain_friction=$mu Box_compression/Strain_rate=$r $box"
               done; done;;
       seeds)  for mu in 0.5 1; do for sd in 2 3 4; do
                 echo "pour_mu${mu}_seed$sd pouring Materials/Grain_friction=$mu Spheres/Seed=$sd"
               done; done
-              for sd in 2 3; do echo "box_mu0.5_seed$sd box_compression Materials/Grain_friction=0.5 Spheres/Seed=$sd"; done;;
+              for mu in 0.01 0.5 1; do for sd in 2 3; do
+                echo "box_mu${mu}_seed$sd box_compression Materials/Grain_friction=$mu Spheres/Seed=$sd $box"
+              done; done;;
+      steps)  for mu in 0.01 0.5 1; do for sd in 1 2 3; do
+                echo "box_spc30_mu${mu}_seed$sd box_compression Materials/Grain_friction=$mu Spheres/Seed=$sd DEM/Steps_per_contact_time=30"
+              done; done;;
     esac
   done
 }
