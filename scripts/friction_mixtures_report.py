@@ -511,11 +511,20 @@ def report(data, docs):
         st = {(mu, r): s["steps"] for mu, r, s in rate_rows}
         ratio = [st[(mu, 0.0025)] / st[(mu, 0.01)] for mu in ref_phi if (mu, 0.01) in st]
         if e01 and ratio:
+            sc = scatter(R, "box")
+            signed = {mu: s["packing_fraction"] - ref_phi[mu] for mu, r, s in rate_rows if abs(r - 0.01) < 1e-12 and mu in ref_phi}
+            if sc and max(e01) > 2. * sc[0]:
+                verdict = (f"more than twice the largest scatter of seeds ({sc[0]:.4f}): the fitted P1 and mu_e are those of "
+                           "this rate")
+            elif sc:
+                verdict = (f"within twice the largest scatter of seeds ({sc[0]:.4f}): single runs at the two rates are not "
+                           "told apart")
+            else:
+                verdict = "(no seeds to compare with)"
             findings.append(f"- Rate: the study compresses at 0.01 / tau, 4 times the paper's rate, for {min(ratio):.1f}-"
-                            f"{max(ratio):.1f} times fewer steps; "
-                            f"its phi is up to {max(e01):.3f} off the paper's rate (the slower compression packs the nearly "
-                            "frictionless spheres denser and the frictional ones looser: the range of phi widens), more than "
-                            "the scatter of seeds: the fitted P1 and mu_e are those of this rate.")
+                            f"{max(ratio):.1f} times fewer steps; its phi is "
+                            + ", ".join(f"{signed[mu]:+.4f} at mu = {mu:g}" for mu in sorted(signed))
+                            + f" off the paper's rate (single runs), {verdict}.")
         for mu, r, s in sorted(rate_rows):
             err = s["packing_fraction"] - ref_phi[mu] if mu in ref_phi else None
             w(f"| {mu:g} | {r:g} | {s['packing_fraction']:.4f} | {fmt(err, '+.4f')} | {s['Z']:.2f} | {s['steps']} | "

@@ -20,7 +20,7 @@
 #           box compression seeds 2, 3 at mu = 0.01, 0.5, 1)
 #   steps   the bias of BOX_SPC: box compression at the case's 30 steps per contact time, mu = 0.01, 0.5,
 #           1, seeds 1-3 (box_spc30_mu<mu>_seed<s>), against the study's runs of the same seeds
-# About 40 s per box compression (2000 spheres, 0.01 / tau, 10 steps per contact time) and 7-25 s per
+# About 50 s per box compression (2000 spheres, 0.01 / tau, 10 steps per contact time) and 7-25 s per
 # pouring (1500), two runs at a time on the 2-core vm: the default sets take about 2.5 h.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -31,8 +31,9 @@ MUS_BINARY_POUR="${MUS_BINARY_POUR-$MUS}"
 MUS_BINARY_BOX="${MUS_BINARY_BOX-$MUS}"
 MUS_ARITH="${MUS_ARITH-0.01 0.1 0.3 1}"
 MUS_SIZES="${MUS_SIZES-0.01 0.3 1}"
-# Box compression at 10 steps per contact time (the case's 30 costs 2.5 times more for a bias below the
-# seeds' scatter: docs/accuracy_vs_cost.md, deposition); pouring at the case's 30.
+# Box compression at 10 steps per contact time: the case's 30 costs 2.7 times more, and 9 paired seeds
+# show no bias against a single run's scatter of 0.004 in phi (docs/friction_mixtures.md, "Time step";
+# the set steps); pouring at the case's 30.
 BOX_SPC="${BOX_SPC-10}"
 box="DEM/Steps_per_contact_time=$BOX_SPC"
 [[ "$jobs" =~ ^[1-9][0-9]*$ ]] || { echo "$0: jobs must be a positive integer, got '$jobs'" >&2; exit 2; }
