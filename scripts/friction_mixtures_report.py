@@ -376,7 +376,7 @@ def report(data, docs):
         if means:
             findings.append(f"- Arithmetic mixing (mu_AB = (mu_A + mu_B) / 2, at least the geometric mean): the mixtures pack looser, "
                             f"phi {min(means):+.4f} to {max(means):+.4f} on average per protocol and x; a is still near x ("
-                            + ", ".join(f"{r[3]:.2f} at x = {r[1]:g}" for r in arith) + f") but Eq. 5, which knows mu_A and mu_B only, fits them "
+                            + ", ".join(f"{r[3]:.2f} at x = {r[1]:g} ({r[0]})" for r in arith) + f") but Eq. 5, which knows mu_A and mu_B only, fits them "
                             f"less well (R^2 {min(r[4] for r in arith):.2f}-{max(r[4] for r in arith):.2f}, the geometric rule's on the same "
                             f"grid {min(geo_r2):.2f}-{max(geo_r2):.2f}); the paper found the two rules nearly identical.")
 
