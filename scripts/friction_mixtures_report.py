@@ -465,8 +465,8 @@ def report(data, docs):
               f"{ref_run['wall_time']['total']:.0f} | {steps_per_contact(run):g} | {run['packing_fraction']:.4f} | {run['Z']:.2f} | "
               f"{run['wall_time']['total']:.0f} | {dphi:+.4f} |")
         w("")
-        sd = float(np.std(d, ddof=1)) if len(d) > 1 else float("nan")
-        mean, se = float(np.mean(d)), sd / math.sqrt(len(d))
+        spread = float(np.std(d, ddof=1)) if len(d) > 1 else float("nan")
+        mean, se = float(np.mean(d)), spread / math.sqrt(len(d))
 
         def pooled(which):
             """The seeds' standard deviation of phi at one time step, pooled over the frictions."""
@@ -477,7 +477,7 @@ def report(data, docs):
             return math.sqrt(sum(v) / len(v)) if v else float("nan")
         seeds_ref, seeds_study = pooled(0), pooled(1)
         w(f"Mean phi difference {mean:+.4f} (standard error {fmt(se, '.4f')}, {len(d)} pairs), largest {max(d, key=abs):+.4f}; "
-          f"standard deviation of the differences {fmt(sd, '.4f')}, against sqrt(2) times the seeds' scatter "
+          f"standard deviation of the differences {fmt(spread, '.4f')}, against sqrt(2) times the seeds' scatter "
           f"{fmt(math.sqrt(2.) * seeds_ref, '.4f')} (reference) and {fmt(math.sqrt(2.) * seeds_study, '.4f')} (study; pooled "
           f"over the frictions): a pair differs as much as two seeds do, the time step changes the trajectory and "
           f"no bias is resolved at this number of pairs (|mean| below {fmt(abs(mean) + 2. * se, '.4f')} at two "
