@@ -188,6 +188,39 @@ TEST(Checkpoint, MassBoostedRunResumesExactly)
   EXPECT_GT(boosts, 0u) << "no boost before the interrupt: the test checks nothing";
 }
 
+TEST(Checkpoint, RunStoppedJustBeforeTheReturnToTheLongerStepResumesExactly)
+{
+  // P/E = 0.1 at h = 1e-5 s cuts steps (the rotation mode's h*, as above, without boosts); 20
+  // clean steps later the stepper returns to the longer step, and the next step's warm start
+  // scales the carried impulses by h_new / h_old. A checkpoint taken at the step before that
+  // return must carry the substep the step ended with (last_step_size), not the one the next
+  // step takes: taken from the level instead, the resumed run started that step from half the
+  // uninterrupted run's impulses, and its results differed in the tenth digit (CI, 2026-12-25:
+  // an MPI run stopped by SIGTERM at such a step).
+  const RunParameters p = parameters("deformable_cuts", deformable_case, {"Compaction/Pressure levels=1e-3, 0.1"});
+  std::vector<double> h; // h[s]: the substep of step s, for the steps a checkpoint follows
+  {
+    Scene              s = build_scene(p);
+    MoreauJean         mj(s, p.time, p.contact_solver, p.newton);
+    CompactionSettings every_step = p.compaction;
+    every_step.checkpoint_seconds = 1e-12;
+    CompactionDriver drv(s, mj, every_step, p.observables, std::cout);
+    drv.run({}, [&](const CompactionProgress &) {
+      h.resize(mj.steps() + 1, 0.);
+      h[mj.steps()] = mj.last_step_size();
+    });
+  }
+  // The checkpoint is to follow the last such step: at the second level, where the grains carry
+  // the load (early in the first ramp the contacts carry nothing, the scaling does not show).
+  unsigned long stop = 0;
+  for (unsigned long s = 2; s + 1 < h.size(); ++s)
+    if (h[s] > 0. && h[s] < h[s + 1])
+      stop = s;
+  ASSERT_GT(stop, 0u) << "no return to the longer step inside a level: the test checks nothing";
+  // The interrupt raised after step stop - 1 is answered after step stop, with its checkpoint.
+  interrupt_and_resume(p, stop - 1);
+}
+
 TEST(Checkpoint, RigidRunResumesExactly)
 {
   interrupt_and_resume(parameters("rigid", "subsection Sample\n set Number of grains = 60\n set Seed = 2\n end\n"

@@ -1081,8 +1081,6 @@ void MoreauJean::load_state(BinaryIn &in)
   in.get(detection_diag_);
   if (blocker_ < -1 || blocker_ >= int(scene_.deformable.size()))
     throw InputError(in.source() + ": corrupt step state");
-  else // the substep the saved step ended with, unless its level was relaxed just after it
-    last_h_ = time_.h / double(1u << level_);
   contacts_.resize(in.count(8));
   for (Contact &c : contacts_)
     in.get(c.a), in.get(c.b), in.get(c.rn), in.get(c.rt), in.get(c.status);
