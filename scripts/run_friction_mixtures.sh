@@ -16,10 +16,11 @@
 #           MUS_SIZES, the diagonal included (pour_a<alpha>_x<x>_<muA>_<muB>)
 #   rates   box compression at strain rates 0.0025 (the paper's), 0.04 / tau for mu = 0.01, 0.5, 1
 #           (box_rate<r>_mu<mu>; 0.01 is the study's rate: box_mu<mu>)
-#   seeds   the scatter of single runs: seeds 2-4 at mu = 0.5 and 1 (<protocol>_mu<mu>_seed<s>;
-#           box compression seeds 2, 3 at mu = 0.01, 0.5, 1)
+#   seeds   the scatter of single runs: pouring seeds 2-4 at mu = 0.5 and 1 (pour_mu<mu>_seed<s>), box
+#           compression at mu = 0.01, 0.5, 1 with the seeds BOX_SEEDS but 1 (box_mu<mu>_seed<s>; seed 1
+#           is the set single's box_mu<mu>)
 #   steps   the bias of BOX_SPC: box compression at the case's 30 steps per contact time, mu = 0.01, 0.5,
-#           1, seeds 1-3 (box_spc30_mu<mu>_seed<s>), against the study's runs of the same seeds
+#           1, seeds BOX_SEEDS (box_spc30_mu<mu>_seed<s>), against the study's runs of the same seeds
 # About 50 s per box compression (2000 spheres, 0.01 / tau, 10 steps per contact time) and 7-25 s per
 # pouring (1500), two runs at a time on the 2-core vm: the default sets take about 2.5 h.
 set -euo pipefail
@@ -31,6 +32,7 @@ MUS_BINARY_POUR="${MUS_BINARY_POUR-$MUS}"
 MUS_BINARY_BOX="${MUS_BINARY_BOX-$MUS}"
 MUS_ARITH="${MUS_ARITH-0.01 0.1 0.3 1}"
 MUS_SIZES="${MUS_SIZES-0.01 0.3 1}"
+BOX_SEEDS="${BOX_SEEDS-1 2 3 4 5 6 7 8 9 10}"
 # Box compression at 10 steps per contact time: the case's 30 costs 2.7 times more, and 9 paired seeds
 # show no bias against a single run's scatter of 0.004 in phi (docs/friction_mixtures.md, "Time step";
 # the set steps); pouring at the case's 30.
@@ -84,10 +86,11 @@ jobs_list() {
       seeds)  for mu in 0.5 1; do for sd in 2 3 4; do
                 echo "pour_mu${mu}_seed$sd pouring Materials/Grain_friction=$mu Spheres/Seed=$sd"
               done; done
-              for mu in 0.01 0.5 1; do for sd in 2 3; do
+              for mu in 0.01 0.5 1; do for sd in $BOX_SEEDS; do
+                [ "$sd" = 1 ] && continue
                 echo "box_mu${mu}_seed$sd box_compression Materials/Grain_friction=$mu Spheres/Seed=$sd $box"
               done; done;;
-      steps)  for mu in 0.01 0.5 1; do for sd in 1 2 3; do
+      steps)  for mu in 0.01 0.5 1; do for sd in $BOX_SEEDS; do
                 echo "box_spc30_mu${mu}_seed$sd box_compression Materials/Grain_friction=$mu Spheres/Seed=$sd DEM/Steps_per_contact_time=30"
               done; done;;
     esac
