@@ -22,7 +22,7 @@
 #   steps   the bias of BOX_SPC: box compression at the case's 30 steps per contact time, mu = 0.01, 0.5,
 #           1, seeds BOX_SEEDS (box_spc30_mu<mu>_seed<s>), against the study's runs of the same seeds
 # About 50 s per box compression (2000 spheres, 0.01 / tau, 10 steps per contact time) and 7-25 s per
-# pouring (1500), two runs at a time on the 2-core vm: the default sets take about 2.5 h.
+# pouring (1500), two runs at a time on the 2-core vm: the default sets take about 3 h.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 jobs="${1:-1}"
@@ -33,8 +33,8 @@ MUS_BINARY_BOX="${MUS_BINARY_BOX-$MUS}"
 MUS_ARITH="${MUS_ARITH-0.01 0.1 0.3 1}"
 MUS_SIZES="${MUS_SIZES-0.01 0.3 1}"
 BOX_SEEDS="${BOX_SEEDS-1 2 3 4 5 6 7 8 9 10}"
-# Box compression at 10 steps per contact time: the case's 30 costs 2.7 times more, and 9 paired seeds
-# show no bias against a single run's scatter of 0.004 in phi (docs/friction_mixtures.md, "Time step";
+# Box compression at 10 steps per contact time: the case's 30 costs 2.5 times more, and 30 paired seeds
+# show no bias (-0.0003 +- 0.0009 in phi, against a single run's scatter of 0.004) (docs/friction_mixtures.md, "Time step";
 # the set steps); pouring at the case's 30.
 BOX_SPC="${BOX_SPC-10}"
 box="DEM/Steps_per_contact_time=$BOX_SPC"
