@@ -34,8 +34,8 @@ MUS_ARITH="${MUS_ARITH-0.01 0.1 0.3 1}"
 MUS_SIZES="${MUS_SIZES-0.01 0.3 1}"
 BOX_SEEDS="${BOX_SEEDS-1 2 3 4 5 6 7 8 9 10}"
 # Box compression at 10 steps per contact time: the case's 30 costs 2.5 times more, and 30 paired seeds
-# show no bias (-0.0003 +- 0.0009 in phi, against a single run's scatter of 0.004) (docs/friction_mixtures.md, "Time step";
-# the set steps); pouring at the case's 30.
+# show no bias (-0.0003 +- 0.0009 in phi, a single run scatters by 0.004; docs/friction_mixtures.md,
+# "Time step"; the set steps); pouring at the case's 30.
 BOX_SPC="${BOX_SPC-10}"
 box="DEM/Steps_per_contact_time=$BOX_SPC"
 [[ "$jobs" =~ ^[1-9][0-9]*$ ]] || { echo "$0: jobs must be a positive integer, got '$jobs'" >&2; exit 2; }
