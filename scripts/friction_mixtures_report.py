@@ -150,6 +150,7 @@ def fit_mixtures(ref, x, pts):
 
 def report(data, docs):
     R = runs(data)
+    scatters = {key: scatter(R, key) for key in PROTOCOLS}  # single runs' scatter: the one-friction and rate findings
     figs = os.path.join(docs, "friction_mixtures")
     os.makedirs(figs, exist_ok=True)
     L = []
@@ -228,7 +229,7 @@ def report(data, docs):
             w(f"| {mu:g} | " + " | ".join(c) + f" | {P0_PAPER * math.exp(P1_PAPER * mu):.3f} |")
         w("")
         for key, ref in refs.items():
-            sc = scatter(R, key)
+            sc = scatters[key]
             findings.append(f"- One friction, {PROTOCOLS[key]}: phi falls from {ref.hi:.3f} to {ref.lo:.3f}; Eq. 3 fitted P0 = "
                             f"{ref.P0:.3f}, P1 = {ref.P1:.2f} (the paper's compression: 0.924, -2.98)." +
                             (f" Single runs scatter by up to {sc[0]:.4f} in phi (the largest standard deviation over {sc[1]} seeds, at mu = "
@@ -511,7 +512,7 @@ def report(data, docs):
         st = {(mu, r): s["steps"] for mu, r, s in rate_rows}
         ratio = [st[(mu, 0.0025)] / st[(mu, 0.01)] for mu in ref_phi if (mu, 0.01) in st]
         if e01 and ratio:
-            sc = scatter(R, "box")
+            sc = scatters["box"]
             signed = {mu: s["packing_fraction"] - ref_phi[mu] for mu, r, s in rate_rows if abs(r - 0.01) < 1e-12 and mu in ref_phi}
             if sc and max(e01) > 2. * sc[0]:
                 verdict = (f"more than twice the largest scatter of seeds ({sc[0]:.4f}): the fitted P1 and mu_e are those of "
